@@ -1,0 +1,101 @@
+//! Errors raised while loading and validating models.
+
+use std::path::PathBuf;
+
+/// What went wrong while reading or validating a robot, terrain, stance, configuration or problem.
+///
+/// Every variant names *where* (the file, when there is one) and *what* (the field path, e.g.
+/// `link_lengths[0]` or `terrain.holds[3].id`) so that a user can fix the input without reading code.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelError {
+    /// The file could not be read.
+    #[error("{}: cannot read file: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating-system error.
+        source: std::io::Error,
+    },
+    /// The file's extension is neither `.ron` nor `.json`.
+    #[error("{}: unknown file format (expected a `.ron` or `.json` extension)", path.display())]
+    UnknownFormat {
+        /// The file.
+        path: PathBuf,
+    },
+    /// The file is not well-formed RON/JSON for the expected schema.
+    #[error("{}: {message}", path.display())]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message, including the line and column where it has one.
+        message: String,
+    },
+    /// A field has a value the model cannot accept.
+    #[error("{context}: field `{field}`: {reason}")]
+    Invalid {
+        /// The file, or the kind of object when it did not come from a file (`robot`, `terrain`, ...).
+        context: String,
+        /// Path of the offending field, e.g. `holds[2].normal_deg`.
+        field: String,
+        /// Why the value is rejected.
+        reason: String,
+    },
+}
+
+impl ModelError {
+    /// A validation error on `field` of the object described by `context`.
+    pub fn invalid(
+        context: impl Into<String>,
+        field: impl Into<String>,
+        reason: impl Into<String>,
+    ) -> Self {
+        ModelError::Invalid {
+            context: context.into(),
+            field: field.into(),
+            reason: reason.into(),
+        }
+    }
+
+    /// Re-labels a validation error with the file it came from, and prefixes its field path.
+    pub(crate) fn in_file(self, path: &std::path::Path, prefix: &str) -> Self {
+        match self {
+            ModelError::Invalid { field, reason, .. } => ModelError::Invalid {
+                context: path.display().to_string(),
+                field: if prefix.is_empty() {
+                    field
+                } else {
+                    format!("{prefix}.{field}")
+                },
+                reason,
+            },
+            other => other,
+        }
+    }
+}
+
+/// Checks that `value` is finite.
+pub(crate) fn finite(ctx: &str, field: &str, value: f64) -> Result<f64, ModelError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(ModelError::invalid(
+            ctx,
+            field,
+            format!("must be a finite number, got {value}"),
+        ))
+    }
+}
+
+/// Checks that `value` is finite and strictly positive.
+pub(crate) fn positive(ctx: &str, field: &str, value: f64) -> Result<f64, ModelError> {
+    finite(ctx, field, value)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(ModelError::invalid(
+            ctx,
+            field,
+            format!("must be positive, got {value}"),
+        ))
+    }
+}

@@ -1,0 +1,255 @@
+//! Forward and inverse kinematics, and the centre of mass (MODEL.md section 2).
+
+use crate::robot::NUM_LIMBS;
+use crate::{Config, Robot};
+use nalgebra::Vector2;
+
+/// Wraps an angle to `(-pi, pi]`.
+pub fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let r = a.rem_euclid(TAU);
+    if r > PI { r - TAU } else { r }
+}
+
+/// The unit vector `u(t) = (cos t, sin t)`.
+#[inline]
+pub fn unit(t: f64) -> Vector2<f64> {
+    let (s, c) = t.sin_cos();
+    Vector2::new(c, s)
+}
+
+/// 2-D cross product `a x b = a_x b_y - a_y b_x`.
+#[inline]
+pub fn cross(a: Vector2<f64>, b: Vector2<f64>) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// Positions of one limb's joints and hand in the wall frame.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LimbPoints {
+    /// Hip (on the chassis circle).
+    pub hip: Vector2<f64>,
+    /// Elbow.
+    pub elbow: Vector2<f64>,
+    /// Hand (limb tip).
+    pub hand: Vector2<f64>,
+}
+
+impl LimbPoints {
+    /// Midpoint of link 1 (hip to elbow), where its mass sits.
+    pub fn mid1(&self) -> Vector2<f64> {
+        (self.hip + self.elbow) * 0.5
+    }
+    /// Midpoint of link 2 (elbow to hand), where its mass sits.
+    pub fn mid2(&self) -> Vector2<f64> {
+        (self.elbow + self.hand) * 0.5
+    }
+}
+
+/// The robot's geometry at one configuration: chassis centre and every limb's points.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Pose {
+    /// Chassis centre.
+    pub chassis: Vector2<f64>,
+    /// Per-limb points.
+    pub limbs: [LimbPoints; NUM_LIMBS],
+}
+
+/// Which of the two inverse-kinematics solutions of a limb: elbow angle `b >= 0` or `b <= 0`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Branch {
+    /// `b >= 0`.
+    Positive,
+    /// `b <= 0`.
+    Negative,
+}
+
+impl Branch {
+    /// Both branches, positive first.
+    pub const BOTH: [Branch; 2] = [Branch::Positive, Branch::Negative];
+    /// The branch an elbow angle lies on (`b = 0` counts as positive).
+    pub fn of(elbow: f64) -> Branch {
+        if elbow >= 0.0 {
+            Branch::Positive
+        } else {
+            Branch::Negative
+        }
+    }
+    /// The sign, `+1` or `-1`.
+    pub fn sign(self) -> f64 {
+        match self {
+            Branch::Positive => 1.0,
+            Branch::Negative => -1.0,
+        }
+    }
+}
+
+/// Why inverse kinematics has no solution.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum IkError {
+    /// The target is farther from the hip than `L1 + L2`.
+    #[error("target is {distance:.4} m from the hip, beyond the reach {reach:.4} m")]
+    TooFar {
+        /// Hip-to-target distance (m).
+        distance: f64,
+        /// `L1 + L2` (m).
+        reach: f64,
+    },
+    /// The target is closer to the hip than `|L1 - L2|`.
+    #[error("target is {distance:.4} m from the hip, inside the minimum reach {reach:.4} m")]
+    TooClose {
+        /// Hip-to-target distance (m).
+        distance: f64,
+        /// `|L1 - L2|` (m).
+        reach: f64,
+    },
+}
+
+impl Robot {
+    /// Position of limb `i`'s hip for chassis pose `(x, y, theta)`.
+    #[inline]
+    pub fn hip_position(&self, x: f64, y: f64, theta: f64, i: usize) -> Vector2<f64> {
+        Vector2::new(x, y) + self.chassis_radius() * unit(theta + self.hip_angles()[i])
+    }
+
+    /// Forward kinematics of limb `i`.
+    #[inline]
+    pub fn limb_points(&self, q: &Config, i: usize) -> LimbPoints {
+        let [l1, l2] = self.link_lengths();
+        let base = q.theta() + self.hip_angles()[i];
+        let hip = Vector2::new(q.x(), q.y()) + self.chassis_radius() * unit(base);
+        let elbow = hip + l1 * unit(base + q.hip(i));
+        let hand = elbow + l2 * unit(base + q.hip(i) + q.elbow(i));
+        LimbPoints { hip, elbow, hand }
+    }
+
+    /// Forward kinematics of the whole robot.
+    pub fn forward(&self, q: &Config) -> Pose {
+        let mut limbs = [LimbPoints::default(); NUM_LIMBS];
+        for (i, l) in limbs.iter_mut().enumerate() {
+            *l = self.limb_points(q, i);
+        }
+        Pose {
+            chassis: Vector2::new(q.x(), q.y()),
+            limbs,
+        }
+    }
+
+    /// Position of limb `i`'s hand.
+    pub fn hand_position(&self, q: &Config, i: usize) -> Vector2<f64> {
+        self.limb_points(q, i).hand
+    }
+
+    /// Centre of mass of a pose: the mass-weighted mean of the chassis centre and the link midpoints.
+    pub fn center_of_mass(&self, pose: &Pose) -> Vector2<f64> {
+        let mut links = Vector2::zeros();
+        for l in &pose.limbs {
+            links += l.mid1() + l.mid2();
+        }
+        (self.chassis_mass() * pose.chassis + self.link_mass() * links) / self.total_mass()
+    }
+
+    /// Closed-form inverse kinematics of limb `i`: joint angles `(a, b)` that put its hand at `target` for
+    /// chassis pose `(x, y, theta)`, on the given elbow branch. `a` is wrapped to `(-pi, pi]`; joint limits
+    /// are not checked here.
+    pub fn limb_ik(
+        &self,
+        x: f64,
+        y: f64,
+        theta: f64,
+        i: usize,
+        target: Vector2<f64>,
+        branch: Branch,
+    ) -> Result<(f64, f64), IkError> {
+        let [l1, l2] = self.link_lengths();
+        let base = theta + self.hip_angles()[i];
+        let hip = Vector2::new(x, y) + self.chassis_radius() * unit(base);
+        let d = target - hip;
+        let dist2 = d.norm_squared();
+        let dist = dist2.sqrt();
+        // Tolerate rounding at the workspace boundary (a stretched or folded limb).
+        const TOL: f64 = 1e-12;
+        if dist > l1 + l2 + TOL {
+            return Err(IkError::TooFar {
+                distance: dist,
+                reach: l1 + l2,
+            });
+        }
+        if dist < (l1 - l2).abs() - TOL {
+            return Err(IkError::TooClose {
+                distance: dist,
+                reach: (l1 - l2).abs(),
+            });
+        }
+        let cos_b = ((dist2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
+        let b = branch.sign() * cos_b.acos();
+        let (sb, cb) = b.sin_cos();
+        let a = d.y.atan2(d.x) - base - (l2 * sb).atan2(l1 + l2 * cb);
+        Ok((wrap_angle(a), b))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn stretched_limb_reaches_radially() {
+        let r = Robot::lemur2b();
+        let q = Config::new(1.0, 2.0, 0.0, [[0.0, 0.0]; 4]);
+        let p = r.limb_points(&q, 0);
+        let expect = Vector2::new(1.0, 2.0) + 0.55 * unit(PI / 4.0);
+        assert!((p.hand - expect).norm() < 1e-12);
+    }
+
+    #[test]
+    fn center_of_mass_of_symmetric_pose_is_chassis_centre() {
+        let r = Robot::lemur2b();
+        let q = Config::new(0.3, -0.2, 0.7, [[0.2, -0.5]; 4]);
+        let c = r.center_of_mass(&r.forward(&q));
+        // Every limb bent the same way: the pose has 4-fold rotational symmetry about the chassis centre.
+        assert!((c - Vector2::new(0.3, -0.2)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn center_of_mass_by_hand() {
+        // Limb 0 stretched along +x from a hip at (0.15, 0) (hip angle 0), others folded onto themselves
+        // would be awkward; instead compare with the explicit weighted sum.
+        let r = Robot::lemur2b();
+        let q = Config::new(
+            0.0,
+            0.0,
+            -PI / 4.0,
+            [[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0]],
+        );
+        let pose = r.forward(&q);
+        // Limb 0 lies along +x: link midpoints at 0.25 and 0.45.
+        assert!((pose.limbs[0].mid1() - Vector2::new(0.25, 0.0)).norm() < 1e-12);
+        assert!((pose.limbs[0].mid2() - Vector2::new(0.45, 0.0)).norm() < 1e-12);
+        assert!(r.center_of_mass(&pose).norm() < 1e-12);
+    }
+
+    #[test]
+    fn ik_rejects_unreachable_targets() {
+        let r = Robot::lemur2b();
+        let hip = r.hip_position(0.0, 0.0, 0.0, 0);
+        let far = hip + Vector2::new(0.41, 0.0);
+        assert!(matches!(
+            r.limb_ik(0.0, 0.0, 0.0, 0, far, Branch::Positive),
+            Err(IkError::TooFar { .. })
+        ));
+    }
+
+    #[test]
+    fn wrap_angle_range() {
+        for k in -20..20 {
+            let a = k as f64 * 0.7;
+            let w = wrap_angle(a);
+            assert!(w > -PI - 1e-15 && w <= PI + 1e-15);
+            assert!(
+                ((a - w) / std::f64::consts::TAU).round() * std::f64::consts::TAU - (a - w) < 1e-9
+            );
+        }
+    }
+}

@@ -1,0 +1,150 @@
+//! Stances (which limb is on which hold) and limb sets.
+
+use crate::robot::NUM_LIMBS;
+use crate::{HoldId, ModelError, Terrain};
+use serde::{Deserialize, Serialize};
+
+/// An assignment of holds to limbs: entry `i` is limb `i`'s hold, or `None` for a free limb.
+///
+/// Serialised as an array of hold ids and `null`s, e.g. `[0, 1, null, 3]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(transparent)]
+pub struct Stance(pub [Option<HoldId>; NUM_LIMBS]);
+
+impl<'de> Deserialize<'de> for Stance {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Stance, D::Error> {
+        crate::serde_arrays::array(d).map(Stance)
+    }
+}
+
+impl Stance {
+    /// A stance from raw ids (`None` for a free limb).
+    pub fn new(holds: [Option<u32>; NUM_LIMBS]) -> Stance {
+        Stance(holds.map(|h| h.map(HoldId)))
+    }
+    /// Limb `limb`'s hold.
+    pub fn hold(&self, limb: usize) -> Option<HoldId> {
+        self.0[limb]
+    }
+    /// Number of limbs on holds.
+    pub fn num_holds(&self) -> usize {
+        self.0.iter().filter(|h| h.is_some()).count()
+    }
+    /// The limbs that are on holds.
+    pub fn limbs(&self) -> LimbSet {
+        LimbSet::from_fn(|i| self.0[i].is_some())
+    }
+    /// The one free limb of a 3-hold stance (`None` otherwise).
+    pub fn free_limb(&self) -> Option<usize> {
+        if self.num_holds() == NUM_LIMBS - 1 {
+            self.0.iter().position(Option::is_none)
+        } else {
+            None
+        }
+    }
+    /// This stance with limb `limb` released.
+    pub fn release(&self, limb: usize) -> Stance {
+        let mut s = *self;
+        s.0[limb] = None;
+        s
+    }
+    /// This stance with limb `limb` placed on `hold`.
+    pub fn grasp(&self, limb: usize, hold: HoldId) -> Stance {
+        let mut s = *self;
+        s.0[limb] = Some(hold);
+        s
+    }
+    /// Whether `hold` is used by some limb.
+    pub fn uses(&self, hold: HoldId) -> bool {
+        self.0.contains(&Some(hold))
+    }
+
+    /// Checks the stance against a terrain: 3 or 4 holds, all existing, none used twice.
+    /// `field` names the stance in errors (e.g. `start.stance`).
+    pub fn validate(
+        &self,
+        terrain: &Terrain,
+        context: &str,
+        field: &str,
+    ) -> Result<(), ModelError> {
+        let n = self.num_holds();
+        if n < NUM_LIMBS - 1 {
+            return Err(ModelError::invalid(
+                context,
+                field,
+                format!("a stance needs 3 or 4 holds, got {n}"),
+            ));
+        }
+        for (i, h) in self.0.iter().enumerate() {
+            let Some(h) = h else { continue };
+            if !terrain.contains(*h) {
+                return Err(ModelError::invalid(
+                    context,
+                    format!("{field}[{i}]"),
+                    format!("no hold with id {h}"),
+                ));
+            }
+            if let Some(j) = self.0[..i].iter().position(|o| *o == Some(*h)) {
+                return Err(ModelError::invalid(
+                    context,
+                    format!("{field}[{i}]"),
+                    format!("hold {h} is already used by limb {j}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl std::fmt::Display for Stance {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "[")?;
+        for (i, h) in self.0.iter().enumerate() {
+            if i > 0 {
+                write!(f, ", ")?;
+            }
+            match h {
+                Some(h) => write!(f, "{h}")?,
+                None => write!(f, "-")?,
+            }
+        }
+        write!(f, "]")
+    }
+}
+
+/// A set of limbs, as a bit mask (bit `i` = limb `i`). Used for support sets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct LimbSet(pub u8);
+
+impl LimbSet {
+    /// All limbs.
+    pub const ALL: LimbSet = LimbSet((1 << NUM_LIMBS) - 1);
+    /// The set of limbs `i` for which `f(i)` holds.
+    pub fn from_fn(f: impl Fn(usize) -> bool) -> LimbSet {
+        LimbSet(
+            (0..NUM_LIMBS)
+                .filter(|&i| f(i))
+                .fold(0, |m, i| m | (1 << i)),
+        )
+    }
+    /// Whether limb `i` is in the set.
+    pub fn contains(self, i: usize) -> bool {
+        self.0 & (1 << i) != 0
+    }
+    /// The set without limb `i`.
+    pub fn without(self, i: usize) -> LimbSet {
+        LimbSet(self.0 & !(1 << i))
+    }
+    /// Number of limbs in the set.
+    pub fn len(self) -> usize {
+        self.0.count_ones() as usize
+    }
+    /// Whether the set is empty.
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+    /// The limbs in increasing order.
+    pub fn iter(self) -> impl Iterator<Item = usize> {
+        (0..NUM_LIMBS).filter(move |&i| self.contains(i))
+    }
+}

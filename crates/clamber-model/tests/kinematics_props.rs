@@ -1,0 +1,64 @@
+//! Property tests: forward/inverse kinematics round trips on both elbow branches.
+
+use clamber_model::{Branch, Config, Robot, RobotSpec, Vector2, wrap_angle};
+use proptest::prelude::*;
+
+fn robots() -> impl Strategy<Value = Robot> {
+    // LEMUR IIb and arbitrary (valid) variants with unequal links.
+    (0.05f64..0.3, 0.05f64..0.4, 0.05f64..0.4).prop_map(|(r, l1, l2)| {
+        Robot::from_spec(RobotSpec {
+            name: "variant".into(),
+            chassis_radius: r,
+            hip_angles_deg: [30.0, 150.0, 210.0, 330.0],
+            link_lengths: [l1, l2],
+            link_radius: 0.01,
+            hip_limits_deg: [-120.0, 120.0],
+            elbow_limits_deg: [-170.0, 170.0],
+            chassis_mass: 3.0,
+            link_mass: 0.2,
+            torque_limits: None,
+        })
+        .unwrap()
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// IK of the hand that FK produced gives back the joint angles, on the branch the elbow was on.
+    #[test]
+    fn fk_then_ik_recovers_joints(
+        robot in robots(),
+        x in -2.0f64..2.0, y in -2.0f64..2.0, theta in -4.0f64..4.0,
+        limb in 0usize..4, a in -3.1f64..3.1, b in 0.01f64..3.1, neg in any::<bool>(),
+    ) {
+        let b = if neg { -b } else { b };
+        let mut q = Config::new(x, y, theta, [[0.0; 2]; 4]);
+        q.set_limb(limb, a, b);
+        let hand = robot.hand_position(&q, limb);
+        let (a2, b2) = robot.limb_ik(x, y, theta, limb, hand, Branch::of(b)).unwrap();
+        prop_assert!(wrap_angle(a2 - a).abs() < 1e-7, "hip {a} -> {a2}");
+        prop_assert!((b2 - b).abs() < 1e-7, "elbow {b} -> {b2}");
+    }
+
+    /// Both IK branches put the hand on the target, with elbow signs as named.
+    #[test]
+    fn ik_then_fk_reaches_target(
+        robot in robots(),
+        x in -1.0f64..1.0, y in -1.0f64..1.0, theta in -4.0f64..4.0,
+        limb in 0usize..4, ang in -4.0f64..4.0, frac in 0.0f64..1.0,
+    ) {
+        let [l1, l2] = robot.link_lengths();
+        let (lo, hi) = ((l1 - l2).abs(), l1 + l2);
+        let dist = lo + frac * (hi - lo);
+        let hip = robot.hip_position(x, y, theta, limb);
+        let target = hip + dist * Vector2::new(ang.cos(), ang.sin());
+        for branch in Branch::BOTH {
+            let (a, b) = robot.limb_ik(x, y, theta, limb, target, branch).unwrap();
+            prop_assert!(b * branch.sign() >= 0.0);
+            let mut q = Config::new(x, y, theta, [[0.0; 2]; 4]);
+            q.set_limb(limb, a, b);
+            prop_assert!((robot.hand_position(&q, limb) - target).norm() < 1e-9);
+        }
+    }
+}
