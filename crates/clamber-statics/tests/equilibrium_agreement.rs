@@ -119,10 +119,10 @@ fn fast_simplex_agrees_with_clarabel_near_the_boundary() {
         }
         // Interior-point methods may stall on LPs within ~1e-9 of the boundary: such bisection points are
         // skipped (and counted); every verdict compared below is a certified one.
-        let (mut lo, mut hi) = (1e-3, 100.0);
+        let (mut lo, mut hi) = (1e-3f64, 100.0f64);
         let mut stalled = false;
         for _ in 0..25 {
-            let mid = (lo * hi as f64).sqrt();
+            let mid = (lo * hi).sqrt();
             match reference::feasible(&lp_at(mid)) {
                 Ok(true) => hi = mid,
                 Ok(false) => lo = mid,

@@ -1,6 +1,8 @@
 //! Property tests of the statics layer: mirror symmetry of feasibility, and agreement of the closed-form
 //! collision distance with parry2d.
 
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use clamber_model::{Config, HoldId, HoldSpec, LimbSet, Stance, Terrain, TerrainSpec, Vector2};

@@ -12,6 +12,9 @@
 //! If the iteration cap is ever reached the test returns `None` and the caller falls back to the
 //! clarabel reference.
 
+// Dense tableau kernels read most clearly with explicit row/column indices.
+#![allow(clippy::needless_range_loop)]
+
 use super::{EquilibriumLp, MAX_TORQUE_ROWS, MAX_VARS};
 
 /// Phase-I objective (sum of artificials, normalised forces) below which the LP counts as feasible.
@@ -100,8 +103,7 @@ pub fn feasible(lp: &EquilibriumLp) -> Option<bool> {
                     true
                 } else if ratio <= best_ratio + 1e-15 && leave != usize::MAX {
                     let (cur, new) = (basis[leave], basis[r]);
-                    (new == ARTIFICIAL && cur != ARTIFICIAL)
-                        || (new != ARTIFICIAL && cur != ARTIFICIAL && new < cur)
+                    cur != ARTIFICIAL && (new == ARTIFICIAL || new < cur)
                 } else {
                     false
                 };

@@ -82,7 +82,8 @@ impl Strip {
 
     /// Whether no centre of mass is feasible.
     pub fn is_empty(&self) -> bool {
-        !(self.lo <= self.hi)
+        // Bounds are never NaN (they come from LP values or infinities).
+        self.lo > self.hi
     }
 }
 
