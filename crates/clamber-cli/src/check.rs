@@ -52,9 +52,9 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     };
     let q = match &args.config {
         Some(v) => Config::from_slice(v, "--config", "config")?,
-        None => problem.start_config.ok_or_else(|| {
-            CliError::Usage(format!("{} has no start.config; pass --config", args.problem.display()))
-        })?,
+        None => problem
+            .start_config
+            .ok_or_else(|| CliError::Usage(format!("{} has no start.config; pass --config", args.problem.display())))?,
     };
     let support = match &args.support {
         Some(limbs) => {
@@ -68,8 +68,13 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let robot = &problem.robot;
     let statics = Statics::new(robot.clone(), problem.terrain.clone());
     let checker = statics.checker(stance, support)?;
-    println!("problem  {} ({} holds, incline {:.1} deg, friction {})", problem.name, problem.terrain.holds().len(),
-        problem.terrain.incline().to_degrees(), problem.terrain.friction());
+    println!(
+        "problem  {} ({} holds, incline {:.1} deg, friction {})",
+        problem.name,
+        problem.terrain.holds().len(),
+        problem.terrain.incline().to_degrees(),
+        problem.terrain.friction()
+    );
     println!("robot    {} ({:.2} kg, torque limits {:?} N m)", robot.name(), robot.total_mass(), robot.torque_limits());
     println!("stance   {stance}, support limbs {:?}", support.iter().collect::<Vec<_>>());
     let pose = robot.forward(&q);

@@ -40,10 +40,7 @@ impl Config {
             return Err(ModelError::invalid(
                 context,
                 field,
-                format!(
-                    "a configuration has {CONFIG_DIM} numbers, got {}",
-                    values.len()
-                ),
+                format!("a configuration has {CONFIG_DIM} numbers, got {}", values.len()),
             ));
         }
         if let Some(i) = values.iter().position(|v| !v.is_finite()) {

@@ -44,16 +44,8 @@ pub enum ModelError {
 
 impl ModelError {
     /// A validation error on `field` of the object described by `context`.
-    pub fn invalid(
-        context: impl Into<String>,
-        field: impl Into<String>,
-        reason: impl Into<String>,
-    ) -> Self {
-        ModelError::Invalid {
-            context: context.into(),
-            field: field.into(),
-            reason: reason.into(),
-        }
+    pub fn invalid(context: impl Into<String>, field: impl Into<String>, reason: impl Into<String>) -> Self {
+        ModelError::Invalid { context: context.into(), field: field.into(), reason: reason.into() }
     }
 
     /// Re-labels a validation error with the file it came from, and prefixes its field path.
@@ -61,11 +53,7 @@ impl ModelError {
         match self {
             ModelError::Invalid { field, reason, .. } => ModelError::Invalid {
                 context: path.display().to_string(),
-                field: if prefix.is_empty() {
-                    field
-                } else {
-                    format!("{prefix}.{field}")
-                },
+                field: if prefix.is_empty() { field } else { format!("{prefix}.{field}") },
                 reason,
             },
             other => other,
@@ -78,24 +66,12 @@ pub(crate) fn finite(ctx: &str, field: &str, value: f64) -> Result<f64, ModelErr
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(ModelError::invalid(
-            ctx,
-            field,
-            format!("must be a finite number, got {value}"),
-        ))
+        Err(ModelError::invalid(ctx, field, format!("must be a finite number, got {value}")))
     }
 }
 
 /// Checks that `value` is finite and strictly positive.
 pub(crate) fn positive(ctx: &str, field: &str, value: f64) -> Result<f64, ModelError> {
     finite(ctx, field, value)?;
-    if value > 0.0 {
-        Ok(value)
-    } else {
-        Err(ModelError::invalid(
-            ctx,
-            field,
-            format!("must be positive, got {value}"),
-        ))
-    }
+    if value > 0.0 { Ok(value) } else { Err(ModelError::invalid(ctx, field, format!("must be positive, got {value}"))) }
 }

@@ -69,11 +69,7 @@ impl Branch {
     pub const BOTH: [Branch; 2] = [Branch::Positive, Branch::Negative];
     /// The branch an elbow angle lies on (`b = 0` counts as positive).
     pub fn of(elbow: f64) -> Branch {
-        if elbow >= 0.0 {
-            Branch::Positive
-        } else {
-            Branch::Negative
-        }
+        if elbow >= 0.0 { Branch::Positive } else { Branch::Negative }
     }
     /// The sign, `+1` or `-1`.
     pub fn sign(self) -> f64 {
@@ -129,10 +125,7 @@ impl Robot {
         for (i, l) in limbs.iter_mut().enumerate() {
             *l = self.limb_points(q, i);
         }
-        Pose {
-            chassis: Vector2::new(q.x(), q.y()),
-            limbs,
-        }
+        Pose { chassis: Vector2::new(q.x(), q.y()), limbs }
     }
 
     /// Position of limb `i`'s hand.
@@ -170,16 +163,10 @@ impl Robot {
         // Tolerate rounding at the workspace boundary (a stretched or folded limb).
         const TOL: f64 = 1e-12;
         if dist > l1 + l2 + TOL {
-            return Err(IkError::TooFar {
-                distance: dist,
-                reach: l1 + l2,
-            });
+            return Err(IkError::TooFar { distance: dist, reach: l1 + l2 });
         }
         if dist < (l1 - l2).abs() - TOL {
-            return Err(IkError::TooClose {
-                distance: dist,
-                reach: (l1 - l2).abs(),
-            });
+            return Err(IkError::TooClose { distance: dist, reach: (l1 - l2).abs() });
         }
         let cos_b = ((dist2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
         let b = branch.sign() * cos_b.acos();
@@ -217,12 +204,7 @@ mod tests {
         // Limb 0 stretched along +x from a hip at (0.15, 0) (hip angle 0), others folded onto themselves
         // would be awkward; instead compare with the explicit weighted sum.
         let r = Robot::lemur2b();
-        let q = Config::new(
-            0.0,
-            0.0,
-            -PI / 4.0,
-            [[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0]],
-        );
+        let q = Config::new(0.0, 0.0, -PI / 4.0, [[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0]]);
         let pose = r.forward(&q);
         // Limb 0 lies along +x: link midpoints at 0.25 and 0.45.
         assert!((pose.limbs[0].mid1() - Vector2::new(0.25, 0.0)).norm() < 1e-12);
@@ -235,10 +217,7 @@ mod tests {
         let r = Robot::lemur2b();
         let hip = r.hip_position(0.0, 0.0, 0.0, 0);
         let far = hip + Vector2::new(0.41, 0.0);
-        assert!(matches!(
-            r.limb_ik(0.0, 0.0, 0.0, 0, far, Branch::Positive),
-            Err(IkError::TooFar { .. })
-        ));
+        assert!(matches!(r.limb_ik(0.0, 0.0, 0.0, 0, far, Branch::Positive), Err(IkError::TooFar { .. })));
     }
 
     #[test]
@@ -247,9 +226,7 @@ mod tests {
             let a = k as f64 * 0.7;
             let w = wrap_angle(a);
             assert!(w > -PI - 1e-15 && w <= PI + 1e-15);
-            assert!(
-                ((a - w) / std::f64::consts::TAU).round() * std::f64::consts::TAU - (a - w) < 1e-9
-            );
+            assert!(((a - w) / std::f64::consts::TAU).round() * std::f64::consts::TAU - (a - w) < 1e-9);
         }
     }
 }

@@ -27,12 +27,8 @@ impl<'de, T: Deserialize<'de>> Deserialize<'de> for Inline<T> {
             fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<Self::Value, E> {
                 Ok(Inline::Path(s.to_owned()))
             }
-            fn visit_map<A: serde::de::MapAccess<'de>>(
-                self,
-                map: A,
-            ) -> Result<Self::Value, A::Error> {
-                T::deserialize(serde::de::value::MapAccessDeserializer::new(map))
-                    .map(Inline::Inline)
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<Self::Value, A::Error> {
+                T::deserialize(serde::de::value::MapAccessDeserializer::new(map)).map(Inline::Inline)
             }
         }
         d.deserialize_any(V(std::marker::PhantomData))
@@ -90,17 +86,11 @@ pub struct Problem {
 impl Problem {
     /// Validates a problem spec. `base` is the directory relative paths are resolved from; `context`
     /// names the problem in errors.
-    pub fn from_spec(
-        spec: &ProblemSpec,
-        base: &Path,
-        context: &str,
-    ) -> Result<Problem, ModelError> {
+    pub fn from_spec(spec: &ProblemSpec, base: &Path, context: &str) -> Result<Problem, ModelError> {
         let relabel = |e: ModelError, prefix: &str| match e {
-            ModelError::Invalid { field, reason, .. } => ModelError::Invalid {
-                context: context.to_owned(),
-                field: format!("{prefix}.{field}"),
-                reason,
-            },
+            ModelError::Invalid { field, reason, .. } => {
+                ModelError::Invalid { context: context.to_owned(), field: format!("{prefix}.{field}"), reason }
+            }
             other => other,
         };
         let robot = match &spec.robot {
@@ -111,28 +101,14 @@ impl Problem {
             Inline::Inline(t) => Terrain::from_spec(t).map_err(|e| relabel(e, "terrain"))?,
             Inline::Path(p) => Terrain::load(resolve(base, p))?,
         };
-        spec.start
-            .stance
-            .validate(&terrain, context, "start.stance")?;
+        spec.start.stance.validate(&terrain, context, "start.stance")?;
         if spec.start.stance.num_holds() != crate::NUM_LIMBS {
-            return Err(ModelError::invalid(
-                context,
-                "start.stance",
-                "the start stance must be a 4-hold stance",
-            ));
+            return Err(ModelError::invalid(context, "start.stance", "the start stance must be a 4-hold stance"));
         }
-        let start_config = spec
-            .start
-            .config
-            .as_ref()
-            .map(|c| Config::from_slice(c, context, "start.config"))
-            .transpose()?;
+        let start_config =
+            spec.start.config.as_ref().map(|c| Config::from_slice(c, context, "start.config")).transpose()?;
         if !terrain.contains(spec.goal_hold) {
-            return Err(ModelError::invalid(
-                context,
-                "goal_hold",
-                format!("no hold with id {}", spec.goal_hold),
-            ));
+            return Err(ModelError::invalid(context, "goal_hold", format!("no hold with id {}", spec.goal_hold)));
         }
         Ok(Problem {
             name: spec.name.clone(),
@@ -158,10 +134,7 @@ impl Problem {
             name: self.name.clone(),
             robot: Inline::Inline(self.robot.spec().clone()),
             terrain: Inline::Inline(self.terrain.spec()),
-            start: StartSpec {
-                stance: self.start_stance,
-                config: self.start_config.map(|c| c.0.to_vec()),
-            },
+            start: StartSpec { stance: self.start_stance, config: self.start_config.map(|c| c.0.to_vec()) },
             goal_hold: self.goal_hold,
         }
     }
@@ -169,9 +142,5 @@ impl Problem {
 
 fn resolve(base: &Path, p: &str) -> PathBuf {
     let p = Path::new(p);
-    if p.is_absolute() {
-        p.to_path_buf()
-    } else {
-        base.join(p)
-    }
+    if p.is_absolute() { p.to_path_buf() } else { base.join(p) }
 }

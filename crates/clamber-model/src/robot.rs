@@ -40,11 +40,7 @@ pub struct RobotSpec {
     /// Mass of each link (kg), at the link's midpoint.
     pub link_mass: f64,
     /// `[hip, elbow]` largest torque each joint can exert (N m); absent means unlimited.
-    #[serde(
-        default,
-        skip_serializing_if = "Option::is_none",
-        deserialize_with = "crate::serde_arrays::option_array"
-    )]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "crate::serde_arrays::option_array")]
     pub torque_limits: Option<[f64; 2]>,
 }
 
@@ -96,27 +92,16 @@ impl Robot {
         // A massless link is physically meaningful (and handy in tests); a negative one is not.
         finite(CTX, "link_mass", spec.link_mass)?;
         if spec.link_mass < 0.0 {
-            return Err(ModelError::invalid(
-                CTX,
-                "link_mass",
-                format!("must not be negative, got {}", spec.link_mass),
-            ));
+            return Err(ModelError::invalid(CTX, "link_mass", format!("must not be negative, got {}", spec.link_mass)));
         }
         for (i, &h) in spec.hip_angles_deg.iter().enumerate() {
             finite(CTX, &format!("hip_angles_deg[{i}]"), h)?;
         }
-        for (name, lim) in [
-            ("hip_limits_deg", spec.hip_limits_deg),
-            ("elbow_limits_deg", spec.elbow_limits_deg),
-        ] {
+        for (name, lim) in [("hip_limits_deg", spec.hip_limits_deg), ("elbow_limits_deg", spec.elbow_limits_deg)] {
             finite(CTX, &format!("{name}[0]"), lim[0])?;
             finite(CTX, &format!("{name}[1]"), lim[1])?;
             if lim[0] > lim[1] {
-                return Err(ModelError::invalid(
-                    CTX,
-                    name,
-                    format!("min {} is greater than max {}", lim[0], lim[1]),
-                ));
+                return Err(ModelError::invalid(CTX, name, format!("min {} is greater than max {}", lim[0], lim[1])));
             }
         }
         if let Some(t) = spec.torque_limits {
@@ -200,9 +185,7 @@ impl Robot {
     pub fn is_cyclically_symmetric(&self) -> bool {
         let step = std::f64::consts::TAU / NUM_LIMBS as f64;
         (1..NUM_LIMBS).all(|i| {
-            let d = crate::kinematics::wrap_angle(
-                self.hip_angles[i] - self.hip_angles[0] - step * i as f64,
-            );
+            let d = crate::kinematics::wrap_angle(self.hip_angles[i] - self.hip_angles[0] - step * i as f64);
             d.abs() < 1e-9
         })
     }
@@ -213,9 +196,7 @@ impl Robot {
         let sym = |l: [f64; 2]| (l[0] + l[1]).abs() < 1e-12;
         let hips_ok = self.hip_angles.iter().all(|&h| {
             let m = std::f64::consts::PI - h;
-            self.hip_angles
-                .iter()
-                .any(|&o| crate::kinematics::wrap_angle(o - m).abs() < 1e-9)
+            self.hip_angles.iter().any(|&o| crate::kinematics::wrap_angle(o - m).abs() < 1e-9)
         });
         hips_ok && sym(self.hip_limits) && sym(self.elbow_limits)
     }

@@ -19,23 +19,17 @@ impl<'de, T: Deserialize<'de>, const N: usize> Visitor<'de> for ArrayVisitor<T, 
         let mut items = Vec::with_capacity(N);
         while let Some(x) = seq.next_element()? {
             if items.len() == N {
-                return Err(A::Error::custom(format!(
-                    "expected a list of {N} values, got more"
-                )));
+                return Err(A::Error::custom(format!("expected a list of {N} values, got more")));
             }
             items.push(x);
         }
         let got = items.len();
-        items
-            .try_into()
-            .map_err(|_| A::Error::custom(format!("expected a list of {N} values, got {got}")))
+        items.try_into().map_err(|_| A::Error::custom(format!("expected a list of {N} values, got {got}")))
     }
 }
 
 /// Deserialises `[T; N]` from a list or a tuple.
-pub fn array<'de, D: Deserializer<'de>, T: Deserialize<'de>, const N: usize>(
-    d: D,
-) -> Result<[T; N], D::Error> {
+pub fn array<'de, D: Deserializer<'de>, T: Deserialize<'de>, const N: usize>(d: D) -> Result<[T; N], D::Error> {
     d.deserialize_any(ArrayVisitor::<T, N>(PhantomData))
 }
 

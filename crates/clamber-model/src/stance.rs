@@ -36,11 +36,7 @@ impl Stance {
     }
     /// The one free limb of a 3-hold stance (`None` otherwise).
     pub fn free_limb(&self) -> Option<usize> {
-        if self.num_holds() == NUM_LIMBS - 1 {
-            self.0.iter().position(Option::is_none)
-        } else {
-            None
-        }
+        if self.num_holds() == NUM_LIMBS - 1 { self.0.iter().position(Option::is_none) } else { None }
     }
     /// This stance with limb `limb` released.
     pub fn release(&self, limb: usize) -> Stance {
@@ -61,28 +57,15 @@ impl Stance {
 
     /// Checks the stance against a terrain: 3 or 4 holds, all existing, none used twice.
     /// `field` names the stance in errors (e.g. `start.stance`).
-    pub fn validate(
-        &self,
-        terrain: &Terrain,
-        context: &str,
-        field: &str,
-    ) -> Result<(), ModelError> {
+    pub fn validate(&self, terrain: &Terrain, context: &str, field: &str) -> Result<(), ModelError> {
         let n = self.num_holds();
         if n < NUM_LIMBS - 1 {
-            return Err(ModelError::invalid(
-                context,
-                field,
-                format!("a stance needs 3 or 4 holds, got {n}"),
-            ));
+            return Err(ModelError::invalid(context, field, format!("a stance needs 3 or 4 holds, got {n}")));
         }
         for (i, h) in self.0.iter().enumerate() {
             let Some(h) = h else { continue };
             if !terrain.contains(*h) {
-                return Err(ModelError::invalid(
-                    context,
-                    format!("{field}[{i}]"),
-                    format!("no hold with id {h}"),
-                ));
+                return Err(ModelError::invalid(context, format!("{field}[{i}]"), format!("no hold with id {h}")));
             }
             if let Some(j) = self.0[..i].iter().position(|o| *o == Some(*h)) {
                 return Err(ModelError::invalid(
@@ -121,11 +104,7 @@ impl LimbSet {
     pub const ALL: LimbSet = LimbSet((1 << NUM_LIMBS) - 1);
     /// The set of limbs `i` for which `f(i)` holds.
     pub fn from_fn(f: impl Fn(usize) -> bool) -> LimbSet {
-        LimbSet(
-            (0..NUM_LIMBS)
-                .filter(|&i| f(i))
-                .fold(0, |m, i| m | (1 << i)),
-        )
+        LimbSet((0..NUM_LIMBS).filter(|&i| f(i)).fold(0, |m, i| m | (1 << i)))
     }
     /// Whether limb `i` is in the set.
     pub fn contains(self, i: usize) -> bool {

@@ -52,23 +52,12 @@ impl Hold {
     /// A hold at `(x, y)` whose normal points at `normal_angle` radians.
     pub fn new(id: HoldId, x: f64, y: f64, normal_angle: f64) -> Hold {
         let (s, c) = normal_angle.sin_cos();
-        Hold {
-            id,
-            pos: Vector2::new(x, y),
-            normal_angle,
-            normal: Vector2::new(c, s),
-            tangent: Vector2::new(-s, c),
-        }
+        Hold { id, pos: Vector2::new(x, y), normal_angle, normal: Vector2::new(c, s), tangent: Vector2::new(-s, c) }
     }
 
     /// The file representation.
     pub fn spec(&self) -> HoldSpec {
-        HoldSpec {
-            id: self.id,
-            x: self.pos.x,
-            y: self.pos.y,
-            normal_deg: self.normal_angle.to_degrees(),
-        }
+        HoldSpec { id: self.id, x: self.pos.x, y: self.pos.y, normal_deg: self.normal_angle.to_degrees() }
     }
 }
 
@@ -117,11 +106,7 @@ impl Terrain {
         }
         finite(CTX, "friction", spec.friction)?;
         if spec.friction < 0.0 {
-            return Err(ModelError::invalid(
-                CTX,
-                "friction",
-                format!("must not be negative, got {}", spec.friction),
-            ));
+            return Err(ModelError::invalid(CTX, "friction", format!("must not be negative, got {}", spec.friction)));
         }
         let mut holds = Vec::with_capacity(spec.holds.len());
         let mut index = HashMap::with_capacity(spec.holds.len());
@@ -138,12 +123,7 @@ impl Terrain {
             }
             holds.push(Hold::new(h.id, h.x, h.y, h.normal_deg.to_radians()));
         }
-        Ok(Terrain {
-            incline: spec.incline_deg.to_radians(),
-            friction: spec.friction,
-            holds,
-            index,
-        })
+        Ok(Terrain { incline: spec.incline_deg.to_radians(), friction: spec.friction, holds, index })
     }
 
     /// Loads and validates a terrain file (`.ron` or `.json`).

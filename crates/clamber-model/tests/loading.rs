@@ -4,9 +4,7 @@ use clamber_model::{ModelError, Problem, Robot, Terrain};
 use std::path::{Path, PathBuf};
 
 fn fixture(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures")
-        .join(rel)
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures").join(rel)
 }
 
 fn write(dir: &tempdir::Dir, name: &str, text: &str) -> PathBuf {
@@ -21,8 +19,7 @@ mod tempdir {
     pub struct Dir(pub PathBuf);
     impl Dir {
         pub fn new(tag: &str) -> Dir {
-            let p = std::env::temp_dir()
-                .join(format!("clamber-model-test-{}-{tag}", std::process::id()));
+            let p = std::env::temp_dir().join(format!("clamber-model-test-{}-{tag}", std::process::id()));
             let _ = std::fs::remove_dir_all(&p);
             std::fs::create_dir_all(&p).unwrap();
             Dir(p)
@@ -47,14 +44,9 @@ fn robot_with(field: &str, value: &str) -> String {
 
 fn expect_invalid(err: ModelError, field: &str, reason_part: &str) {
     match &err {
-        ModelError::Invalid {
-            field: f, reason, ..
-        } => {
+        ModelError::Invalid { field: f, reason, .. } => {
             assert_eq!(f, field, "wrong field in {err}");
-            assert!(
-                reason.contains(reason_part),
-                "reason `{reason}` lacks `{reason_part}`"
-            );
+            assert!(reason.contains(reason_part), "reason `{reason}` lacks `{reason_part}`");
         }
         other => panic!("expected an Invalid error on `{field}`, got {other:?}"),
     }
@@ -95,26 +87,13 @@ fn robot_rejects_bad_numbers() {
         ("chassis_mass", "-4.6", "chassis_mass", "positive"),
         ("link_mass", "-0.3", "link_mass", "negative"),
         ("torque_limits", "[8, 0]", "torque_limits[1]", "positive"),
-        (
-            "hip_limits_deg",
-            "[90, -90]",
-            "hip_limits_deg",
-            "greater than max",
-        ),
-        (
-            "elbow_limits_deg",
-            "[10, -10]",
-            "elbow_limits_deg",
-            "greater than max",
-        ),
+        ("hip_limits_deg", "[90, -90]", "hip_limits_deg", "greater than max"),
+        ("elbow_limits_deg", "[10, -10]", "elbow_limits_deg", "greater than max"),
     ];
     for (field, value, path, reason) in cases {
         let p = write(&d, "r.json", &robot_with(field, value));
         let err = Robot::load(&p).unwrap_err();
-        assert!(
-            err.to_string().contains("r.json"),
-            "error names the file: {err}"
-        );
+        assert!(err.to_string().contains("r.json"), "error names the file: {err}");
         expect_invalid(err, path, reason);
     }
 }
@@ -126,16 +105,8 @@ fn robot_rejects_nan_and_infinity() {
     let base = r#"(name: "x", chassis_radius: 0.15, hip_angles_deg: (45, 135, 225, 315), link_lengths: (0.2, 0.2),
         link_radius: 0.02, hip_limits_deg: (-90, 90), elbow_limits_deg: (-150, 150), chassis_mass: 4.6, link_mass: 0.3)"#;
     for (from, to, field) in [
-        (
-            "chassis_radius: 0.15",
-            "chassis_radius: NaN",
-            "chassis_radius",
-        ),
-        (
-            "chassis_radius: 0.15",
-            "chassis_radius: inf",
-            "chassis_radius",
-        ),
+        ("chassis_radius: 0.15", "chassis_radius: NaN", "chassis_radius"),
+        ("chassis_radius: 0.15", "chassis_radius: inf", "chassis_radius"),
         ("link_mass: 0.3", "link_mass: NaN", "link_mass"),
         ("(45, 135", "(45, -inf", "hip_angles_deg[1]"),
         ("(-90, 90)", "(-90, NaN)", "hip_limits_deg[1]"),
@@ -148,16 +119,8 @@ fn robot_rejects_nan_and_infinity() {
 #[test]
 fn wrong_array_lengths_are_named() {
     let d = tempdir::Dir::new("len");
-    let err = Robot::load(write(
-        &d,
-        "r.json",
-        &robot_with("link_lengths", "[0.2, 0.2, 0.2]"),
-    ))
-    .unwrap_err();
-    assert!(
-        err.to_string().contains("expected a list of 2 values"),
-        "{err}"
-    );
+    let err = Robot::load(write(&d, "r.json", &robot_with("link_lengths", "[0.2, 0.2, 0.2]"))).unwrap_err();
+    assert!(err.to_string().contains("expected a list of 2 values"), "{err}");
 }
 
 #[test]
@@ -188,37 +151,17 @@ fn terrain_json(holds: &str) -> String {
 #[test]
 fn terrain_rejects_duplicates_and_bad_values() {
     let d = tempdir::Dir::new("terrain");
-    let dup = terrain_json(
-        r#"{"id": 1, "x": 0, "y": 0, "normal_deg": 90}, {"id": 1, "x": 1, "y": 0, "normal_deg": 90}"#,
-    );
-    expect_invalid(
-        Terrain::load(write(&d, "t.json", &dup)).unwrap_err(),
-        "holds[1].id",
-        "duplicate hold id 1",
-    );
+    let dup =
+        terrain_json(r#"{"id": 1, "x": 0, "y": 0, "normal_deg": 90}, {"id": 1, "x": 1, "y": 0, "normal_deg": 90}"#);
+    expect_invalid(Terrain::load(write(&d, "t.json", &dup)).unwrap_err(), "holds[1].id", "duplicate hold id 1");
     let neg = terrain_json(r#"{"id": -1, "x": 0, "y": 0, "normal_deg": 90}"#);
-    assert!(matches!(
-        Terrain::load(write(&d, "t.json", &neg)).unwrap_err(),
-        ModelError::Parse { .. }
-    ));
+    assert!(matches!(Terrain::load(write(&d, "t.json", &neg)).unwrap_err(), ModelError::Parse { .. }));
     let steep = r#"{ "incline_deg": 120, "holds": [] }"#;
-    expect_invalid(
-        Terrain::load(write(&d, "t.json", steep)).unwrap_err(),
-        "incline_deg",
-        "between 0 and 90",
-    );
+    expect_invalid(Terrain::load(write(&d, "t.json", steep)).unwrap_err(), "incline_deg", "between 0 and 90");
     let fr = r#"{ "friction": -0.1, "holds": [] }"#;
-    expect_invalid(
-        Terrain::load(write(&d, "t.json", fr)).unwrap_err(),
-        "friction",
-        "negative",
-    );
+    expect_invalid(Terrain::load(write(&d, "t.json", fr)).unwrap_err(), "friction", "negative");
     let nan = "(holds: [(id: 0, x: NaN, y: 0, normal_deg: 90)])";
-    expect_invalid(
-        Terrain::load(write(&d, "t.ron", nan)).unwrap_err(),
-        "holds[0].x",
-        "finite",
-    );
+    expect_invalid(Terrain::load(write(&d, "t.ron", nan)).unwrap_err(), "holds[0].x", "finite");
     let defaults = Terrain::load(write(&d, "t.json", r#"{ "holds": [] }"#)).unwrap();
     assert!((defaults.incline().to_degrees() - 60.0).abs() < 1e-12);
     assert_eq!(defaults.friction(), 0.5);
@@ -226,12 +169,7 @@ fn terrain_rejects_duplicates_and_bad_values() {
 
 fn problem_json(stance: &str, config: &str, goal: u32) -> String {
     let holds = (0..6)
-        .map(|i| {
-            format!(
-                r#"{{"id": {i}, "x": {}, "y": 0, "normal_deg": 90}}"#,
-                i as f64 * 0.3
-            )
-        })
+        .map(|i| format!(r#"{{"id": {i}, "x": {}, "y": 0, "normal_deg": 90}}"#, i as f64 * 0.3))
         .collect::<Vec<_>>()
         .join(",");
     format!(
@@ -246,36 +184,12 @@ fn problem_validation() {
     let ok = Problem::load(write(&d, "p.json", &problem_json("[0, 1, 2, 3]", "", 5))).unwrap();
     assert_eq!(ok.start_config, None);
     let cases = [
-        (
-            problem_json("[0, 1, 2, 9]", "", 5),
-            "start.stance[3]",
-            "no hold with id 9",
-        ),
-        (
-            problem_json("[0, 1, 1, 3]", "", 5),
-            "start.stance[2]",
-            "already used by limb 1",
-        ),
-        (
-            problem_json("[0, 1, 2, null]", "", 5),
-            "start.stance",
-            "4-hold",
-        ),
-        (
-            problem_json("[0, null, 2, null]", "", 5),
-            "start.stance",
-            "3 or 4 holds",
-        ),
-        (
-            problem_json("[0, 1, 2, 3]", ", \"config\": [0, 0, 0]", 5),
-            "start.config",
-            "11 numbers, got 3",
-        ),
-        (
-            problem_json("[0, 1, 2, 3]", "", 42),
-            "goal_hold",
-            "no hold with id 42",
-        ),
+        (problem_json("[0, 1, 2, 9]", "", 5), "start.stance[3]", "no hold with id 9"),
+        (problem_json("[0, 1, 1, 3]", "", 5), "start.stance[2]", "already used by limb 1"),
+        (problem_json("[0, 1, 2, null]", "", 5), "start.stance", "4-hold"),
+        (problem_json("[0, null, 2, null]", "", 5), "start.stance", "3 or 4 holds"),
+        (problem_json("[0, 1, 2, 3]", ", \"config\": [0, 0, 0]", 5), "start.config", "11 numbers, got 3"),
+        (problem_json("[0, 1, 2, 3]", "", 42), "goal_hold", "no hold with id 42"),
     ];
     for (text, field, reason) in cases {
         let err = Problem::load(write(&d, "p.json", &text)).unwrap_err();
@@ -283,24 +197,15 @@ fn problem_validation() {
         expect_invalid(err, field, reason);
     }
     // Errors inside an inline robot carry the prefix.
-    let bad_robot = problem_json("[0, 1, 2, 3]", "", 5)
-        .replace("\"link_radius\": 0.02", "\"link_radius\": -0.02");
-    expect_invalid(
-        Problem::load(write(&d, "p.json", &bad_robot)).unwrap_err(),
-        "robot.link_radius",
-        "positive",
-    );
+    let bad_robot = problem_json("[0, 1, 2, 3]", "", 5).replace("\"link_radius\": 0.02", "\"link_radius\": -0.02");
+    expect_invalid(Problem::load(write(&d, "p.json", &bad_robot)).unwrap_err(), "robot.link_radius", "positive");
 }
 
 #[test]
 fn problem_paths_resolve_relative_to_the_problem_file() {
     let d = tempdir::Dir::new("paths");
     std::fs::create_dir_all(d.0.join("robots")).unwrap();
-    std::fs::copy(
-        fixture("robots/lemur2b.ron"),
-        d.0.join("robots/lemur2b.ron"),
-    )
-    .unwrap();
+    std::fs::copy(fixture("robots/lemur2b.ron"), d.0.join("robots/lemur2b.ron")).unwrap();
     write(
         &d,
         "wall.json",

@@ -34,16 +34,8 @@ pub enum Collision {
 impl std::fmt::Display for Collision {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Collision::Links {
-                limb_a,
-                link_a,
-                limb_b,
-                link_b,
-            } => {
-                write!(
-                    f,
-                    "link {link_a} of limb {limb_a} overlaps link {link_b} of limb {limb_b}"
-                )
+            Collision::Links { limb_a, link_a, limb_b, link_b } => {
+                write!(f, "link {link_a} of limb {limb_a} overlaps link {link_b} of limb {limb_b}")
             }
             Collision::Chassis { limb } => {
                 write!(f, "the distal link of limb {limb} overlaps the chassis")
@@ -57,22 +49,13 @@ impl std::fmt::Display for Collision {
 pub fn point_segment_distance_sq(p: Vector2<f64>, a: Vector2<f64>, b: Vector2<f64>) -> f64 {
     let ab = b - a;
     let len2 = ab.norm_squared();
-    let t = if len2 > 0.0 {
-        ((p - a).dot(&ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
+    let t = if len2 > 0.0 { ((p - a).dot(&ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
     (a + ab * t - p).norm_squared()
 }
 
 /// Squared distance between segments `[p1, q1]` and `[p2, q2]` (closed form; handles degenerate segments).
 #[inline]
-pub fn segment_distance_sq(
-    p1: Vector2<f64>,
-    q1: Vector2<f64>,
-    p2: Vector2<f64>,
-    q2: Vector2<f64>,
-) -> f64 {
+pub fn segment_distance_sq(p1: Vector2<f64>, q1: Vector2<f64>, p2: Vector2<f64>, q2: Vector2<f64>) -> f64 {
     let d1 = q1 - p1;
     let d2 = q2 - p2;
     let r = p1 - p2;
@@ -95,11 +78,7 @@ pub fn segment_distance_sq(
         } else {
             let b = d1.dot(&d2);
             let denom = a * e - b * b;
-            let mut s0 = if denom > EPS * a * e {
-                ((b * f - c * e) / denom).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
+            let mut s0 = if denom > EPS * a * e { ((b * f - c * e) / denom).clamp(0.0, 1.0) } else { 0.0 };
             let mut t0 = (b * s0 + f) / e;
             if t0 < 0.0 {
                 t0 = 0.0;
@@ -125,11 +104,7 @@ pub fn first_collision(robot: &Robot, pose: &Pose) -> Option<Collision> {
     let chassis_min2 = (robot.chassis_radius() + r).powi(2);
     let seg = |limb: usize, link: usize| {
         let l = &pose.limbs[limb];
-        if link == 0 {
-            (l.hip, l.elbow)
-        } else {
-            (l.elbow, l.hand)
-        }
+        if link == 0 { (l.hip, l.elbow) } else { (l.elbow, l.hand) }
     };
     for limb in 0..NUM_LIMBS {
         let l = &pose.limbs[limb];
@@ -144,12 +119,7 @@ pub fn first_collision(robot: &Robot, pose: &Pose) -> Option<Collision> {
                 for link_b in 0..2 {
                     let (pb, qb) = seg(limb_b, link_b);
                     if segment_distance_sq(pa, qa, pb, qb) < links_min2 {
-                        return Some(Collision::Links {
-                            limb_a,
-                            link_a,
-                            limb_b,
-                            link_b,
-                        });
+                        return Some(Collision::Links { limb_a, link_a, limb_b, link_b });
                     }
                 }
             }
@@ -169,31 +139,17 @@ mod tests {
     #[test]
     fn segment_distance_cases() {
         // Crossing segments.
-        assert_eq!(
-            segment_distance_sq(v(-1., 0.), v(1., 0.), v(0., -1.), v(0., 1.)),
-            0.0
-        );
+        assert_eq!(segment_distance_sq(v(-1., 0.), v(1., 0.), v(0., -1.), v(0., 1.)), 0.0);
         // Parallel, offset by 2.
-        assert!(
-            (segment_distance_sq(v(0., 0.), v(1., 0.), v(0., 2.), v(1., 2.)) - 4.0).abs() < 1e-15
-        );
+        assert!((segment_distance_sq(v(0., 0.), v(1., 0.), v(0., 2.), v(1., 2.)) - 4.0).abs() < 1e-15);
         // Collinear, gap of 1.
-        assert!(
-            (segment_distance_sq(v(0., 0.), v(1., 0.), v(2., 0.), v(3., 0.)) - 1.0).abs() < 1e-15
-        );
+        assert!((segment_distance_sq(v(0., 0.), v(1., 0.), v(2., 0.), v(3., 0.)) - 1.0).abs() < 1e-15);
         // Endpoint to interior: (0,1) above segment on x axis.
-        assert!(
-            (segment_distance_sq(v(-1., 0.), v(1., 0.), v(0., 1.), v(0., 3.)) - 1.0).abs() < 1e-15
-        );
+        assert!((segment_distance_sq(v(-1., 0.), v(1., 0.), v(0., 1.), v(0., 3.)) - 1.0).abs() < 1e-15);
         // Degenerate point vs segment.
-        assert!(
-            (segment_distance_sq(v(0.5, 0.5), v(0.5, 0.5), v(0., 0.), v(1., 0.)) - 0.25).abs()
-                < 1e-15
-        );
+        assert!((segment_distance_sq(v(0.5, 0.5), v(0.5, 0.5), v(0., 0.), v(1., 0.)) - 0.25).abs() < 1e-15);
         // Both degenerate.
-        assert!(
-            (segment_distance_sq(v(0., 0.), v(0., 0.), v(3., 4.), v(3., 4.)) - 25.0).abs() < 1e-12
-        );
+        assert!((segment_distance_sq(v(0., 0.), v(0., 0.), v(3., 4.), v(3., 4.)) - 25.0).abs() < 1e-12);
     }
 
     #[test]
@@ -204,20 +160,13 @@ mod tests {
         // Hip swung 90 degrees and elbow folded by 150: the hand comes back over the chassis.
         let mut q2 = q;
         q2.set_limb(0, 90f64.to_radians(), 150f64.to_radians());
-        assert_eq!(
-            first_collision(&robot, &robot.forward(&q2)),
-            Some(Collision::Chassis { limb: 0 })
-        );
+        assert_eq!(first_collision(&robot, &robot.forward(&q2)), Some(Collision::Chassis { limb: 0 }));
         // Limb 0 swung towards limb 1 and bent: its hand comes 0.023 m from limb 1's link (2r = 0.04).
         let mut q3 = q;
         q3.set_limb(0, 90f64.to_radians(), 60f64.to_radians());
         assert!(matches!(
             first_collision(&robot, &robot.forward(&q3)),
-            Some(Collision::Links {
-                limb_a: 0,
-                limb_b: 1,
-                ..
-            })
+            Some(Collision::Links { limb_a: 0, limb_b: 1, .. })
         ));
     }
 }

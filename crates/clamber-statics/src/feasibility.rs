@@ -2,9 +2,7 @@
 //! (MODEL.md section 4), cheapest test first, reporting which test failed.
 
 use crate::collision::{Collision, first_collision};
-use crate::equilibrium::{
-    EquilibriumError, EquilibriumLp, Strip, StripCache, SupportGeometry, fast, reference,
-};
+use crate::equilibrium::{EquilibriumError, EquilibriumLp, Strip, StripCache, SupportGeometry, fast, reference};
 use crate::limits::{Joint, joint_limit_violation};
 use clamber_model::{Config, HoldId, LimbSet, NUM_LIMBS, Pose, Robot, Stance, Terrain, Vector2};
 
@@ -78,11 +76,7 @@ impl std::fmt::Display for Failure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Failure::JointLimit { limb, joint, angle } => {
-                write!(
-                    f,
-                    "limb {limb}'s {joint} angle {:.2} deg is outside its limits",
-                    angle.to_degrees()
-                )
+                write!(f, "limb {limb}'s {joint} angle {:.2} deg is outside its limits", angle.to_degrees())
             }
             Failure::Contact { limb, distance } => {
                 write!(f, "limb {limb}'s hand is {distance:.3e} m from its hold")
@@ -93,14 +87,8 @@ impl std::fmt::Display for Failure {
                 strip.lo, strip.hi
             ),
             Failure::Collision(c) => write!(f, "collision: {c}"),
-            Failure::Torque => write!(
-                f,
-                "no contact forces balance gravity within the joint torque limits"
-            ),
-            Failure::Undecided => write!(
-                f,
-                "the equilibrium solvers could not decide (treated as infeasible)"
-            ),
+            Failure::Torque => write!(f, "no contact forces balance gravity within the joint torque limits"),
+            Failure::Undecided => write!(f, "the equilibrium solvers could not decide (treated as infeasible)"),
         }
     }
 }
@@ -203,11 +191,7 @@ pub struct Statics {
 impl Statics {
     /// Statics for `robot` on `terrain`.
     pub fn new(robot: Robot, terrain: Terrain) -> Statics {
-        Statics {
-            robot,
-            terrain,
-            strips: StripCache::new(),
-        }
+        Statics { robot, terrain, strips: StripCache::new() }
     }
     /// The robot.
     pub fn robot(&self) -> &Robot {
@@ -224,36 +208,19 @@ impl Statics {
 
     /// A checker for configurations at `stance` with support set `support` (limbs; each must have a hold
     /// in `stance`). Builds (or fetches) the support strip.
-    pub fn checker(
-        &self,
-        stance: Stance,
-        support: LimbSet,
-    ) -> Result<StanceChecker<'_>, StaticsError> {
+    pub fn checker(&self, stance: Stance, support: LimbSet) -> Result<StanceChecker<'_>, StaticsError> {
         let mut holds = [None; NUM_LIMBS];
         for (i, h) in stance.0.iter().enumerate() {
             if let Some(id) = h {
-                holds[i] = Some(
-                    self.terrain
-                        .hold(*id)
-                        .ok_or(StaticsError::UnknownHold { stance, hold: *id })?,
-                );
+                holds[i] = Some(self.terrain.hold(*id).ok_or(StaticsError::UnknownHold { stance, hold: *id })?);
             }
         }
         if let Some(limb) = support.iter().find(|&l| holds[l].is_none()) {
             return Err(StaticsError::SupportWithoutHold { stance, limb });
         }
         let geometry = SupportGeometry::new(&self.robot, &self.terrain, support, &holds);
-        let support_ids = std::array::from_fn(|i| {
-            if support.contains(i) {
-                stance.0[i]
-            } else {
-                None
-            }
-        });
-        let strip = self
-            .strips
-            .get(support_ids, &geometry)
-            .map_err(|source| StaticsError::Strip { stance, source })?;
+        let support_ids = std::array::from_fn(|i| if support.contains(i) { stance.0[i] } else { None });
+        let strip = self.strips.get(support_ids, &geometry).map_err(|source| StaticsError::Strip { stance, source })?;
         Ok(StanceChecker {
             robot: &self.robot,
             stance,
@@ -341,10 +308,7 @@ impl<'a> StanceChecker<'a> {
     /// The strip, collision and torque tests for a pose whose contacts are known to hold.
     pub fn check_balance(&self, pose: &Pose, com: Vector2<f64>) -> Result<(), Failure> {
         if !self.strip.contains(com.x) {
-            return Err(Failure::OutsideStrip {
-                com_x: com.x,
-                strip: self.strip,
-            });
+            return Err(Failure::OutsideStrip { com_x: com.x, strip: self.strip });
         }
         if let Some(c) = first_collision(self.robot, pose) {
             return Err(Failure::Collision(c));
@@ -361,11 +325,7 @@ impl<'a> StanceChecker<'a> {
     }
 
     /// Whether the torque-limited equilibrium LP of `pose` is feasible, by the chosen solver.
-    pub fn torque_feasible(
-        &self,
-        pose: &Pose,
-        com: Vector2<f64>,
-    ) -> Result<bool, EquilibriumError> {
+    pub fn torque_feasible(&self, pose: &Pose, com: Vector2<f64>) -> Result<bool, EquilibriumError> {
         let lp = EquilibriumLp::new(&self.geometry, pose, com);
         match self.solver {
             EquilibriumSolver::Fast => match fast::feasible(&lp) {

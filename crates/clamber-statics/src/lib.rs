@@ -40,8 +40,7 @@ mod problem;
 
 pub use collision::Collision;
 pub use feasibility::{
-    CONTACT_TOL, EquilibriumSolver, Failure, FailureCounts, StanceChecker, Statics, StaticsError,
-    Test,
+    CONTACT_TOL, EquilibriumSolver, Failure, FailureCounts, StanceChecker, Statics, StaticsError, Test,
 };
 pub use limits::Joint;
 pub use problem::validate_problem;

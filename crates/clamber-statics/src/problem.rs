@@ -13,11 +13,5 @@ pub fn validate_problem(problem: &Problem, context: &str) -> Result<(), ModelErr
     let verdict = statics
         .check(q, problem.start_stance)
         .map_err(|e| ModelError::invalid(context, "start.stance", e.to_string()))?;
-    verdict.map_err(|f| {
-        ModelError::invalid(
-            context,
-            "start.config",
-            format!("not feasible at the start stance: {f}"),
-        )
-    })
+    verdict.map_err(|f| ModelError::invalid(context, "start.config", format!("not feasible at the start stance: {f}")))
 }

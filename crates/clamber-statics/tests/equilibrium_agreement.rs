@@ -58,10 +58,7 @@ fn fast_simplex_agrees_with_clarabel_on_100k_random_configurations() {
          ({tolerated} within the 1e-6 relative torque-limit tolerance), {unconverged} simplex fallbacks"
     );
     // Both verdicts are common, so agreement is meaningful.
-    assert!(
-        feasible as u64 > N / 10 && (feasible as u64) < N * 9 / 10,
-        "feasible fraction {feasible}/{N}"
-    );
+    assert!(feasible as u64 > N / 10 && (feasible as u64) < N * 9 / 10, "feasible fraction {feasible}/{N}");
     assert_eq!(disagree - tolerated, 0, "disagreements beyond tolerance");
     assert_eq!(unconverged, 0);
 }
@@ -112,9 +109,7 @@ fn fast_simplex_agrees_with_clarabel_near_the_boundary() {
             EquilibriumLp::new(&g2, &pose, com)
         };
         // Only instances feasible with generous limits and infeasible with tiny ones have a boundary.
-        if !reference::feasible(&lp_at(100.0)).unwrap()
-            || reference::feasible(&lp_at(1e-3)).unwrap()
-        {
+        if !reference::feasible(&lp_at(100.0)).unwrap() || reference::feasible(&lp_at(1e-3)).unwrap() {
             continue;
         }
         // Interior-point methods may stall on LPs within ~1e-9 of the boundary: such bisection points are
@@ -145,11 +140,7 @@ fn fast_simplex_agrees_with_clarabel_near_the_boundary() {
                     continue;
                 }
             }
-            assert_eq!(
-                fast::feasible(&lp),
-                Some(expect),
-                "instance {i} fast at scale {s}"
-            );
+            assert_eq!(fast::feasible(&lp), Some(expect), "instance {i} fast at scale {s}");
             compared += 1;
         }
         tested += 1;
@@ -160,8 +151,5 @@ fn fast_simplex_agrees_with_clarabel_near_the_boundary() {
         reference_stalls[0], reference_stalls[1]
     );
     assert!(compared > 1000);
-    assert!(
-        tested > 500,
-        "only {tested} instances had a torque boundary"
-    );
+    assert!(tested > 500, "only {tested} instances had a torque boundary");
 }

@@ -1,8 +1,6 @@
 //! Equilibrium cases whose answers are derived on paper.
 
-use clamber_model::{
-    Config, HoldId, HoldSpec, LimbSet, Robot, RobotSpec, Stance, Terrain, TerrainSpec, Vector2,
-};
+use clamber_model::{Config, HoldId, HoldSpec, LimbSet, Robot, RobotSpec, Stance, Terrain, TerrainSpec, Vector2};
 use clamber_statics::equilibrium::{Strip, SupportGeometry, joint_torques};
 use clamber_statics::{Failure, Statics};
 
@@ -10,19 +8,9 @@ fn terrain(incline_deg: f64, friction: f64, holds: &[(f64, f64, f64)]) -> Terrai
     let holds = holds
         .iter()
         .enumerate()
-        .map(|(i, &(x, y, n))| HoldSpec {
-            id: HoldId(i as u32),
-            x,
-            y,
-            normal_deg: n,
-        })
+        .map(|(i, &(x, y, n))| HoldSpec { id: HoldId(i as u32), x, y, normal_deg: n })
         .collect();
-    Terrain::from_spec(&TerrainSpec {
-        incline_deg,
-        friction,
-        holds,
-    })
-    .unwrap()
+    Terrain::from_spec(&TerrainSpec { incline_deg, friction, holds }).unwrap()
 }
 
 fn strip_of(t: &Terrain, limbs: LimbSet) -> Strip {
@@ -37,21 +25,9 @@ fn strip_of(t: &Terrain, limbs: LimbSet) -> Strip {
 #[test]
 fn collinear_upward_holds_give_the_hull_of_their_abscissae() {
     for mu in [0.0, 0.3, 1.0] {
-        let t = terrain(
-            90.0,
-            mu,
-            &[
-                (-0.4, 0.0, 90.0),
-                (0.1, 0.0, 90.0),
-                (0.4, 0.0, 90.0),
-                (9.0, 9.0, 90.0),
-            ],
-        );
+        let t = terrain(90.0, mu, &[(-0.4, 0.0, 90.0), (0.1, 0.0, 90.0), (0.4, 0.0, 90.0), (9.0, 9.0, 90.0)]);
         let s = strip_of(&t, LimbSet(0b0111));
-        assert!(
-            (s.lo + 0.4).abs() < 1e-6 && (s.hi - 0.4).abs() < 1e-6,
-            "mu {mu}: {s:?}"
-        );
+        assert!((s.lo + 0.4).abs() < 1e-6 && (s.hi - 0.4).abs() < 1e-6, "mu {mu}: {s:?}");
     }
 }
 
@@ -62,16 +38,7 @@ fn collinear_upward_holds_give_the_hull_of_their_abscissae() {
 /// balance point without bound either way, so the strip is the whole line.
 #[test]
 fn an_opposing_hold_makes_the_strip_unbounded() {
-    let t = terrain(
-        90.0,
-        0.0,
-        &[
-            (-0.3, 0.0, 90.0),
-            (0.5, 0.0, 90.0),
-            (0.0, 1.0, 270.0),
-            (9.0, 9.0, 90.0),
-        ],
-    );
+    let t = terrain(90.0, 0.0, &[(-0.3, 0.0, 90.0), (0.5, 0.0, 90.0), (0.0, 1.0, 270.0), (9.0, 9.0, 90.0)]);
     let s = strip_of(&t, LimbSet(0b0111));
     assert_eq!((s.lo, s.hi), (f64::NEG_INFINITY, f64::INFINITY), "{s:?}");
 }
@@ -79,16 +46,7 @@ fn an_opposing_hold_makes_the_strip_unbounded() {
 /// All ledges facing down and no friction: nothing can push the robot up, so the strip is empty.
 #[test]
 fn downward_holds_cannot_carry_the_robot() {
-    let t = terrain(
-        60.0,
-        0.0,
-        &[
-            (-0.3, 0.0, 270.0),
-            (0.3, 0.0, 270.0),
-            (0.0, 0.5, 270.0),
-            (0.0, 0.0, 270.0),
-        ],
-    );
+    let t = terrain(60.0, 0.0, &[(-0.3, 0.0, 270.0), (0.3, 0.0, 270.0), (0.0, 0.5, 270.0), (0.0, 0.0, 270.0)]);
     assert!(strip_of(&t, LimbSet::ALL).is_empty());
 }
 
@@ -111,11 +69,7 @@ fn hip_torque_of_a_stretched_limb_by_hand() {
     let tau = joint_torques(&robot, &t, &pose, &forces);
     let c45 = std::f64::consts::FRAC_1_SQRT_2;
     let expect_hip = -(0.4 * c45 * half - 0.3 * 9.81 * 0.4 * c45);
-    assert!(
-        (tau[0][0] - expect_hip).abs() < 1e-9,
-        "{} vs {expect_hip}",
-        tau[0][0]
-    );
+    assert!((tau[0][0] - expect_hip).abs() < 1e-9, "{} vs {expect_hip}", tau[0][0]);
     assert!((expect_hip + 8.879).abs() < 1e-3);
     // Elbow: (hand - elbow) x f = 0.2 cos45 * half; weight of link 2 at 0.1 cos45.
     let expect_elbow = -(0.2 * c45 * half - 0.3 * 9.81 * 0.1 * c45);
@@ -133,28 +87,15 @@ fn torque_limits_decide_a_sideways_stretch() {
     let g: f64 = 9.81;
     let t_star = 0.1 * 7.0 * g - 0.4 * 0.3 * g;
     assert!((t_star - 5.6898).abs() < 1e-4);
-    let spec = |limit: f64| RobotSpec {
-        torque_limits: Some([limit, limit]),
-        ..Robot::lemur2b().spec().clone()
-    };
+    let spec = |limit: f64| RobotSpec { torque_limits: Some([limit, limit]), ..Robot::lemur2b().spec().clone() };
     let d = 45f64.to_radians();
     let q = Config::new(0.0, 0.0, 0.0, [[-d, 0.0], [d, 0.0], [-d, 0.0], [d, 0.0]]);
-    for (limit, feasible) in [
-        (t_star - 1e-3, false),
-        (t_star + 1e-3, true),
-        (8.0, true),
-        (2.0, false),
-    ] {
+    for (limit, feasible) in [(t_star - 1e-3, false), (t_star + 1e-3, true), (8.0, true), (2.0, false)] {
         let robot = Robot::from_spec(spec(limit)).unwrap();
-        let holds: Vec<_> = (0..4)
-            .map(|i| robot.hand_position(&q, i))
-            .map(|h| (h.x, h.y, 90.0))
-            .collect();
+        let holds: Vec<_> = (0..4).map(|i| robot.hand_position(&q, i)).map(|h| (h.x, h.y, 90.0)).collect();
         let t = terrain(90.0, 0.5, &holds);
         let statics = Statics::new(robot, t);
-        let v = statics
-            .check(&q, Stance::new([Some(0), Some(1), Some(2), Some(3)]))
-            .unwrap();
+        let v = statics.check(&q, Stance::new([Some(0), Some(1), Some(2), Some(3)])).unwrap();
         assert_eq!(v.is_ok(), feasible, "limit {limit}: {v:?}");
         if !feasible {
             assert_eq!(v, Err(Failure::Torque));

@@ -77,21 +77,11 @@ fn mirror_is_an_involution() {
     let t = Terrain::from_spec(&TerrainSpec {
         incline_deg: 60.0,
         friction: 0.5,
-        holds: vec![HoldSpec {
-            id: HoldId(3),
-            x: 0.2,
-            y: 0.1,
-            normal_deg: 30.0,
-        }],
+        holds: vec![HoldSpec { id: HoldId(3), x: 0.2, y: 0.1, normal_deg: 30.0 }],
     })
     .unwrap();
     let tt = mirror_terrain(&mirror_terrain(&t));
     assert!((tt.holds()[0].pos - t.holds()[0].pos).norm() < 1e-12);
-    let q = Config::new(
-        0.1,
-        0.2,
-        0.3,
-        [[0.1, 0.2], [0.3, 0.4], [0.5, 0.6], [0.7, 0.8]],
-    );
+    let q = Config::new(0.1, 0.2, 0.3, [[0.1, 0.2], [0.3, 0.4], [0.5, 0.6], [0.7, 0.8]]);
     assert_eq!(mirror_config(&mirror_config(&q)), q);
 }

@@ -117,9 +117,7 @@ pub fn feasible(lp: &EquilibriumLp) -> Option<bool> {
             // z is bounded below by 0, so this can only be round-off.
             return None;
         }
-        pivot(
-            &mut t, &mut rhs, &mut z, &mut z_rhs, rows, cols, leave, enter,
-        );
+        pivot(&mut t, &mut rhs, &mut z, &mut z_rhs, rows, cols, leave, enter);
         basis[leave] = enter;
     }
     None

@@ -178,10 +178,7 @@ impl EquilibriumLp {
             let (tau_hip0, tau_elbow0) = weight_torques(l, w);
             // tau = tau0 - r x f; require -T <= tau <= T:
             //   -(r x f) <= T - tau0   and   (r x f) <= T + tau0.
-            for (r, tau0, t) in [
-                (l.hand - l.hip, tau_hip0, t_hip),
-                (l.hand - l.elbow, tau_elbow0, t_elbow),
-            ] {
+            for (r, tau0, t) in [(l.hand - l.hip, tau_hip0, t_hip), (l.hand - l.elbow, tau_elbow0, t_elbow)] {
                 let row_neg = lp.m_in;
                 let row_pos = lp.m_in + 1;
                 for (e, edge) in g.edges[k].iter().enumerate() {
@@ -211,8 +208,7 @@ pub fn joint_torques(
     let mut out = [[0.0; 2]; NUM_LIMBS];
     for (i, l) in pose.limbs.iter().enumerate() {
         let f = forces[i];
-        out[i][0] =
-            -(cross(l.hand - l.hip, f) + cross(l.mid1() - l.hip, w) + cross(l.mid2() - l.hip, w));
+        out[i][0] = -(cross(l.hand - l.hip, f) + cross(l.mid1() - l.hip, w) + cross(l.mid2() - l.hip, w));
         out[i][1] = -(cross(l.hand - l.elbow, f) + cross(l.mid2() - l.elbow, w));
     }
     out

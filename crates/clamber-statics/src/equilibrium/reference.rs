@@ -5,9 +5,7 @@
 
 use super::{EquilibriumError, EquilibriumLp};
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
+use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
 /// The outcome of an LP solved by clarabel.
 pub(crate) enum LpOutcome {
@@ -43,31 +41,20 @@ pub(crate) fn solve_lp(
     b.extend_from_slice(b_in);
     let a = CscMatrix::from(rows.iter().map(|r| r.iter()));
     let p = CscMatrix::zeros((n, n));
-    let cones = [
-        SupportedConeT::ZeroConeT(a_eq.len()),
-        SupportedConeT::NonnegativeConeT(n + a_in.len()),
-    ];
+    let cones = [SupportedConeT::ZeroConeT(a_eq.len()), SupportedConeT::NonnegativeConeT(n + a_in.len())];
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .max_iter(200)
         .build()
         .map_err(|e| EquilibriumError::Setup(e.to_string()))?;
-    let mut solver = DefaultSolver::new(&p, q, &a, &b, &cones, settings)
-        .map_err(|e| EquilibriumError::Setup(e.to_string()))?;
+    let mut solver =
+        DefaultSolver::new(&p, q, &a, &b, &cones, settings).map_err(|e| EquilibriumError::Setup(e.to_string()))?;
     solver.solve();
     match solver.solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => {
-            Ok(LpOutcome::Solved(solver.solution.x.clone()))
-        }
-        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-            Ok(LpOutcome::Infeasible)
-        }
-        SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
-            Ok(LpOutcome::Unbounded)
-        }
-        other => Err(EquilibriumError::Solver {
-            status: format!("{other:?}"),
-        }),
+        SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(LpOutcome::Solved(solver.solution.x.clone())),
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => Ok(LpOutcome::Infeasible),
+        SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => Ok(LpOutcome::Unbounded),
+        other => Err(EquilibriumError::Solver { status: format!("{other:?}") }),
     }
 }
 
@@ -92,8 +79,6 @@ pub fn solve(lp: &EquilibriumLp) -> Result<Option<Vec<f64>>, EquilibriumError> {
         LpOutcome::Solved(x) => Ok(Some(x)),
         LpOutcome::Infeasible => Ok(None),
         // With a zero objective the problem cannot be unbounded.
-        LpOutcome::Unbounded => Err(EquilibriumError::Solver {
-            status: "DualInfeasible".into(),
-        }),
+        LpOutcome::Unbounded => Err(EquilibriumError::Solver { status: "DualInfeasible".into() }),
     }
 }

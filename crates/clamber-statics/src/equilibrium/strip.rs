@@ -23,29 +23,16 @@ pub const STRIP_MARGIN: f64 = 1e-8;
 
 impl Strip {
     /// The empty strip.
-    pub const EMPTY: Strip = Strip {
-        lo: f64::INFINITY,
-        hi: f64::NEG_INFINITY,
-    };
+    pub const EMPTY: Strip = Strip { lo: f64::INFINITY, hi: f64::NEG_INFINITY };
 
     /// Computes the strip with two LPs (min and max of `c_x`) solved by clarabel.
     pub fn compute(g: &SupportGeometry) -> Result<Strip, EquilibriumError> {
         if g.count == 0 {
-            return Ok(if g.weight > 0.0 {
-                Strip::EMPTY
-            } else {
-                Strip {
-                    lo: f64::NEG_INFINITY,
-                    hi: f64::INFINITY,
-                }
-            });
+            return Ok(if g.weight > 0.0 { Strip::EMPTY } else { Strip { lo: f64::NEG_INFINITY, hi: f64::INFINITY } });
         }
         if g.weight <= 0.0 {
             // A horizontal wall: no in-plane load, zero forces balance any centre of mass.
-            return Ok(Strip {
-                lo: f64::NEG_INFINITY,
-                hi: f64::INFINITY,
-            });
+            return Ok(Strip { lo: f64::NEG_INFINITY, hi: f64::INFINITY });
         }
         // With forces normalised by W: sum f = (0, 1) and c_x = sum p_j x f_j.
         let n = g.num_vars();
@@ -102,21 +89,14 @@ impl StripCache {
     }
 
     /// The strip of `g`, whose support holds are `holds` (any order), computed on first use.
-    pub fn get(
-        &self,
-        holds: [Option<HoldId>; NUM_LIMBS],
-        g: &SupportGeometry,
-    ) -> Result<Strip, EquilibriumError> {
+    pub fn get(&self, holds: [Option<HoldId>; NUM_LIMBS], g: &SupportGeometry) -> Result<Strip, EquilibriumError> {
         let mut key = holds;
         key.sort();
         if let Some(s) = self.map.read().unwrap_or_else(|p| p.into_inner()).get(&key) {
             return Ok(*s);
         }
         let s = Strip::compute(g)?;
-        self.map
-            .write()
-            .unwrap_or_else(|p| p.into_inner())
-            .insert(key, s);
+        self.map.write().unwrap_or_else(|p| p.into_inner()).insert(key, s);
         Ok(s)
     }
 

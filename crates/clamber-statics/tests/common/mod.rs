@@ -28,40 +28,16 @@ pub fn random_instance(rng: &mut ChaCha8Rng) -> Instance {
     for j in &mut joints {
         *j = [rng.random_range(hlo..hhi), rng.random_range(elo..ehi)];
     }
-    let q = Config::new(
-        rng.random_range(-1.0..1.0),
-        rng.random_range(-1.0..1.0),
-        theta,
-        joints,
-    );
+    let q = Config::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), theta, joints);
     let holds = (0..4)
         .map(|i| {
             let h = robot.hand_position(&q, i);
-            HoldSpec {
-                id: HoldId(i as u32),
-                x: h.x,
-                y: h.y,
-                normal_deg: 90.0 + rng.random_range(-100.0..100.0),
-            }
+            HoldSpec { id: HoldId(i as u32), x: h.x, y: h.y, normal_deg: 90.0 + rng.random_range(-100.0..100.0) }
         })
         .collect();
     let incline_deg = [90.0, 60.0, 30.0][rng.random_range(0..3)];
     let friction = rng.random_range(0.1..1.0);
-    let terrain = Terrain::from_spec(&TerrainSpec {
-        incline_deg,
-        friction,
-        holds,
-    })
-    .unwrap();
-    let support = if rng.random::<bool>() {
-        LimbSet::ALL
-    } else {
-        LimbSet::ALL.without(rng.random_range(0..4))
-    };
-    Instance {
-        robot,
-        terrain,
-        q,
-        support,
-    }
+    let terrain = Terrain::from_spec(&TerrainSpec { incline_deg, friction, holds }).unwrap();
+    let support = if rng.random::<bool>() { LimbSet::ALL } else { LimbSet::ALL.without(rng.random_range(0..4)) };
+    Instance { robot, terrain, q, support }
 }
