@@ -1,0 +1,51 @@
+//! The `clamber` binary's contract: exit codes 0 / 1 / 2 and errors that name what and where.
+
+use std::process::Command;
+
+fn clamber(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_clamber"))
+        .args(args)
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .output()
+        .expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+#[test]
+fn check_reports_a_feasible_start() {
+    let (code, out, _) = clamber(&["check", "fixtures/problems/demo.ron"]);
+    assert_eq!(code, 0, "{out}");
+    assert!(out.contains("FEASIBLE"));
+    assert!(out.contains("reference (clarabel): equilibrium LP feasible"));
+}
+
+#[test]
+fn check_exits_1_on_an_infeasible_configuration() {
+    // Every limb stretched: the hands are no longer on their holds (the contact test fails).
+    let (code, out, _) = clamber(&["check", "fixtures/problems/demo.ron", "--config", "0,0,0,0,0,0,0,0,0,0,0"]);
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("INFEASIBLE"), "{out}");
+}
+
+#[test]
+fn bad_input_exits_2_with_a_clear_message() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["check", "fixtures/problems/missing.ron"], "missing.ron: cannot read file"),
+        (&["check", "fixtures/problems/demo.ron", "--config", "1,2"], "11 numbers, got 2"),
+        (&["check", "fixtures/problems/demo.ron", "--stance", "0,1,2,99"], "no hold with id 99"),
+        (&["check", "fixtures/problems/demo.ron", "--stance", "0,1,2"], "4 entries"),
+        (&["check", "fixtures/problems/demo.ron", "--support", "9"], "limb 9 does not exist"),
+        (&["check", "README.md"], "unknown file format"),
+        (&["frobnicate"], "unrecognized subcommand"),
+    ];
+    for (args, msg) in cases {
+        let (code, _, err) = clamber(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(msg), "{args:?}: `{err}` lacks `{msg}`");
+        assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    }
+}
