@@ -22,6 +22,18 @@ impl Stance {
     pub fn new(holds: [Option<u32>; NUM_LIMBS]) -> Stance {
         Stance(holds.map(|h| h.map(HoldId)))
     }
+    /// A stance from raw ids, usable in constants.
+    pub const fn new_const(holds: [Option<u32>; NUM_LIMBS]) -> Stance {
+        let mut out = [None; NUM_LIMBS];
+        let mut i = 0;
+        while i < NUM_LIMBS {
+            if let Some(h) = holds[i] {
+                out[i] = Some(HoldId(h));
+            }
+            i += 1;
+        }
+        Stance(out)
+    }
     /// Limb `limb`'s hold.
     pub fn hold(&self, limb: usize) -> Option<HoldId> {
         self.0[limb]

@@ -102,3 +102,52 @@ fn torque_limits_decide_a_sideways_stretch() {
         }
     }
 }
+
+/// The LP's formulation against MODEL.md section 4 written out independently: for every instance the
+/// reference accepts, rebuild the contact forces from its cone multipliers and check, in newtons and
+/// newton-metres, force balance, moment balance, the friction cones and every joint torque (via
+/// `joint_torques`, which implements the section's torque formulas directly).
+#[test]
+fn accepted_lp_solutions_satisfy_model_section_4() {
+    use clamber_statics::equilibrium::{EquilibriumLp, reference};
+    #[path = "common/mod.rs"]
+    mod common;
+    let mut checked = 0;
+    for i in 0..3000u64 {
+        let mut rng = common::rng(0xF0CE + i);
+        let inst = common::random_instance(&mut rng);
+        let holds = std::array::from_fn(|l| inst.terrain.hold(HoldId(l as u32)));
+        let g = SupportGeometry::new(&inst.robot, &inst.terrain, inst.support, &holds);
+        let pose = inst.robot.forward(&inst.q);
+        let com = inst.robot.center_of_mass(&pose);
+        let lp = EquilibriumLp::new(&g, &pose, com);
+        let Some(l) = reference::solve(&lp).unwrap() else { continue };
+        let w = g.weight;
+        let mu = inst.terrain.friction();
+        let mut forces = [Vector2::zeros(); 4];
+        for k in 0..g.count {
+            let limb = g.limb_of[k];
+            let h = holds[limb].unwrap();
+            let f = w * (l[2 * k] * g.edges[k][0] + l[2 * k + 1] * g.edges[k][1]);
+            // Friction cone |f.t| <= mu f.n (within solver tolerance).
+            assert!(f.dot(&h.tangent).abs() <= mu * f.dot(&h.normal) + 1e-6 * w, "instance {i}: cone");
+            forces[limb] = f;
+        }
+        let total: Vector2<f64> = forces.iter().sum();
+        let gravity = Vector2::new(0.0, -inst.robot.total_mass() * inst.terrain.gravity_in_plane());
+        assert!((total + gravity).norm() < 1e-6 * w, "instance {i}: force balance {:?}", total + gravity);
+        let moment: f64 = (0..4)
+            .filter(|&l| inst.support.contains(l))
+            .map(|l| clamber_model::cross(holds[l].unwrap().pos - com, forces[l]))
+            .sum();
+        assert!(moment.abs() < 1e-6 * w, "instance {i}: moment {moment}");
+        let tau = joint_torques(&inst.robot, &inst.terrain, &pose, &forces);
+        let [th, te] = inst.robot.torque_limits().unwrap();
+        for (limb, t) in tau.iter().enumerate() {
+            assert!(t[0].abs() <= th * (1.0 + 1e-6) + 1e-6, "instance {i} limb {limb}: hip torque {}", t[0]);
+            assert!(t[1].abs() <= te * (1.0 + 1e-6) + 1e-6, "instance {i} limb {limb}: elbow torque {}", t[1]);
+        }
+        checked += 1;
+    }
+    assert!(checked > 1000, "{checked}");
+}

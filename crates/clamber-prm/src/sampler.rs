@@ -1,0 +1,248 @@
+//! Sampling feasible configurations at a stance, and witnesses of transitions (MODEL.md section 5).
+//!
+//! A sample draws the chassis orientation first, uniformly, then the chassis centre uniformly in the
+//! bounding box of the intersection of the contact limbs' reach annuli (each hip must lie within reach of its
+//! hold), rejects it unless it lies in every annulus, solves each contact limb's IK on both elbow branches
+//! (keeping those within joint limits), draws the free limb's joints (if any) within limits, and checks every
+//! branch combination, cheapest test first, until one is feasible. Every draw of an orientation and a centre
+//! counts as one sample, whether or not it survives the cheap rejections.
+
+use crate::budget::{Budget, Exhausted};
+use clamber_model::{Branch, Config, NUM_LIMBS, Robot, Stance, Vector2, unit};
+use clamber_statics::{FailureCounts, StanceChecker, Statics, StaticsError};
+use rand::{Rng, RngExt};
+use std::f64::consts::PI;
+
+/// Smallest and largest hip-to-hand distance a limb reaches within its elbow limits.
+pub fn reach_annulus(robot: &Robot) -> (f64, f64) {
+    let [l1, l2] = robot.link_lengths();
+    let [lo, hi] = robot.elbow_limits();
+    let r = |b: f64| (l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * b.cos()).max(0.0).sqrt();
+    // r(b) decreases in |b| on [0, pi].
+    let nearest_zero = if lo <= 0.0 && hi >= 0.0 { 0.0 } else { lo.abs().min(hi.abs()) };
+    let farthest = lo.abs().max(hi.abs()).min(PI);
+    (r(farthest), r(nearest_zero))
+}
+
+/// The result of a sampling query.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SampleOutcome {
+    /// A feasible configuration, after `samples` samples.
+    Found {
+        /// The configuration.
+        config: Config,
+        /// Samples used.
+        samples: u64,
+    },
+    /// None found within the budget: says nothing about feasibility.
+    NotFound {
+        /// Samples used.
+        samples: u64,
+        /// What ran out.
+        reason: Exhausted,
+    },
+}
+
+impl SampleOutcome {
+    /// The configuration, if found.
+    pub fn config(&self) -> Option<&Config> {
+        match self {
+            SampleOutcome::Found { config, .. } => Some(config),
+            SampleOutcome::NotFound { .. } => None,
+        }
+    }
+    /// Samples used.
+    pub fn samples(&self) -> u64 {
+        match self {
+            SampleOutcome::Found { samples, .. } | SampleOutcome::NotFound { samples, .. } => *samples,
+        }
+    }
+}
+
+/// Samples configurations feasible at one stance with one support set.
+#[derive(Debug, Clone)]
+pub struct StanceSampler<'a> {
+    checker: StanceChecker<'a>,
+    contacts: [usize; NUM_LIMBS],
+    num_contacts: usize,
+    free: Option<usize>,
+    r_min: f64,
+    r_max: f64,
+    /// Outcome counts of every feasibility check made (for statistics).
+    pub counts: FailureCounts,
+}
+
+impl<'a> StanceSampler<'a> {
+    /// A sampler for the checker's stance and support set. The stance must have 3 or 4 holds.
+    pub fn new(checker: StanceChecker<'a>) -> StanceSampler<'a> {
+        let stance = checker.stance();
+        let (r_min, r_max) = reach_annulus(checker.robot());
+        let mut contacts = [0; NUM_LIMBS];
+        let mut n = 0;
+        for l in stance.limbs().iter() {
+            contacts[n] = l;
+            n += 1;
+        }
+        StanceSampler {
+            free: stance.free_limb(),
+            checker,
+            contacts,
+            num_contacts: n,
+            r_min,
+            r_max,
+            counts: FailureCounts::default(),
+        }
+    }
+
+    /// A sampler for the transition out of 4-hold `stance` that releases `free_limb`: configurations with all
+    /// four hands on their holds, feasible with the other three holds as support.
+    pub fn transition(statics: &'a Statics, stance: Stance, free_limb: usize) -> Result<Self, StaticsError> {
+        Ok(StanceSampler::new(statics.checker(stance, stance.limbs().without(free_limb))?))
+    }
+
+    /// The checker used.
+    pub fn checker(&self) -> &StanceChecker<'a> {
+        &self.checker
+    }
+
+    /// Draws samples until one is feasible or the budget runs out.
+    pub fn sample<R: Rng + ?Sized>(&mut self, rng: &mut R, budget: &Budget) -> SampleOutcome {
+        let deadline = budget.deadline();
+        let mut samples = 0;
+        while samples < budget.count {
+            if samples % 64 == 63 && deadline.passed() {
+                return SampleOutcome::NotFound { samples, reason: Exhausted::WallClock };
+            }
+            samples += 1;
+            if let Some(config) = self.try_once(rng) {
+                return SampleOutcome::Found { config, samples };
+            }
+        }
+        SampleOutcome::NotFound { samples, reason: Exhausted::Count }
+    }
+
+    /// One sample of a configuration in which contact limb `limb` is exactly stretched (`b = 0`), the only
+    /// place where it may switch elbow branch: the chassis orientation and the limb's hip angle are drawn,
+    /// which fixes the chassis centre; the other contact limbs follow by IK. `None` if infeasible (or if the
+    /// elbow limits exclude 0).
+    pub fn try_stretched<R: Rng + ?Sized>(&mut self, rng: &mut R, limb: usize) -> Option<Config> {
+        let robot = self.checker.robot();
+        let [hlo, hhi] = robot.hip_limits();
+        let [elo, ehi] = robot.elbow_limits();
+        if !(elo..=ehi).contains(&0.0) {
+            return None;
+        }
+        let p = self.checker.hold_position(limb)?;
+        let theta = rng.random_range(-PI..PI);
+        let a = rng.random_range(hlo..=hhi);
+        let base = theta + robot.hip_angles()[limb];
+        let c = p - robot.max_reach() * unit(base + a) - robot.chassis_radius() * unit(base);
+        let mut q = Config::new(c.x, c.y, theta, [[0.0; 2]; NUM_LIMBS]);
+        q.set_limb(limb, a, 0.0);
+        if let Some(f) = self.free {
+            q.set_limb(f, rng.random_range(hlo..=hhi), rng.random_range(elo..=ehi));
+        }
+        self.complete(rng, q, Some(limb))
+    }
+
+    /// The contact limbs of the stance.
+    pub fn contact_limbs(&self) -> &[usize] {
+        &self.contacts[..self.num_contacts]
+    }
+
+    /// One sample: `Some` if it produced a feasible configuration.
+    pub fn try_once<R: Rng + ?Sized>(&mut self, rng: &mut R) -> Option<Config> {
+        let robot = self.checker.robot();
+        let theta = rng.random_range(-PI..PI);
+        // Chassis centre: hip_i = c + R u(theta + psi_i) must lie within [r_min, r_max] of hold_i.
+        let mut centers = [Vector2::zeros(); NUM_LIMBS];
+        let (mut lo, mut hi) = (Vector2::repeat(f64::NEG_INFINITY), Vector2::repeat(f64::INFINITY));
+        for (center, &l) in centers.iter_mut().zip(&self.contacts[..self.num_contacts]) {
+            let p = self.checker.hold_position(l).expect("contact limbs have holds");
+            let c = p - robot.chassis_radius() * unit(theta + robot.hip_angles()[l]);
+            *center = c;
+            lo = lo.sup(&(c - Vector2::repeat(self.r_max)));
+            hi = hi.inf(&(c + Vector2::repeat(self.r_max)));
+        }
+        if lo.x > hi.x || lo.y > hi.y {
+            return None;
+        }
+        let c = Vector2::new(rng.random_range(lo.x..=hi.x), rng.random_range(lo.y..=hi.y));
+        let (rmin2, rmax2) = (self.r_min * self.r_min, self.r_max * self.r_max);
+        for center in &centers[..self.num_contacts] {
+            let d2 = (c - center).norm_squared();
+            if d2 < rmin2 || d2 > rmax2 {
+                return None;
+            }
+        }
+        let mut q = Config::new(c.x, c.y, theta, [[0.0; 2]; NUM_LIMBS]);
+        if let Some(f) = self.free {
+            let [hlo, hhi] = robot.hip_limits();
+            let [elo, ehi] = robot.elbow_limits();
+            q.set_limb(f, rng.random_range(hlo..=hhi), rng.random_range(elo..=ehi));
+        }
+        self.complete(rng, q, None)
+    }
+
+    /// Completes `q` (chassis pose and free limb set) by IK for every contact limb except `fixed`, on both
+    /// elbow branches within joint limits, and checks every branch combination, starting from a random one
+    /// so that no branch is favoured. Returns the first feasible one.
+    fn complete<R: Rng + ?Sized>(&mut self, rng: &mut R, mut q: Config, fixed: Option<usize>) -> Option<Config> {
+        let robot = self.checker.robot();
+        let [hlo, hhi] = robot.hip_limits();
+        let [elo, ehi] = robot.elbow_limits();
+        let mut options = [[(0.0, 0.0); 2]; NUM_LIMBS];
+        let mut n_opt = [0usize; NUM_LIMBS];
+        let mut limbs = [0usize; NUM_LIMBS];
+        let mut n = 0;
+        for &l in &self.contacts[..self.num_contacts] {
+            if Some(l) == fixed {
+                continue;
+            }
+            let p = self.checker.hold_position(l).expect("contact limbs have holds");
+            for branch in Branch::BOTH {
+                if let Ok((a, b)) = robot.limb_ik(q.x(), q.y(), q.theta(), l, p, branch)
+                    && (hlo..=hhi).contains(&a)
+                    && (elo..=ehi).contains(&b)
+                {
+                    options[n][n_opt[n]] = (a, b);
+                    n_opt[n] += 1;
+                }
+            }
+            if n_opt[n] == 0 {
+                return None;
+            }
+            limbs[n] = l;
+            n += 1;
+        }
+        let total: usize = n_opt[..n].iter().product();
+        let start = rng.random_range(0..total);
+        for idx in 0..total {
+            let mut code = (start + idx) % total;
+            for k in 0..n {
+                let (a, b) = options[k][code % n_opt[k]];
+                code /= n_opt[k];
+                q.set_limb(limbs[k], a, b);
+            }
+            let outcome = self.checker.check(&q);
+            self.counts.record(&outcome);
+            if outcome.is_ok() {
+                return Some(q);
+            }
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lemur_reach_annulus() {
+        let (lo, hi) = reach_annulus(&Robot::lemur2b());
+        // r(150 deg) = sqrt(0.08 + 0.08 cos 150) = 0.10353
+        assert!((lo - 0.103527).abs() < 1e-5, "{lo}");
+        assert!((hi - 0.4).abs() < 1e-12);
+    }
+}
