@@ -129,7 +129,24 @@ impl<'a> StanceSpace<'a> {
     /// The straight-line local path from `a` to `b` (compatible branches, see [`Self::segment_key`]), discretised so that every step meets
     /// the step bounds, every waypoint feasible. Returns the waypoints after `a`, ending with `b`'s
     /// configuration, or `None` if some waypoint is infeasible or the bounds cannot be met.
+    ///
+    /// The segment is always computed in one canonical direction (from the lexicographically smaller
+    /// endpoint) and reversed if needed, so `local_path(a, b)` and `local_path(b, a)` visit exactly the same
+    /// waypoints: an edge validated one way never fails when replayed the other way.
     pub fn local_path(&self, a: &Point, b: &Point, counts: &mut FailureCounts) -> Option<Vec<Config>> {
+        let ordered = a.coords.iter().zip(&b.coords).map(|(x, y)| x.total_cmp(y)).find(|o| o.is_ne());
+        if ordered != Some(std::cmp::Ordering::Greater) {
+            return self.directed_path(a, b, counts);
+        }
+        // Computed from b to a: [after b, ..., a]. Reverse to [after a, ..., b].
+        let mut path = self.directed_path(b, a, counts)?;
+        path.pop();
+        path.reverse();
+        path.push(b.config);
+        Some(path)
+    }
+
+    fn directed_path(&self, a: &Point, b: &Point, counts: &mut FailureCounts) -> Option<Vec<Config>> {
         let key = Self::segment_key(a, b)?;
         let d = &a.coords;
         let e = &b.coords;

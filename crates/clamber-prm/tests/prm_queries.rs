@@ -224,3 +224,29 @@ fn infeasible_endpoints_and_bad_settings_are_errors() {
     let s = PrmSettings { neighbours: 0, ..Default::default() };
     assert!(matches!(prm::plan(&statics, FOUR, &a, &a, &s, &mut rng, None), Err(PrmError::Settings(_))));
 }
+
+/// A local path and its reverse visit the same waypoints, so replaying a validated edge cannot fail.
+#[test]
+fn local_paths_are_symmetric() {
+    let statics = demo();
+    let stance = FOUR.release(1);
+    let space = clamber_prm::StanceSpace::new(statics.checker(stance, stance.limbs()).unwrap());
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let mut counts = clamber_statics::FailureCounts::default();
+    let mut compared = 0;
+    for _ in 0..200 {
+        let (a, b) =
+            (space.point(&sample(&statics, stance, &mut rng)), space.point(&sample(&statics, stance, &mut rng)));
+        let (fwd, back) = (space.local_path(&a, &b, &mut counts), space.local_path(&b, &a, &mut counts));
+        assert_eq!(fwd.is_some(), back.is_some());
+        if let (Some(f), Some(mut r)) = (fwd, back) {
+            // back = [after b, ..., a]; reversed and re-ended it must equal fwd = [after a, ..., b].
+            r.pop();
+            r.reverse();
+            r.push(b.config);
+            assert_eq!(f, r);
+            compared += 1;
+        }
+    }
+    assert!(compared > 0);
+}
