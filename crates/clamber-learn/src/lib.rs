@@ -1,6 +1,10 @@
 //! # clamber-learn
 //!
-//! Layer 4 of clamber: the canonical 9-D encoding of a transition, training-data generation, and the
-//! classifiers (SVM, neural network) that predict whether a transition is non-empty.
+//! Layer 4 of clamber: predicting, in microseconds, whether the transition between a 3-hold stance and an
+//! adjacent 4-hold stance is non-empty (the paper's classifier `Theta`).
 //!
-//! Not yet implemented: this crate exists so that the layering of the workspace is fixed. It has no API yet.
+//! - [`encoding`]: the canonical 9-D encoding with the cyclic and mirror symmetries folded in.
+
+pub mod encoding;
+
+pub use encoding::{Encoder, EncodingError, FEATURE_DIM, Features, Transition};
