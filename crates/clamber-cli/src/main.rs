@@ -4,6 +4,9 @@
 //! or usage.
 
 mod check;
+mod data;
+mod learn;
+mod progress;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -20,6 +23,12 @@ struct Cli {
 enum Command {
     /// Check a configuration's feasibility at a stance, test by test (default: the problem's start).
     Check(check::Args),
+    /// Generate labelled training transitions (JSON Lines), in parallel, deterministic for a seed.
+    Data(data::Args),
+    /// Train a transition classifier (MLP or SVM) on a labels file, with k-fold cross-validation.
+    Train(learn::TrainArgs),
+    /// Score a saved classifier on any labels file: eps+, eps-, accuracy, AUC, time per query.
+    Eval(learn::EvalArgs),
 }
 
 /// An error that ends the program with exit code 2 (bad input).
@@ -40,6 +49,9 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Check(args) => check::run(args),
+        Command::Data(args) => data::run(args),
+        Command::Train(args) => learn::train(args),
+        Command::Eval(args) => learn::eval(args),
     };
     match result {
         Ok(code) => code,

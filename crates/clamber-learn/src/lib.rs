@@ -4,7 +4,24 @@
 //! adjacent 4-hold stance is non-empty (the paper's classifier `Theta`).
 //!
 //! - [`encoding`]: the canonical 9-D encoding with the cyclic and mirror symmetries folded in.
+//! - [`dataset`]: labelled training data: uniform then boundary-densifying generation, labels files.
+//! - [`mlp`], [`svm`]: the classifiers, behind the [`Classifier`] trait ([`model`]), with checked
+//!   hyper-parameters, files, and cross-validation; [`metrics`]: `eps+`, `eps-`, ROC, AUC.
 
+// Numeric kernels index several parallel arrays at once; explicit indices read best there.
+#![allow(clippy::needless_range_loop)]
+
+pub mod dataset;
 pub mod encoding;
+pub mod features;
+pub mod metrics;
+pub mod mlp;
+pub mod model;
+pub mod svm;
 
 pub use encoding::{Encoder, EncodingError, FEATURE_DIM, Features, Transition};
+pub use features::FeatureMap;
+pub use metrics::Scores;
+pub use mlp::{Mlp, MlpParams, ParamError};
+pub use model::{Classifier, Evaluation, Model, ModelFile, ModelParams, cross_validate};
+pub use svm::{Svm, SvmParams, pattern_search};

@@ -8,8 +8,8 @@
 //! |---|---|---|
 //! | 1 | [`model`] | robot, terrain, holds, stances, configurations, kinematics, file loading |
 //! | 2 | [`statics`] | joint limits, collision, frictional equilibrium within torque limits |
-//! | 3 | `clamber-prm` | transition sampling and the one-step PRM planner |
-//! | 4 | `clamber-learn` | the transition encoding, training data, classifiers |
+//! | 3 | [`prm`] | transition sampling and the one-step PRM planner |
+//! | 4 | [`learn`] | the transition encoding, training data, classifiers |
 //! | 5 | `clamber-search` | the stance graph and the Basic, Pruned and Fuzzy multi-step planners |
 //!
 //! ```
@@ -26,7 +26,9 @@
 //! println!("3-hold support: {:?}", three.check(&q));
 //! ```
 
+pub use clamber_learn as learn;
 pub use clamber_model as model;
+pub use clamber_prm as prm;
 pub use clamber_statics as statics;
 
 use std::path::Path;

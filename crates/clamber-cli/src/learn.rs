@@ -1,0 +1,239 @@
+//! `clamber train` and `clamber eval`: classifiers of transition feasibility.
+
+use crate::CliError;
+use clamber::learn::dataset::{LabelRecord, LabelsHeader, read_labels};
+use clamber::learn::metrics::{Scores, roc};
+use clamber::learn::model::{MODEL_FORMAT, time_per_query};
+use clamber::learn::{
+    Classifier, Encoder, Evaluation, Features, MlpParams, ModelFile, ModelParams, SvmParams, cross_validate,
+    pattern_search,
+};
+use clamber::model::Robot;
+use rand::SeedableRng;
+use rand::seq::SliceRandom;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Which model `clamber train` fits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Kind {
+    /// clamber's network: 18 geometric inputs, two ReLU layers of 64.
+    Nn,
+    /// The paper's network: 9 raw inputs, 100 tanh units.
+    NnPaper,
+    /// RBF SVM (SMO), Platt-scaled.
+    Svm,
+}
+
+/// Arguments of `clamber train`.
+#[derive(clap::Args)]
+pub struct TrainArgs {
+    /// Labels file (JSON Lines, from `clamber data`).
+    #[arg(long)]
+    labels: PathBuf,
+    /// Model kind.
+    #[arg(long, value_enum, default_value_t = Kind::Nn)]
+    model: Kind,
+    /// Output model file (.json or .ron).
+    #[arg(long)]
+    out: PathBuf,
+    /// Cross-validation folds (0 to skip).
+    #[arg(long, default_value_t = 5)]
+    folds: usize,
+    /// Use at most this many examples (a seeded random subset).
+    #[arg(long)]
+    max_examples: Option<usize>,
+    /// Seed (subset, folds, initialisation).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// MLP: training epochs.
+    #[arg(long)]
+    epochs: Option<usize>,
+    /// SVM: penalty C.
+    #[arg(long)]
+    c: Option<f64>,
+    /// SVM: RBF width gamma.
+    #[arg(long)]
+    gamma: Option<f64>,
+    /// Weight of feasible examples relative to infeasible ones (trades eps+ against eps-).
+    #[arg(long, default_value_t = 1.0)]
+    positive_weight: f64,
+    /// SVM: pattern-search C and gamma first, on this many examples (3-fold), 0 to skip.
+    #[arg(long, default_value_t = 0)]
+    search: usize,
+    /// Write the cross-validation report here (JSON).
+    #[arg(long)]
+    report: Option<PathBuf>,
+}
+
+fn features_of(records: &[LabelRecord], robot: &Robot) -> Result<(Vec<Features>, Vec<bool>), CliError> {
+    let enc = Encoder::new(robot).map_err(|e| CliError::Usage(e.to_string()))?;
+    // Features are recomputed from the holds, so labels made elsewhere are scored on clamber's encoding.
+    Ok(records.iter().map(|r| (enc.encode(&r.transition()), r.label)).unzip())
+}
+
+fn load(path: &std::path::Path) -> Result<(LabelsHeader, Robot, Vec<LabelRecord>), CliError> {
+    let (h, r) = read_labels(path).map_err(|e| CliError::Usage(e.to_string()))?;
+    let robot = Robot::from_spec(h.robot.clone())?;
+    if r.is_empty() {
+        return Err(CliError::Usage(format!("{}: no labelled transitions", path.display())));
+    }
+    Ok((h, robot, r))
+}
+
+fn print_scores(label: &str, s: &Scores, ns: f64) {
+    println!(
+        "| {label} | {:.2}% | {:.2}% | {:.2}% | {:.4} | {:.3} us |",
+        100.0 * s.eps_plus,
+        100.0 * s.eps_minus,
+        100.0 * s.accuracy,
+        s.auc,
+        ns / 1000.0
+    );
+}
+
+/// Runs `clamber train`.
+pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
+    let (header, robot, mut records) = load(&a.labels)?;
+    if let Some(n) = a.max_examples {
+        records.shuffle(&mut rand_chacha::ChaCha8Rng::seed_from_u64(a.seed));
+        records.truncate(n);
+    }
+    let (x, y) = features_of(&records, &robot)?;
+    if !(a.positive_weight > 0.0) {
+        return Err(CliError::Usage("--positive-weight must be positive".into()));
+    }
+    let mut params = match a.model {
+        Kind::Nn | Kind::NnPaper => {
+            let mut p = if a.model == Kind::Nn { MlpParams::default() } else { MlpParams::paper() };
+            p.seed = a.seed;
+            p.positive_weight = a.positive_weight;
+            if let Some(e) = a.epochs {
+                p.epochs = e;
+            }
+            p.check().map_err(|e| CliError::Usage(e.to_string()))?;
+            ModelParams::Mlp(p)
+        }
+        Kind::Svm => {
+            let mut p = SvmParams { seed: a.seed, positive_weight: a.positive_weight, ..SvmParams::default() };
+            if let Some(c) = a.c {
+                p.c = c;
+            }
+            if let Some(g) = a.gamma {
+                p.gamma = g;
+            }
+            p.check().map_err(|e| CliError::Usage(e.to_string()))?;
+            if a.search > 0 {
+                let n = a.search.min(x.len());
+                let t0 = Instant::now();
+                let r = pattern_search(&p, &x[..n], &y[..n], 3, 30);
+                println!(
+                    "pattern search on {n} examples: C = {:.4}, gamma = {:.4}, balanced accuracy {:.2}% ({} evaluations, {:.1} s)",
+                    r.c,
+                    r.gamma,
+                    100.0 * r.score,
+                    r.trace.len(),
+                    t0.elapsed().as_secs_f64()
+                );
+                p.c = r.c;
+                p.gamma = r.gamma;
+            }
+            ModelParams::Svm(p)
+        }
+    };
+    println!(
+        "{} examples ({:.1}% feasible) from {}",
+        x.len(),
+        100.0 * y.iter().filter(|&&l| l).count() as f64 / y.len() as f64,
+        a.labels.display()
+    );
+    let evaluation: Option<Evaluation> = if a.folds > 0 {
+        let t0 = Instant::now();
+        let ev = cross_validate(&params, &x, &y, a.folds, a.seed).map_err(|e| CliError::Usage(e.to_string()))?;
+        println!("{}-fold cross-validation ({:.1} s):", a.folds, t0.elapsed().as_secs_f64());
+        println!("| fold | eps+ | eps- | accuracy | AUC | time per query |");
+        println!("|---|---|---|---|---|---|");
+        for (k, s) in ev.per_fold.iter().enumerate() {
+            print_scores(&k.to_string(), s, ev.eval_ns);
+        }
+        print_scores("pooled", &ev.pooled, ev.eval_ns);
+        if let Some(p) = &a.report {
+            std::fs::write(p, serde_json::to_string_pretty(&ev).expect("serialisable"))
+                .map_err(|e| CliError::Usage(format!("{}: {e}", p.display())))?;
+        }
+        Some(ev)
+    } else {
+        None
+    };
+    let t0 = Instant::now();
+    let model = params.fit(&x, &y).map_err(|e| CliError::Usage(e.to_string()))?;
+    let secs = t0.elapsed().as_secs_f64();
+    if let (ModelParams::Svm(_), clamber::learn::Model::Svm(s)) = (&mut params, &model) {
+        println!("final SVM: {} support vectors, {} SMO iterations", s.num_support(), s.iterations);
+    }
+    let name = match a.model {
+        Kind::Nn => "nn",
+        Kind::NnPaper => "nn-paper",
+        Kind::Svm => "svm",
+    };
+    let file = ModelFile {
+        format: MODEL_FORMAT.into(),
+        name: name.into(),
+        robot: header.robot.clone(),
+        incline_deg: header.incline_deg,
+        friction: header.friction,
+        evaluation,
+        provenance: std::env::args().collect::<Vec<_>>().join(" "),
+        model,
+    };
+    file.save(&a.out).map_err(|e| CliError::Usage(e.to_string()))?;
+    println!("trained on {} examples in {secs:.1} s -> {}", x.len(), a.out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Arguments of `clamber eval`.
+#[derive(clap::Args)]
+pub struct EvalArgs {
+    /// Model file (.json or .ron).
+    #[arg(long)]
+    model: PathBuf,
+    /// Labels file (JSON Lines); features are recomputed from the holds.
+    #[arg(long)]
+    labels: PathBuf,
+    /// Write the scores and ROC curve here (JSON).
+    #[arg(long)]
+    json: Option<PathBuf>,
+}
+
+/// Runs `clamber eval`.
+pub fn eval(a: EvalArgs) -> Result<ExitCode, CliError> {
+    let file = ModelFile::load(&a.model).map_err(|e| CliError::Usage(e.to_string()))?;
+    let (header, robot, records) = load(&a.labels)?;
+    if header.robot != file.robot || header.incline_deg != file.incline_deg || header.friction != file.friction {
+        eprintln!("warning: the labels were made for another robot, incline or friction than the model");
+    }
+    let (x, y) = features_of(&records, &robot)?;
+    let probs: Vec<f64> = x.iter().map(|f| file.model.probability(f)).collect();
+    let s = Scores::compute(&probs, &y, 0.5);
+    let sample: Vec<Features> = x.iter().take(5000).copied().collect();
+    let ns = time_per_query(&file.model, &sample);
+    println!(
+        "model {} ({}) on {} ({} examples, {:.1}% feasible)",
+        a.model.display(),
+        file.name,
+        a.labels.display(),
+        x.len(),
+        100.0 * (s.positives as f64) / x.len() as f64
+    );
+    println!("| model | eps+ | eps- | accuracy | AUC | time per query |");
+    println!("|---|---|---|---|---|---|");
+    print_scores(&file.name, &s, ns);
+    if let Some(p) = &a.json {
+        let out = serde_json::json!({ "model": file.name, "labels": a.labels, "scores": s, "eval_ns": ns,
+            "roc": roc(&probs, &y, 50) });
+        std::fs::write(p, serde_json::to_string_pretty(&out).expect("serialisable"))
+            .map_err(|e| CliError::Usage(format!("{}: {e}", p.display())))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}

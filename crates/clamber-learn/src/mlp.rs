@@ -1,0 +1,354 @@
+//! A multi-layer perceptron classifier trained by backpropagation (the paper's `Theta_NN`, and wider variants).
+//!
+//! Single-query inference runs plain loops over stack buffers (no allocation); training runs mini-batch
+//! Adam on the binary cross-entropy with a deterministic, seeded shuffle.
+
+use crate::encoding::Features;
+use crate::features::{FeatureMap, MAX_INPUTS, Preprocess};
+use rand::SeedableRng;
+use rand::seq::SliceRandom;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+/// Largest hidden layer width (stack buffers).
+pub const MAX_WIDTH: usize = 256;
+
+/// Hidden-layer nonlinearity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Activation {
+    /// `tanh` (the classic backpropagation network).
+    Tanh,
+    /// `max(0, x)`.
+    Relu,
+}
+
+/// Hyper-parameters of [`Mlp::fit`]. Check them with [`MlpParams::check`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MlpParams {
+    /// Input feature map.
+    pub feature_map: FeatureMap,
+    /// Hidden layer widths.
+    pub hidden: Vec<usize>,
+    /// Hidden nonlinearity.
+    pub activation: Activation,
+    /// Passes over the training data.
+    pub epochs: usize,
+    /// Examples per gradient step.
+    pub batch_size: usize,
+    /// Adam step size.
+    pub learning_rate: f64,
+    /// Step size multiplier applied after every epoch.
+    pub decay: f64,
+    /// L2 penalty on weights.
+    pub weight_decay: f64,
+    /// Loss weight of feasible examples relative to infeasible ones (trades eps+ against eps-).
+    pub positive_weight: f64,
+    /// Seed of initialisation and shuffling.
+    pub seed: u64,
+}
+
+impl MlpParams {
+    /// The paper's network: 9 inputs, 100 hidden tanh units, one output. A single tanh layer on raw inputs sits
+    /// on a plateau at the default step size (measured: majority-class accuracy after 200 epochs at 2e-3), so it
+    /// trains at 1e-2.
+    pub fn paper() -> MlpParams {
+        MlpParams {
+            feature_map: FeatureMap::Raw,
+            hidden: vec![100],
+            activation: Activation::Tanh,
+            learning_rate: 1e-2,
+            ..MlpParams::default()
+        }
+    }
+}
+
+impl Default for MlpParams {
+    /// clamber's default: geometric features (18 inputs), two ReLU layers of 64.
+    fn default() -> Self {
+        MlpParams {
+            feature_map: FeatureMap::Geometric,
+            hidden: vec![64, 64],
+            activation: Activation::Relu,
+            epochs: 60,
+            batch_size: 64,
+            learning_rate: 2e-3,
+            decay: 0.96,
+            weight_decay: 1e-5,
+            positive_weight: 1.0,
+            seed: 1,
+        }
+    }
+}
+
+/// An invalid hyper-parameter.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("invalid hyper-parameter `{name}`: {reason}")]
+pub struct ParamError {
+    /// Its name.
+    pub name: &'static str,
+    /// Why.
+    pub reason: String,
+}
+
+impl MlpParams {
+    /// Checks the hyper-parameters.
+    pub fn check(&self) -> Result<(), ParamError> {
+        let err = |name, reason: &str| Err(ParamError { name, reason: reason.into() });
+        if self.hidden.is_empty() || self.hidden.iter().any(|&w| w == 0 || w > MAX_WIDTH) {
+            return err("hidden", &format!("widths must be in 1..={MAX_WIDTH}, at least one layer"));
+        }
+        if self.epochs == 0 || self.batch_size == 0 {
+            return err("epochs/batch_size", "must be positive");
+        }
+        if !(self.learning_rate > 0.0 && self.learning_rate.is_finite()) {
+            return err("learning_rate", "must be positive");
+        }
+        if !(self.decay > 0.0 && self.decay <= 1.0) {
+            return err("decay", "must be in (0, 1]");
+        }
+        if !(self.weight_decay >= 0.0 && self.positive_weight > 0.0) {
+            return err("weight_decay/positive_weight", "must be >= 0 / > 0");
+        }
+        Ok(())
+    }
+}
+
+/// Dot product with four independent accumulators, so the compiler can vectorise it (a single accumulator
+/// forbids reassociation).
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; 4];
+    let chunks = n / 4;
+    for c in 0..chunks {
+        for k in 0..4 {
+            acc[k] += a[4 * c + k] * b[4 * c + k];
+        }
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for i in 4 * chunks..n {
+        s += a[i] * b[i];
+    }
+    s
+}
+
+/// One dense layer: `out = W in + b`, `W` row-major `n_out x n_in`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Layer {
+    /// Inputs.
+    pub n_in: usize,
+    /// Outputs.
+    pub n_out: usize,
+    /// Weights.
+    pub w: Vec<f64>,
+    /// Biases.
+    pub b: Vec<f64>,
+}
+
+impl Layer {
+    #[inline]
+    fn forward(&self, x: &[f64], out: &mut [f64]) {
+        for j in 0..self.n_out {
+            out[j] = self.b[j] + dot(&self.w[j * self.n_in..(j + 1) * self.n_in], x);
+        }
+    }
+}
+
+/// A trained network.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Mlp {
+    /// Input preprocessing.
+    pub pre: Preprocess,
+    /// Hidden layers then the output layer (one unit).
+    pub layers: Vec<Layer>,
+    /// Hidden nonlinearity.
+    pub activation: Activation,
+}
+
+#[inline]
+fn act(a: Activation, v: f64) -> f64 {
+    match a {
+        Activation::Tanh => v.tanh(),
+        Activation::Relu => v.max(0.0),
+    }
+}
+
+#[inline]
+fn sigmoid(v: f64) -> f64 {
+    1.0 / (1.0 + (-v).exp())
+}
+
+impl Mlp {
+    /// The network's output logit for `f`.
+    #[inline]
+    pub fn logit(&self, f: &Features) -> f64 {
+        let mut a = [0.0; MAX_WIDTH];
+        let mut b = [0.0; MAX_WIDTH];
+        let mut inp = [0.0; MAX_INPUTS];
+        self.pre.apply(f, &mut inp);
+        a[..self.pre.dim()].copy_from_slice(&inp[..self.pre.dim()]);
+        let last = self.layers.len() - 1;
+        for (k, l) in self.layers.iter().enumerate() {
+            l.forward(&a[..l.n_in], &mut b[..l.n_out]);
+            if k < last {
+                for v in &mut b[..l.n_out] {
+                    *v = act(self.activation, *v);
+                }
+            }
+            std::mem::swap(&mut a, &mut b);
+        }
+        a[0]
+    }
+
+    /// Probability of feasibility.
+    pub fn probability(&self, f: &Features) -> f64 {
+        sigmoid(self.logit(f))
+    }
+
+    /// Trains a network on `data` (features, labels).
+    pub fn fit(params: &MlpParams, data: &[Features], labels: &[bool]) -> Result<Mlp, ParamError> {
+        params.check()?;
+        if data.is_empty() || data.len() != labels.len() {
+            return Err(ParamError { name: "data", reason: "needs as many labels as examples, at least one".into() });
+        }
+        let pre = Preprocess::fit(params.feature_map, data);
+        let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+        let mut widths = vec![pre.dim()];
+        widths.extend(&params.hidden);
+        widths.push(1);
+        let mut layers: Vec<Layer> = widths
+            .windows(2)
+            .map(|w| {
+                // Glorot-uniform initialisation.
+                let limit = (6.0 / (w[0] + w[1]) as f64).sqrt();
+                let weights = (0..w[0] * w[1]).map(|_| rand::RngExt::random_range(&mut rng, -limit..limit)).collect();
+                Layer { n_in: w[0], n_out: w[1], w: weights, b: vec![0.0; w[1]] }
+            })
+            .collect();
+        let inputs: Vec<Vec<f64>> = data
+            .iter()
+            .map(|f| {
+                let mut v = vec![0.0; pre.dim()];
+                pre.apply(f, &mut v);
+                v
+            })
+            .collect();
+        let mut adam = Adam::new(&layers);
+        let mut order: Vec<usize> = (0..data.len()).collect();
+        let mut lr = params.learning_rate;
+        let mut grads: Vec<Layer> =
+            layers.iter().map(|l| Layer { w: vec![0.0; l.w.len()], b: vec![0.0; l.b.len()], ..*l }).collect();
+        let n_layers = layers.len();
+        let mut acts: Vec<Vec<f64>> = widths.iter().map(|&w| vec![0.0; w]).collect();
+        let mut pre_acts: Vec<Vec<f64>> = widths.iter().map(|&w| vec![0.0; w]).collect();
+        let mut deltas: Vec<Vec<f64>> = widths.iter().map(|&w| vec![0.0; w]).collect();
+        for _epoch in 0..params.epochs {
+            order.shuffle(&mut rng);
+            for batch in order.chunks(params.batch_size) {
+                for g in &mut grads {
+                    g.w.iter_mut().for_each(|v| *v = 0.0);
+                    g.b.iter_mut().for_each(|v| *v = 0.0);
+                }
+                for &i in batch {
+                    acts[0].copy_from_slice(&inputs[i]);
+                    for k in 0..n_layers {
+                        let (lo, hi) = acts.split_at_mut(k + 1);
+                        layers[k].forward(&lo[k], &mut pre_acts[k + 1]);
+                        for (o, &z) in hi[0].iter_mut().zip(&pre_acts[k + 1]) {
+                            *o = if k + 1 < n_layers { act(params.activation, z) } else { z };
+                        }
+                    }
+                    let z = acts[n_layers][0];
+                    let y = if labels[i] { 1.0 } else { 0.0 };
+                    let w = if labels[i] { params.positive_weight } else { 1.0 };
+                    // d(BCE with logits)/dz = sigmoid(z) - y.
+                    deltas[n_layers][0] = w * (sigmoid(z) - y);
+                    for k in (0..n_layers).rev() {
+                        let l = &layers[k];
+                        let (dlo, dhi) = deltas.split_at_mut(k + 1);
+                        let d_out = &dhi[0];
+                        let g = &mut grads[k];
+                        for j in 0..l.n_out {
+                            let dj = d_out[j];
+                            if dj == 0.0 {
+                                continue;
+                            }
+                            g.b[j] += dj;
+                            let row = &mut g.w[j * l.n_in..(j + 1) * l.n_in];
+                            for (gw, a) in row.iter_mut().zip(&acts[k]) {
+                                *gw += dj * a;
+                            }
+                        }
+                        if k > 0 {
+                            let d_in = &mut dlo[k];
+                            d_in.iter_mut().for_each(|v| *v = 0.0);
+                            for j in 0..l.n_out {
+                                let dj = d_out[j];
+                                if dj == 0.0 {
+                                    continue;
+                                }
+                                let row = &l.w[j * l.n_in..(j + 1) * l.n_in];
+                                for (d, w) in d_in.iter_mut().zip(row) {
+                                    *d += dj * w;
+                                }
+                            }
+                            for (d, (&z, &a)) in d_in.iter_mut().zip(pre_acts[k].iter().zip(&acts[k])) {
+                                *d *= match params.activation {
+                                    Activation::Tanh => 1.0 - a * a,
+                                    Activation::Relu => {
+                                        if z > 0.0 {
+                                            1.0
+                                        } else {
+                                            0.0
+                                        }
+                                    }
+                                };
+                            }
+                        }
+                    }
+                }
+                let scale = 1.0 / batch.len() as f64;
+                adam.step(&mut layers, &grads, scale, lr, params.weight_decay);
+            }
+            lr *= params.decay;
+        }
+        Ok(Mlp { pre, layers, activation: params.activation })
+    }
+}
+
+struct Adam {
+    m: Vec<(Vec<f64>, Vec<f64>)>,
+    v: Vec<(Vec<f64>, Vec<f64>)>,
+    t: i32,
+}
+
+impl Adam {
+    fn new(layers: &[Layer]) -> Adam {
+        let zeros = || layers.iter().map(|l| (vec![0.0; l.w.len()], vec![0.0; l.b.len()])).collect();
+        Adam { m: zeros(), v: zeros(), t: 0 }
+    }
+
+    fn step(&mut self, layers: &mut [Layer], grads: &[Layer], scale: f64, lr: f64, wd: f64) {
+        const B1: f64 = 0.9;
+        const B2: f64 = 0.999;
+        const EPS: f64 = 1e-8;
+        self.t += 1;
+        let c1 = 1.0 - B1.powi(self.t);
+        let c2 = 1.0 - B2.powi(self.t);
+        for (k, l) in layers.iter_mut().enumerate() {
+            let upd = |p: &mut [f64], g: &[f64], m: &mut [f64], v: &mut [f64], decay: f64| {
+                for i in 0..p.len() {
+                    let gi = g[i] * scale + decay * p[i];
+                    m[i] = B1 * m[i] + (1.0 - B1) * gi;
+                    v[i] = B2 * v[i] + (1.0 - B2) * gi * gi;
+                    p[i] -= lr * (m[i] / c1) / ((v[i] / c2).sqrt() + EPS);
+                }
+            };
+            let (mw, mb) = &mut self.m[k];
+            let (vw, vb) = &mut self.v[k];
+            upd(&mut l.w, &grads[k].w, mw, vw, wd);
+            upd(&mut l.b, &grads[k].b, mb, vb, 0.0);
+        }
+    }
+}

@@ -1,0 +1,158 @@
+//! Training data (determinism, shards, files) and classifiers (learning, files, cross-validation).
+
+use clamber_learn::dataset::{DataSettings, LABELS_FORMAT, LabelsHeader, Shard, generate, read_labels, write_labels};
+use clamber_learn::{
+    Classifier, Encoder, FeatureMap, Features, MlpParams, ModelFile, ModelParams, SvmParams, cross_validate,
+};
+use clamber_model::Robot;
+use rand::{RngExt, SeedableRng};
+
+fn small() -> DataSettings {
+    DataSettings {
+        label_budget: 3000,
+        block_size: 40,
+        uniform_positives: 3,
+        max_uniform: 3000,
+        ..DataSettings::default()
+    }
+}
+
+#[test]
+fn generation_is_deterministic_for_any_thread_count_and_shards_concatenate_to_one_run() {
+    let robot = Robot::lemur2b();
+    let s = small();
+    let one = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| generate(&robot, &s, 7, 150, None, &|_| {}).unwrap().0)
+    };
+    let (a, b) = (one(1), one(2));
+    assert_eq!(a.len(), 150);
+    assert_eq!(a, b, "same seed, different thread counts");
+    let mut joined = Vec::new();
+    for k in 0..3 {
+        joined.extend(generate(&robot, &s, 7, 150, Some(Shard { index: k, count: 3 }), &|_| {}).unwrap().0);
+    }
+    assert_eq!(joined, a, "shards concatenate to the single run");
+    assert!(a.iter().any(|r| r.label) && a.iter().any(|r| !r.label));
+    // Every positive carries its witness; features are the canonical encoding of the holds.
+    let enc = Encoder::new(&robot).unwrap();
+    for r in &a {
+        assert_eq!(r.label, r.witness.is_some());
+        let f = enc.encode(&r.transition());
+        assert!(f.iter().zip(&r.features).all(|(x, y)| (x - y).abs() < 1e-9));
+    }
+    let other = generate(&robot, &s, 8, 150, None, &|_| {}).unwrap().0;
+    assert_ne!(other, a, "another seed gives other data");
+}
+
+#[test]
+fn labels_files_round_trip_and_reject_bad_lines() {
+    let robot = Robot::lemur2b();
+    let (records, _) = generate(&robot, &small(), 3, 40, None, &|_| {}).unwrap();
+    let header = LabelsHeader {
+        format: LABELS_FORMAT.into(),
+        robot: robot.spec().clone(),
+        incline_deg: 60.0,
+        friction: 0.5,
+        seed: 3,
+        budget: 3000,
+        settings: None,
+    };
+    let dir = std::env::temp_dir().join(format!("clamber-learn-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("l.jsonl");
+    write_labels(&p, &header, &records).unwrap();
+    let (h, r) = read_labels(&p).unwrap();
+    assert_eq!((h, r), (header.clone(), records.clone()));
+    // Concatenated shards repeat the header: accepted.
+    let text = std::fs::read_to_string(&p).unwrap();
+    std::fs::write(&p, format!("{text}{text}")).unwrap();
+    assert_eq!(read_labels(&p).unwrap().1.len(), 2 * records.len());
+    for (bad, msg) in [
+        ("{\"holds\": 1}\n".to_string(), "first line must be the header"),
+        (format!("{}{{\"holds\": [[0,0,0]]}}\n", text.lines().next().unwrap().to_owned() + "\n"), ":2:"),
+        (text.replace(LABELS_FORMAT, "other/9"), "format"),
+    ] {
+        std::fs::write(&p, bad).unwrap();
+        let e = read_labels(&p).unwrap_err().to_string();
+        assert!(e.contains(msg), "`{e}` lacks `{msg}`");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A synthetic problem with a curved boundary: feasible when the first shared hold is within 0.6 m of the free
+/// hold (about 28% of examples).
+fn synthetic(n: usize, seed: u64) -> (Vec<Features>, Vec<bool>) {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    (0..n)
+        .map(|_| {
+            let f: Features =
+                std::array::from_fn(
+                    |i| if i % 3 == 2 { rng.random_range(-3.0..3.0) } else { rng.random_range(-1.0..1.0) },
+                );
+            let label = f[0] * f[0] + f[1] * f[1] < 0.36;
+            (f, label)
+        })
+        .unzip()
+}
+
+fn accuracy(m: &impl Classifier, x: &[Features], y: &[bool]) -> f64 {
+    x.iter().zip(y).filter(|(f, l)| m.predict(f) == **l).count() as f64 / x.len() as f64
+}
+
+#[test]
+fn both_classifiers_learn_a_curved_boundary_and_survive_a_file_round_trip() {
+    let (x, y) = synthetic(3000, 1);
+    let (tx, ty) = synthetic(2000, 2);
+    let mlp = ModelParams::Mlp(MlpParams { epochs: 40, ..MlpParams::default() }).fit(&x, &y).unwrap();
+    let svm = ModelParams::Svm(SvmParams::default()).fit(&x, &y).unwrap();
+    let paper = ModelParams::Mlp(MlpParams { epochs: 40, ..MlpParams::paper() }).fit(&x, &y).unwrap();
+    for (name, m) in [("mlp", &mlp), ("svm", &svm), ("paper", &paper)] {
+        let acc = accuracy(m, &tx, &ty);
+        assert!(acc > 0.94, "{name}: held-out accuracy {acc}");
+        let file = ModelFile {
+            format: clamber_learn::model::MODEL_FORMAT.into(),
+            name: name.into(),
+            robot: Robot::lemur2b().spec().clone(),
+            incline_deg: 60.0,
+            friction: 0.5,
+            evaluation: None,
+            provenance: "test".into(),
+            model: m.clone(),
+        };
+        for ext in ["json", "ron"] {
+            let p = std::env::temp_dir().join(format!("clamber-model-{}-{name}.{ext}", std::process::id()));
+            file.save(&p).unwrap();
+            let back = ModelFile::load(&p).unwrap();
+            std::fs::remove_file(&p).ok();
+            for f in tx.iter().take(50) {
+                assert!((back.model.probability(f) - m.probability(f)).abs() < 1e-12, "{name}.{ext}");
+            }
+        }
+    }
+    // Probabilities are calibrated-ish: confident far from the boundary.
+    let inside: Features = [0.05, 0.0, 0.0, 0.5, 0.5, 0.0, -0.5, 0.5, 0.0];
+    let outside: Features = [0.9, 0.9, 0.0, 0.5, 0.5, 0.0, -0.5, 0.5, 0.0];
+    for m in [&mlp, &svm] {
+        assert!(m.probability(&inside) > 0.8 && m.probability(&outside) < 0.2);
+    }
+}
+
+#[test]
+fn cross_validation_reports_sane_figures_and_bad_parameters_are_errors() {
+    let (x, y) = synthetic(1500, 3);
+    let ev = cross_validate(&ModelParams::Mlp(MlpParams { epochs: 30, ..MlpParams::default() }), &x, &y, 3, 1).unwrap();
+    assert_eq!(ev.per_fold.len(), 3);
+    assert_eq!(ev.pooled.positives + ev.pooled.negatives, 1500);
+    assert!(ev.pooled.auc > 0.97 && ev.pooled.eps_plus > 0.85 && ev.pooled.eps_minus > 0.85, "{:?}", ev.pooled);
+    assert!(ev.eval_ns > 0.0);
+    assert!(cross_validate(&ModelParams::Mlp(MlpParams::default()), &x, &y, 1, 1).is_err());
+    assert!(MlpParams { hidden: vec![], ..MlpParams::default() }.check().is_err());
+    assert!(MlpParams { learning_rate: -1.0, ..MlpParams::default() }.check().is_err());
+    assert!(SvmParams { gamma: 0.0, ..SvmParams::default() }.check().is_err());
+    assert!(SvmParams { c: f64::NAN, ..SvmParams::default() }.check().is_err());
+    let _ = FeatureMap::Raw;
+}
