@@ -50,6 +50,12 @@ pub struct TrainArgs {
     /// MLP: training epochs.
     #[arg(long)]
     epochs: Option<usize>,
+    /// MLP: hidden layer widths, comma-separated (e.g. `64,64`).
+    #[arg(long, value_delimiter = ',')]
+    hidden: Option<Vec<usize>>,
+    /// MLP: Adam step size.
+    #[arg(long)]
+    learning_rate: Option<f64>,
     /// SVM: penalty C.
     #[arg(long)]
     c: Option<f64>,
@@ -111,6 +117,12 @@ pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
             p.positive_weight = a.positive_weight;
             if let Some(e) = a.epochs {
                 p.epochs = e;
+            }
+            if let Some(h) = &a.hidden {
+                p.hidden = h.clone();
+            }
+            if let Some(lr) = a.learning_rate {
+                p.learning_rate = lr;
             }
             p.check().map_err(|e| CliError::Usage(e.to_string()))?;
             ModelParams::Mlp(p)

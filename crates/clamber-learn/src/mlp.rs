@@ -13,6 +13,8 @@ use serde::{Deserialize, Serialize};
 /// Largest hidden layer width (stack buffers).
 pub const MAX_WIDTH: usize = 256;
 
+const _: () = assert!(MAX_WIDTH % 8 == 0 && crate::features::MAX_INPUTS <= MAX_WIDTH);
+
 /// Hidden-layer nonlinearity.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Activation {
@@ -117,18 +119,18 @@ impl MlpParams {
 /// forbids reassociation).
 #[inline]
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
     let mut acc = [0.0f64; 4];
-    let chunks = n / 4;
-    for c in 0..chunks {
-        for k in 0..4 {
-            acc[k] += a[4 * c + k] * b[4 * c + k];
-        }
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        acc[0] += x[0] * y[0];
+        acc[1] += x[1] * y[1];
+        acc[2] += x[2] * y[2];
+        acc[3] += x[3] * y[3];
     }
     let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-    for i in 4 * chunks..n {
-        s += a[i] * b[i];
+    for (x, y) in ra.iter().zip(rb) {
+        s += x * y;
     }
     s
 }
@@ -156,7 +158,7 @@ impl Layer {
 }
 
 /// A trained network.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Mlp {
     /// Input preprocessing.
     pub pre: Preprocess,
@@ -164,6 +166,56 @@ pub struct Mlp {
     pub layers: Vec<Layer>,
     /// Hidden nonlinearity.
     pub activation: Activation,
+    /// Single-precision copy of the layers for inference, built on first use: the baseline x86-64 target has
+    /// two f64 lanes but four f32 lanes, and classification does not need double precision.
+    #[serde(skip)]
+    fast: std::sync::OnceLock<Vec<LayerF32>>,
+}
+
+impl PartialEq for Mlp {
+    fn eq(&self, o: &Mlp) -> bool {
+        self.pre == o.pre && self.layers == o.layers && self.activation == o.activation
+    }
+}
+
+#[derive(Debug, Clone)]
+struct LayerF32 {
+    n_out: usize,
+    /// Row length in 8-lane vectors (inputs padded with zeros).
+    lanes: usize,
+    w: Vec<wide::f32x8>,
+    b: Vec<f32>,
+}
+
+impl LayerF32 {
+    fn from(l: &Layer) -> LayerF32 {
+        let lanes = l.n_in.div_ceil(8);
+        let mut w = Vec::with_capacity(lanes * l.n_out);
+        for j in 0..l.n_out {
+            for c in 0..lanes {
+                let v: [f32; 8] = std::array::from_fn(|k| {
+                    let i = 8 * c + k;
+                    if i < l.n_in { l.w[j * l.n_in + i] as f32 } else { 0.0 }
+                });
+                w.push(wide::f32x8::from(v));
+            }
+        }
+        LayerF32 { n_out: l.n_out, lanes, w, b: l.b.iter().map(|&v| v as f32).collect() }
+    }
+
+    /// `x` holds the (zero-padded) input in 8-lane vectors; writes `n_out` outputs.
+    #[inline]
+    fn forward(&self, x: &[wide::f32x8], out: &mut [f32]) {
+        let x = &x[..self.lanes];
+        for (j, o) in out[..self.n_out].iter_mut().enumerate() {
+            let row = &self.w[j * self.lanes..(j + 1) * self.lanes];
+            let mut acc = wide::f32x8::ZERO;
+            for (r, v) in row.iter().zip(x) {
+                acc = r.mul_add(*v, acc);
+            }
+            *o = self.b[j] + acc.reduce_add();
+        }
+    }
 }
 
 #[inline]
@@ -180,9 +232,41 @@ fn sigmoid(v: f64) -> f64 {
 }
 
 impl Mlp {
-    /// The network's output logit for `f`.
+    /// The network's output logit for `f` (single-precision inference, 8-lane SIMD).
     #[inline]
     pub fn logit(&self, f: &Features) -> f64 {
+        const LANES: usize = MAX_WIDTH / 8;
+        let fast = self.fast.get_or_init(|| self.layers.iter().map(LayerF32::from).collect());
+        let mut inp = [0.0; MAX_INPUTS];
+        self.pre.apply(f, &mut inp);
+        let mut buf = [0.0f32; MAX_WIDTH];
+        for (d, s) in buf.iter_mut().zip(&inp[..self.pre.dim()]) {
+            *d = *s as f32;
+        }
+        let mut x = [wide::f32x8::ZERO; LANES];
+        let last = fast.len() - 1;
+        for (k, l) in fast.iter().enumerate() {
+            // Pack the current activations (zero beyond their width) into vectors.
+            for (c, v) in x.iter_mut().enumerate().take(l.lanes) {
+                let mut a = [0.0f32; 8];
+                a.copy_from_slice(&buf[8 * c..8 * c + 8]);
+                *v = wide::f32x8::from(a);
+            }
+            let mut out = [0.0f32; MAX_WIDTH];
+            l.forward(&x, &mut out);
+            if k < last {
+                match self.activation {
+                    Activation::Relu => out[..l.n_out].iter_mut().for_each(|v| *v = v.max(0.0)),
+                    Activation::Tanh => out[..l.n_out].iter_mut().for_each(|v| *v = v.tanh()),
+                }
+            }
+            buf = out;
+        }
+        buf[0] as f64
+    }
+
+    /// The logit in double precision (the reference for the single-precision path).
+    pub fn logit_f64(&self, f: &Features) -> f64 {
         let mut a = [0.0; MAX_WIDTH];
         let mut b = [0.0; MAX_WIDTH];
         let mut inp = [0.0; MAX_INPUTS];
@@ -313,7 +397,7 @@ impl Mlp {
             }
             lr *= params.decay;
         }
-        Ok(Mlp { pre, layers, activation: params.activation })
+        Ok(Mlp { pre, layers, activation: params.activation, fast: std::sync::OnceLock::new() })
     }
 }
 

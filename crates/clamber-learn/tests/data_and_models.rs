@@ -156,3 +156,20 @@ fn cross_validation_reports_sane_figures_and_bad_parameters_are_errors() {
     assert!(SvmParams { c: f64::NAN, ..SvmParams::default() }.check().is_err());
     let _ = FeatureMap::Raw;
 }
+
+/// The single-precision SIMD inference agrees with the double-precision reference.
+#[test]
+fn single_precision_inference_matches_double_precision() {
+    let (x, y) = synthetic(1000, 5);
+    for params in [
+        MlpParams { epochs: 10, ..MlpParams::default() },
+        MlpParams { epochs: 10, ..MlpParams::paper() },
+        MlpParams { epochs: 5, hidden: vec![13, 7, 5], ..MlpParams::default() },
+    ] {
+        let m = clamber_learn::Mlp::fit(&params, &x, &y).unwrap();
+        for f in &x[..200] {
+            let (a, b) = (m.logit(f), m.logit_f64(f));
+            assert!((a - b).abs() < 1e-4 * (1.0 + b.abs()), "{a} vs {b} for {:?}", params.hidden);
+        }
+    }
+}
