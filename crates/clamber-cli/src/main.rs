@@ -6,7 +6,11 @@
 mod check;
 mod data;
 mod learn;
+mod plan;
+mod problems;
 mod progress;
+mod render;
+mod verify;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -21,6 +25,16 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Plan a problem: a multi-step motion from the start stance until a hand grasps the goal hold.
+    Plan(plan::Args),
+    /// Re-check a plan file against every rule of MODEL.md sections 5-6 (exit 0 valid, 1 invalid).
+    Verify(verify::Args),
+    /// Draw a plan (or a problem) as SVG, optionally animated.
+    Render(render::Args),
+    /// Generate a random terrain and problem with a given step count (verified by exhaustive search).
+    Terrain(problems::TerrainArgs),
+    /// A problem's step count m: the fewest one-step motions after which a hand grasps the goal hold.
+    Steps(problems::StepsArgs),
     /// Check a configuration's feasibility at a stance, test by test (default: the problem's start).
     Check(check::Args),
     /// Generate labelled training transitions (JSON Lines), in parallel, deterministic for a seed.
@@ -48,7 +62,12 @@ pub enum CliError {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Plan(args) => plan::run(args),
         Command::Check(args) => check::run(args),
+        Command::Verify(args) => verify::run(args),
+        Command::Render(args) => render::run(args),
+        Command::Terrain(args) => problems::terrain(args),
+        Command::Steps(args) => problems::steps(args),
         Command::Data(args) => data::run(args),
         Command::Train(args) => learn::train(args),
         Command::Eval(args) => learn::eval(args),

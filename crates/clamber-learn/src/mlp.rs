@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 /// Largest hidden layer width (stack buffers).
 pub const MAX_WIDTH: usize = 256;
 
-const _: () = assert!(MAX_WIDTH % 8 == 0 && crate::features::MAX_INPUTS <= MAX_WIDTH);
+const _: () = assert!(MAX_WIDTH.is_multiple_of(8) && crate::features::MAX_INPUTS <= MAX_WIDTH);
 
 /// Hidden-layer nonlinearity.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

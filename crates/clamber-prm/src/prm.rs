@@ -123,11 +123,47 @@ pub struct PrmResult {
     pub stats: PrmStats,
 }
 
+/// Nearest-neighbour index over the stance's coordinates: 3-D at a 4-hold stance (the free-limb coordinates
+/// are all zero there, and k-d trees cannot split buckets of equal values), 5-D at a 3-hold stance. Points kiddo
+/// refuses (more than a bucket of identical coordinates) fall back to a linear scan.
+enum Index {
+    Three(MutableKdTree<f64, 3>),
+    Five(MutableKdTree<f64, 5>),
+}
+
+impl Index {
+    fn add(&mut self, e: &[f64; 5], item: u32, overflow: &mut Vec<u32>) {
+        let ok = match self {
+            Index::Three(t) => t.add(&[e[0], e[1], e[2]], item).is_ok(),
+            Index::Five(t) => t.add(e, item).is_ok(),
+        };
+        if !ok {
+            overflow.push(item);
+        }
+    }
+
+    fn nearest(&self, e: &[f64; 5], k: NonZeroUsize) -> Vec<u32> {
+        match self {
+            Index::Three(t) => t
+                .query(&[e[0], e[1], e[2]])
+                .nearest_n::<SquaredEuclidean<f64>>(k)
+                .execute()
+                .into_iter()
+                .map(|n| n.item)
+                .collect(),
+            Index::Five(t) => {
+                t.query(e).nearest_n::<SquaredEuclidean<f64>>(k).execute().into_iter().map(|n| n.item).collect()
+            }
+        }
+    }
+}
+
 struct Roadmap {
     points: Vec<Point>,
     adj: Vec<Vec<(usize, f64)>>,
     parent: Vec<usize>,
-    tree: MutableKdTree<f64, 5>,
+    tree: Index,
+    overflow: Vec<u32>,
 }
 
 impl Roadmap {
@@ -175,7 +211,12 @@ pub fn plan<R: Rng + ?Sized>(
     let mut sampler = StanceSampler::new(checker);
     let mut stats = PrmStats::default();
     let deadline = settings.budget.deadline();
-    let mut rm = Roadmap { points: Vec::new(), adj: Vec::new(), parent: Vec::new(), tree: MutableKdTree::default() };
+    let tree = if stance.num_holds() == clamber_model::NUM_LIMBS {
+        Index::Three(MutableKdTree::default())
+    } else {
+        Index::Five(MutableKdTree::default())
+    };
+    let mut rm = Roadmap { points: Vec::new(), adj: Vec::new(), parent: Vec::new(), tree, overflow: Vec::new() };
     // Neighbours on incompatible branches are skipped, so ask for more than needed.
     let k = NonZeroUsize::new(3 * settings.neighbours + 1).expect("validated");
 
@@ -185,12 +226,20 @@ pub fn plan<R: Rng + ?Sized>(
         rm.points.push(p);
         rm.adj.push(Vec::new());
         rm.parent.push(i);
-        rm.tree.add(&e, i as u32).expect("k-d tree accepts finite points");
+        rm.tree.add(&e, i as u32, &mut rm.overflow);
         // Connect to the nearest compatible neighbours in other components.
-        let near = rm.tree.query(&e).nearest_n::<SquaredEuclidean<f64>>(k).execute();
+        let mut near = rm.tree.nearest(&e, k);
+        if !rm.overflow.is_empty() {
+            near.extend(rm.overflow.iter().copied());
+            near.sort_by(|&a, &b| {
+                dist(&e, &space.embed(&rm.points[a as usize]))
+                    .total_cmp(&dist(&e, &space.embed(&rm.points[b as usize])))
+            });
+            near.dedup();
+        }
         let mut tried = 0;
         for n in near {
-            let j = n.item as usize;
+            let j = n as usize;
             if j == i || StanceSpace::segment_key(&rm.points[j], &p).is_none() {
                 continue;
             }

@@ -10,7 +10,7 @@
 //! | 2 | [`statics`] | joint limits, collision, frictional equilibrium within torque limits |
 //! | 3 | [`prm`] | transition sampling and the one-step PRM planner |
 //! | 4 | [`learn`] | the transition encoding, training data, classifiers |
-//! | 5 | `clamber-search` | the stance graph and the Basic, Pruned and Fuzzy multi-step planners |
+//! | 5 | [`search`] | the stance graph and the Basic, Pruned and Fuzzy multi-step planners |
 //!
 //! ```
 //! use clamber::prelude::*;
@@ -29,7 +29,10 @@
 pub use clamber_learn as learn;
 pub use clamber_model as model;
 pub use clamber_prm as prm;
+pub use clamber_search as search;
 pub use clamber_statics as statics;
+
+pub mod verify;
 
 use std::path::Path;
 

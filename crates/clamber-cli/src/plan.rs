@@ -1,0 +1,155 @@
+//! `clamber plan`: multi-step planning of a problem file.
+
+use crate::CliError;
+use clamber::learn::ModelFile;
+use clamber::model::Problem;
+use clamber::search::planfile::PlanSettingsRecord;
+use clamber::search::{MspSettings, PlanFile, PlanStatus, Planner, PlannerInfo, Posterior, TransitionClassifier, plan};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// The classifiers shipped with clamber (rebuilt by the commands in `docs/learning.md`).
+pub const SHIPPED: &[(&str, &str)] = &[("nn", include_str!("../../../fixtures/models/nn.json"))];
+
+/// Which planner.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+// The variants spell the command-line values FORMATS.md fixes: basic-msp, pruned-msp, fuzzy-msp.
+#[allow(clippy::enum_variant_names)]
+pub enum Which {
+    /// Basic-MSP (no classifier).
+    BasicMsp,
+    /// Pruned-MSP.
+    PrunedMsp,
+    /// Fuzzy-MSP.
+    FuzzyMsp,
+}
+
+/// Fuzzy-MSP's posterior.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum PosteriorArg {
+    /// The paper's equations (1)-(2).
+    Binary,
+    /// The calibrated probability, corrected to the planner's prior.
+    Calibrated,
+}
+
+/// Arguments of `clamber plan`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Problem file (.ron or .json).
+    problem: PathBuf,
+    /// Planner.
+    #[arg(long, value_enum, default_value_t = Which::FuzzyMsp)]
+    planner: Which,
+    /// Classifier: a shipped one (`nn`) or a model file path.
+    #[arg(long, default_value = "nn")]
+    classifier: String,
+    /// Fuzzy-MSP's posterior.
+    #[arg(long, value_enum, default_value_t = PosteriorArg::Binary)]
+    posterior: PosteriorArg,
+    /// Seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Write the plan here (JSON, FORMATS.md `clamber-plan/1`).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Basic-MSP's sampler budget per transition.
+    #[arg(long, default_value_t = MspSettings::default().explore_budget)]
+    explore_budget: u64,
+    /// Pruned/Fuzzy-MSP's sampler budget per transition on a candidate path.
+    #[arg(long, default_value_t = MspSettings::default().path_budget)]
+    path_budget: u64,
+    /// Node expansions before giving up.
+    #[arg(long, default_value_t = MspSettings::default().max_expansions)]
+    max_expansions: u64,
+    /// Fuzzy-MSP's prior P+ of a feasible transition.
+    #[arg(long, default_value_t = MspSettings::default().prior)]
+    prior: f64,
+    /// Wall-clock cap in seconds (makes the run depend on machine speed).
+    #[arg(long)]
+    time_limit: Option<f64>,
+}
+
+/// Loads a shipped classifier by name, or a model file.
+pub fn load_classifier(name: &str) -> Result<ModelFile, CliError> {
+    if let Some((_, text)) = SHIPPED.iter().find(|(n, _)| *n == name) {
+        return serde_json::from_str(text).map_err(|e| CliError::Usage(format!("shipped classifier `{name}`: {e}")));
+    }
+    let p = Path::new(name);
+    if !p.exists() {
+        let names: Vec<&str> = SHIPPED.iter().map(|(n, _)| *n).collect();
+        return Err(CliError::Usage(format!(
+            "--classifier `{name}`: neither a shipped classifier ({}) nor a file",
+            names.join(", ")
+        )));
+    }
+    ModelFile::load(p).map_err(|e| CliError::Usage(e.to_string()))
+}
+
+/// Runs `clamber plan`.
+pub fn run(a: Args) -> Result<ExitCode, CliError> {
+    let problem: Problem = clamber::load_problem(&a.problem)?;
+    let settings = MspSettings {
+        explore_budget: a.explore_budget,
+        path_budget: a.path_budget,
+        max_expansions: a.max_expansions,
+        prior: a.prior,
+        wall_clock_s: a.time_limit,
+        ..MspSettings::default()
+    };
+    settings.validate().map_err(|e| CliError::Usage(e.to_string()))?;
+    let classifier = match a.planner {
+        Which::BasicMsp => None,
+        _ => Some(
+            TransitionClassifier::from_file(&load_classifier(&a.classifier)?, &problem.robot)
+                .map_err(|e| CliError::Usage(e.to_string()))?,
+        ),
+    };
+    let posterior = match a.posterior {
+        PosteriorArg::Binary => Posterior::Binary,
+        PosteriorArg::Calibrated => Posterior::Calibrated,
+    };
+    let planner = match (a.planner, &classifier) {
+        (Which::BasicMsp, _) => Planner::Basic,
+        (Which::PrunedMsp, Some(c)) => Planner::Pruned(c),
+        (Which::FuzzyMsp, Some(c)) => Planner::Fuzzy(c, posterior),
+        _ => unreachable!("classifier loaded for classifier planners"),
+    };
+    let result = plan(&problem, planner, &settings, a.seed).map_err(|e| CliError::Usage(e.to_string()))?;
+    let s = &result.stats;
+    let status = match result.status {
+        PlanStatus::Found => "found".to_string(),
+        PlanStatus::NotFound(r) => format!("not found within budget ({r:?})"),
+    };
+    println!("{} on {}: {status}", planner.name(), problem.name);
+    println!(
+        "  path length {} motions; time {:.3} s (sampling {:.3}, classifier {:.3}, planning {:.3}, other {:.3})",
+        s.path_length, s.time_s.total, s.time_s.sampling, s.time_s.classifier, s.time_s.planning, s.time_s.other
+    );
+    println!(
+        "  transitions sampled {} ({} feasible), classified {} ({} predicted feasible); PRM queries {} ({} failed); {} expansions",
+        s.transitions_sampled,
+        s.transitions_sampled_feasible,
+        s.transitions_classified,
+        s.transitions_predicted_feasible,
+        s.prm_queries,
+        s.prm_failures,
+        s.expansions
+    );
+    if let Some(out) = &a.out {
+        let info = PlannerInfo {
+            name: planner.name().into(),
+            classifier: planner.classifier().map(str::to_owned),
+            seed: a.seed,
+            settings: PlanSettingsRecord {
+                msp: settings,
+                posterior: matches!(planner, Planner::Fuzzy(..)).then(|| format!("{:?}", a.posterior).to_lowercase()),
+            },
+        };
+        let file = PlanFile::new(problem.spec(), info, &result);
+        std::fs::write(out, serde_json::to_string(&file).expect("serialisable"))
+            .map_err(|e| CliError::Usage(format!("{}: {e}", out.display())))?;
+        println!("  plan written to {}", out.display());
+    }
+    Ok(if result.status == PlanStatus::Found { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}

@@ -1,0 +1,161 @@
+//! Random terrains and problems, and exhaustive step counts.
+
+use crate::graph::grasp_candidates;
+use clamber_model::{
+    Branch, Config, HoldId, HoldSpec, NUM_LIMBS, Problem, Robot, Stance, Terrain, TerrainSpec, Vector2,
+};
+use clamber_prm::{Budget, StanceSampler};
+use clamber_statics::Statics;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use std::collections::{HashMap, HashSet, VecDeque};
+
+/// Parameters of [`random_problem`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TerrainParams {
+    /// Total number of holds (including the four of the start stance).
+    pub holds: usize,
+    /// Width of the region of extra holds (m), centred on the start.
+    pub width: f64,
+    /// Height of the region of extra holds above the start's lower holds (m).
+    pub height: f64,
+    /// Smallest distance between two holds (m).
+    pub min_spacing: f64,
+    /// Normals are `90 +- normal_spread_deg` (uniform).
+    pub normal_spread_deg: f64,
+    /// Wall incline (degrees).
+    pub incline_deg: f64,
+    /// Friction.
+    pub friction: f64,
+}
+
+impl Default for TerrainParams {
+    fn default() -> Self {
+        TerrainParams {
+            holds: 20,
+            width: 1.2,
+            height: 1.2,
+            min_spacing: 0.15,
+            normal_spread_deg: 45.0,
+            incline_deg: 60.0,
+            friction: 0.5,
+        }
+    }
+}
+
+/// The compact start pose clamber's generated problems use: hands at `(+-0.3, +-0.3)` from the chassis
+/// centre, elbows bent outwards.
+pub fn start_pose(robot: &Robot) -> Option<Config> {
+    let mut q = Config::new(0.0, 0.0, 0.0, [[0.0; 2]; NUM_LIMBS]);
+    for i in 0..NUM_LIMBS {
+        let psi = robot.hip_angles()[i];
+        let target = Vector2::new(0.3 * psi.cos().signum(), 0.3 * psi.sin().signum());
+        let branch = if i % 2 == 0 { Branch::Negative } else { Branch::Positive };
+        let (a, b) = robot.limb_ik(0.0, 0.0, 0.0, i, target, branch).ok()?;
+        q.set_limb(i, a, b);
+    }
+    Some(q)
+}
+
+/// A random terrain with the start stance on holds 0..3 under the start pose's hands (ledges facing up), extra
+/// holds uniform in the region above it with a minimum spacing, and goal hold `holds - 1` (to be replaced
+/// by [`choose_goal`]).
+pub fn random_problem(robot: &Robot, p: &TerrainParams, seed: u64, name: &str) -> Option<Problem> {
+    let q = start_pose(robot)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut holds: Vec<HoldSpec> = (0..NUM_LIMBS)
+        .map(|i| {
+            let h = robot.hand_position(&q, i);
+            HoldSpec { id: HoldId(i as u32), x: h.x, y: h.y, normal_deg: 90.0 }
+        })
+        .collect();
+    let mut tries = 0;
+    while holds.len() < p.holds && tries < 100_000 {
+        tries += 1;
+        let (x, y) = (rng.random_range(-p.width / 2.0..p.width / 2.0), rng.random_range(-0.3..p.height));
+        if holds.iter().all(|h| (h.x - x).hypot(h.y - y) >= p.min_spacing) {
+            let n = 90.0 + rng.random_range(-p.normal_spread_deg..=p.normal_spread_deg);
+            holds.push(HoldSpec { id: HoldId(holds.len() as u32), x, y, normal_deg: n });
+        }
+    }
+    if holds.len() < p.holds {
+        return None;
+    }
+    let terrain = Terrain::from_spec(&TerrainSpec { incline_deg: p.incline_deg, friction: p.friction, holds }).ok()?;
+    let start = Stance::new([Some(0), Some(1), Some(2), Some(3)]);
+    Statics::new(robot.clone(), terrain.clone()).check(&q, start).ok()?.ok()?;
+    Some(Problem {
+        name: name.into(),
+        robot: robot.clone(),
+        terrain,
+        start_stance: start,
+        start_config: Some(q),
+        goal_hold: HoldId(p.holds as u32 - 1),
+    })
+}
+
+/// Fewest one-step motions after which each hold can be grasped, by exhaustive breadth-first search over
+/// transitions: every transition met is sampled with `budget` samples (one-step connectivity is assumed, as
+/// in Basic-MSP's first stage), up to `max_steps` motions or `max_transitions` sampled transitions.
+pub fn min_steps(
+    problem: &Problem,
+    budget: u64,
+    max_steps: u32,
+    max_transitions: usize,
+    seed: u64,
+) -> HashMap<HoldId, u32> {
+    let statics = Statics::new(problem.robot.clone(), problem.terrain.clone());
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut feasible: HashMap<(Stance, usize), bool> = HashMap::new();
+    let mut test = |s: Stance, limb: usize, rng: &mut ChaCha8Rng| -> bool {
+        *feasible.entry((s, limb)).or_insert_with(|| {
+            StanceSampler::transition(&statics, s, limb)
+                .map(|mut x| x.sample(rng, &Budget::count(budget)).config().is_some())
+                .unwrap_or(false)
+        })
+    };
+    let mut best: HashMap<HoldId, u32> = HashMap::new();
+    // BFS over 4-hold stances reached by grasping (limb that just grasped), counting motions.
+    let mut seen: HashSet<(Stance, Option<usize>)> = HashSet::new();
+    let mut queue = VecDeque::new();
+    queue.push_back((problem.start_stance, None::<usize>, 0u32));
+    seen.insert((problem.start_stance, None));
+    let (robot, terrain) = (&problem.robot, &problem.terrain);
+    let mut sampled = 0;
+    while let Some((s, last, steps)) = queue.pop_front() {
+        if steps + 2 > max_steps {
+            continue;
+        }
+        for limb in (0..NUM_LIMBS).filter(|&l| Some(l) != last) {
+            sampled += 1;
+            if sampled > max_transitions || !test(s, limb, &mut rng) {
+                continue;
+            }
+            for h in grasp_candidates(robot, terrain, s, limb).collect::<Vec<_>>() {
+                let s2 = s.grasp(limb, h);
+                if !test(s2, limb, &mut rng) {
+                    continue;
+                }
+                let e = best.entry(h).or_insert(steps + 2);
+                *e = (*e).min(steps + 2);
+                if seen.insert((s2, Some(limb))) {
+                    queue.push_back((s2, Some(limb), steps + 2));
+                }
+            }
+        }
+    }
+    best
+}
+
+/// Picks as goal a hold first graspable after exactly `steps` motions (the highest such hold), if any.
+pub fn choose_goal(problem: &Problem, depths: &HashMap<HoldId, u32>, steps: u32) -> Option<HoldId> {
+    depths
+        .iter()
+        .filter(|(h, d)| **d == steps && !problem.start_stance.uses(**h))
+        .max_by(|a, b| {
+            let (ya, yb) = (problem.terrain.hold(*a.0).map(|h| h.pos.y), problem.terrain.hold(*b.0).map(|h| h.pos.y));
+            ya.partial_cmp(&yb).unwrap_or(std::cmp::Ordering::Equal).then(b.0.cmp(a.0))
+        })
+        .map(|(h, _)| *h)
+}

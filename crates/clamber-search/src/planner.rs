@@ -1,0 +1,294 @@
+//! The multi-step planners' public face: settings, classifier wrapper, statistics, results.
+
+use crate::graph::TransitionKey;
+use clamber_learn::{Classifier, Encoder, Model, ModelFile, Transition};
+use clamber_model::{Config, Problem, Robot, Stance, Terrain};
+use clamber_prm::{Exhausted, PrmSettings};
+use serde::{Deserialize, Serialize};
+use std::time::Duration;
+
+/// A trained transition classifier, ready for the planners: the model, the encoder, and the accuracies and
+/// priors that turn its output into a probability of feasibility.
+#[derive(Debug, Clone)]
+pub struct TransitionClassifier {
+    /// Name (e.g. `nn`, `svm`).
+    pub name: String,
+    model: Model,
+    encoder: Encoder,
+    /// Measured accuracy on feasible transitions.
+    pub eps_plus: f64,
+    /// Measured accuracy on infeasible transitions.
+    pub eps_minus: f64,
+    /// Fraction of feasible examples in the training labels (to correct calibrated probabilities for the
+    /// planner's prior).
+    pub training_prior: f64,
+}
+
+impl TransitionClassifier {
+    /// Wraps a model file, taking `eps+`, `eps-` and the training prior from its cross-validation figures.
+    pub fn from_file(file: &ModelFile, robot: &Robot) -> Result<TransitionClassifier, PlanError> {
+        let ev = file.evaluation.as_ref().ok_or_else(|| {
+            PlanError::Classifier(format!(
+                "model `{}` has no cross-validated accuracies (train it with --folds)",
+                file.name
+            ))
+        })?;
+        if &file.robot != robot.spec() {
+            return Err(PlanError::Classifier(format!(
+                "model `{}` was trained for robot `{}`",
+                file.name, file.robot.name
+            )));
+        }
+        Ok(TransitionClassifier {
+            name: file.name.clone(),
+            model: file.model.clone(),
+            encoder: Encoder::new(robot).map_err(|e| PlanError::Classifier(e.to_string()))?,
+            eps_plus: ev.pooled.eps_plus,
+            eps_minus: ev.pooled.eps_minus,
+            training_prior: ev.prior_positive,
+        })
+    }
+
+    /// The transition of `key` on `terrain`.
+    pub fn transition(terrain: &Terrain, key: &TransitionKey) -> Transition {
+        Transition {
+            holds: std::array::from_fn(|i| {
+                let h = terrain.hold(key.stance.hold(i).expect("4-hold stance")).expect("hold exists");
+                [h.pos.x, h.pos.y, h.normal_angle]
+            }),
+            free_limb: key.free_limb,
+        }
+    }
+
+    /// The model's probability for `key`.
+    pub fn probability(&self, terrain: &Terrain, key: &TransitionKey) -> f64 {
+        self.model.probability(&self.encoder.encode(&Self::transition(terrain, key)))
+    }
+}
+
+/// How Fuzzy-MSP turns the classifier's output into `P(T)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Posterior {
+    /// The paper's equations (1)-(2): the binary label and the measured `eps+`, `eps-` with prior `P+`.
+    Binary,
+    /// The model's calibrated probability, corrected from the training prior to the planner's prior `P+`
+    /// (Bayes' rule on the odds).
+    Calibrated,
+}
+
+impl Posterior {
+    /// `P(T)` given the model probability `p`, classifier accuracies and the prior `prior` (`P+`).
+    pub fn probability(self, p: f64, c: &TransitionClassifier, prior: f64) -> f64 {
+        let pp = prior;
+        let pm = 1.0 - prior;
+        let q = match self {
+            Posterior::Binary => {
+                let (ep, em) = (c.eps_plus, c.eps_minus);
+                if p >= 0.5 {
+                    pp * ep / (pp * ep + pm * (1.0 - em))
+                } else {
+                    pp * (1.0 - ep) / (pm * em + pp * (1.0 - ep))
+                }
+            }
+            Posterior::Calibrated => {
+                let t = c.training_prior.clamp(1e-6, 1.0 - 1e-6);
+                let odds = (p / (1.0 - p).max(1e-12)) * (pp / pm) / (t / (1.0 - t));
+                odds / (1.0 + odds)
+            }
+        };
+        q.clamp(1e-6, 1.0)
+    }
+}
+
+/// Which multi-step planner.
+#[derive(Debug, Clone, Copy)]
+pub enum Planner<'a> {
+    /// Basic-MSP: lazy breadth-first search, every transition met sampled with `explore_budget`.
+    Basic,
+    /// Pruned-MSP: breadth-first over transitions the classifier predicts feasible.
+    Pruned(&'a TransitionClassifier),
+    /// Fuzzy-MSP: uniform-cost search on `-sum ln P(T)`.
+    Fuzzy(&'a TransitionClassifier, Posterior),
+}
+
+impl Planner<'_> {
+    /// The name used in plan files: `basic-msp`, `pruned-msp`, `fuzzy-msp`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Planner::Basic => "basic-msp",
+            Planner::Pruned(_) => "pruned-msp",
+            Planner::Fuzzy(..) => "fuzzy-msp",
+        }
+    }
+    /// The classifier's name, if any.
+    pub fn classifier(&self) -> Option<&str> {
+        match self {
+            Planner::Basic => None,
+            Planner::Pruned(c) | Planner::Fuzzy(c, _) => Some(&c.name),
+        }
+    }
+}
+
+/// Budgets and parameters of the multi-step planners.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MspSettings {
+    /// Basic-MSP: sampler budget per transition met (the paper's low "time limit").
+    pub explore_budget: u64,
+    /// Pruned- and Fuzzy-MSP: sampler budget per transition on a candidate path (high).
+    pub path_budget: u64,
+    /// Budget for sampling a start configuration when the problem gives none.
+    pub start_budget: u64,
+    /// Milestone attempts per one-step PRM query.
+    pub prm_milestones: u64,
+    /// Sampler budget per PRM milestone.
+    pub prm_samples_per_milestone: u64,
+    /// Node expansions before giving up.
+    pub max_expansions: u64,
+    /// Optional wall-clock cap (s); without it a run is a pure function of problem, settings and seed.
+    pub wall_clock_s: Option<f64>,
+    /// Prior `P+` of a feasible transition among those the planner meets (Fuzzy-MSP).
+    pub prior: f64,
+}
+
+impl Default for MspSettings {
+    fn default() -> Self {
+        MspSettings {
+            explore_budget: 1000,
+            path_budget: 30_000,
+            start_budget: 200_000,
+            prm_milestones: 300,
+            prm_samples_per_milestone: 200,
+            max_expansions: 20_000,
+            wall_clock_s: None,
+            prior: 0.1,
+        }
+    }
+}
+
+impl MspSettings {
+    /// Checks the settings.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        let bad = |m: &str| Err(PlanError::Settings(m.into()));
+        if self.explore_budget == 0 || self.path_budget == 0 || self.start_budget == 0 {
+            return bad("sampler budgets must be positive");
+        }
+        if self.prm_milestones == 0 || self.prm_samples_per_milestone == 0 || self.max_expansions == 0 {
+            return bad("PRM budgets and max_expansions must be positive");
+        }
+        if !(self.prior > 0.0 && self.prior < 1.0) {
+            return bad("prior must be in (0, 1)");
+        }
+        if self.wall_clock_s.is_some_and(|t| !(t > 0.0)) {
+            return bad("wall_clock_s must be positive");
+        }
+        Ok(())
+    }
+
+    pub(crate) fn prm(&self) -> PrmSettings {
+        PrmSettings {
+            budget: clamber_prm::Budget::count(self.prm_milestones),
+            samples_per_milestone: self.prm_samples_per_milestone,
+            ..PrmSettings::default()
+        }
+    }
+
+    pub(crate) fn wall_clock(&self) -> Option<Duration> {
+        self.wall_clock_s.map(Duration::from_secs_f64)
+    }
+}
+
+/// Seconds spent per phase (FORMATS.md `stats.time_s`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct PhaseTimes {
+    /// Transition and start-configuration sampling.
+    pub sampling: f64,
+    /// Running the classifier.
+    pub classifier: f64,
+    /// One-step PRM planning.
+    pub planning: f64,
+    /// Everything else (graph operations, set-up).
+    pub other: f64,
+    /// Wall-clock total.
+    pub total: f64,
+}
+
+/// Counters of a run (FORMATS.md `stats`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct MspStats {
+    /// Time per phase.
+    pub time_s: PhaseTimes,
+    /// Transitions the sampler ran on.
+    pub transitions_sampled: u64,
+    /// Of which a witness was found.
+    pub transitions_sampled_feasible: u64,
+    /// Transitions the classifier ran on.
+    pub transitions_classified: u64,
+    /// Of which predicted feasible (probability at least 0.5).
+    pub transitions_predicted_feasible: u64,
+    /// Transitions sampled without finding a witness.
+    pub sampling_failures: u64,
+    /// One-step PRM queries.
+    pub prm_queries: u64,
+    /// Of which failed.
+    pub prm_failures: u64,
+    /// One-step motions in the plan.
+    pub path_length: u64,
+    /// Search nodes expanded.
+    pub expansions: u64,
+}
+
+/// One one-step motion of a plan.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Motion {
+    /// The stance the motion goes through.
+    pub stance: Stance,
+    /// Waypoints (MODEL.md section 6).
+    pub waypoints: Vec<Config>,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlanStatus {
+    /// A plan was found.
+    Found,
+    /// No plan within the budgets (never a proof that none exists), or cancelled.
+    NotFound(Exhausted),
+}
+
+/// A run's outcome.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanResult {
+    /// How it ended.
+    pub status: PlanStatus,
+    /// The motions (empty unless found).
+    pub motions: Vec<Motion>,
+    /// The 4-hold stance reached by grasping the goal hold.
+    pub goal_stance: Option<Stance>,
+    /// Counters.
+    pub stats: MspStats,
+}
+
+/// Why a run could not start.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    /// Invalid settings.
+    #[error("invalid planner settings: {0}")]
+    Settings(String),
+    /// The classifier cannot be used.
+    #[error("classifier: {0}")]
+    Classifier(String),
+    /// The problem is malformed for planning.
+    #[error("problem: {0}")]
+    Problem(String),
+}
+
+/// Plans `problem` with `planner`, all randomness from `seed`.
+pub fn plan(
+    problem: &Problem,
+    planner: Planner<'_>,
+    settings: &MspSettings,
+    seed: u64,
+) -> Result<PlanResult, PlanError> {
+    settings.validate()?;
+    crate::search::run(problem, planner, settings, seed)
+}
