@@ -15,4 +15,4 @@ bench:
 
 # The README's main job.
 demo:
-    cargo run --release -- check fixtures/problems/demo.ron
+    cargo run --release -- plan fixtures/problems/paper-1.ron

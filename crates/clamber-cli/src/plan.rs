@@ -65,6 +65,9 @@ pub struct Args {
     /// Fuzzy-MSP's prior P+ of a feasible transition.
     #[arg(long, default_value_t = MspSettings::default().prior)]
     prior: f64,
+    /// Fuzzy-MSP: weight of the goal-distance term (0 = the paper's uniform-cost search).
+    #[arg(long, default_value_t = MspSettings::default().heuristic_weight)]
+    heuristic_weight: f64,
     /// Wall-clock cap in seconds (makes the run depend on machine speed).
     #[arg(long)]
     time_limit: Option<f64>,
@@ -94,6 +97,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         path_budget: a.path_budget,
         max_expansions: a.max_expansions,
         prior: a.prior,
+        heuristic_weight: a.heuristic_weight,
         wall_clock_s: a.time_limit,
         ..MspSettings::default()
     };

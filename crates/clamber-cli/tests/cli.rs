@@ -49,3 +49,41 @@ fn bad_input_exits_2_with_a_clear_message() {
         assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
     }
 }
+
+#[test]
+fn plan_verify_render_round_trip() {
+    let dir = std::env::temp_dir().join(format!("clamber-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let plan = dir.join("p.json");
+    let (code, out, err) = clamber(&["plan", "fixtures/problems/paper-4.ron", "--out", plan.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("fuzzy-msp on paper-4: found"), "{out}");
+    let (code, out, _) = clamber(&["verify", plan.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}");
+    assert!(out.contains("valid"));
+    let svg = dir.join("p.svg");
+    let anim = dir.join("a.svg");
+    let (code, _, err) = clamber(&[
+        "render",
+        plan.to_str().unwrap(),
+        "--out",
+        svg.to_str().unwrap(),
+        "--animate",
+        anim.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    assert!(std::fs::read_to_string(&anim).unwrap().contains("<animate"));
+    // A tampered plan is invalid: exit 1.
+    let text = std::fs::read_to_string(&plan).unwrap().replacen("\"goal_stance\":[", "\"goal_stance\":[null,", 1);
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, text).unwrap();
+    let (code, _, _) = clamber(&["verify", bad.to_str().unwrap()]);
+    assert!(code == 1 || code == 2, "tampered plan: exit {code}");
+    let (code, _, err) = clamber(&["verify", "README.md"]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = clamber(&["plan", "fixtures/problems/paper-4.ron", "--classifier", "nope"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("neither a shipped classifier"));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -28,6 +28,10 @@ pub struct TerrainParams {
     pub incline_deg: f64,
     /// Friction.
     pub friction: f64,
+    /// `Some(rung)`: instead of uniform placement, a ladder: extra holds alternate left and right of the
+    /// centre line (at `+- width / 2`), `rung` metres apart in height, with small random jitter. Long plans
+    /// with few holds come from ladders.
+    pub ladder_rung: Option<f64>,
 }
 
 impl Default for TerrainParams {
@@ -40,6 +44,7 @@ impl Default for TerrainParams {
             normal_spread_deg: 45.0,
             incline_deg: 60.0,
             friction: 0.5,
+            ladder_rung: None,
         }
     }
 }
@@ -70,6 +75,16 @@ pub fn random_problem(robot: &Robot, p: &TerrainParams, seed: u64, name: &str) -
             HoldSpec { id: HoldId(i as u32), x: h.x, y: h.y, normal_deg: 90.0 }
         })
         .collect();
+    if let Some(rung) = p.ladder_rung {
+        let top = holds.iter().map(|h| h.y).fold(f64::NEG_INFINITY, f64::max);
+        for k in 0..p.holds - NUM_LIMBS {
+            let side = if k % 2 == 0 { -1.0 } else { 1.0 };
+            let x = side * p.width / 2.0 + rng.random_range(-0.03..0.03);
+            let y = top + rung * (k + 1) as f64 + rng.random_range(-0.02..0.02);
+            let n = 90.0 + rng.random_range(-p.normal_spread_deg..=p.normal_spread_deg);
+            holds.push(HoldSpec { id: HoldId(holds.len() as u32), x, y, normal_deg: n });
+        }
+    }
     let mut tries = 0;
     while holds.len() < p.holds && tries < 100_000 {
         tries += 1;

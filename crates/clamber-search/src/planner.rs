@@ -148,6 +148,10 @@ pub struct MspSettings {
     pub wall_clock_s: Option<f64>,
     /// Prior `P+` of a feasible transition among those the planner meets (Fuzzy-MSP).
     pub prior: f64,
+    /// Fuzzy-MSP only: weight of the goal-distance term that orders the frontier by
+    /// `g + w * c * ceil(D / B)` (`D` the nearest current hold's distance to the goal, `B` the largest hand
+    /// spacing, `c` the cost of a predicted-feasible transition). 0 is the paper's uniform-cost search.
+    pub heuristic_weight: f64,
 }
 
 impl Default for MspSettings {
@@ -158,9 +162,10 @@ impl Default for MspSettings {
             start_budget: 200_000,
             prm_milestones: 300,
             prm_samples_per_milestone: 200,
-            max_expansions: 20_000,
+            max_expansions: 1_000_000,
             wall_clock_s: None,
             prior: 0.1,
+            heuristic_weight: 0.0,
         }
     }
 }
@@ -177,6 +182,9 @@ impl MspSettings {
         }
         if !(self.prior > 0.0 && self.prior < 1.0) {
             return bad("prior must be in (0, 1)");
+        }
+        if !(self.heuristic_weight >= 0.0 && self.heuristic_weight.is_finite()) {
+            return bad("heuristic_weight must be finite and non-negative");
         }
         if self.wall_clock_s.is_some_and(|t| !(t > 0.0)) {
             return bad("wall_clock_s must be positive");

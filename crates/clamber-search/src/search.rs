@@ -27,6 +27,9 @@ use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap};
 use std::time::Instant;
 
+/// Witnesses drawn per transition before an edge into it is given up.
+const MAX_WITNESSES: u32 = 3;
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Sample {
     Feasible(Config),
@@ -70,6 +73,8 @@ struct Engine<'a> {
     samples: HashMap<TransitionKey, Sample>,
     probs: HashMap<TransitionKey, f64>,
     motions: HashMap<(usize, usize), Vec<Config>>,
+    /// Witnesses drawn per transition (a transition may have several components; see `validate`).
+    witnesses: HashMap<TransitionKey, u32>,
     frontier: BinaryHeap<Reverse<(Ord64, u64, usize)>>,
     seq: u64,
     start_config: Config,
@@ -143,6 +148,7 @@ pub(crate) fn run(
         samples: HashMap::new(),
         probs: HashMap::new(),
         motions: HashMap::new(),
+        witnesses: HashMap::new(),
         frontier: BinaryHeap::new(),
         seq: 0,
         start_config,
@@ -191,7 +197,33 @@ impl<'a> Engine<'a> {
 
     fn push(&mut self, id: usize) {
         self.seq += 1;
-        self.frontier.push(Reverse((Ord64(self.nodes[id].g), self.seq, id)));
+        let f = self.nodes[id].g + self.heuristic(id);
+        self.frontier.push(Reverse((Ord64(f), self.seq, id)));
+    }
+
+    /// Fuzzy-MSP's goal-distance term (0 for the breadth-first planners and for weight 0): at least
+    /// `ceil(D / B)` more grasps, each entering at least one unsampled transition.
+    fn heuristic(&self, id: usize) -> f64 {
+        let Planner::Fuzzy(c, posterior) = self.planner else { return 0.0 };
+        if self.settings.heuristic_weight == 0.0 {
+            return 0.0;
+        }
+        let (stance, skip) = match self.nodes[id].key {
+            NodeKey::Start => (self.problem.start_stance, None),
+            NodeKey::At(t, Role::Release) => (t.stance, Some(t.free_limb)),
+            NodeKey::At(t, Role::Grasp) => (t.stance, None),
+        };
+        let Some(goal) = self.problem.terrain.hold(self.problem.goal_hold) else { return 0.0 };
+        let d = (0..NUM_LIMBS)
+            .filter(|&i| Some(i) != skip)
+            .filter_map(|i| stance.hold(i).and_then(|h| self.problem.terrain.hold(h)))
+            .map(|h| (h.pos - goal.pos).norm())
+            .fold(f64::INFINITY, f64::min);
+        let b =
+            (0..NUM_LIMBS).map(|k| crate::graph::hand_distance_bound(&self.problem.robot, 0, k)).fold(0.0, f64::max);
+        let grasps = (d / b).ceil().max(0.0);
+        let step = -posterior.probability(1.0, c, self.settings.prior).ln();
+        self.settings.heuristic_weight * step * grasps
     }
 
     fn is_goal(&self, key: NodeKey) -> bool {
@@ -468,25 +500,55 @@ impl<'a> Engine<'a> {
         let prm_settings = self.settings.prm();
         for w in path.windows(2) {
             let (a, b) = (w[0], w[1]);
-            if self.motions.contains_key(&(a, b)) {
-                continue;
-            }
-            if self.out_of_time() {
-                return Err(Exhausted::WallClock);
-            }
-            let (qa, qb) = (self.config_of(a).expect("sampled"), self.config_of(b).expect("sampled"));
-            let stance = self.motion_stance(b);
-            let t0 = Instant::now();
-            self.stats.prm_queries += 1;
-            let r = prm::plan(&self.statics, stance, &qa, &qb, &prm_settings, &mut self.rng, None);
-            self.stats.time_s.planning += t0.elapsed().as_secs_f64();
-            match r {
-                Ok(r) if r.status == PrmStatus::Found => {
-                    self.motions.insert((a, b), r.path);
+            loop {
+                if self.motions.contains_key(&(a, b)) {
+                    break;
                 }
-                _ => {
-                    self.stats.prm_failures += 1;
+                if self.out_of_time() {
+                    return Err(Exhausted::WallClock);
+                }
+                let (qa, qb) = (self.config_of(a).expect("sampled"), self.config_of(b).expect("sampled"));
+                let stance = self.motion_stance(b);
+                let t0 = Instant::now();
+                self.stats.prm_queries += 1;
+                let r = prm::plan(&self.statics, stance, &qa, &qb, &prm_settings, &mut self.rng, None);
+                self.stats.time_s.planning += t0.elapsed().as_secs_f64();
+                if let Ok(r) = &r
+                    && r.status == PrmStatus::Found
+                {
+                    self.motions.insert((a, b), r.path.clone());
+                    break;
+                }
+                self.stats.prm_failures += 1;
+                // The witness of b may lie in another component of its transition (or on other elbow
+                // branches) than the one reachable from a: draw another witness, as the paper's several
+                // nodes per transition, before giving up on the edge.
+                let t = transition_of(self.nodes[b].key).expect("transition");
+                let drawn = self.witnesses.entry(t).or_insert(1);
+                if *drawn >= MAX_WITNESSES {
                     self.remove_edge(a, b);
+                    return Ok(false);
+                }
+                *drawn += 1;
+                self.samples.remove(&t);
+                let budget = match self.planner {
+                    Planner::Basic => self.settings.explore_budget,
+                    _ => self.settings.path_budget,
+                };
+                if let Sample::Infeasible = self.sample(t, budget) {
+                    // No other witness found: keep the transition (it has one), lose only this edge.
+                    self.samples.insert(t, Sample::Feasible(qb));
+                    self.remove_edge(a, b);
+                    return Ok(false);
+                }
+                // Motions planned to or from the old witness no longer join up.
+                let ids: Vec<usize> = [Role::Release, Role::Grasp]
+                    .iter()
+                    .filter_map(|r| self.index.get(&NodeKey::At(t, *r)).copied())
+                    .collect();
+                self.motions.retain(|(x, y), _| !ids.contains(x) && !ids.contains(y));
+                // The earlier motions of this path stay valid unless they touched the transition.
+                if path.iter().take_while(|&&n| n != b).any(|n| ids.contains(n) && *n != b) {
                     return Ok(false);
                 }
             }
@@ -495,10 +557,10 @@ impl<'a> Engine<'a> {
     }
 
     fn search(&mut self) -> Result<Vec<usize>, Exhausted> {
-        while let Some(Reverse((Ord64(g), _, n))) = self.frontier.pop() {
+        while let Some(Reverse((Ord64(f), _, n))) = self.frontier.pop() {
             let node = &self.nodes[n];
-            // Entries left behind by repairs carry an outdated g: only the current one counts.
-            if !node.alive || node.expanded || g != node.g || !g.is_finite() {
+            // Entries left behind by repairs carry an outdated key: only the current one counts.
+            if !node.alive || node.expanded || !node.g.is_finite() || f != node.g + self.heuristic(n) {
                 continue;
             }
             if self.out_of_time() {

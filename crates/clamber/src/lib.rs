@@ -12,18 +12,25 @@
 //! | 4 | [`learn`] | the transition encoding, training data, classifiers |
 //! | 5 | [`search`] | the stance graph and the Basic, Pruned and Fuzzy multi-step planners |
 //!
+//! Plan a shipped problem with Fuzzy-MSP and the shipped classifier, then verify the plan independently:
+//!
 //! ```
 //! use clamber::prelude::*;
+//! use clamber::search::{plan, MspSettings, PlanFile, PlanStatus, Planner, Posterior, TransitionClassifier};
 //!
-//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/problems/demo.ron");
-//! let problem = clamber::load_problem(path).unwrap();
-//! let statics = Statics::new(problem.robot.clone(), problem.terrain.clone());
-//! let q = problem.start_config.unwrap();
-//! let checker = statics.checker(problem.start_stance, problem.start_stance.limbs()).unwrap();
-//! assert_eq!(checker.check(&q), Ok(()));
-//! // Release limb 0: can the other three hold the robot in this configuration?
-//! let three = statics.checker(problem.start_stance, problem.start_stance.limbs().without(0)).unwrap();
-//! println!("3-hold support: {:?}", three.check(&q));
+//! let fixtures = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures");
+//! let problem = clamber::load_problem(format!("{fixtures}/problems/paper-4.ron")).unwrap();
+//! let model = clamber::learn::ModelFile::load(format!("{fixtures}/models/nn.json").as_ref()).unwrap();
+//! let classifier = TransitionClassifier::from_file(&model, &problem.robot).unwrap();
+//! let planner = Planner::Fuzzy(&classifier, Posterior::Binary);
+//! let result = plan(&problem, planner, &MspSettings::default(), 1).unwrap();
+//! assert_eq!(result.status, PlanStatus::Found);
+//! let info = clamber::search::PlannerInfo {
+//!     name: planner.name().into(), classifier: Some("nn".into()), seed: 1,
+//!     settings: clamber::search::planfile::PlanSettingsRecord { msp: MspSettings::default(), posterior: None },
+//! };
+//! let file = PlanFile::new(problem.spec(), info, &result);
+//! clamber::verify::verify(&file, clamber::statics::EquilibriumSolver::Fast).unwrap();
 //! ```
 
 pub use clamber_learn as learn;

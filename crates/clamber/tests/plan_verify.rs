@@ -1,0 +1,98 @@
+//! Planning the shipped problems end to end, and the independent verifier catching broken plans.
+
+use clamber::learn::ModelFile;
+use clamber::model::{HoldId, HoldSpec, Problem, Terrain};
+use clamber::search::{MspSettings, PlanFile, PlanStatus, Planner, PlannerInfo, Posterior, TransitionClassifier, plan};
+use clamber::statics::EquilibriumSolver;
+use clamber::verify::verify;
+
+fn fixture(rel: &str) -> String {
+    format!("{}/../../fixtures/{rel}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn classifier(p: &Problem) -> TransitionClassifier {
+    let file = ModelFile::load(std::path::Path::new(&fixture("models/nn.json"))).unwrap();
+    TransitionClassifier::from_file(&file, &p.robot).unwrap()
+}
+
+fn to_file(p: &Problem, planner: &Planner, seed: u64, r: &clamber::search::PlanResult) -> PlanFile {
+    let info = PlannerInfo {
+        name: planner.name().into(),
+        classifier: planner.classifier().map(str::to_owned),
+        seed,
+        settings: clamber::search::planfile::PlanSettingsRecord { msp: MspSettings::default(), posterior: None },
+    };
+    PlanFile::new(p.spec(), info, r)
+}
+
+#[test]
+fn fuzzy_and_basic_plans_of_paper_4_verify() {
+    let p = clamber::load_problem(fixture("problems/paper-4.ron")).unwrap();
+    let c = classifier(&p);
+    for planner in [Planner::Fuzzy(&c, Posterior::Binary), Planner::Fuzzy(&c, Posterior::Calibrated), Planner::Basic] {
+        let r = plan(&p, planner, &MspSettings::default(), 1).unwrap();
+        assert_eq!(r.status, PlanStatus::Found, "{}", planner.name());
+        assert!(r.stats.path_length >= 10, "the problem needs at least 10 motions");
+        let file = to_file(&p, &planner, 1, &r);
+        let report = verify(&file, EquilibriumSolver::Fast).unwrap_or_else(|v| panic!("{}: {v}", planner.name()));
+        assert_eq!(report.motions as u64, r.stats.path_length);
+        // A JSON round trip keeps the plan valid (what `clamber verify` reads).
+        let back: PlanFile = serde_json::from_str(&serde_json::to_string(&file).unwrap()).unwrap();
+        assert_eq!(back, file);
+    }
+}
+
+#[test]
+fn same_seed_same_plan() {
+    let p = clamber::load_problem(fixture("problems/paper-4.ron")).unwrap();
+    let c = classifier(&p);
+    let run = || plan(&p, Planner::Fuzzy(&c, Posterior::Binary), &MspSettings::default(), 5).unwrap().motions;
+    let a = run();
+    let b = std::thread::scope(|s| s.spawn(run).join().unwrap());
+    assert_eq!(a, b);
+}
+
+#[test]
+fn an_unreachable_goal_ends_not_found() {
+    let mut p = clamber::load_problem(fixture("problems/paper-4.ron")).unwrap();
+    let mut spec = p.terrain.spec();
+    spec.holds.push(HoldSpec { id: HoldId(999), x: 0.0, y: 30.0, normal_deg: 90.0 });
+    p.terrain = Terrain::from_spec(&spec).unwrap();
+    p.goal_hold = HoldId(999);
+    let c = classifier(&p);
+    let r = plan(&p, Planner::Fuzzy(&c, Posterior::Binary), &MspSettings::default(), 1).unwrap();
+    assert!(matches!(r.status, PlanStatus::NotFound(_)));
+    assert!(r.motions.is_empty());
+}
+
+#[test]
+fn the_verifier_catches_broken_plans() {
+    let p = clamber::load_problem(fixture("problems/paper-4.ron")).unwrap();
+    let c = classifier(&p);
+    let planner = Planner::Fuzzy(&c, Posterior::Binary);
+    let r = plan(&p, planner, &MspSettings::default(), 1).unwrap();
+    let good = to_file(&p, &planner, 1, &r);
+    verify(&good, EquilibriumSolver::Reference).unwrap();
+    // A waypoint moved off its hold.
+    let mut bad = good.clone();
+    bad.motions[1].waypoints[3].0[0] += 0.005;
+    assert!(verify(&bad, EquilibriumSolver::Fast).unwrap_err().rule.contains("motion 1"));
+    // A step too long: drop waypoints from a motion.
+    let mut bad = good.clone();
+    let w = &mut bad.motions[2].waypoints;
+    let keep = vec![w[0], *w.last().unwrap()];
+    *w = keep;
+    assert!(verify(&bad, EquilibriumSolver::Fast).is_err());
+    // A junction that does not match.
+    let mut bad = good.clone();
+    bad.motions[1].waypoints.remove(0);
+    assert!(verify(&bad, EquilibriumSolver::Fast).unwrap_err().rule.contains("does not start exactly where"));
+    // A wrong goal stance.
+    let mut bad = good.clone();
+    bad.goal_stance = Some(p.start_stance);
+    assert!(verify(&bad, EquilibriumSolver::Fast).is_err());
+    // A plan that is not found.
+    let mut bad = good;
+    bad.status = "not_found".into();
+    assert!(verify(&bad, EquilibriumSolver::Fast).unwrap_err().rule.contains("no plan"));
+}
