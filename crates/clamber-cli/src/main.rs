@@ -3,6 +3,7 @@
 //! Exit codes: 0 success, 1 the job ran but found nothing (e.g. an infeasible configuration), 2 bad input
 //! or usage.
 
+mod bench;
 mod check;
 mod data;
 mod learn;
@@ -31,6 +32,8 @@ enum Command {
     Verify(verify::Args),
     /// Draw a plan (or a problem) as SVG, optionally animated.
     Render(render::Args),
+    /// The paper's experiments: every planner on the shipped problems, several seeds; logs, tables, a chart.
+    Bench(bench::Args),
     /// Generate a random terrain and problem with a given step count (verified by exhaustive search).
     Terrain(problems::TerrainArgs),
     /// A problem's step count m: the fewest one-step motions after which a hand grasps the goal hold.
@@ -64,6 +67,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Plan(args) => plan::run(args),
         Command::Check(args) => check::run(args),
+        Command::Bench(args) => bench::run(args),
         Command::Verify(args) => verify::run(args),
         Command::Render(args) => render::run(args),
         Command::Terrain(args) => problems::terrain(args),

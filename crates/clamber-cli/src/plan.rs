@@ -9,7 +9,10 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// The classifiers shipped with clamber (rebuilt by the commands in `docs/learning.md`).
-pub const SHIPPED: &[(&str, &str)] = &[("nn", include_str!("../../../fixtures/models/nn.json"))];
+pub const SHIPPED: &[(&str, &str)] = &[
+    ("nn", include_str!("../../../fixtures/models/nn.json")),
+    ("svm", include_str!("../../../fixtures/models/svm.json")),
+];
 
 /// Which planner.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -41,7 +44,7 @@ pub struct Args {
     /// Planner.
     #[arg(long, value_enum, default_value_t = Which::FuzzyMsp)]
     planner: Which,
-    /// Classifier: a shipped one (`nn`) or a model file path.
+    /// Classifier: a shipped one (`nn`, `svm`) or a model file path.
     #[arg(long, default_value = "nn")]
     classifier: String,
     /// Fuzzy-MSP's posterior.

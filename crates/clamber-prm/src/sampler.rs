@@ -70,6 +70,8 @@ pub struct StanceSampler<'a> {
     r_max: f64,
     /// Outcome counts of every feasibility check made (for statistics).
     pub counts: FailureCounts,
+    /// Elbow branches to try first, per limb (`None`: start from a random combination).
+    preferred: Option<[Branch; NUM_LIMBS]>,
 }
 
 impl<'a> StanceSampler<'a> {
@@ -91,6 +93,7 @@ impl<'a> StanceSampler<'a> {
             r_min,
             r_max,
             counts: FailureCounts::default(),
+            preferred: None,
         }
     }
 
@@ -98,6 +101,14 @@ impl<'a> StanceSampler<'a> {
     /// four hands on their holds, feasible with the other three holds as support.
     pub fn transition(statics: &'a Statics, stance: Stance, free_limb: usize) -> Result<Self, StaticsError> {
         Ok(StanceSampler::new(statics.checker(stance, stance.limbs().without(free_limb))?))
+    }
+
+    /// Tries the elbow branches of `q` first (for every contact limb), so that a witness is likely to lie on
+    /// the same branches as the configuration a motion will start from; without it the first combination tried
+    /// is random. Other combinations are still tried.
+    pub fn prefer_branches_of(mut self, q: &Config) -> Self {
+        self.preferred = Some(std::array::from_fn(|l| Branch::of(q.elbow(l))));
+        self
     }
 
     /// The checker used.
@@ -216,7 +227,22 @@ impl<'a> StanceSampler<'a> {
             n += 1;
         }
         let total: usize = n_opt[..n].iter().product();
-        let start = rng.random_range(0..total);
+        let start = match self.preferred {
+            // The combination whose branches match the preferred ones where available.
+            Some(pref) => {
+                let (mut code, mut radix) = (0, 1);
+                for k in 0..n {
+                    let want = pref[limbs[k]];
+                    let idx = (0..n_opt[k]).find(|&o| Branch::of(options[k][o].1) == want).unwrap_or(0);
+                    code += idx * radix;
+                    radix *= n_opt[k];
+                }
+                // Keep the generator's stream identical to the random case.
+                let _ = rng.random_range(0..total);
+                code
+            }
+            None => rng.random_range(0..total),
+        };
         for idx in 0..total {
             let mut code = (start + idx) % total;
             for k in 0..n {

@@ -234,13 +234,15 @@ impl<'a> Engine<'a> {
         self.deadline.is_some_and(|d| Instant::now() >= d)
     }
 
-    /// Samples transition `t` with `budget` (cached).
-    fn sample(&mut self, t: TransitionKey, budget: u64) -> Sample {
+    /// Samples transition `t` with `budget` (cached), preferring the elbow branches of `near` (the
+    /// configuration a motion to the witness would start from).
+    fn sample(&mut self, t: TransitionKey, budget: u64, near: Option<Config>) -> Sample {
         if let Some(s) = self.samples.get(&t) {
             return *s;
         }
         let t0 = Instant::now();
-        let sampler = StanceSampler::transition(&self.statics, t.stance, t.free_limb);
+        let sampler = StanceSampler::transition(&self.statics, t.stance, t.free_limb)
+            .map(|s| if let Some(q) = &near { s.prefer_branches_of(q) } else { s });
         let s = match sampler {
             Ok(mut s) => match s.sample(&mut self.rng, &Budget::count(budget)).config() {
                 Some(q) => Sample::Feasible(*q),
@@ -275,12 +277,12 @@ impl<'a> Engine<'a> {
     }
 
     /// The cost of entering a new node for transition `t`, or `None` if the planner keeps it out of the graph.
-    fn admit(&mut self, t: TransitionKey) -> Option<f64> {
+    fn admit(&mut self, t: TransitionKey, near: Option<Config>) -> Option<f64> {
         if let Some(Sample::Infeasible) = self.samples.get(&t) {
             return None;
         }
         match self.planner {
-            Planner::Basic => match self.sample(t, self.settings.explore_budget) {
+            Planner::Basic => match self.sample(t, self.settings.explore_budget, near) {
                 Sample::Feasible(_) => Some(1.0),
                 Sample::Infeasible => None,
             },
@@ -330,7 +332,8 @@ impl<'a> Engine<'a> {
                 }
                 None => {
                     let t = transition_of(key).expect("successors are transitions");
-                    match self.admit(t) {
+                    let near = self.config_of(n);
+                    match self.admit(t, near) {
                         Some(cost) => self.new_node(key, cost),
                         None => continue,
                     }
@@ -482,13 +485,15 @@ impl<'a> Engine<'a> {
     /// Validates a candidate path: witnesses for its transitions, then one-step motions. `Ok(true)` when the
     /// whole path is planned; `Ok(false)` after a failure (the graph has been repaired).
     fn validate(&mut self, path: &[usize]) -> Result<bool, Exhausted> {
-        for &n in &path[1..] {
+        for k in 1..path.len() {
+            let n = path[k];
             let t = transition_of(self.nodes[n].key).expect("transition");
             if !self.samples.contains_key(&t) {
                 if self.out_of_time() {
                     return Err(Exhausted::WallClock);
                 }
-                match self.sample(t, self.settings.path_budget) {
+                let near = self.config_of(path[k - 1]);
+                match self.sample(t, self.settings.path_budget, near) {
                     Sample::Feasible(_) => self.certain(t),
                     Sample::Infeasible => {
                         self.remove_transition(t);
@@ -535,7 +540,7 @@ impl<'a> Engine<'a> {
                     Planner::Basic => self.settings.explore_budget,
                     _ => self.settings.path_budget,
                 };
-                if let Sample::Infeasible = self.sample(t, budget) {
+                if let Sample::Infeasible = self.sample(t, budget, Some(qa)) {
                     // No other witness found: keep the transition (it has one), lose only this edge.
                     self.samples.insert(t, Sample::Feasible(qb));
                     self.remove_edge(a, b);
