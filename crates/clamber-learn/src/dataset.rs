@@ -24,7 +24,7 @@
 //! within budget"; [`label_noise`] measures how often a longer budget overturns one.
 
 use crate::encoding::{Encoder, FEATURE_DIM, Features, Transition};
-use clamber_model::{Config, HoldId, HoldSpec, Robot, RobotSpec, Stance, Terrain, TerrainSpec};
+use clamber_model::{Config, Robot, RobotSpec, Stance};
 use clamber_prm::{Budget, StanceSampler};
 use clamber_statics::Statics;
 use rand::{RngExt, SeedableRng};
@@ -170,15 +170,7 @@ pub fn label_transition(
     budget: u64,
     rng: &mut ChaCha8Rng,
 ) -> (bool, Option<Config>, u64) {
-    let holds = (0..4)
-        .map(|i| HoldSpec {
-            id: HoldId(i as u32),
-            x: t.holds[i][0],
-            y: t.holds[i][1],
-            normal_deg: t.holds[i][2].to_degrees(),
-        })
-        .collect();
-    let terrain = Terrain::from_spec(&TerrainSpec { incline_deg, friction, holds }).expect("finite generated holds");
+    let terrain = t.terrain(incline_deg, friction).expect("finite generated holds");
     let statics = Statics::new(robot.clone(), terrain);
     let stance = Stance::new([Some(0), Some(1), Some(2), Some(3)]);
     let mut sampler = StanceSampler::transition(&statics, stance, t.free_limb).expect("holds exist");

@@ -35,6 +35,25 @@ pub struct Transition {
     pub free_limb: usize,
 }
 
+impl Transition {
+    /// The transition's holds as a terrain (hold `i` is limb `i`'s, with id `i`), for sampling or checking it.
+    pub fn terrain(
+        &self,
+        incline_deg: f64,
+        friction: f64,
+    ) -> Result<clamber_model::Terrain, clamber_model::ModelError> {
+        let holds = (0..NUM_LIMBS)
+            .map(|i| clamber_model::HoldSpec {
+                id: clamber_model::HoldId(i as u32),
+                x: self.holds[i][0],
+                y: self.holds[i][1],
+                normal_deg: self.holds[i][2].to_degrees(),
+            })
+            .collect();
+        clamber_model::Terrain::from_spec(&clamber_model::TerrainSpec { incline_deg, friction, holds })
+    }
+}
+
 /// Why an encoder cannot be built for a robot.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EncodingError {

@@ -1,7 +1,7 @@
 //! The canonical encoding: invariances, round trips, and a physical check of the cyclic symmetry.
 
 use clamber_learn::{Encoder, Transition};
-use clamber_model::{Config, HoldId, HoldSpec, Robot, Stance, Terrain, TerrainSpec};
+use clamber_model::{Config, Robot, Stance};
 use clamber_prm::{Budget, StanceSampler};
 use clamber_statics::Statics;
 use proptest::prelude::*;
@@ -77,20 +77,7 @@ fn distinct_transitions_encode_differently() {
 fn relabelled_witnesses_stay_feasible() {
     let robot = Robot::lemur2b();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
-    let statics_of = |t: &Transition| {
-        let holds = (0..4)
-            .map(|i| HoldSpec {
-                id: HoldId(i as u32),
-                x: t.holds[i][0],
-                y: t.holds[i][1],
-                normal_deg: t.holds[i][2].to_degrees(),
-            })
-            .collect();
-        Statics::new(
-            robot.clone(),
-            Terrain::from_spec(&TerrainSpec { incline_deg: 60.0, friction: 0.5, holds }).unwrap(),
-        )
-    };
+    let statics_of = |t: &Transition| Statics::new(robot.clone(), t.terrain(60.0, 0.5).unwrap());
     let stance = Stance::new([Some(0), Some(1), Some(2), Some(3)]);
     let mut checked = 0;
     for _ in 0..3000 {
