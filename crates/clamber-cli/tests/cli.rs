@@ -87,3 +87,26 @@ fn plan_verify_render_round_trip() {
     assert!(err.contains("neither a shipped classifier"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn an_unreachable_goal_exits_1_with_not_found() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let text = std::fs::read_to_string(format!("{root}/fixtures/problems/demo.ron")).unwrap();
+    let robot = std::path::Path::new(root).join("fixtures/robots/lemur2b.ron").canonicalize().unwrap();
+    let text = text
+        .replace("\"../robots/lemur2b.ron\"", &format!("{:?}", robot.display().to_string()))
+        .replace("goal_hold: 7,", "goal_hold: 99,")
+        .replace("        (id: 7,", "        (id: 99, x: 0.0, y: 20.0, normal_deg: 90.0),\n        (id: 7,");
+    let dir = std::env::temp_dir().join(format!("clamber-unreachable-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("far.ron");
+    std::fs::write(&p, text).unwrap();
+    let out = dir.join("plan.json");
+    let (code, stdout, stderr) = clamber(&["plan", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    assert!(stdout.contains("not found within budget"), "{stdout}");
+    let plan: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(plan["status"], "not_found");
+    assert_eq!(plan["motions"].as_array().unwrap().len(), 0);
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -348,7 +348,8 @@ impl<'a> Engine<'a> {
             if cand < self.nodes[m].g {
                 self.nodes[m].g = cand;
                 self.nodes[m].pred = Some(n);
-                self.propagate(vec![m]);
+                // An unexpanded node only needs its frontier entry; an expanded one passes the decrease on.
+                if self.nodes[m].expanded { self.propagate(vec![m]) } else { self.push(m) }
             }
         }
     }
