@@ -1,0 +1,43 @@
+//! Benchmarks of layers 4-5: the encoding, the shipped classifiers' single-query inference, and a whole
+//! Fuzzy-MSP plan. Run: `cargo bench -p clamber-benches --bench learn_search` (or `just bench`).
+
+use clamber_learn::{Classifier, Encoder, ModelFile, Transition};
+use clamber_model::Robot;
+use clamber_search::{MspSettings, Planner, Posterior, TransitionClassifier, plan};
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use std::path::Path;
+
+fn fixtures(rel: &str) -> String {
+    format!("{}/../fixtures/{rel}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn learn(c: &mut Criterion) {
+    let robot = Robot::lemur2b();
+    let enc = Encoder::new(&robot).unwrap();
+    let t = Transition { holds: [[0.0, 0.0, 1.6], [0.3, 0.2, 1.2], [0.1, -0.4, 1.9], [-0.3, -0.2, 1.5]], free_limb: 2 };
+    c.bench_function("learn/encode", |b| b.iter(|| enc.encode(black_box(&t))));
+    let f = enc.encode(&t);
+    for name in ["nn", "svm"] {
+        let m = ModelFile::load(Path::new(&fixtures(&format!("models/{name}.json")))).unwrap();
+        m.model.probability(&f);
+        c.bench_function(&format!("learn/{name}/probability"), |b| b.iter(|| m.model.probability(black_box(&f))));
+    }
+}
+
+fn search(c: &mut Criterion) {
+    let problem = clamber::load_problem(fixtures("problems/paper-4.ron")).unwrap();
+    let file = ModelFile::load(Path::new(&fixtures("models/nn.json"))).unwrap();
+    let cls = TransitionClassifier::from_file(&file, &problem.robot).unwrap();
+    let mut g = c.benchmark_group("search");
+    g.sample_size(10);
+    g.bench_function("fuzzy-msp/nn/paper-4/seed-1", |b| {
+        b.iter(|| {
+            plan(black_box(&problem), Planner::Fuzzy(&cls, Posterior::Binary), &MspSettings::default(), 1).unwrap()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, learn, search);
+criterion_main!(benches);
