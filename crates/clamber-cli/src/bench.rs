@@ -7,7 +7,6 @@
 use crate::CliError;
 use crate::plan::load_classifier;
 use clamber::model::Problem;
-use clamber::search::planfile::PlanSettingsRecord;
 use clamber::search::{
     MspSettings, MspStats, PlanFile, PlanStatus, Planner, PlannerInfo, Posterior, TransitionClassifier, plan,
 };
@@ -117,12 +116,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         let r = plan(problem, *planner, &settings, seed).expect("settings validated");
         let found = r.status == PlanStatus::Found;
         let verified = found && {
-            let info = PlannerInfo {
-                name: planner.name().into(),
-                classifier: planner.classifier().map(str::to_owned),
-                seed,
-                settings: PlanSettingsRecord { msp: settings, posterior: None },
-            };
+            let info = PlannerInfo::new(planner, seed, &settings);
             clamber::verify::verify(&PlanFile::new(problem.spec(), info, &r), EquilibriumSolver::Fast).is_ok()
         };
         bar.inc(1);

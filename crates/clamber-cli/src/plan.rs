@@ -3,7 +3,6 @@
 use crate::CliError;
 use clamber::learn::ModelFile;
 use clamber::model::Problem;
-use clamber::search::planfile::PlanSettingsRecord;
 use clamber::search::{MspSettings, PlanFile, PlanStatus, Planner, PlannerInfo, Posterior, TransitionClassifier, plan};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -144,15 +143,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         s.expansions
     );
     if let Some(out) = &a.out {
-        let info = PlannerInfo {
-            name: planner.name().into(),
-            classifier: planner.classifier().map(str::to_owned),
-            seed: a.seed,
-            settings: PlanSettingsRecord {
-                msp: settings,
-                posterior: matches!(planner, Planner::Fuzzy(..)).then(|| format!("{:?}", a.posterior).to_lowercase()),
-            },
-        };
+        let info = PlannerInfo::new(&planner, a.seed, &settings);
         let file = PlanFile::new(problem.spec(), info, &result);
         std::fs::write(out, serde_json::to_string(&file).expect("serialisable"))
             .map_err(|e| CliError::Usage(format!("{}: {e}", out.display())))?;

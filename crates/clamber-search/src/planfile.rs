@@ -1,7 +1,7 @@
 //! The plan file of FORMATS.md (`clamber-plan/1`): what `clamber plan` writes and `clamber verify` and
 //! `clamber render` read.
 
-use crate::planner::{Motion, MspSettings, MspStats, PlanResult, PlanStatus};
+use crate::planner::{Motion, MspSettings, MspStats, PlanResult, PlanStatus, Planner, Posterior};
 use clamber_model::{ProblemSpec, Stance};
 use clamber_prm::Exhausted;
 use serde::{Deserialize, Serialize};
@@ -31,6 +31,24 @@ pub struct PlanSettingsRecord {
     /// Fuzzy-MSP's posterior (`binary` or `calibrated`), if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub posterior: Option<String>,
+}
+
+impl PlannerInfo {
+    /// The record of a run of `planner` with `settings` and `seed`: its file name, classifier and, for
+    /// Fuzzy-MSP, its posterior.
+    pub fn new(planner: &Planner<'_>, seed: u64, settings: &MspSettings) -> PlannerInfo {
+        let posterior = match planner {
+            Planner::Fuzzy(_, Posterior::Binary) => Some("binary".to_owned()),
+            Planner::Fuzzy(_, Posterior::Calibrated) => Some("calibrated".to_owned()),
+            _ => None,
+        };
+        PlannerInfo {
+            name: planner.name().into(),
+            classifier: planner.classifier().map(str::to_owned),
+            seed,
+            settings: PlanSettingsRecord { msp: *settings, posterior },
+        }
+    }
 }
 
 /// A plan file.

@@ -3,7 +3,6 @@
 //! Run: `cargo run --release -p clamber --example plan_and_verify -- fixtures/problems/paper-4.ron plan.json`
 
 use clamber::learn::ModelFile;
-use clamber::search::planfile::PlanSettingsRecord;
 use clamber::search::{MspSettings, PlanFile, PlanStatus, Planner, PlannerInfo, Posterior, TransitionClassifier, plan};
 use clamber::statics::EquilibriumSolver;
 use std::path::Path;
@@ -21,12 +20,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if result.status != PlanStatus::Found {
         return Ok(());
     }
-    let info = PlannerInfo {
-        name: planner.name().into(),
-        classifier: Some(classifier.name.clone()),
-        seed: 1,
-        settings: PlanSettingsRecord { msp: settings, posterior: Some("binary".into()) },
-    };
+    let info = PlannerInfo::new(&planner, 1, &settings);
     let file = PlanFile::new(problem.spec(), info, &result);
     let report = clamber::verify::verify(&file, EquilibriumSolver::Fast)?;
     println!("verified: {} waypoints", report.waypoints);

@@ -25,10 +25,7 @@
 //! let planner = Planner::Fuzzy(&classifier, Posterior::Binary);
 //! let result = plan(&problem, planner, &MspSettings::default(), 1).unwrap();
 //! assert_eq!(result.status, PlanStatus::Found);
-//! let info = clamber::search::PlannerInfo {
-//!     name: planner.name().into(), classifier: Some("nn".into()), seed: 1,
-//!     settings: clamber::search::planfile::PlanSettingsRecord { msp: MspSettings::default(), posterior: None },
-//! };
+//! let info = clamber::search::PlannerInfo::new(&planner, 1, &MspSettings::default());
 //! let file = PlanFile::new(problem.spec(), info, &result);
 //! clamber::verify::verify(&file, clamber::statics::EquilibriumSolver::Fast).unwrap();
 //! ```

@@ -16,12 +16,7 @@ fn classifier(p: &Problem) -> TransitionClassifier {
 }
 
 fn to_file(p: &Problem, planner: &Planner, seed: u64, r: &clamber::search::PlanResult) -> PlanFile {
-    let info = PlannerInfo {
-        name: planner.name().into(),
-        classifier: planner.classifier().map(str::to_owned),
-        seed,
-        settings: clamber::search::planfile::PlanSettingsRecord { msp: MspSettings::default(), posterior: None },
-    };
+    let info = PlannerInfo::new(planner, seed, &MspSettings::default());
     PlanFile::new(p.spec(), info, r)
 }
 
@@ -34,6 +29,12 @@ fn fuzzy_and_basic_plans_of_paper_4_verify() {
         assert_eq!(r.status, PlanStatus::Found, "{}", planner.name());
         assert!(r.stats.path_length >= 10, "the problem needs at least 10 motions");
         let file = to_file(&p, &planner, 1, &r);
+        let want = match planner {
+            Planner::Fuzzy(_, Posterior::Binary) => Some("binary"),
+            Planner::Fuzzy(_, Posterior::Calibrated) => Some("calibrated"),
+            _ => None,
+        };
+        assert_eq!(file.planner.settings.posterior.as_deref(), want);
         let report = verify(&file, EquilibriumSolver::Fast).unwrap_or_else(|v| panic!("{}: {v}", planner.name()));
         assert_eq!(report.motions as u64, r.stats.path_length);
         // A JSON round trip keeps the plan valid (what `clamber verify` reads).
