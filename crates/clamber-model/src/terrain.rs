@@ -160,7 +160,12 @@ impl Terrain {
     }
     /// The hold with id `id`, if any.
     pub fn hold(&self, id: HoldId) -> Option<&Hold> {
-        self.index.get(&id).map(|&i| &self.holds[i])
+        // Terrains usually number their holds 0, 1, 2... in order: then the id is the index, and the planners'
+        // inner loops skip the hash lookup.
+        match self.holds.get(id.0 as usize) {
+            Some(h) if h.id == id => Some(h),
+            _ => self.index.get(&id).map(|&i| &self.holds[i]),
+        }
     }
     /// Whether a hold with id `id` exists.
     pub fn contains(&self, id: HoldId) -> bool {
