@@ -178,42 +178,48 @@ impl PartialEq for Mlp {
     }
 }
 
+/// A layer in single precision, laid out for inference without horizontal sums: for each input `i`, the
+/// weights to outputs `8 jb .. 8 jb + 8` form one vector, so a layer is `n_in * ceil(n_out / 8)` fused
+/// multiply-adds of a broadcast input into eight outputs at once.
 #[derive(Debug, Clone)]
 struct LayerF32 {
-    n_out: usize,
-    /// Row length in 8-lane vectors (inputs padded with zeros).
-    lanes: usize,
+    n_in: usize,
+    /// Output width in 8-lane vectors (padded with zero weights and biases, so padded outputs stay 0).
+    out_lanes: usize,
+    /// `w[i * out_lanes + jb]`: the weights from input `i` to outputs `8 jb ..`.
     w: Vec<wide::f32x8>,
-    b: Vec<f32>,
+    b: Vec<wide::f32x8>,
 }
 
 impl LayerF32 {
     fn from(l: &Layer) -> LayerF32 {
-        let lanes = l.n_in.div_ceil(8);
-        let mut w = Vec::with_capacity(lanes * l.n_out);
-        for j in 0..l.n_out {
-            for c in 0..lanes {
-                let v: [f32; 8] = std::array::from_fn(|k| {
-                    let i = 8 * c + k;
-                    if i < l.n_in { l.w[j * l.n_in + i] as f32 } else { 0.0 }
-                });
-                w.push(wide::f32x8::from(v));
+        let out_lanes = l.n_out.div_ceil(8);
+        let lane = |jb: usize, f: &dyn Fn(usize) -> f64| {
+            wide::f32x8::from(std::array::from_fn::<f32, 8, _>(|k| {
+                let j = 8 * jb + k;
+                if j < l.n_out { f(j) as f32 } else { 0.0 }
+            }))
+        };
+        let mut w = Vec::with_capacity(l.n_in * out_lanes);
+        for i in 0..l.n_in {
+            for jb in 0..out_lanes {
+                w.push(lane(jb, &|j| l.w[j * l.n_in + i]));
             }
         }
-        LayerF32 { n_out: l.n_out, lanes, w, b: l.b.iter().map(|&v| v as f32).collect() }
+        let b = (0..out_lanes).map(|jb| lane(jb, &|j| l.b[j])).collect();
+        LayerF32 { n_in: l.n_in, out_lanes, w, b }
     }
 
-    /// `x` holds the (zero-padded) input in 8-lane vectors; writes `n_out` outputs.
+    /// Reads `n_in` inputs from `x`; writes `out_lanes` vectors of outputs.
     #[inline]
-    fn forward(&self, x: &[wide::f32x8], out: &mut [f32]) {
-        let x = &x[..self.lanes];
-        for (j, o) in out[..self.n_out].iter_mut().enumerate() {
-            let row = &self.w[j * self.lanes..(j + 1) * self.lanes];
-            let mut acc = wide::f32x8::ZERO;
-            for (r, v) in row.iter().zip(x) {
-                acc = r.mul_add(*v, acc);
+    fn forward(&self, x: &[f32], out: &mut [wide::f32x8]) {
+        let out = &mut out[..self.out_lanes];
+        out.copy_from_slice(&self.b);
+        for (row, &xi) in self.w.chunks_exact(self.out_lanes).zip(&x[..self.n_in]) {
+            let s = wide::f32x8::splat(xi);
+            for (o, w) in out.iter_mut().zip(row) {
+                *o = w.mul_add(s, *o);
             }
-            *o = self.b[j] + acc.reduce_add();
         }
     }
 }
@@ -243,24 +249,19 @@ impl Mlp {
         for (d, s) in buf.iter_mut().zip(&inp[..self.pre.dim()]) {
             *d = *s as f32;
         }
-        let mut x = [wide::f32x8::ZERO; LANES];
+        let mut acc = [wide::f32x8::ZERO; LANES];
         let last = fast.len() - 1;
         for (k, l) in fast.iter().enumerate() {
-            // Pack the current activations (zero beyond their width) into vectors.
-            for (c, v) in x.iter_mut().enumerate().take(l.lanes) {
-                let mut a = [0.0f32; 8];
-                a.copy_from_slice(&buf[8 * c..8 * c + 8]);
-                *v = wide::f32x8::from(a);
-            }
-            let mut out = [0.0f32; MAX_WIDTH];
-            l.forward(&x, &mut out);
-            if k < last {
-                match self.activation {
-                    Activation::Relu => out[..l.n_out].iter_mut().for_each(|v| *v = v.max(0.0)),
-                    Activation::Tanh => out[..l.n_out].iter_mut().for_each(|v| *v = v.tanh()),
+            l.forward(&buf, &mut acc);
+            for (jb, v) in acc[..l.out_lanes].iter_mut().enumerate() {
+                if k < last {
+                    match self.activation {
+                        Activation::Relu => *v = v.max(wide::f32x8::ZERO),
+                        Activation::Tanh => *v = wide::f32x8::from(v.to_array().map(f32::tanh)),
+                    }
                 }
+                buf[8 * jb..8 * jb + 8].copy_from_slice(&v.to_array());
             }
-            buf = out;
         }
         buf[0] as f64
     }
