@@ -48,6 +48,6 @@ pub mod sampler;
 pub mod space;
 
 pub use budget::{Budget, Exhausted};
-pub use prm::{PrmError, PrmResult, PrmSettings, PrmStats, PrmStatus, Progress};
+pub use prm::{PrmError, PrmResult, PrmSettings, PrmStats, PrmStatus, Progress, Roadmap};
 pub use sampler::{SampleOutcome, StanceSampler, reach_annulus};
 pub use space::{Point, StanceSpace};

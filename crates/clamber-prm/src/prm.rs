@@ -158,15 +158,118 @@ impl Index {
     }
 }
 
-struct Roadmap {
+/// The roadmap of one stance: milestones (each feasible at the stance with all its holds as support), the
+/// validated local paths between them, and their connected components.
+///
+/// [`plan`] builds a fresh one per query. A caller that plans several motions through the same stance (a
+/// multi-step planner trying other witnesses of a transition) can keep one per stance and pass it to
+/// [`plan_on`]: every milestone stays valid for any query at that stance, so a later query starts from
+/// everything earlier ones built, and often connects at once.
+pub struct Roadmap {
+    stance: Stance,
     points: Vec<Point>,
     adj: Vec<Vec<(usize, f64)>>,
     parent: Vec<usize>,
     tree: Index,
     overflow: Vec<u32>,
+    /// Query endpoints already in the roadmap (a multi-step planner queries from the same witness again).
+    endpoints: Vec<(Config, usize)>,
+}
+
+impl std::fmt::Debug for Roadmap {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Roadmap").field("stance", &self.stance).field("milestones", &self.points.len()).finish()
+    }
 }
 
 impl Roadmap {
+    /// An empty roadmap for `stance`.
+    pub fn new(stance: Stance) -> Roadmap {
+        let tree = if stance.num_holds() == clamber_model::NUM_LIMBS {
+            Index::Three(MutableKdTree::default())
+        } else {
+            Index::Five(MutableKdTree::default())
+        };
+        Roadmap {
+            stance,
+            points: Vec::new(),
+            adj: Vec::new(),
+            parent: Vec::new(),
+            tree,
+            overflow: Vec::new(),
+            endpoints: Vec::new(),
+        }
+    }
+
+    /// The stance.
+    pub fn stance(&self) -> Stance {
+        self.stance
+    }
+
+    /// Milestones so far (query endpoints included).
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Whether the roadmap has no milestones.
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// The milestone of query endpoint `q`, added (and connected) if it is new.
+    fn endpoint(&mut self, space: &StanceSpace, q: &Config, neighbours: usize, stats: &mut PrmStats) -> usize {
+        if let Some(&(_, i)) = self.endpoints.iter().find(|(c, _)| c == q) {
+            return i;
+        }
+        let i = self.add(space, space.point(q), neighbours, stats);
+        self.endpoints.push((*q, i));
+        i
+    }
+
+    /// Adds milestone `p` and connects it to its nearest compatible neighbours in other components.
+    fn add(&mut self, space: &StanceSpace, p: Point, neighbours: usize, stats: &mut PrmStats) -> usize {
+        // Neighbours on incompatible branches are skipped, so ask for more than needed.
+        let k = NonZeroUsize::new(3 * neighbours + 1).expect("non-zero");
+        let i = self.points.len();
+        let e = space.embed(&p);
+        self.points.push(p);
+        self.adj.push(Vec::new());
+        self.parent.push(i);
+        self.tree.add(&e, i as u32, &mut self.overflow);
+        let mut near = self.tree.nearest(&e, k);
+        if !self.overflow.is_empty() {
+            near.extend(self.overflow.iter().copied());
+            near.sort_by(|&a, &b| {
+                dist(&e, &space.embed(&self.points[a as usize]))
+                    .total_cmp(&dist(&e, &space.embed(&self.points[b as usize])))
+            });
+            near.dedup();
+        }
+        let mut tried = 0;
+        for n in near {
+            let j = n as usize;
+            if j == i || StanceSpace::segment_key(&self.points[j], &p).is_none() {
+                continue;
+            }
+            tried += 1;
+            if tried > neighbours {
+                break;
+            }
+            if self.find(i) == self.find(j) {
+                continue;
+            }
+            stats.edges_tested += 1;
+            if space.local_path(&self.points[j], &self.points[i], &mut stats.checks).is_some() {
+                stats.edges_valid += 1;
+                let w = dist(&e, &space.embed(&self.points[j]));
+                self.adj[i].push((j, w));
+                self.adj[j].push((i, w));
+                self.union(i, j);
+            }
+        }
+        i
+    }
+
     fn find(&mut self, mut i: usize) -> usize {
         while self.parent[i] != i {
             self.parent[i] = self.parent[self.parent[i]];
@@ -186,7 +289,8 @@ fn dist(a: &[f64; 5], b: &[f64; 5]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt()
 }
 
-/// Plans a one-step motion through `stance` (support: all its holds) from `start` to `goal`.
+/// Plans a one-step motion through `stance` (support: all its holds) from `start` to `goal`, on a fresh
+/// roadmap.
 ///
 /// Deterministic for a given seed when `settings.budget` has no wall clock. The callback, if any, is called
 /// after every milestone attempt; returning `false` cancels the query.
@@ -197,9 +301,24 @@ pub fn plan<R: Rng + ?Sized>(
     goal: &Config,
     settings: &PrmSettings,
     rng: &mut R,
+    progress: Option<&mut dyn FnMut(&Progress) -> bool>,
+) -> Result<PrmResult, PrmError> {
+    plan_on(statics, &mut Roadmap::new(stance), start, goal, settings, rng, progress)
+}
+
+/// [`plan`] on an existing roadmap of the stance, which keeps the query's endpoints and milestones:
+/// `settings.budget` bounds the milestone attempts of this query, not the roadmap's size.
+pub fn plan_on<R: Rng + ?Sized>(
+    statics: &Statics,
+    rm: &mut Roadmap,
+    start: &Config,
+    goal: &Config,
+    settings: &PrmSettings,
+    rng: &mut R,
     mut progress: Option<&mut dyn FnMut(&Progress) -> bool>,
 ) -> Result<PrmResult, PrmError> {
     settings.validate()?;
+    let stance = rm.stance;
     if stance.num_holds() < 3 {
         return Err(PrmError::Stance(stance));
     }
@@ -211,62 +330,15 @@ pub fn plan<R: Rng + ?Sized>(
     let mut sampler = StanceSampler::new(checker);
     let mut stats = PrmStats::default();
     let deadline = settings.budget.deadline();
-    let tree = if stance.num_holds() == clamber_model::NUM_LIMBS {
-        Index::Three(MutableKdTree::default())
-    } else {
-        Index::Five(MutableKdTree::default())
-    };
-    let mut rm = Roadmap { points: Vec::new(), adj: Vec::new(), parent: Vec::new(), tree, overflow: Vec::new() };
-    // Neighbours on incompatible branches are skipped, so ask for more than needed.
-    let k = NonZeroUsize::new(3 * settings.neighbours + 1).expect("validated");
-
-    let add = |rm: &mut Roadmap, p: Point, stats: &mut PrmStats| -> usize {
-        let i = rm.points.len();
-        let e = space.embed(&p);
-        rm.points.push(p);
-        rm.adj.push(Vec::new());
-        rm.parent.push(i);
-        rm.tree.add(&e, i as u32, &mut rm.overflow);
-        // Connect to the nearest compatible neighbours in other components.
-        let mut near = rm.tree.nearest(&e, k);
-        if !rm.overflow.is_empty() {
-            near.extend(rm.overflow.iter().copied());
-            near.sort_by(|&a, &b| {
-                dist(&e, &space.embed(&rm.points[a as usize]))
-                    .total_cmp(&dist(&e, &space.embed(&rm.points[b as usize])))
-            });
-            near.dedup();
-        }
-        let mut tried = 0;
-        for n in near {
-            let j = n as usize;
-            if j == i || StanceSpace::segment_key(&rm.points[j], &p).is_none() {
-                continue;
-            }
-            tried += 1;
-            if tried > settings.neighbours {
-                break;
-            }
-            if rm.find(i) == rm.find(j) {
-                continue;
-            }
-            stats.edges_tested += 1;
-            if space.local_path(&rm.points[j], &rm.points[i], &mut stats.checks).is_some() {
-                stats.edges_valid += 1;
-                let w = dist(&e, &space.embed(&rm.points[j]));
-                rm.adj[i].push((j, w));
-                rm.adj[j].push((i, w));
-                rm.union(i, j);
-            }
-        }
-        i
-    };
-    let s = add(&mut rm, space.point(start), &mut stats);
-    let g = add(&mut rm, space.point(goal), &mut stats);
+    let s = rm.endpoint(&space, start, settings.neighbours, &mut stats);
+    let g = rm.endpoint(&space, goal, settings.neighbours, &mut stats);
+    if s == g {
+        return Ok(PrmResult { status: PrmStatus::Found, path: vec![*start, *goal], stats });
+    }
     let milestone_budget = Budget::count(settings.samples_per_milestone);
     loop {
         if rm.find(s) == rm.find(g) {
-            let path = extract(&space, &mut rm, s, g, settings, rng, &mut stats);
+            let path = extract(&space, rm, s, g, settings, rng, &mut stats);
             stats.checks.merge(&sampler.counts);
             return Ok(PrmResult { status: PrmStatus::Found, path, stats });
         }
@@ -308,7 +380,7 @@ pub fn plan<R: Rng + ?Sized>(
         };
         if let Some(config) = milestone {
             stats.milestones += 1;
-            add(&mut rm, space.point(&config), &mut stats);
+            rm.add(&space, space.point(&config), settings.neighbours, &mut stats);
         }
         if let Some(cb) = progress.as_mut() {
             let p = Progress { attempts: stats.attempts, budget: settings.budget.count, milestones: stats.milestones };

@@ -250,3 +250,51 @@ fn local_paths_are_symmetric() {
     }
     assert!(compared > 0);
 }
+
+/// A kept roadmap serves later queries at its stance: milestones accumulate, a repeated query is answered
+/// from the roadmap without new milestones, every answer is a valid motion, and a failed query leaves the
+/// roadmap usable (the pinned stance's impossible query fails again on it, within its own budget).
+#[test]
+fn a_kept_roadmap_answers_later_queries_at_its_stance() {
+    let statics = demo();
+    let stance = FOUR.release(2);
+    let settings = PrmSettings { budget: Budget::count(300), ..Default::default() };
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let configs: Vec<Config> = (0..6).map(|_| sample(&statics, stance, &mut rng)).collect();
+    let mut rm = prm::Roadmap::new(stance);
+    assert!(rm.is_empty());
+    let mut found = 0;
+    let mut sizes = Vec::new();
+    for w in configs.windows(2) {
+        let r = prm::plan_on(&statics, &mut rm, &w[0], &w[1], &settings, &mut rng, None).unwrap();
+        if r.status == PrmStatus::Found {
+            found += 1;
+            assert_valid_motion(&statics, stance, &r.path, &w[0], &w[1]);
+        }
+        sizes.push(rm.len());
+    }
+    assert!(found >= 4, "{found}/5 queries found");
+    assert!(sizes.windows(2).all(|w| w[1] >= w[0]), "the roadmap only grows: {sizes:?}");
+    // The same query again: the endpoints are already milestones in one component.
+    let before = rm.len();
+    let r = prm::plan_on(&statics, &mut rm, &configs[0], &configs[1], &settings, &mut rng, None).unwrap();
+    if r.status == PrmStatus::Found {
+        assert_eq!(r.stats.attempts, 0, "answered from the roadmap");
+        assert_eq!(rm.len(), before, "no new endpoints or milestones");
+        assert_valid_motion(&statics, stance, &r.path, &configs[0], &configs[1]);
+    }
+    // An identical start and goal is the trivial motion.
+    let r = prm::plan_on(&statics, &mut rm, &configs[2], &configs[2], &settings, &mut rng, None).unwrap();
+    assert_eq!(r.status, PrmStatus::Found);
+    assert_eq!(r.path, vec![configs[2], configs[2]]);
+
+    let (pinned, a, b) = pinned();
+    let mut rm = prm::Roadmap::new(FOUR);
+    let settings = PrmSettings { budget: Budget::count(60), ..Default::default() };
+    for _ in 0..2 {
+        let r = prm::plan_on(&pinned, &mut rm, &a, &b, &settings, &mut rng, None).unwrap();
+        assert_eq!(r.status, PrmStatus::NotFound(Exhausted::Count));
+        assert_eq!(r.stats.attempts, 60, "each query has its own budget");
+    }
+    assert!(rm.len() > 2);
+}
