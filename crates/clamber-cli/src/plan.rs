@@ -70,6 +70,12 @@ pub struct Args {
     /// Fuzzy-MSP: weight of the goal-distance term (0 = the paper's uniform-cost search).
     #[arg(long, default_value_t = MspSettings::default().heuristic_weight)]
     heuristic_weight: f64,
+    /// Milestone attempts per one-step PRM query.
+    #[arg(long, default_value_t = MspSettings::default().prm_milestones)]
+    prm_milestones: u64,
+    /// Milestone attempts per one-step query through a stance whose kept roadmap already has --prm-milestones.
+    #[arg(long, default_value_t = MspSettings::default().prm_requery_milestones)]
+    prm_requery_milestones: u64,
     /// Wall-clock cap in seconds (makes the run depend on machine speed).
     #[arg(long)]
     time_limit: Option<f64>,
@@ -100,6 +106,8 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         max_expansions: a.max_expansions,
         prior: a.prior,
         heuristic_weight: a.heuristic_weight,
+        prm_milestones: a.prm_milestones,
+        prm_requery_milestones: a.prm_requery_milestones,
         wall_clock_s: a.time_limit,
         ..MspSettings::default()
     };

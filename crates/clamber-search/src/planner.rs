@@ -140,6 +140,10 @@ pub struct MspSettings {
     pub start_budget: u64,
     /// Milestone attempts per one-step PRM query.
     pub prm_milestones: u64,
+    /// Milestone attempts of a one-step query through a stance whose roadmap (kept from earlier queries) already
+    /// has `prm_milestones` milestones.
+    #[serde(default = "default_prm_requery_milestones")]
+    pub prm_requery_milestones: u64,
     /// Sampler budget per PRM milestone.
     pub prm_samples_per_milestone: u64,
     /// Node expansions before giving up.
@@ -154,6 +158,10 @@ pub struct MspSettings {
     pub heuristic_weight: f64,
 }
 
+fn default_prm_requery_milestones() -> u64 {
+    MspSettings::default().prm_requery_milestones
+}
+
 impl Default for MspSettings {
     fn default() -> Self {
         MspSettings {
@@ -161,6 +169,7 @@ impl Default for MspSettings {
             path_budget: 30_000,
             start_budget: 200_000,
             prm_milestones: 300,
+            prm_requery_milestones: 50,
             prm_samples_per_milestone: 200,
             max_expansions: 1_000_000,
             wall_clock_s: None,
@@ -177,7 +186,11 @@ impl MspSettings {
         if self.explore_budget == 0 || self.path_budget == 0 || self.start_budget == 0 {
             return bad("sampler budgets must be positive");
         }
-        if self.prm_milestones == 0 || self.prm_samples_per_milestone == 0 || self.max_expansions == 0 {
+        if self.prm_milestones == 0
+            || self.prm_requery_milestones == 0
+            || self.prm_samples_per_milestone == 0
+            || self.max_expansions == 0
+        {
             return bad("PRM budgets and max_expansions must be positive");
         }
         if !(self.prior > 0.0 && self.prior < 1.0) {

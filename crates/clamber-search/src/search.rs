@@ -19,13 +19,20 @@
 use crate::graph::{NodeKey, Role, TransitionKey, grasp_candidates};
 use crate::planner::{Motion, MspSettings, MspStats, PlanError, PlanResult, PlanStatus, Planner, TransitionClassifier};
 use clamber_model::{Config, NUM_LIMBS, Problem, Stance};
-use clamber_prm::{Budget, Exhausted, PrmStatus, StanceSampler, prm};
+use clamber_prm::{Budget, Exhausted, PrmSettings, PrmStatus, Roadmap, StanceSampler, prm};
 use clamber_statics::Statics;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::BinaryHeap;
 use std::time::Instant;
+
+/// The engine's maps, hashed with foldhash's fixed-seed hasher: std's SipHash, built against hash flooding,
+/// was about 9% of a Fuzzy-MSP run on paper-3, and these keys are the planner's own.
+type HashMap<K, V> = std::collections::HashMap<K, V, foldhash::fast::FixedState>;
+
+/// No edge.
+const NONE: u32 = u32::MAX;
 
 /// Witnesses drawn per transition before an edge into it is given up.
 const MAX_WITNESSES: u32 = 3;
@@ -42,9 +49,23 @@ struct Node {
     cost: f64,
     g: f64,
     pred: Option<usize>,
-    preds: Vec<usize>,
-    succs: Vec<usize>,
+    /// Out-edges: `edges[out.0 .. out.0 + out.1]`. They are contiguous because a node's successors are all
+    /// made when it is expanded.
+    out: (u32, u32),
+    /// The most recent in-edge; the others follow through [`Edge::next_in`].
+    first_in: u32,
     expanded: bool,
+    alive: bool,
+}
+
+/// An edge of the explored graph (a one-step motion between two nodes). Edges live in one array, so that
+/// making a node allocates nothing.
+#[derive(Debug, Clone, Copy)]
+struct Edge {
+    from: u32,
+    to: u32,
+    /// The next (older) in-edge of `to`, or [`NONE`].
+    next_in: u32,
     alive: bool,
 }
 
@@ -69,10 +90,19 @@ struct Engine<'a> {
     settings: &'a MspSettings,
     rng: ChaCha8Rng,
     nodes: Vec<Node>,
+    edges: Vec<Edge>,
+    /// Reused by `expand` for the successor keys and ids.
+    succ_buf: Vec<NodeKey>,
+    id_buf: Vec<u32>,
+    /// The successors of Release nodes per 3-hold stance: `succ_ids[start .. start + len]`.
+    release_succs: HashMap<Stance, (u32, u32)>,
+    succ_ids: Vec<u32>,
     index: HashMap<NodeKey, usize>,
     samples: HashMap<TransitionKey, Sample>,
     probs: HashMap<TransitionKey, f64>,
     motions: HashMap<(usize, usize), Vec<Config>>,
+    /// One-step roadmaps per stance, with the milestone attempts spent on them, reused by later queries through the same stance.
+    roadmaps: HashMap<Stance, (Roadmap, u64)>,
     /// Witnesses drawn per transition (a transition may have several components; see `validate`).
     witnesses: HashMap<TransitionKey, u32>,
     frontier: BinaryHeap<Reverse<(Ord64, u64, usize)>>,
@@ -80,6 +110,15 @@ struct Engine<'a> {
     start_config: Config,
     stats: MspStats,
     deadline: Option<Instant>,
+}
+
+/// The stance a motion into the node `key` goes through.
+fn motion_stance(key: NodeKey) -> Stance {
+    match key {
+        NodeKey::At(t, Role::Release) => t.stance,
+        NodeKey::At(t, Role::Grasp) => t.stance.release(t.free_limb),
+        NodeKey::Start => unreachable!("no edge leads to the start"),
+    }
 }
 
 fn transition_of(key: NodeKey) -> Option<TransitionKey> {
@@ -144,11 +183,17 @@ pub(crate) fn run(
         settings,
         rng,
         nodes: Vec::new(),
-        index: HashMap::new(),
-        samples: HashMap::new(),
-        probs: HashMap::new(),
-        motions: HashMap::new(),
-        witnesses: HashMap::new(),
+        edges: Vec::new(),
+        succ_buf: Vec::new(),
+        id_buf: Vec::new(),
+        release_succs: HashMap::default(),
+        succ_ids: Vec::new(),
+        index: HashMap::default(),
+        samples: HashMap::default(),
+        probs: HashMap::default(),
+        motions: HashMap::default(),
+        roadmaps: HashMap::default(),
+        witnesses: HashMap::default(),
         frontier: BinaryHeap::new(),
         seq: 0,
         start_config,
@@ -186,8 +231,8 @@ impl<'a> Engine<'a> {
             cost,
             g: f64::INFINITY,
             pred: None,
-            preds: Vec::new(),
-            succs: Vec::new(),
+            out: (0, 0),
+            first_in: NONE,
             expanded: false,
             alive: true,
         });
@@ -297,53 +342,110 @@ impl<'a> Engine<'a> {
         }
     }
 
-    fn successors(&self, key: NodeKey) -> Vec<NodeKey> {
+    /// Appends the successor keys of `key` to `out`.
+    fn successors(&self, key: NodeKey, out: &mut Vec<NodeKey>) {
         let robot = &self.problem.robot;
         let terrain = &self.problem.terrain;
         match key {
-            NodeKey::Start => (0..NUM_LIMBS)
-                .map(|j| NodeKey::At(TransitionKey { stance: self.problem.start_stance, free_limb: j }, Role::Release))
-                .collect(),
-            NodeKey::At(t, Role::Grasp) => (0..NUM_LIMBS)
-                .filter(|&j| j != t.free_limb)
-                .map(|j| NodeKey::At(TransitionKey { stance: t.stance, free_limb: j }, Role::Release))
-                .collect(),
-            NodeKey::At(t, Role::Release) => grasp_candidates(robot, terrain, t.stance, t.free_limb)
-                .map(|h| {
-                    NodeKey::At(
-                        TransitionKey { stance: t.stance.grasp(t.free_limb, h), free_limb: t.free_limb },
-                        Role::Grasp,
-                    )
-                })
-                .collect(),
+            NodeKey::Start => out.extend((0..NUM_LIMBS).map(|j| {
+                NodeKey::At(TransitionKey { stance: self.problem.start_stance, free_limb: j }, Role::Release)
+            })),
+            NodeKey::At(t, Role::Grasp) => out.extend(
+                (0..NUM_LIMBS)
+                    .filter(|&j| j != t.free_limb)
+                    .map(|j| NodeKey::At(TransitionKey { stance: t.stance, free_limb: j }, Role::Release)),
+            ),
+            // Every hold the 3-hold stance could grasp, the released one included (`expand` skips it).
+            NodeKey::At(t, Role::Release) => {
+                let r = t.stance.release(t.free_limb);
+                out.extend(grasp_candidates(robot, terrain, r, t.free_limb).map(|h| {
+                    NodeKey::At(TransitionKey { stance: r.grasp(t.free_limb, h), free_limb: t.free_limb }, Role::Grasp)
+                }))
+            }
         }
+    }
+
+    /// The out-edges of `n` (alive or not), as edge indices.
+    fn out_edges(&self, n: usize) -> std::ops::Range<usize> {
+        let (start, len) = self.nodes[n].out;
+        start as usize..(start + len) as usize
+    }
+
+    /// The alive predecessor of `u` with the lowest finite `g`, with that `g`. Ties go to the oldest edge.
+    fn best_pred(&self, u: usize) -> Option<(f64, usize)> {
+        let mut best: Option<(f64, usize)> = None;
+        let mut e = self.nodes[u].first_in;
+        while e != NONE {
+            let edge = self.edges[e as usize];
+            let p = edge.from as usize;
+            let g = self.nodes[p].g;
+            if edge.alive && self.nodes[p].alive && g.is_finite() && best.is_none_or(|(b, _)| g <= b) {
+                best = Some((g, p));
+            }
+            e = edge.next_in;
+        }
+        best
     }
 
     fn expand(&mut self, n: usize) {
         self.nodes[n].expanded = true;
         self.stats.expansions += 1;
-        for key in self.successors(self.nodes[n].key) {
-            let m = match self.index.get(&key) {
-                Some(&m) => {
-                    if !self.nodes[m].alive {
-                        continue;
+        self.nodes[n].out = (self.edges.len() as u32, 0);
+        let mut ids = std::mem::take(&mut self.id_buf);
+        ids.clear();
+        // Release nodes of different 4-hold stances share their 3-hold stance, and so their successors (on
+        // paper-3, three of four Release expansions repeat one): those are resolved to node ids once, for
+        // the 3-hold stance, and each Release node skips the one that re-grasps the hold it releases.
+        let key = self.nodes[n].key;
+        let shared = match key {
+            NodeKey::At(t, Role::Release) => Some(t.stance.release(t.free_limb)),
+            _ => None,
+        };
+        if shared.is_none_or(|r| !self.release_succs.contains_key(&r)) {
+            let mut succ = std::mem::take(&mut self.succ_buf);
+            succ.clear();
+            self.successors(key, &mut succ);
+            for &key in &succ {
+                let m = match self.index.get(&key) {
+                    Some(&m) => m,
+                    None => {
+                        let t = transition_of(key).expect("successors are transitions");
+                        let near = self.config_of(n);
+                        // A transition kept out stays out: its sample and probability are cached.
+                        match self.admit(t, near) {
+                            Some(cost) => self.new_node(key, cost),
+                            None => continue,
+                        }
                     }
-                    m
-                }
-                None => {
-                    let t = transition_of(key).expect("successors are transitions");
-                    let near = self.config_of(n);
-                    match self.admit(t, near) {
-                        Some(cost) => self.new_node(key, cost),
-                        None => continue,
-                    }
-                }
-            };
-            if self.nodes[n].succs.contains(&m) {
+                };
+                ids.push(m as u32);
+            }
+            self.succ_buf = succ;
+            if let Some(r) = shared {
+                let start = self.succ_ids.len() as u32;
+                self.succ_ids.extend_from_slice(&ids);
+                self.release_succs.insert(r, (start, ids.len() as u32));
+            }
+        }
+        if let Some(r) = shared {
+            let (start, len) = self.release_succs[&r];
+            ids.clear();
+            ids.extend_from_slice(&self.succ_ids[start as usize..(start + len) as usize]);
+        }
+        let regrasp = match key {
+            NodeKey::At(t, Role::Release) => Some(NodeKey::At(t, Role::Grasp)),
+            _ => None,
+        };
+        for &m in &ids {
+            let m = m as usize;
+            if !self.nodes[m].alive || Some(self.nodes[m].key) == regrasp {
                 continue;
             }
-            self.nodes[n].succs.push(m);
-            self.nodes[m].preds.push(n);
+            // Successor keys are distinct, so this is the only edge from n to m.
+            let e = self.edges.len() as u32;
+            self.edges.push(Edge { from: n as u32, to: m as u32, next_in: self.nodes[m].first_in, alive: true });
+            self.nodes[m].first_in = e;
+            self.nodes[n].out.1 += 1;
             let cand = self.nodes[n].g + self.nodes[m].cost;
             if cand < self.nodes[m].g {
                 self.nodes[m].g = cand;
@@ -352,6 +454,7 @@ impl<'a> Engine<'a> {
                 if self.nodes[m].expanded { self.propagate(vec![m]) } else { self.push(m) }
             }
         }
+        self.id_buf = ids;
     }
 
     /// Forward propagation of lowered `g` values from `seeds` (whose `g` and `pred` are already set): expanded
@@ -367,10 +470,11 @@ impl<'a> Engine<'a> {
                 self.push(u);
                 continue;
             }
-            for k in 0..self.nodes[u].succs.len() {
-                let v = self.nodes[u].succs[k];
+            for e in self.out_edges(u) {
+                let edge = self.edges[e];
+                let v = edge.to as usize;
                 let cand = g + self.nodes[v].cost;
-                if self.nodes[v].alive && cand < self.nodes[v].g {
+                if edge.alive && self.nodes[v].alive && cand < self.nodes[v].g {
                     self.nodes[v].g = cand;
                     self.nodes[v].pred = Some(u);
                     heap.push(Reverse((Ord64(cand), v)));
@@ -387,8 +491,9 @@ impl<'a> Engine<'a> {
         let mut k = 0;
         while k < subtree.len() {
             let u = subtree[k];
-            for &v in &self.nodes[u].succs {
-                if self.nodes[v].pred == Some(u) && !marked[v] {
+            for e in self.out_edges(u) {
+                let v = self.edges[e].to as usize;
+                if self.edges[e].alive && self.nodes[v].pred == Some(u) && !marked[v] {
                     marked[v] = true;
                     subtree.push(v);
                 }
@@ -404,14 +509,8 @@ impl<'a> Engine<'a> {
             if !self.nodes[u].alive {
                 continue;
             }
-            let best = self.nodes[u]
-                .preds
-                .iter()
-                .filter(|&&p| self.nodes[p].alive && self.nodes[p].g.is_finite())
-                .map(|&p| (self.nodes[p].g + self.nodes[u].cost, p))
-                .min_by(|a, b| a.0.total_cmp(&b.0));
-            if let Some((g, p)) = best {
-                self.nodes[u].g = g;
+            if let Some((g, p)) = self.best_pred(u) {
+                self.nodes[u].g = g + self.nodes[u].cost;
                 self.nodes[u].pred = Some(p);
                 seeds.push(u);
             }
@@ -431,25 +530,41 @@ impl<'a> Engine<'a> {
         }
     }
 
-    /// Sets the cost of transition `t`'s nodes to 0 (it has a witness) and propagates the decrease.
-    fn certain(&mut self, t: TransitionKey) {
-        for role in [Role::Release, Role::Grasp] {
-            if let Some(&m) = self.index.get(&NodeKey::At(t, role)) {
-                let old = self.nodes[m].cost;
-                if self.nodes[m].alive && old > 0.0 {
+    /// Sets the cost of the nodes of transitions `ts` to 0 (each has a witness) and propagates the decreases in
+    /// one pass, so that a region downstream of several of them is updated once, not once per transition.
+    fn certain(&mut self, ts: &[TransitionKey]) {
+        let mut seeds = Vec::new();
+        for &t in ts {
+            for role in [Role::Release, Role::Grasp] {
+                if let Some(&m) = self.index.get(&NodeKey::At(t, role))
+                    && self.nodes[m].alive
+                    && self.nodes[m].cost > 0.0
+                {
                     self.nodes[m].cost = 0.0;
-                    if let Some(p) = self.nodes[m].pred {
-                        self.nodes[m].g = self.nodes[p].g;
-                        self.propagate(vec![m]);
-                    }
+                    seeds.push(m);
                 }
             }
         }
+        // A seed's predecessors may be seeds too: recompute each from all of them, then propagate.
+        let mut lowered = Vec::with_capacity(seeds.len());
+        for m in seeds {
+            if let Some((g, p)) = self.best_pred(m)
+                && g < self.nodes[m].g
+            {
+                self.nodes[m].g = g;
+                self.nodes[m].pred = Some(p);
+                lowered.push(m);
+            }
+        }
+        self.propagate(lowered);
     }
 
     fn remove_edge(&mut self, a: usize, b: usize) {
-        self.nodes[a].succs.retain(|&x| x != b);
-        self.nodes[b].preds.retain(|&x| x != a);
+        for e in self.out_edges(a) {
+            if self.edges[e].to as usize == b {
+                self.edges[e].alive = false;
+            }
+        }
         if self.nodes[b].pred == Some(a) {
             self.repair_subtree(b);
         }
@@ -476,34 +591,36 @@ impl<'a> Engine<'a> {
 
     /// The stance a motion from node `a` to node `b` goes through.
     fn motion_stance(&self, b: usize) -> Stance {
-        match self.nodes[b].key {
-            NodeKey::At(t, Role::Release) => t.stance,
-            NodeKey::At(t, Role::Grasp) => t.stance.release(t.free_limb),
-            NodeKey::Start => unreachable!("no edge leads to the start"),
-        }
+        motion_stance(self.nodes[b].key)
     }
 
     /// Validates a candidate path: witnesses for its transitions, then one-step motions. `Ok(true)` when the
     /// whole path is planned; `Ok(false)` after a failure (the graph has been repaired).
     fn validate(&mut self, path: &[usize]) -> Result<bool, Exhausted> {
+        let mut found = Vec::new();
         for k in 1..path.len() {
             let n = path[k];
             let t = transition_of(self.nodes[n].key).expect("transition");
             if !self.samples.contains_key(&t) {
                 if self.out_of_time() {
+                    self.certain(&found);
                     return Err(Exhausted::WallClock);
                 }
                 let near = self.config_of(path[k - 1]);
                 match self.sample(t, self.settings.path_budget, near) {
-                    Sample::Feasible(_) => self.certain(t),
+                    Sample::Feasible(_) => found.push(t),
                     Sample::Infeasible => {
+                        self.certain(&found);
                         self.remove_transition(t);
                         return Ok(false);
                     }
                 }
             }
         }
+        self.certain(&found);
         let prm_settings = self.settings.prm();
+        let requery_settings =
+            PrmSettings { budget: Budget::count(self.settings.prm_requery_milestones), ..prm_settings };
         for w in path.windows(2) {
             let (a, b) = (w[0], w[1]);
             loop {
@@ -517,7 +634,14 @@ impl<'a> Engine<'a> {
                 let stance = self.motion_stance(b);
                 let t0 = Instant::now();
                 self.stats.prm_queries += 1;
-                let r = prm::plan(&self.statics, stance, &qa, &qb, &prm_settings, &mut self.rng, None);
+                // One roadmap per stance, kept across queries: a query on a roadmap that has had its full
+                // budget only adds `prm_requery_milestones` attempts (its milestones already cover the stance).
+                let (rm, attempts) = self.roadmaps.entry(stance).or_insert_with(|| (Roadmap::new(stance), 0));
+                let settings = if *attempts >= prm_settings.budget.count { &requery_settings } else { &prm_settings };
+                let r = prm::plan_on(&self.statics, rm, &qa, &qb, settings, &mut self.rng, None);
+                if let Ok(r) = &r {
+                    *attempts += r.stats.attempts;
+                }
                 self.stats.time_s.planning += t0.elapsed().as_secs_f64();
                 if let Ok(r) = &r
                     && r.status == PrmStatus::Found
