@@ -210,16 +210,32 @@ impl LayerF32 {
         LayerF32 { n_in: l.n_in, out_lanes, w, b }
     }
 
-    /// Reads `n_in` inputs from `x`; writes `out_lanes` vectors of outputs.
+    /// Reads `n_in` inputs from `x`; writes `out_lanes` vectors of outputs. Outputs go in blocks of four
+    /// vectors whose accumulators stay in registers across the inputs.
     #[inline]
     fn forward(&self, x: &[f32], out: &mut [wide::f32x8]) {
-        let out = &mut out[..self.out_lanes];
-        out.copy_from_slice(&self.b);
-        for (row, &xi) in self.w.chunks_exact(self.out_lanes).zip(&x[..self.n_in]) {
-            let s = wide::f32x8::splat(xi);
-            for (o, w) in out.iter_mut().zip(row) {
-                *o = w.mul_add(s, *o);
+        let x = &x[..self.n_in];
+        let ol = self.out_lanes;
+        let mut jb = 0;
+        while jb + 4 <= ol {
+            let (mut a0, mut a1, mut a2, mut a3) = (self.b[jb], self.b[jb + 1], self.b[jb + 2], self.b[jb + 3]);
+            for (i, &xi) in x.iter().enumerate() {
+                let s = wide::f32x8::splat(xi);
+                let r = &self.w[i * ol + jb..i * ol + jb + 4];
+                a0 = r[0].mul_add(s, a0);
+                a1 = r[1].mul_add(s, a1);
+                a2 = r[2].mul_add(s, a2);
+                a3 = r[3].mul_add(s, a3);
             }
+            out[jb..jb + 4].copy_from_slice(&[a0, a1, a2, a3]);
+            jb += 4;
+        }
+        for (j, o) in out.iter_mut().enumerate().take(ol).skip(jb) {
+            let mut a = self.b[j];
+            for (i, &xi) in x.iter().enumerate() {
+                a = self.w[i * ol + j].mul_add(wide::f32x8::splat(xi), a);
+            }
+            *o = a;
         }
     }
 }
