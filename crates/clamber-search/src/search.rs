@@ -31,8 +31,28 @@ use std::time::Instant;
 /// was about 9% of a Fuzzy-MSP run on paper-3, and these keys are the planner's own.
 type HashMap<K, V> = std::collections::HashMap<K, V, foldhash::fast::FixedState>;
 
-/// No edge.
+/// No edge (or no node).
 const NONE: u32 = u32::MAX;
+
+/// What the engine knows of a transition it has met.
+#[derive(Debug, Clone, Copy)]
+struct Trans {
+    /// Node ids of the Release and Grasp roles, or [`NONE`].
+    nodes: [u32; 2],
+    /// The classifier's probability; NaN until classified.
+    prob: f64,
+}
+
+impl Trans {
+    const NEW: Trans = Trans { nodes: [NONE, NONE], prob: f64::NAN };
+}
+
+fn role_index(role: Role) -> usize {
+    match role {
+        Role::Release => 0,
+        Role::Grasp => 1,
+    }
+}
 
 /// Witnesses drawn per transition before an edge into it is given up.
 const MAX_WITNESSES: u32 = 3;
@@ -69,18 +89,16 @@ struct Edge {
     alive: bool,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Ord64(f64);
-impl Eq for Ord64 {}
-impl PartialOrd for Ord64 {
-    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(o))
-    }
+/// A heap key: a non-negative cost in the high 64 bits (the bits of a non-negative f64 order as the f64
+/// does), a tie-breaker in the low 64. One integer compare per heap step, and 16 bytes per entry.
+fn heap_key(cost: f64, low: u64) -> u128 {
+    debug_assert!(cost >= 0.0, "costs are non-negative");
+    // `+ 0.0` turns -0.0 (from -ln 1) into +0.0, whose bits order correctly.
+    (((cost + 0.0).to_bits() as u128) << 64) | low as u128
 }
-impl Ord for Ord64 {
-    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&o.0)
-    }
+
+fn heap_cost(key: u128) -> f64 {
+    f64::from_bits((key >> 64) as u64)
 }
 
 struct Engine<'a> {
@@ -97,15 +115,17 @@ struct Engine<'a> {
     /// The successors of Release nodes per 3-hold stance: `succ_ids[start .. start + len]`.
     release_succs: HashMap<Stance, (u32, u32)>,
     succ_ids: Vec<u32>,
-    index: HashMap<NodeKey, usize>,
+    /// Per transition met: its nodes (by role) and its classifier probability. One map, so that meeting a
+    /// transition costs one lookup.
+    trans: HashMap<TransitionKey, Trans>,
     samples: HashMap<TransitionKey, Sample>,
-    probs: HashMap<TransitionKey, f64>,
     motions: HashMap<(usize, usize), Vec<Config>>,
     /// One-step roadmaps per stance, with the milestone attempts spent on them, reused by later queries through the same stance.
     roadmaps: HashMap<Stance, (Roadmap, u64)>,
     /// Witnesses drawn per transition (a transition may have several components; see `validate`).
     witnesses: HashMap<TransitionKey, u32>,
-    frontier: BinaryHeap<Reverse<(Ord64, u64, usize)>>,
+    /// Entries `heap_key(f, seq << 32 | id)`: ties broken by insertion order.
+    frontier: BinaryHeap<Reverse<u128>>,
     seq: u64,
     start_config: Config,
     stats: MspStats,
@@ -188,9 +208,8 @@ pub(crate) fn run(
         id_buf: Vec::new(),
         release_succs: HashMap::default(),
         succ_ids: Vec::new(),
-        index: HashMap::default(),
+        trans: HashMap::default(),
         samples: HashMap::default(),
-        probs: HashMap::default(),
         motions: HashMap::default(),
         roadmaps: HashMap::default(),
         witnesses: HashMap::default(),
@@ -236,14 +255,26 @@ impl<'a> Engine<'a> {
             expanded: false,
             alive: true,
         });
-        self.index.insert(key, id);
+        if let NodeKey::At(t, role) = key {
+            self.trans.entry(t).or_insert(Trans::NEW).nodes[role_index(role)] = id as u32;
+        }
         id
+    }
+
+    /// The node of `key`, if it has been made (the start is node 0).
+    fn node_of(&self, key: NodeKey) -> Option<usize> {
+        match key {
+            NodeKey::Start => Some(0),
+            NodeKey::At(t, role) => {
+                self.trans.get(&t).map(|x| x.nodes[role_index(role)]).filter(|&m| m != NONE).map(|m| m as usize)
+            }
+        }
     }
 
     fn push(&mut self, id: usize) {
         self.seq += 1;
         let f = self.nodes[id].g + self.heuristic(id);
-        self.frontier.push(Reverse((Ord64(f), self.seq, id)));
+        self.frontier.push(Reverse(heap_key(f, (self.seq << 32) | id as u64)));
     }
 
     /// Fuzzy-MSP's goal-distance term (0 for the breadth-first planners and for weight 0): at least
@@ -305,10 +336,11 @@ impl<'a> Engine<'a> {
         s
     }
 
-    /// The classifier's probability for `t` (cached), or `None` for Basic-MSP.
-    fn classify(&mut self, c: &TransitionClassifier, t: TransitionKey) -> f64 {
-        if let Some(p) = self.probs.get(&t) {
-            return *p;
+    /// The classifier's probability for `t`: `known` if it was classified before (the caller records a new
+    /// one in `trans`).
+    fn classify(&mut self, c: &TransitionClassifier, t: TransitionKey, known: f64) -> f64 {
+        if !known.is_nan() {
+            return known;
         }
         let t0 = Instant::now();
         let p = c.probability(&self.problem.terrain, &t);
@@ -317,27 +349,34 @@ impl<'a> Engine<'a> {
         if p >= 0.5 {
             self.stats.transitions_predicted_feasible += 1;
         }
-        self.probs.insert(t, p);
         p
     }
 
-    /// The cost of entering a new node for transition `t`, or `None` if the planner keeps it out of the graph.
-    fn admit(&mut self, t: TransitionKey, near: Option<Config>) -> Option<f64> {
-        if let Some(Sample::Infeasible) = self.samples.get(&t) {
-            return None;
+    /// The cost of entering a new node for transition `t`, or `None` if the planner keeps it out of the graph;
+    /// with the classifier's probability (`known` if already classified, NaN if not classified).
+    fn admit(&mut self, t: TransitionKey, near: Option<Config>, known: f64) -> (Option<f64>, f64) {
+        let sampled = self.samples.get(&t).copied();
+        if let Some(Sample::Infeasible) = sampled {
+            return (None, known);
         }
         match self.planner {
             Planner::Basic => match self.sample(t, self.settings.explore_budget, near) {
-                Sample::Feasible(_) => Some(1.0),
-                Sample::Infeasible => None,
+                Sample::Feasible(_) => (Some(1.0), known),
+                Sample::Infeasible => (None, known),
             },
-            Planner::Pruned(c) => (self.samples.contains_key(&t) || self.classify(c, t) >= 0.5).then_some(1.0),
-            Planner::Fuzzy(c, posterior) => {
-                if matches!(self.samples.get(&t), Some(Sample::Feasible(_))) {
-                    return Some(0.0);
+            Planner::Pruned(c) => {
+                if sampled.is_some() {
+                    return (Some(1.0), known);
                 }
-                let p = self.classify(c, t);
-                Some(-posterior.probability(p, c, self.settings.prior).ln())
+                let p = self.classify(c, t, known);
+                ((p >= 0.5).then_some(1.0), p)
+            }
+            Planner::Fuzzy(c, posterior) => {
+                if sampled.is_some() {
+                    return (Some(0.0), known);
+                }
+                let p = self.classify(c, t, known);
+                (Some(-posterior.probability(p, c, self.settings.prior).ln()), p)
             }
         }
     }
@@ -406,13 +445,18 @@ impl<'a> Engine<'a> {
             succ.clear();
             self.successors(key, &mut succ);
             for &key in &succ {
-                let m = match self.index.get(&key) {
-                    Some(&m) => m,
-                    None => {
-                        let t = transition_of(key).expect("successors are transitions");
+                let NodeKey::At(t, role) = key else { unreachable!("successors are transitions") };
+                let known = self.trans.get(&t).copied();
+                let m = match known.map(|x| x.nodes[role_index(role)]) {
+                    Some(m) if m != NONE => m as usize,
+                    _ => {
                         let near = self.config_of(n);
                         // A transition kept out stays out: its sample and probability are cached.
-                        match self.admit(t, near) {
+                        let (cost, p) = self.admit(t, near, known.map_or(f64::NAN, |x| x.prob));
+                        if !p.is_nan() {
+                            self.trans.entry(t).or_insert(Trans::NEW).prob = p;
+                        }
+                        match cost {
                             Some(cost) => self.new_node(key, cost),
                             None => continue,
                         }
@@ -460,9 +504,10 @@ impl<'a> Engine<'a> {
     /// Forward propagation of lowered `g` values from `seeds` (whose `g` and `pred` are already set): expanded
     /// nodes pass the decrease on to their successors; every touched node re-enters the frontier.
     fn propagate(&mut self, seeds: Vec<usize>) {
-        let mut heap: BinaryHeap<Reverse<(Ord64, usize)>> =
-            seeds.iter().map(|&s| Reverse((Ord64(self.nodes[s].g), s))).collect();
-        while let Some(Reverse((Ord64(g), u))) = heap.pop() {
+        let mut heap: BinaryHeap<Reverse<u128>> =
+            seeds.iter().map(|&s| Reverse(heap_key(self.nodes[s].g, s as u64))).collect();
+        while let Some(Reverse(key)) = heap.pop() {
+            let (g, u) = (heap_cost(key), key as u32 as usize);
             if g != self.nodes[u].g || !self.nodes[u].alive {
                 continue;
             }
@@ -477,7 +522,7 @@ impl<'a> Engine<'a> {
                 if edge.alive && self.nodes[v].alive && cand < self.nodes[v].g {
                     self.nodes[v].g = cand;
                     self.nodes[v].pred = Some(u);
-                    heap.push(Reverse((Ord64(cand), v)));
+                    heap.push(Reverse(heap_key(cand, v as u64)));
                 }
             }
         }
@@ -521,7 +566,7 @@ impl<'a> Engine<'a> {
     /// Removes every node of transition `t` (it has no witness).
     fn remove_transition(&mut self, t: TransitionKey) {
         for role in [Role::Release, Role::Grasp] {
-            if let Some(&m) = self.index.get(&NodeKey::At(t, role))
+            if let Some(m) = self.node_of(NodeKey::At(t, role))
                 && self.nodes[m].alive
             {
                 self.nodes[m].alive = false;
@@ -536,7 +581,7 @@ impl<'a> Engine<'a> {
         let mut seeds = Vec::new();
         for &t in ts {
             for role in [Role::Release, Role::Grasp] {
-                if let Some(&m) = self.index.get(&NodeKey::At(t, role))
+                if let Some(m) = self.node_of(NodeKey::At(t, role))
                     && self.nodes[m].alive
                     && self.nodes[m].cost > 0.0
                 {
@@ -672,10 +717,8 @@ impl<'a> Engine<'a> {
                     return Ok(false);
                 }
                 // Motions planned to or from the old witness no longer join up.
-                let ids: Vec<usize> = [Role::Release, Role::Grasp]
-                    .iter()
-                    .filter_map(|r| self.index.get(&NodeKey::At(t, *r)).copied())
-                    .collect();
+                let ids: Vec<usize> =
+                    [Role::Release, Role::Grasp].iter().filter_map(|r| self.node_of(NodeKey::At(t, *r))).collect();
                 self.motions.retain(|(x, y), _| !ids.contains(x) && !ids.contains(y));
                 // The earlier motions of this path stay valid unless they touched the transition.
                 if path.iter().take_while(|&&n| n != b).any(|n| ids.contains(n) && *n != b) {
@@ -687,7 +730,8 @@ impl<'a> Engine<'a> {
     }
 
     fn search(&mut self) -> Result<Vec<usize>, Exhausted> {
-        while let Some(Reverse((Ord64(f), _, n))) = self.frontier.pop() {
+        while let Some(Reverse(key)) = self.frontier.pop() {
+            let (f, n) = (heap_cost(key), key as u32 as usize);
             let node = &self.nodes[n];
             // Entries left behind by repairs carry an outdated key: only the current one counts.
             if !node.alive || node.expanded || !node.g.is_finite() || f != node.g + self.heuristic(n) {
