@@ -8,7 +8,7 @@
 //! counts as one sample, whether or not it survives the cheap rejections.
 
 use crate::budget::{Budget, Exhausted};
-use clamber_model::{Branch, Config, NUM_LIMBS, Robot, Stance, Vector2, unit};
+use clamber_model::{Branch, Config, LimbSet, NUM_LIMBS, Robot, Stance, Vector2, unit};
 use clamber_statics::{FailureCounts, StanceChecker, Statics, StaticsError};
 use rand::{Rng, RngExt};
 use std::f64::consts::PI;
@@ -72,6 +72,8 @@ pub struct StanceSampler<'a> {
     pub counts: FailureCounts,
     /// Elbow branches to try first, per limb (`None`: start from a random combination).
     preferred: Option<[Branch; NUM_LIMBS]>,
+    /// Limbs held to their preferred branch (empty: preferences only order the combinations).
+    strict: LimbSet,
 }
 
 impl<'a> StanceSampler<'a> {
@@ -94,6 +96,7 @@ impl<'a> StanceSampler<'a> {
             r_max,
             counts: FailureCounts::default(),
             preferred: None,
+            strict: LimbSet(0),
         }
     }
 
@@ -109,6 +112,22 @@ impl<'a> StanceSampler<'a> {
     pub fn prefer_branches_of(mut self, q: &Config) -> Self {
         self.preferred = Some(std::array::from_fn(|l| Branch::of(q.elbow(l))));
         self
+    }
+
+    /// Like [`StanceSampler::prefer_branches_of`], but the limbs in `limbs` must be on `q`'s branches:
+    /// samples on other branches of those limbs are rejected. A one-step motion keeps its contact limbs on
+    /// their branches unless one passes an exact stretch, so a witness on the branches of the configuration
+    /// the motion starts from is far more likely to be reachable. [`StanceSampler::relax`] drops the
+    /// requirement and keeps the preference.
+    pub fn require_branches_of(self, q: &Config, limbs: LimbSet) -> Self {
+        let mut s = self.prefer_branches_of(q);
+        s.strict = limbs;
+        s
+    }
+
+    /// Drops the branch requirement of [`StanceSampler::require_branches_of`] (the preference stays).
+    pub fn relax(&mut self) {
+        self.strict = LimbSet(0);
     }
 
     /// The checker used.
@@ -211,7 +230,11 @@ impl<'a> StanceSampler<'a> {
                 continue;
             }
             let p = self.checker.hold_position(l).expect("contact limbs have holds");
+            let required = self.preferred.filter(|_| self.strict.contains(l)).map(|pref| pref[l]);
             for branch in Branch::BOTH {
+                if required.is_some_and(|r| r != branch) {
+                    continue;
+                }
                 if let Ok((a, b)) = robot.limb_ik(q.x(), q.y(), q.theta(), l, p, branch)
                     && (hlo..=hhi).contains(&a)
                     && (elo..=ehi).contains(&b)

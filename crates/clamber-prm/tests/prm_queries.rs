@@ -298,3 +298,49 @@ fn a_kept_roadmap_answers_later_queries_at_its_stance() {
     }
     assert!(rm.len() > 2);
 }
+
+/// `require_branches_of` only returns witnesses on the required branches of the chosen limbs; `relax` keeps the
+/// preference but lets other branches through again.
+#[test]
+fn required_branches_are_kept_and_relax_lifts_the_requirement() {
+    use clamber_model::LimbSet;
+    let statics = demo();
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    // Witnesses of the transition releasing limb 0, on various branches.
+    let witnesses: Vec<Config> = (0..40)
+        .filter_map(|_| {
+            let mut s = StanceSampler::transition(&statics, FOUR, 0).unwrap();
+            s.sample(&mut rng, &Budget::count(100_000)).config().copied()
+        })
+        .collect();
+    assert!(witnesses.len() >= 30);
+    let kept = FOUR.release(0).limbs();
+    let mut strict_found = 0;
+    for near in &witnesses {
+        let mut s = StanceSampler::transition(&statics, FOUR, 0).unwrap().require_branches_of(near, kept);
+        for _ in 0..20 {
+            if let Some(q) = s.sample(&mut rng, &Budget::count(2_000)).config() {
+                strict_found += 1;
+                for l in kept.iter() {
+                    assert_eq!(Branch::of(q.elbow(l)), Branch::of(near.elbow(l)), "limb {l} left its required branch");
+                }
+            }
+        }
+    }
+    assert!(strict_found > 0, "some required combinations are feasible");
+    // Relaxed, a sampler asked for an impossible combination still finds witnesses on other branches.
+    let near = witnesses[0];
+    let mut flipped = near;
+    for l in kept.iter() {
+        flipped.set_limb(l, near.hip(l), -near.elbow(l));
+    }
+    let mut s = StanceSampler::transition(&statics, FOUR, 0).unwrap().require_branches_of(&flipped, LimbSet(0b1110));
+    for _ in 0..5 {
+        if let Some(q) = s.sample(&mut rng, &Budget::count(2_000)).config() {
+            assert!(kept.iter().all(|l| Branch::of(q.elbow(l)) == Branch::of(flipped.elbow(l))));
+        }
+    }
+    s.relax();
+    let relaxed = (0..5).filter(|_| s.sample(&mut rng, &Budget::count(2_000)).config().is_some()).count();
+    assert!(relaxed >= 4, "relaxed, {relaxed}/5 draws found a witness");
+}
