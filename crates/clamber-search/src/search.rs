@@ -18,7 +18,7 @@
 
 use crate::graph::{NodeKey, Role, TransitionKey, grasp_candidates};
 use crate::planner::{Motion, MspSettings, MspStats, PlanError, PlanResult, PlanStatus, Planner, TransitionClassifier};
-use clamber_model::{Config, NUM_LIMBS, Problem, Stance};
+use clamber_model::{Config, LimbSet, NUM_LIMBS, Problem, Stance};
 use clamber_prm::{Budget, Exhausted, PrmSettings, PrmStatus, Roadmap, StanceSampler, prm};
 use clamber_statics::Statics;
 use rand::SeedableRng;
@@ -310,20 +310,37 @@ impl<'a> Engine<'a> {
         self.deadline.is_some_and(|d| Instant::now() >= d)
     }
 
-    /// Samples transition `t` with `budget` (cached), preferring the elbow branches of `near` (the
-    /// configuration a motion to the witness would start from).
-    fn sample(&mut self, t: TransitionKey, budget: u64, near: Option<Config>) -> Sample {
+    /// Samples transition `t` with `budget` (cached). With `near` (the configuration a motion to the witness
+    /// would start from, and the limbs that keep their holds in that motion), the first half of the budget
+    /// requires those limbs on `near`'s elbow branches and the second half only prefers them. Contact limbs
+    /// switch branch only through an exact stretch: in a diagnostic run on paper-3, 80% of one-step queries
+    /// between witnesses on different branches failed, against 13% on the same branches.
+    fn sample(&mut self, t: TransitionKey, budget: u64, near: Option<(Config, LimbSet)>) -> Sample {
         if let Some(s) = self.samples.get(&t) {
             return *s;
         }
         let t0 = Instant::now();
-        let sampler = StanceSampler::transition(&self.statics, t.stance, t.free_limb)
-            .map(|s| if let Some(q) = &near { s.prefer_branches_of(q) } else { s });
-        let s = match sampler {
-            Ok(mut s) => match s.sample(&mut self.rng, &Budget::count(budget)).config() {
-                Some(q) => Sample::Feasible(*q),
-                None => Sample::Infeasible,
-            },
+        let s = match StanceSampler::transition(&self.statics, t.stance, t.free_limb) {
+            Ok(s) => {
+                let found = match near {
+                    Some((q, kept)) => {
+                        let mut s = s.require_branches_of(&q, kept);
+                        let strict = s.sample(&mut self.rng, &Budget::count(budget / 2)).config().copied();
+                        strict.or_else(|| {
+                            s.relax();
+                            s.sample(&mut self.rng, &Budget::count(budget - budget / 2)).config().copied()
+                        })
+                    }
+                    None => {
+                        let mut s = s;
+                        s.sample(&mut self.rng, &Budget::count(budget)).config().copied()
+                    }
+                };
+                match found {
+                    Some(q) => Sample::Feasible(q),
+                    None => Sample::Infeasible,
+                }
+            }
             Err(_) => Sample::Infeasible,
         };
         self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
@@ -354,7 +371,7 @@ impl<'a> Engine<'a> {
 
     /// The cost of entering a new node for transition `t`, or `None` if the planner keeps it out of the graph;
     /// with the classifier's probability (`known` if already classified, NaN if not classified).
-    fn admit(&mut self, t: TransitionKey, near: Option<Config>, known: f64) -> (Option<f64>, f64) {
+    fn admit(&mut self, t: TransitionKey, near: Option<(Config, LimbSet)>, known: f64) -> (Option<f64>, f64) {
         let sampled = self.samples.get(&t).copied();
         if let Some(Sample::Infeasible) = sampled {
             return (None, known);
@@ -450,7 +467,7 @@ impl<'a> Engine<'a> {
                 let m = match known.map(|x| x.nodes[role_index(role)]) {
                     Some(m) if m != NONE => m as usize,
                     _ => {
-                        let near = self.config_of(n);
+                        let near = self.config_of(n).map(|q| (q, motion_stance(key).limbs()));
                         // A transition kept out stays out: its sample and probability are cached.
                         let (cost, p) = self.admit(t, near, known.map_or(f64::NAN, |x| x.prob));
                         if !p.is_nan() {
@@ -651,7 +668,7 @@ impl<'a> Engine<'a> {
                     self.certain(&found);
                     return Err(Exhausted::WallClock);
                 }
-                let near = self.config_of(path[k - 1]);
+                let near = self.config_of(path[k - 1]).map(|q| (q, motion_stance(self.nodes[n].key).limbs()));
                 match self.sample(t, self.settings.path_budget, near) {
                     Sample::Feasible(_) => found.push(t),
                     Sample::Infeasible => {
@@ -710,7 +727,7 @@ impl<'a> Engine<'a> {
                     Planner::Basic => self.settings.explore_budget,
                     _ => self.settings.path_budget,
                 };
-                if let Sample::Infeasible = self.sample(t, budget, Some(qa)) {
+                if let Sample::Infeasible = self.sample(t, budget, Some((qa, stance.limbs()))) {
                     // No other witness found: keep the transition (it has one), lose only this edge.
                     self.samples.insert(t, Sample::Feasible(qb));
                     self.remove_edge(a, b);
