@@ -31,7 +31,7 @@ pub struct Args {
     #[arg(long, value_delimiter = ',', default_value = "basic,pruned:nn,fuzzy,fuzzy-calibrated:nn")]
     planners: Vec<String>,
     /// Classifiers for the classifier planners: shipped names or model files.
-    #[arg(long, value_delimiter = ',', default_value = "nn,svm")]
+    #[arg(long, value_delimiter = ',', default_value = "nn,nn-large,svm")]
     classifiers: Vec<String>,
     /// Runs at a time (1 keeps timings honest).
     #[arg(long, default_value_t = 1)]

@@ -71,6 +71,9 @@ pub struct TrainArgs {
     /// Write the cross-validation report here (JSON).
     #[arg(long)]
     report: Option<PathBuf>,
+    /// Name stored in the model file and shown in plan files and benchmarks (default: the model kind).
+    #[arg(long)]
+    name: Option<String>,
 }
 
 fn features_of(records: &[LabelRecord], robot: &Robot) -> Result<(Vec<Features>, Vec<bool>), CliError> {
@@ -184,11 +187,12 @@ pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
     if let (ModelParams::Svm(_), clamber::learn::Model::Svm(s)) = (&mut params, &model) {
         println!("final SVM: {} support vectors, {} SMO iterations", s.num_support(), s.iterations);
     }
-    let name = match a.model {
+    let kind = match a.model {
         Kind::Nn => "nn",
         Kind::NnPaper => "nn-paper",
         Kind::Svm => "svm",
     };
+    let name = a.name.as_deref().unwrap_or(kind);
     let file = ModelFile {
         format: MODEL_FORMAT.into(),
         name: name.into(),

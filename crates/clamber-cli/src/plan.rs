@@ -10,6 +10,7 @@ use std::process::ExitCode;
 /// The classifiers shipped with clamber (rebuilt by the commands in `docs/learning.md`).
 pub const SHIPPED: &[(&str, &str)] = &[
     ("nn", include_str!("../../../fixtures/models/nn.json")),
+    ("nn-large", include_str!("../../../fixtures/models/nn-large.json")),
     ("svm", include_str!("../../../fixtures/models/svm.json")),
 ];
 
@@ -43,7 +44,7 @@ pub struct Args {
     /// Planner.
     #[arg(long, value_enum, default_value_t = Which::FuzzyMsp)]
     planner: Which,
-    /// Classifier: a shipped one (`nn`, `svm`) or a model file path.
+    /// Classifier: a shipped one (`nn`, `nn-large`, `svm`) or a model file path.
     #[arg(long, default_value = "nn")]
     classifier: String,
     /// Fuzzy-MSP's posterior.
