@@ -20,3 +20,12 @@ demo:
 # The paper's experiments (Fig. 2, Tables I-II) on the shipped problems; results in bench-out/.
 bench-paper:
     cargo run --release -- bench --seeds 10 --out-dir bench-out
+
+# The 600,000-label training set behind the shipped network (three seeded runs, concatenated; about 45 min on
+# 2 cores). Not committed: data/ is ignored.
+data:
+    mkdir -p data
+    cargo run --release -- data --count 100000 --seed 1 --out data/lemur-100k.jsonl --noise-check 2000
+    cargo run --release -- data --count 200000 --seed 2 --out data/lemur-200k-s2.jsonl
+    cargo run --release -- data --count 300000 --seed 3 --out data/lemur-300k-s3.jsonl
+    cat data/lemur-100k.jsonl data/lemur-200k-s2.jsonl data/lemur-300k-s3.jsonl > data/lemur-600k.jsonl
