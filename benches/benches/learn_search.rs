@@ -18,7 +18,7 @@ fn learn(c: &mut Criterion) {
     let t = Transition { holds: [[0.0, 0.0, 1.6], [0.3, 0.2, 1.2], [0.1, -0.4, 1.9], [-0.3, -0.2, 1.5]], free_limb: 2 };
     c.bench_function("learn/encode", |b| b.iter(|| enc.encode(black_box(&t))));
     let f = enc.encode(&t);
-    for name in ["nn", "svm"] {
+    for name in ["nn", "nn-large", "svm"] {
         let m = ModelFile::load(Path::new(&fixtures(&format!("models/{name}.json")))).unwrap();
         m.model.probability(&f);
         c.bench_function(&format!("learn/{name}/probability"), |b| b.iter(|| m.model.probability(black_box(&f))));
@@ -26,16 +26,18 @@ fn learn(c: &mut Criterion) {
 }
 
 fn search(c: &mut Criterion) {
-    let problem = clamber::load_problem(fixtures("problems/paper-4.ron")).unwrap();
     let file = ModelFile::load(Path::new(&fixtures("models/nn.json"))).unwrap();
-    let cls = TransitionClassifier::from_file(&file, &problem.robot).unwrap();
     let mut g = c.benchmark_group("search");
     g.sample_size(10);
-    g.bench_function("fuzzy-msp/nn/paper-4/seed-1", |b| {
-        b.iter(|| {
-            plan(black_box(&problem), Planner::Fuzzy(&cls, Posterior::Binary), &MspSettings::default(), 1).unwrap()
-        })
-    });
+    for p in ["paper-3", "paper-4"] {
+        let problem = clamber::load_problem(fixtures(&format!("problems/{p}.ron"))).unwrap();
+        let cls = TransitionClassifier::from_file(&file, &problem.robot).unwrap();
+        g.bench_function(format!("fuzzy-msp/nn/{p}/seed-1"), |b| {
+            b.iter(|| {
+                plan(black_box(&problem), Planner::Fuzzy(&cls, Posterior::Binary), &MspSettings::default(), 1).unwrap()
+            })
+        });
+    }
     g.finish();
 }
 

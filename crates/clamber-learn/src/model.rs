@@ -171,24 +171,33 @@ pub struct Evaluation {
     pub pooled: Scores,
     /// Fraction of feasible examples (the prior `P+` of the labels set).
     pub prior_positive: f64,
-    /// Mean single-query evaluation time (ns), measured on one thread.
+    /// Single-query evaluation time (ns), measured on one thread ([`time_per_query`]).
     pub eval_ns: f64,
     /// Mean training time per fold (s).
     pub train_s: f64,
 }
 
-/// Mean single-query evaluation time of `model` over `data` (ns), on the calling thread.
+/// Single-query evaluation time of `model` over `data` (ns), on the calling thread: the mean over at least
+/// 40,000 queries, taken in five rounds, of which the fastest counts (the others absorb interruptions from the
+/// rest of the machine, which only ever add time).
 pub fn time_per_query(model: &Model, data: &[Features]) -> f64 {
-    let reps = (200_000 / data.len().max(1)).clamp(1, 50);
-    let t0 = Instant::now();
+    if data.is_empty() {
+        return 0.0;
+    }
+    let reps = (40_000 / data.len()).clamp(1, 50);
+    let mut best = f64::INFINITY;
     let mut acc = 0.0;
-    for _ in 0..reps {
-        for f in data {
-            acc += model.probability(std::hint::black_box(f));
+    for _ in 0..5 {
+        let t0 = Instant::now();
+        for _ in 0..reps {
+            for f in data {
+                acc += model.probability(std::hint::black_box(f));
+            }
         }
+        best = best.min(t0.elapsed().as_secs_f64() * 1e9 / (reps * data.len()) as f64);
     }
     std::hint::black_box(acc);
-    t0.elapsed().as_secs_f64() * 1e9 / (reps * data.len()).max(1) as f64
+    best
 }
 
 /// `k`-fold cross-validation of `params` on `data` (folds trained in parallel; the split is seeded).
