@@ -29,3 +29,9 @@ data:
     cargo run --release -- data --count 200000 --seed 2 --out data/lemur-200k-s2.jsonl
     cargo run --release -- data --count 300000 --seed 3 --out data/lemur-300k-s3.jsonl
     cat data/lemur-100k.jsonl data/lemur-200k-s2.jsonl data/lemur-300k-s3.jsonl > data/lemur-600k.jsonl
+
+# Rebuild the shipped classifiers from `just data`'s labels (cross-validated; nn-large takes about 22 min).
+models:
+    cargo run --release -- train --labels data/lemur-100k.jsonl --model nn --out fixtures/models/nn.json --folds 5
+    cargo run --release -- train --labels data/lemur-600k.jsonl --model nn --hidden 128,64 --positive-weight 0.8 --folds 3 --name nn-large --out fixtures/models/nn-large.json
+    cargo run --release -- train --labels data/lemur-100k.jsonl --model svm --max-examples 20000 --search 4000 --folds 5 --out fixtures/models/svm.json

@@ -110,3 +110,21 @@ fn an_unreachable_goal_exits_1_with_not_found() {
     assert_eq!(plan["motions"].as_array().unwrap().len(), 0);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Every shipped network plans a verifiable plan, and the plan file names the classifier it used.
+#[test]
+fn every_shipped_network_plans_and_is_named_in_the_plan() {
+    let dir = std::env::temp_dir().join(format!("clamber-cli-nets-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for name in ["nn", "nn-large"] {
+        let plan = dir.join(format!("{name}.json"));
+        let (code, out, err) =
+            clamber(&["plan", "fixtures/problems/paper-4.ron", "--classifier", name, "--out", plan.to_str().unwrap()]);
+        assert_eq!(code, 0, "{name}: {out}{err}");
+        let text = std::fs::read_to_string(&plan).unwrap();
+        assert!(text.contains(&format!("\"classifier\":\"{name}\"")), "{name} not named in the plan file");
+        let (code, out, _) = clamber(&["verify", plan.to_str().unwrap()]);
+        assert_eq!(code, 0, "{name}: {out}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
