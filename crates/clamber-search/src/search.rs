@@ -313,8 +313,7 @@ impl<'a> Engine<'a> {
     /// Samples transition `t` with `budget` (cached). With `near` (the configuration a motion to the witness
     /// would start from, and the limbs that keep their holds in that motion), the first half of the budget
     /// requires those limbs on `near`'s elbow branches and the second half only prefers them. Contact limbs
-    /// switch branch only through an exact stretch: in a diagnostic run on paper-3, 80% of one-step queries
-    /// between witnesses on different branches failed, against 13% on the same branches.
+    /// switch branch only through an exact stretch, so a witness on other branches is often unreachable.
     fn sample(&mut self, t: TransitionKey, budget: u64, near: Option<(Config, LimbSet)>) -> Sample {
         if let Some(s) = self.samples.get(&t) {
             return *s;
