@@ -175,7 +175,7 @@ pub enum EquilibriumSolver {
     /// The dedicated simplex ([`fast`]), falling back to clarabel if it does not converge. The default.
     #[default]
     Fast,
-    /// Always clarabel ([`reference`]).
+    /// Always clarabel ([`reference`](mod@reference)).
     Reference,
 }
 
