@@ -120,7 +120,8 @@ struct Engine<'a> {
     trans: HashMap<TransitionKey, Trans>,
     samples: HashMap<TransitionKey, Sample>,
     motions: HashMap<(usize, usize), Vec<Config>>,
-    /// One-step roadmaps per stance, with the milestone attempts spent on them, reused by later queries through the same stance.
+    /// One-step roadmaps per stance, with the milestone attempts spent on them, reused by later queries
+    /// through the same stance.
     roadmaps: HashMap<Stance, (Roadmap, u64)>,
     /// Witnesses drawn per transition (a transition may have several components; see `validate`).
     witnesses: HashMap<TransitionKey, u32>,
