@@ -449,15 +449,17 @@ impl<'a> Engine<'a> {
         self.nodes[n].out = (self.edges.len() as u32, 0);
         let mut ids = std::mem::take(&mut self.id_buf);
         ids.clear();
-        // Release nodes of different 4-hold stances share their 3-hold stance, and so their successors (on
-        // paper-3, three of four Release expansions repeat one): those are resolved to node ids once, for
-        // the 3-hold stance, and each Release node skips the one that re-grasps the hold it releases.
+        // Release nodes of different 4-hold stances share their 3-hold stance, and so their successors (most
+        // Release expansions on paper-3 repeat one): those are resolved to node ids once, for the 3-hold
+        // stance, and each Release node skips the one that re-grasps the hold it releases.
         let key = self.nodes[n].key;
         let shared = match key {
             NodeKey::At(t, Role::Release) => Some(t.stance.release(t.free_limb)),
             _ => None,
         };
-        if shared.is_none_or(|r| !self.release_succs.contains_key(&r)) {
+        if let Some((start, len)) = shared.and_then(|r| self.release_succs.get(&r).copied()) {
+            ids.extend_from_slice(&self.succ_ids[start as usize..(start + len) as usize]);
+        } else {
             let mut succ = std::mem::take(&mut self.succ_buf);
             succ.clear();
             self.successors(key, &mut succ);
@@ -487,11 +489,6 @@ impl<'a> Engine<'a> {
                 self.succ_ids.extend_from_slice(&ids);
                 self.release_succs.insert(r, (start, ids.len() as u32));
             }
-        }
-        if let Some(r) = shared {
-            let (start, len) = self.release_succs[&r];
-            ids.clear();
-            ids.extend_from_slice(&self.succ_ids[start as usize..(start + len) as usize]);
         }
         let regrasp = match key {
             NodeKey::At(t, Role::Release) => Some(NodeKey::At(t, Role::Grasp)),
