@@ -50,6 +50,15 @@ impl Config {
                 format!("must be a finite number, got {}", values[i]),
             ));
         }
+        // Positions within 10 km and angles within 10^4 rad: anything larger is a corrupted file, and would
+        // lose all precision in the kinematics.
+        if let Some(i) = values.iter().position(|v| v.abs() > 1e4) {
+            return Err(ModelError::invalid(
+                context,
+                format!("{field}[{i}]"),
+                format!("must be within +-10000 (m or rad), got {}", values[i]),
+            ));
+        }
         let mut q = [0.0; CONFIG_DIM];
         q.copy_from_slice(values);
         Ok(Config(q))

@@ -16,6 +16,23 @@ pub enum ModelError {
         /// The operating-system error.
         source: std::io::Error,
     },
+    /// The path names something other than a regular file (a directory, FIFO, device or socket), which clamber
+    /// refuses to read so that it can neither block nor read without end.
+    #[error("{}: {kind}; clamber reads only regular files", path.display())]
+    NotAFile {
+        /// The path.
+        path: PathBuf,
+        /// What it is instead.
+        kind: &'static str,
+    },
+    /// The file is larger than the reader accepts.
+    #[error("{}: file is larger than the limit of {limit} bytes", path.display())]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// The limit in bytes.
+        limit: u64,
+    },
     /// The file's extension is neither `.ron` nor `.json`.
     #[error("{}: unknown file format (expected a `.ron` or `.json` extension)", path.display())]
     UnknownFormat {
@@ -67,6 +84,26 @@ pub(crate) fn finite(ctx: &str, field: &str, value: f64) -> Result<f64, ModelErr
         Ok(value)
     } else {
         Err(ModelError::invalid(ctx, field, format!("must be a finite number, got {value}")))
+    }
+}
+
+/// Checks that `value` is finite and in `[-bound, bound]`.
+pub(crate) fn bounded(ctx: &str, field: &str, value: f64, bound: f64, unit: &str) -> Result<f64, ModelError> {
+    finite(ctx, field, value)?;
+    if value.abs() <= bound {
+        Ok(value)
+    } else {
+        Err(ModelError::invalid(ctx, field, format!("must be within +-{bound} {unit}, got {value}")))
+    }
+}
+
+/// Checks that `value` is finite, strictly positive and at most `max`.
+pub(crate) fn positive_at_most(ctx: &str, field: &str, value: f64, max: f64, unit: &str) -> Result<f64, ModelError> {
+    positive(ctx, field, value)?;
+    if value <= max {
+        Ok(value)
+    } else {
+        Err(ModelError::invalid(ctx, field, format!("must be at most {max} {unit}, got {value}")))
     }
 }
 

@@ -1,8 +1,25 @@
-//! Reading model files: one serde schema, RON or JSON chosen by the file's extension.
+//! Reading and writing clamber's files: one serde schema, RON or JSON chosen by the file's extension, read
+//! with a size limit and written atomically.
+//!
+//! Every file clamber reads whole (problems, robots, terrains, plans, models) goes through [`read_text`]:
+//!
+//! - only regular files are read: a FIFO, a device (`/dev/zero`), a socket or a directory is refused before
+//!   anything is read, so a reader can neither block forever nor fill memory;
+//! - at most [`MAX_FILE_BYTES`] are read; a larger file is refused with its size;
+//! - the text must be UTF-8.
+//!
+//! Every file clamber writes goes through [`write_atomic`]: the bytes go to a temporary file in the same
+//! directory, which is flushed to disk and then renamed over the target, so a reader (or a killed writer)
+//! never sees a half-written file where a complete one was.
 
 use crate::ModelError;
 use serde::de::DeserializeOwned;
-use std::path::Path;
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+
+/// The largest file any whole-file reader accepts: 256 MiB. A 1,000,000-hold terrain is about 70 MB of JSON;
+/// a plan of a hundred motions about 10 MB.
+pub const MAX_FILE_BYTES: u64 = 256 << 20;
 
 /// The two file syntaxes clamber reads and writes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -30,6 +47,8 @@ pub fn parse_str<T: DeserializeOwned>(text: &str, format: Format, path: &Path) -
         // `implicit_some` lets RON files write `torque_limits: (8.0, 8.0)` rather than `Some((8.0, 8.0))`.
         Format::Ron => ron::Options::default()
             .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+            // Deeply nested input must end in an error, not a stack overflow.
+            .with_recursion_limit(64)
             .from_str(text)
             .map_err(|e| e.to_string()),
         Format::Json => serde_json::from_str(text).map_err(|e| e.to_string()),
@@ -37,9 +56,113 @@ pub fn parse_str<T: DeserializeOwned>(text: &str, format: Format, path: &Path) -
     result.map_err(|message| ModelError::Parse { path: path.to_path_buf(), message })
 }
 
-/// Reads and parses the file at `path` (format chosen by extension).
+/// Serialises `value` in `format` (JSON compact, RON pretty-printed).
+pub fn to_string<T: serde::Serialize>(value: &T, format: Format, path: &Path) -> Result<String, ModelError> {
+    let r = match format {
+        Format::Json => serde_json::to_string(value).map_err(|e| e.to_string()),
+        Format::Ron => ron::ser::to_string_pretty(value, ron::ser::PrettyConfig::default()).map_err(|e| e.to_string()),
+    };
+    r.map_err(|message| ModelError::Parse { path: path.to_path_buf(), message: format!("cannot serialise: {message}") })
+}
+
+fn io_err(path: &Path, source: std::io::Error) -> ModelError {
+    ModelError::Io { path: path.to_path_buf(), source }
+}
+
+/// Opens `path` for reading if it is a regular file (following symbolic links); refuses FIFOs, devices,
+/// sockets and directories with [`ModelError::NotAFile`].
+pub fn open_regular(path: &Path) -> Result<std::fs::File, ModelError> {
+    let meta = std::fs::metadata(path).map_err(|e| io_err(path, e))?;
+    if !meta.is_file() {
+        let kind = if meta.is_dir() { "a directory" } else { "not a regular file (a FIFO, device or socket)" };
+        return Err(ModelError::NotAFile { path: path.to_path_buf(), kind });
+    }
+    std::fs::File::open(path).map_err(|e| io_err(path, e))
+}
+
+/// Reads the whole of a regular file as UTF-8 text, refusing special files and files larger than
+/// [`MAX_FILE_BYTES`].
+pub fn read_text(path: &Path) -> Result<String, ModelError> {
+    read_text_limited(path, MAX_FILE_BYTES)
+}
+
+/// [`read_text`] with another size limit.
+pub fn read_text_limited(path: &Path, limit: u64) -> Result<String, ModelError> {
+    let file = open_regular(path)?;
+    // The size from metadata can be stale (or 0 for some virtual files): read at most limit + 1 bytes and
+    // decide on what was actually read.
+    let mut bytes = Vec::new();
+    file.take(limit + 1).read_to_end(&mut bytes).map_err(|e| io_err(path, e))?;
+    if bytes.len() as u64 > limit {
+        return Err(ModelError::TooLarge { path: path.to_path_buf(), limit });
+    }
+    String::from_utf8(bytes).map_err(|e| ModelError::Parse {
+        path: path.to_path_buf(),
+        message: format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()),
+    })
+}
+
+/// Reads and parses the file at `path` (format chosen by extension), through [`read_text`].
 pub fn read_file<T: DeserializeOwned>(path: &Path) -> Result<T, ModelError> {
     let format = Format::of_path(path)?;
-    let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io { path: path.to_path_buf(), source })?;
+    let text = read_text(path)?;
     parse_str(&text, format, path)
+}
+
+/// The temporary file [`write_atomic`] writes before renaming: `.NAME.PID.tmp` beside `path`.
+pub fn temporary_path(path: &Path) -> PathBuf {
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
+    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+}
+
+/// Writes `bytes` to `path` atomically: into a temporary file beside it, flushed to disk, then renamed over
+/// `path`. On failure the temporary file is removed and `path` is untouched.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ModelError> {
+    let tmp = temporary_path(path);
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(io_err(path, e));
+    }
+    Ok(())
+}
+
+/// Serialises `value` in the format of `path`'s extension and writes it with [`write_atomic`].
+pub fn write_file<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), ModelError> {
+    let format = Format::of_path(path)?;
+    let text = to_string(value, format, path)?;
+    write_atomic(path, text.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn special_files_and_directories_are_refused() {
+        let e = read_text(Path::new("/dev/zero")).unwrap_err();
+        assert!(matches!(e, ModelError::NotAFile { .. }), "{e}");
+        let e = read_text(Path::new("/")).unwrap_err();
+        assert!(e.to_string().contains("a directory"), "{e}");
+    }
+
+    #[test]
+    fn size_limit_and_atomic_write() {
+        let dir = std::env::temp_dir().join(format!("clamber-io-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("x.json");
+        write_atomic(&p, b"0123456789").unwrap();
+        assert_eq!(read_text_limited(&p, 10).unwrap(), "0123456789");
+        let e = read_text_limited(&p, 9).unwrap_err();
+        assert!(matches!(e, ModelError::TooLarge { limit: 9, .. }), "{e}");
+        assert!(!temporary_path(&p).exists());
+        std::fs::write(&p, [0xff, 0xfe]).unwrap();
+        assert!(read_text(&p).unwrap_err().to_string().contains("not UTF-8"));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -1,12 +1,25 @@
 //! The robot: a circular chassis with four identical two-link planar limbs (MODEL.md section 2).
 
-use crate::error::{finite, positive};
+use crate::error::{bounded, finite, positive_at_most};
 use crate::{ModelError, io};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// Number of limbs of every robot clamber models.
 pub const NUM_LIMBS: usize = 4;
+
+/// Plausibility bounds of a robot file, so that every later computation stays finite: a length is at most
+/// 100 m, a mass at most 1e6 kg, a torque limit at most 1e9 N m, an angle within +-720 degrees.
+pub mod bounds {
+    /// Largest chassis radius, link length or link radius (m).
+    pub const MAX_LENGTH_M: f64 = 100.0;
+    /// Largest chassis or link mass (kg).
+    pub const MAX_MASS_KG: f64 = 1e6;
+    /// Largest torque limit (N m).
+    pub const MAX_TORQUE_NM: f64 = 1e9;
+    /// Largest magnitude of a hip angle or joint limit (degrees).
+    pub const MAX_ANGLE_DEG: f64 = 720.0;
+}
 
 /// Standard gravity, m/s^2.
 pub const GRAVITY: f64 = 9.81;
@@ -79,34 +92,42 @@ impl Robot {
 
     /// Validates a [`RobotSpec`].
     ///
-    /// Rejects non-finite numbers, non-positive lengths, radii, masses and torque limits, and limits with
-    /// `min > max`. The error names the field.
+    /// Rejects non-finite numbers, non-positive lengths, radii, masses and torque limits, limits with
+    /// `min > max`, and values beyond the plausibility [`bounds`]. The error names the field.
     pub fn from_spec(spec: RobotSpec) -> Result<Robot, ModelError> {
+        use bounds::*;
         const CTX: &str = "robot";
-        positive(CTX, "chassis_radius", spec.chassis_radius)?;
-        for (i, &l) in spec.link_lengths.iter().enumerate() {
-            positive(CTX, &format!("link_lengths[{i}]"), l)?;
+        if spec.name.len() > 1000 {
+            return Err(ModelError::invalid(CTX, "name", "must be at most 1000 bytes"));
         }
-        positive(CTX, "link_radius", spec.link_radius)?;
-        positive(CTX, "chassis_mass", spec.chassis_mass)?;
+        positive_at_most(CTX, "chassis_radius", spec.chassis_radius, MAX_LENGTH_M, "m")?;
+        for (i, &l) in spec.link_lengths.iter().enumerate() {
+            positive_at_most(CTX, &format!("link_lengths[{i}]"), l, MAX_LENGTH_M, "m")?;
+        }
+        positive_at_most(CTX, "link_radius", spec.link_radius, MAX_LENGTH_M, "m")?;
+        positive_at_most(CTX, "chassis_mass", spec.chassis_mass, MAX_MASS_KG, "kg")?;
         // A massless link is physically meaningful (and handy in tests); a negative one is not.
         finite(CTX, "link_mass", spec.link_mass)?;
-        if spec.link_mass < 0.0 {
-            return Err(ModelError::invalid(CTX, "link_mass", format!("must not be negative, got {}", spec.link_mass)));
+        if !(0.0..=MAX_MASS_KG).contains(&spec.link_mass) {
+            return Err(ModelError::invalid(
+                CTX,
+                "link_mass",
+                format!("must be in [0, {MAX_MASS_KG}] kg, got {}", spec.link_mass),
+            ));
         }
         for (i, &h) in spec.hip_angles_deg.iter().enumerate() {
-            finite(CTX, &format!("hip_angles_deg[{i}]"), h)?;
+            bounded(CTX, &format!("hip_angles_deg[{i}]"), h, MAX_ANGLE_DEG, "degrees")?;
         }
         for (name, lim) in [("hip_limits_deg", spec.hip_limits_deg), ("elbow_limits_deg", spec.elbow_limits_deg)] {
-            finite(CTX, &format!("{name}[0]"), lim[0])?;
-            finite(CTX, &format!("{name}[1]"), lim[1])?;
+            bounded(CTX, &format!("{name}[0]"), lim[0], MAX_ANGLE_DEG, "degrees")?;
+            bounded(CTX, &format!("{name}[1]"), lim[1], MAX_ANGLE_DEG, "degrees")?;
             if lim[0] > lim[1] {
                 return Err(ModelError::invalid(CTX, name, format!("min {} is greater than max {}", lim[0], lim[1])));
             }
         }
         if let Some(t) = spec.torque_limits {
-            positive(CTX, "torque_limits[0]", t[0])?;
-            positive(CTX, "torque_limits[1]", t[1])?;
+            positive_at_most(CTX, "torque_limits[0]", t[0], MAX_TORQUE_NM, "N m")?;
+            positive_at_most(CTX, "torque_limits[1]", t[1], MAX_TORQUE_NM, "N m")?;
         }
         let rad = |d: [f64; 2]| [d[0].to_radians(), d[1].to_radians()];
         Ok(Robot {

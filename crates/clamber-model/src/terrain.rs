@@ -1,6 +1,6 @@
 //! The wall and its holds (MODEL.md sections 1 and 3).
 
-use crate::error::finite;
+use crate::error::{bounded, finite};
 use crate::robot::GRAVITY;
 use crate::{ModelError, io};
 use nalgebra::Vector2;
@@ -61,6 +61,17 @@ impl Hold {
     }
 }
 
+/// The largest friction coefficient a terrain may have: a friction cone of half-angle 84 degrees. Dry contact
+/// between rubber and rock stays below about 1.5; beyond 10 a hold is a bolt, not a friction contact.
+pub const MAX_FRICTION: f64 = 10.0;
+
+/// The largest distance of a hold from the origin along either axis (m): 1 km, far more than any wall, and
+/// small enough that no sum or product of coordinates in the statics overflows or loses all precision.
+pub const MAX_COORDINATE_M: f64 = 1000.0;
+
+/// The most holds a terrain may have.
+pub const MAX_HOLDS: usize = 1_000_000;
+
 fn default_incline() -> f64 {
     60.0
 }
@@ -93,7 +104,9 @@ pub struct Terrain {
 
 impl Terrain {
     /// Validates a terrain: finite numbers, incline in `[0, 90]` degrees (overhangs would need adhesion,
-    /// which the planar model does not have), friction `>= 0`, unique hold ids.
+    /// which the planar model does not have), friction in `[0, MAX_FRICTION]`, hold coordinates within
+    /// [`MAX_COORDINATE_M`] of the origin, normals within +-720 degrees, at most [`MAX_HOLDS`] holds, unique
+    /// hold ids.
     pub fn from_spec(spec: &TerrainSpec) -> Result<Terrain, ModelError> {
         const CTX: &str = "terrain";
         finite(CTX, "incline_deg", spec.incline_deg)?;
@@ -105,15 +118,26 @@ impl Terrain {
             ));
         }
         finite(CTX, "friction", spec.friction)?;
-        if spec.friction < 0.0 {
-            return Err(ModelError::invalid(CTX, "friction", format!("must not be negative, got {}", spec.friction)));
+        if !(0.0..=MAX_FRICTION).contains(&spec.friction) {
+            return Err(ModelError::invalid(
+                CTX,
+                "friction",
+                format!("must be in [0, {MAX_FRICTION}], got {}", spec.friction),
+            ));
+        }
+        if spec.holds.len() > MAX_HOLDS {
+            return Err(ModelError::invalid(
+                CTX,
+                "holds",
+                format!("{} holds, more than the limit of {MAX_HOLDS}", spec.holds.len()),
+            ));
         }
         let mut holds = Vec::with_capacity(spec.holds.len());
         let mut index = HashMap::with_capacity(spec.holds.len());
         for (i, h) in spec.holds.iter().enumerate() {
-            finite(CTX, &format!("holds[{i}].x"), h.x)?;
-            finite(CTX, &format!("holds[{i}].y"), h.y)?;
-            finite(CTX, &format!("holds[{i}].normal_deg"), h.normal_deg)?;
+            bounded(CTX, &format!("holds[{i}].x"), h.x, MAX_COORDINATE_M, "m")?;
+            bounded(CTX, &format!("holds[{i}].y"), h.y, MAX_COORDINATE_M, "m")?;
+            bounded(CTX, &format!("holds[{i}].normal_deg"), h.normal_deg, 720.0, "degrees")?;
             if let Some(prev) = index.insert(h.id, i) {
                 return Err(ModelError::invalid(
                     CTX,

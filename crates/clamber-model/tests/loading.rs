@@ -85,7 +85,11 @@ fn robot_rejects_bad_numbers() {
         ("chassis_radius", "0", "chassis_radius", "positive"),
         ("link_radius", "-1", "link_radius", "positive"),
         ("chassis_mass", "-4.6", "chassis_mass", "positive"),
-        ("link_mass", "-0.3", "link_mass", "negative"),
+        ("link_mass", "-0.3", "link_mass", "must be in [0"),
+        ("link_lengths", "[1e308, 0.2]", "link_lengths[0]", "at most 100 m"),
+        ("chassis_mass", "1e300", "chassis_mass", "at most"),
+        ("hip_angles_deg", "[45, 135, 225, 1e9]", "hip_angles_deg[3]", "within"),
+        ("torque_limits", "[1e20, 8]", "torque_limits[0]", "at most"),
         ("torque_limits", "[8, 0]", "torque_limits[1]", "positive"),
         ("hip_limits_deg", "[90, -90]", "hip_limits_deg", "greater than max"),
         ("elbow_limits_deg", "[10, -10]", "elbow_limits_deg", "greater than max"),
@@ -159,7 +163,11 @@ fn terrain_rejects_duplicates_and_bad_values() {
     let steep = r#"{ "incline_deg": 120, "holds": [] }"#;
     expect_invalid(Terrain::load(write(&d, "t.json", steep)).unwrap_err(), "incline_deg", "between 0 and 90");
     let fr = r#"{ "friction": -0.1, "holds": [] }"#;
-    expect_invalid(Terrain::load(write(&d, "t.json", fr)).unwrap_err(), "friction", "negative");
+    expect_invalid(Terrain::load(write(&d, "t.json", fr)).unwrap_err(), "friction", "must be in [0, 10]");
+    let fr = r#"{ "friction": 1000, "holds": [] }"#;
+    expect_invalid(Terrain::load(write(&d, "t.json", fr)).unwrap_err(), "friction", "must be in [0, 10]");
+    let far = r#"{ "holds": [{ "id": 0, "x": 1e308, "y": 0, "normal_deg": 90 }] }"#;
+    expect_invalid(Terrain::load(write(&d, "t.json", far)).unwrap_err(), "holds[0].x", "within +-1000 m");
     let nan = "(holds: [(id: 0, x: NaN, y: 0, normal_deg: 90)])";
     expect_invalid(Terrain::load(write(&d, "t.ron", nan)).unwrap_err(), "holds[0].x", "finite");
     let defaults = Terrain::load(write(&d, "t.json", r#"{ "holds": [] }"#)).unwrap();
