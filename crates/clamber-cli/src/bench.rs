@@ -239,7 +239,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     write("tables.md", md.clone())?;
     write("fig2.svg", chart(&problems, &names, &runs))?;
     print!("{md}");
-    println!("\nwritten: {}/runs.json, runs.csv, tables.md, fig2.svg", a.out_dir.display());
+    crate::say!("\nwritten: {}/runs.json, runs.csv, tables.md, fig2.svg", a.out_dir.display());
     Ok(ExitCode::SUCCESS)
 }
 

@@ -68,19 +68,19 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let robot = &problem.robot;
     let statics = Statics::new(robot.clone(), problem.terrain.clone());
     let checker = statics.checker(stance, support)?;
-    println!(
+    crate::say!(
         "problem  {} ({} holds, incline {:.1} deg, friction {})",
         problem.name,
         problem.terrain.holds().len(),
         problem.terrain.incline().to_degrees(),
         problem.terrain.friction()
     );
-    println!("robot    {} ({:.2} kg, torque limits {:?} N m)", robot.name(), robot.total_mass(), robot.torque_limits());
-    println!("stance   {stance}, support limbs {:?}", support.iter().collect::<Vec<_>>());
+    crate::say!("robot    {} ({:.2} kg, torque limits {:?} N m)", robot.name(), robot.total_mass(), robot.torque_limits());
+    crate::say!("stance   {stance}, support limbs {:?}", support.iter().collect::<Vec<_>>());
     let pose = robot.forward(&q);
     let com = robot.center_of_mass(&pose);
     let strip = checker.strip();
-    println!("centre of mass ({:.4}, {:.4}) m; support strip [{:.4}, {:.4}] m", com.x, com.y, strip.lo, strip.hi);
+    crate::say!("centre of mass ({:.4}, {:.4}) m; support strip [{:.4}, {:.4}] m", com.x, com.y, strip.lo, strip.hi);
     let t0 = Instant::now();
     let verdict = checker.check(&q);
     let fast_time = t0.elapsed();
@@ -90,10 +90,10 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let ref_checker = checker.clone().with_solver(EquilibriumSolver::Reference);
     let ref_verdict = ref_checker.check(&q);
     match &verdict {
-        Ok(()) => println!("verdict  FEASIBLE (checked in {:.2} us)", fast_time.as_secs_f64() * 1e6),
-        Err(f) => println!("verdict  INFEASIBLE: {f} [test: {:?}]", f.test()),
+        Ok(()) => crate::say!("verdict  FEASIBLE (checked in {:.2} us)", fast_time.as_secs_f64() * 1e6),
+        Err(f) => crate::say!("verdict  INFEASIBLE: {f} [test: {:?}]", f.test()),
     }
-    println!(
+    crate::say!(
         "reference (clarabel): equilibrium LP {}, full check {}",
         match reference {
             Ok(true) => "feasible".to_string(),

@@ -1,7 +1,10 @@
 //! `clamber data`: labelled training transitions (FORMATS.md "Labelled transitions").
 
 use crate::CliError;
-use clamber::learn::dataset::{DataSettings, LABELS_FORMAT, LabelsHeader, Shard, generate, label_noise, write_labels};
+use clamber::learn::dataset::{
+    DataSettings, LABELS_FORMAT, LabelRecord, LabelsHeader, LabelsWriter, Shard, block_len, generate_blocks,
+    label_noise, shard_blocks,
+};
 use clamber::model::Robot;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -16,9 +19,14 @@ pub struct Args {
     /// Seed of the run.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Output file (JSON Lines).
+    /// Output file (JSON Lines, `.jsonl`). Written as `FILE.partial` while the run goes on and renamed when
+    /// it is complete.
     #[arg(long)]
     out: PathBuf,
+    /// Continue an interrupted run from its `FILE.partial`: the blocks it holds are kept, the rest labelled.
+    /// The command line must be the one that started the run.
+    #[arg(long)]
+    resume: bool,
     /// Generate only shard K of N (0-based), e.g. `--shard 2/8`; shards concatenate to the whole run.
     #[arg(long)]
     shard: Option<Shard>,
@@ -48,6 +56,13 @@ pub struct Args {
     noise_check: usize,
 }
 
+/// The partial file of a run writing `out`.
+pub fn partial_path(out: &std::path::Path) -> PathBuf {
+    let mut name = out.as_os_str().to_owned();
+    name.push(".partial");
+    PathBuf::from(name)
+}
+
 /// Runs `clamber data`.
 pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let robot = match &args.robot {
@@ -63,21 +78,30 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         sigma_normal: args.sigma_normal,
         ..DataSettings::default()
     };
-    if !(0.0..=90.0).contains(&settings.incline_deg) || settings.friction < 0.0 || !settings.friction.is_finite() {
-        return Err(CliError::Usage("--incline must be in [0, 90] and --friction non-negative".into()));
+    settings.validate().map_err(|e| CliError::Usage(format!("--{e}")))?;
+    if !(1..=clamber::learn::dataset::MAX_COUNT).contains(&args.count) {
+        return Err(CliError::Usage(format!(
+            "--count must be in 1..={}, got {}",
+            clamber::learn::dataset::MAX_COUNT,
+            args.count
+        )));
     }
-    if !(settings.sigma_position >= 0.0 && settings.sigma_normal >= 0.0) {
-        return Err(CliError::Usage("--sigma-position and --sigma-normal must be non-negative".into()));
+    if crate::output::is_stdout(&args.out) {
+        return Err(CliError::Usage("--out -: labels are written to a file (it can be resumed)".into()));
     }
-    if !(settings.domain > 0.0 && settings.domain.is_finite()) || settings.label_budget == 0 || args.count == 0 {
-        return Err(CliError::Usage("--count, --budget and --domain must be positive".into()));
+    let partial = partial_path(&args.out);
+    let inputs: Vec<&std::path::Path> = args.robot.iter().map(PathBuf::as_path).collect();
+    crate::output::prepare("--out", &args.out, &inputs, &["jsonl"])?;
+    let bs = settings.block_size as u64;
+    let blocks = shard_blocks(args.count, bs, args.shard);
+    let expected: u64 = blocks.clone().map(|b| block_len(args.count, bs, b)).sum();
+    if expected == 0 {
+        crate::say!(
+            "note: shard {} of a {}-record run gets no block of {bs} records; the file will hold only its header",
+            args.shard.map(|s| s.to_string()).unwrap_or_default(),
+            args.count
+        );
     }
-    let bar = crate::progress::bar(args.count, "labelling");
-    let t0 = Instant::now();
-    let (records, stats) = generate(&robot, &settings, args.seed, args.count, args.shard, &|n| bar.set_position(n))
-        .map_err(|e| CliError::Usage(e.to_string()))?;
-    bar.finish_and_clear();
-    let secs = t0.elapsed().as_secs_f64();
     let header = LabelsHeader {
         format: LABELS_FORMAT.into(),
         robot: robot.spec().clone(),
@@ -86,32 +110,96 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         seed: args.seed,
         budget: settings.label_budget,
         settings: Some(settings),
+        count: Some(args.count),
+        shard: args.shard.map(|s| s.to_string()),
+        records: Some(expected),
     };
-    write_labels(&args.out, &header, &records).map_err(|e| CliError::Usage(e.to_string()))?;
-    println!(
-        "{} labelled transitions{} in {secs:.1} s ({:.0}/s) -> {}",
-        records.len(),
+    let (mut writer, first) = if args.resume {
+        if !partial.is_file() {
+            return Err(CliError::Usage(format!("--resume: there is no {} to resume", partial.display())));
+        }
+        let (w, first) = LabelsWriter::resume(&partial, &header, args.count, bs, blocks.clone())
+            .map_err(|e| CliError::Usage(e.to_string()))?;
+        crate::say!("resuming {}: {} records in {} blocks kept", partial.display(), w.written(), first - blocks.start);
+        (w, first)
+    } else {
+        if partial.exists() {
+            return Err(CliError::Usage(format!(
+                "{} exists: an earlier run was interrupted; pass --resume to continue it, or remove the file",
+                partial.display()
+            )));
+        }
+        (LabelsWriter::create(&partial, &header).map_err(|e| CliError::Usage(e.to_string()))?, blocks.start)
+    };
+    let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    {
+        let cancel = cancel.clone();
+        // Only one handler per process; if one cannot be installed, Ctrl-C simply ends the process (and
+        // the partial file still holds every finished block).
+        let _ = ctrlc::set_handler(move || cancel.store(true, std::sync::atomic::Ordering::Relaxed));
+    }
+    let kept = writer.written();
+    let bar = crate::progress::bar(expected, "labelling");
+    bar.set_position(kept);
+    let t0 = Instant::now();
+    let mut positives = 0u64;
+    let mut noise_pool: Vec<LabelRecord> = Vec::new();
+    let (stats, next) = generate_blocks(
+        &robot,
+        &settings,
+        args.seed,
+        args.count,
+        first..blocks.end,
+        &cancel,
+        &|n| bar.set_position(kept + n),
+        &mut |_, records| {
+            positives += records.iter().filter(|r| r.label).count() as u64;
+            if noise_pool.len() < args.noise_check {
+                noise_pool.extend(records.iter().filter(|r| !r.label).take(args.noise_check - noise_pool.len()).cloned());
+            }
+            writer.append(records)
+        },
+    )
+    .map_err(|e| CliError::Usage(e.to_string()))?;
+    bar.finish_and_clear();
+    let secs = t0.elapsed().as_secs_f64();
+    let written = writer.written();
+    if next < blocks.end {
+        crate::say!(
+            "interrupted: {written} of {expected} records ({} of {} blocks) are kept in {}; run the same command \
+             with --resume to finish",
+            next - blocks.start,
+            blocks.end - blocks.start,
+            partial.display()
+        );
+        return Ok(ExitCode::from(130));
+    }
+    writer.finish(&args.out).map_err(|e| CliError::Usage(e.to_string()))?;
+    crate::say!(
+        "{written} labelled transitions{} in {secs:.1} s ({:.0}/s this run) -> {}",
         args.shard.map(|s| format!(" (shard {s})")).unwrap_or_default(),
-        records.len() as f64 / secs,
+        (written - kept) as f64 / secs.max(1e-9),
         args.out.display()
     );
-    println!(
-        "uniform phase: {}/{} feasible = {:.2}% (offsets in [-{d}, {d}]^2, budget {})",
+    crate::say!(
+        "uniform phase: {}/{} feasible = {:.2}% (offsets in [-{d}, {d}]^2, budget {}{})",
         stats.uniform_positives,
         stats.uniform_draws,
         100.0 * stats.uniform_positives as f64 / stats.uniform_draws.max(1) as f64,
         settings.label_budget,
+        if kept > 0 { "; blocks labelled this run only" } else { "" },
         d = settings.domain
     );
-    println!(
-        "data set: {}/{} positive = {:.1}%",
-        stats.positives,
-        stats.records,
-        100.0 * stats.positives as f64 / stats.records.max(1) as f64
+    crate::say!(
+        "this run: {}/{} positive = {:.1}%; label failures (skipped and redrawn): {}",
+        positives,
+        written - kept,
+        100.0 * positives as f64 / (written - kept).max(1) as f64,
+        stats.label_failures
     );
     if args.noise_check > 0 {
-        let (checked, flipped) = label_noise(&robot, &header, &records, args.noise_check, 10, args.seed ^ 0xA015E);
-        println!(
+        let (checked, flipped) = label_noise(&robot, &header, &noise_pool, args.noise_check, 10, args.seed ^ 0xA015E);
+        crate::say!(
             "label noise: {flipped}/{checked} negatives = {:.2}% turn positive with a 10x budget ({} samples)",
             100.0 * flipped as f64 / checked.max(1) as f64,
             10 * settings.label_budget

@@ -92,7 +92,7 @@ fn load(path: &std::path::Path) -> Result<(LabelsHeader, Robot, Vec<LabelRecord>
 }
 
 fn print_scores(label: &str, s: &Scores, ns: f64) {
-    println!(
+    crate::say!(
         "| {label} | {:.2}% | {:.2}% | {:.2}% | {:.4} | {:.3} us |",
         100.0 * s.eps_plus,
         100.0 * s.eps_minus,
@@ -104,15 +104,26 @@ fn print_scores(label: &str, s: &Scores, ns: f64) {
 
 /// Runs `clamber train`.
 pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
+    crate::output::prepare("--out", &a.out, &[a.labels.as_path()], &["json", "ron"])?;
+    if let Some(r) = &a.report {
+        crate::output::prepare("--report", r, &[a.labels.as_path(), a.out.as_path()], &["json"])?;
+    }
+    if !(a.positive_weight > 0.0 && a.positive_weight <= 1e6) {
+        return Err(CliError::Usage(format!("--positive-weight must be in (0, 1e6], got {}", a.positive_weight)));
+    }
+    for (flag, v) in [("--learning-rate", a.learning_rate), ("--c", a.c), ("--gamma", a.gamma)] {
+        if let Some(v) = v
+            && !(v > 0.0 && v <= 1e6)
+        {
+            return Err(CliError::Usage(format!("{flag} must be in (0, 1e6], got {v}")));
+        }
+    }
     let (header, robot, mut records) = load(&a.labels)?;
     if let Some(n) = a.max_examples {
         records.shuffle(&mut rand_chacha::ChaCha8Rng::seed_from_u64(a.seed));
         records.truncate(n);
     }
     let (x, y) = features_of(&records, &robot)?;
-    if !(a.positive_weight > 0.0) {
-        return Err(CliError::Usage("--positive-weight must be positive".into()));
-    }
     let mut params = match a.model {
         Kind::Nn | Kind::NnPaper => {
             let mut p = if a.model == Kind::Nn { MlpParams::default() } else { MlpParams::paper() };
@@ -143,7 +154,7 @@ pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
                 let n = a.search.min(x.len());
                 let t0 = Instant::now();
                 let r = pattern_search(&p, &x[..n], &y[..n], 3, 30);
-                println!(
+                crate::say!(
                     "pattern search on {n} examples: C = {:.4}, gamma = {:.4}, balanced accuracy {:.2}% ({} evaluations, {:.1} s)",
                     r.c,
                     r.gamma,
@@ -157,7 +168,7 @@ pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
             ModelParams::Svm(p)
         }
     };
-    println!(
+    crate::say!(
         "{} examples ({:.1}% feasible) from {}",
         x.len(),
         100.0 * y.iter().filter(|&&l| l).count() as f64 / y.len() as f64,
@@ -166,16 +177,16 @@ pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
     let evaluation: Option<Evaluation> = if a.folds > 0 {
         let t0 = Instant::now();
         let ev = cross_validate(&params, &x, &y, a.folds, a.seed).map_err(|e| CliError::Usage(e.to_string()))?;
-        println!("{}-fold cross-validation ({:.1} s):", a.folds, t0.elapsed().as_secs_f64());
-        println!("| fold | eps+ | eps- | accuracy | AUC | time per query |");
-        println!("|---|---|---|---|---|---|");
+        crate::say!("{}-fold cross-validation ({:.1} s):", a.folds, t0.elapsed().as_secs_f64());
+        crate::say!("| fold | eps+ | eps- | accuracy | AUC | time per query |");
+        crate::say!("|---|---|---|---|---|---|");
         for (k, s) in ev.per_fold.iter().enumerate() {
             print_scores(&k.to_string(), s, ev.eval_ns);
         }
         print_scores("pooled", &ev.pooled, ev.eval_ns);
         if let Some(p) = &a.report {
-            std::fs::write(p, serde_json::to_string_pretty(&ev).expect("serialisable"))
-                .map_err(|e| CliError::Usage(format!("{}: {e}", p.display())))?;
+            let text = serde_json::to_string_pretty(&ev).map_err(|e| CliError::Usage(e.to_string()))?;
+            crate::output::write(p, text.as_bytes())?;
         }
         Some(ev)
     } else {
@@ -185,7 +196,7 @@ pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
     let model = params.fit(&x, &y).map_err(|e| CliError::Usage(e.to_string()))?;
     let secs = t0.elapsed().as_secs_f64();
     if let (ModelParams::Svm(_), clamber::learn::Model::Svm(s)) = (&mut params, &model) {
-        println!("final SVM: {} support vectors, {} SMO iterations", s.num_support(), s.iterations);
+        crate::say!("final SVM: {} support vectors, {} SMO iterations", s.num_support(), s.iterations);
     }
     let kind = match a.model {
         Kind::Nn => "nn",
@@ -203,8 +214,10 @@ pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
         provenance: std::env::args().collect::<Vec<_>>().join(" "),
         model,
     };
+    // Training on data that is finite can still diverge: never write a model that cannot be loaded.
+    file.validate().map_err(|e| CliError::Usage(format!("training produced an unusable model ({e}); try a smaller --learning-rate or --positive-weight")))?;
     file.save(&a.out).map_err(|e| CliError::Usage(e.to_string()))?;
-    println!("trained on {} examples in {secs:.1} s -> {}", x.len(), a.out.display());
+    crate::say!("trained on {} examples in {secs:.1} s -> {}", x.len(), a.out.display());
     Ok(ExitCode::SUCCESS)
 }
 
@@ -224,6 +237,9 @@ pub struct EvalArgs {
 
 /// Runs `clamber eval`.
 pub fn eval(a: EvalArgs) -> Result<ExitCode, CliError> {
+    if let Some(p) = &a.json {
+        crate::output::prepare("--json", p, &[a.model.as_path(), a.labels.as_path()], &["json"])?;
+    }
     let file = ModelFile::load(&a.model).map_err(|e| CliError::Usage(e.to_string()))?;
     let (header, robot, records) = load(&a.labels)?;
     if header.robot != file.robot || header.incline_deg != file.incline_deg || header.friction != file.friction {
@@ -234,7 +250,7 @@ pub fn eval(a: EvalArgs) -> Result<ExitCode, CliError> {
     let s = Scores::compute(&probs, &y, 0.5);
     let sample: Vec<Features> = x.iter().take(5000).copied().collect();
     let ns = time_per_query(&file.model, &sample);
-    println!(
+    crate::say!(
         "model {} ({}) on {} ({} examples, {:.1}% feasible)",
         a.model.display(),
         file.name,
@@ -242,14 +258,14 @@ pub fn eval(a: EvalArgs) -> Result<ExitCode, CliError> {
         x.len(),
         100.0 * (s.positives as f64) / x.len() as f64
     );
-    println!("| model | eps+ | eps- | accuracy | AUC | time per query |");
-    println!("|---|---|---|---|---|---|");
+    crate::say!("| model | eps+ | eps- | accuracy | AUC | time per query |");
+    crate::say!("|---|---|---|---|---|---|");
     print_scores(&file.name, &s, ns);
     if let Some(p) = &a.json {
         let out = serde_json::json!({ "model": file.name, "labels": a.labels, "scores": s, "eval_ns": ns,
             "roc": roc(&probs, &y, 50) });
-        std::fs::write(p, serde_json::to_string_pretty(&out).expect("serialisable"))
-            .map_err(|e| CliError::Usage(format!("{}: {e}", p.display())))?;
+        let text = serde_json::to_string_pretty(&out).map_err(|e| CliError::Usage(e.to_string()))?;
+        crate::output::write(p, text.as_bytes())?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -7,6 +7,7 @@ mod bench;
 mod check;
 mod data;
 mod learn;
+mod output;
 mod plan;
 mod problems;
 mod progress;
@@ -20,8 +21,39 @@ use std::process::ExitCode;
 #[derive(Parser)]
 #[command(name = "clamber", version, about, long_about = None)]
 struct Cli {
+    /// Replace output files that already exist (inputs are never replaced).
+    #[arg(long, global = true)]
+    force: bool,
     #[command(subcommand)]
     command: Command,
+}
+
+/// `println!` that ends the program quietly when standard output is a closed pipe (`clamber ... | head -1`),
+/// as a Unix tool killed by SIGPIPE would, instead of panicking.
+#[macro_export]
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout(), $($arg)*) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                $crate::exit_broken_pipe();
+            }
+        }
+    }};
+}
+
+/// A `--time-limit` in seconds: positive, finite, at most 10^7 s.
+pub fn time_limit(seconds: Option<f64>) -> Result<Option<std::time::Duration>, CliError> {
+    match seconds {
+        None => Ok(None),
+        Some(s) if s > 0.0 && s <= 1e7 => Ok(Some(std::time::Duration::from_secs_f64(s))),
+        Some(s) => Err(CliError::Usage(format!("--time-limit must be in (0, 10000000] seconds, got {s}"))),
+    }
+}
+
+/// Ends the program after standard output was closed by its reader: exit status 141, as for SIGPIPE.
+pub fn exit_broken_pipe() -> ! {
+    std::process::exit(141)
 }
 
 #[derive(Subcommand)]
@@ -64,6 +96,7 @@ pub enum CliError {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    output::set_force(cli.force);
     let result = match cli.command {
         Command::Plan(args) => plan::run(args),
         Command::Check(args) => check::run(args),

@@ -38,6 +38,7 @@ pub enum PosteriorArg {
 
 /// Arguments of `clamber plan`.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Problem file (.ron or .json).
     problem: PathBuf,
@@ -53,9 +54,16 @@ pub struct Args {
     /// Seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Write the plan here (JSON, FORMATS.md `clamber-plan/1`).
+    /// Write the plan here (JSON, format `clamber-plan/1`; `-` for standard output).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Leave the measured times out of the plan file, so that the same problem, settings and seed give a
+    /// byte-identical file at any thread count.
+    #[arg(long)]
+    no_times: bool,
+    /// Cap on the search graph (nodes plus edges, about 100 bytes each): bounds the run's memory.
+    #[arg(long, default_value_t = MspSettings::default().max_graph)]
+    max_graph: u64,
     /// Basic-MSP's sampler budget per transition.
     #[arg(long, default_value_t = MspSettings::default().explore_budget)]
     explore_budget: u64,
@@ -85,7 +93,8 @@ pub struct Args {
 /// Loads a shipped classifier by name, or a model file.
 pub fn load_classifier(name: &str) -> Result<ModelFile, CliError> {
     if let Some((_, text)) = SHIPPED.iter().find(|(n, _)| *n == name) {
-        return serde_json::from_str(text).map_err(|e| CliError::Usage(format!("shipped classifier `{name}`: {e}")));
+        return ModelFile::from_json(text, &format!("shipped classifier `{name}`"))
+            .map_err(|e| CliError::Usage(e.to_string()));
     }
     let p = Path::new(name);
     if !p.exists() {
@@ -100,6 +109,10 @@ pub fn load_classifier(name: &str) -> Result<ModelFile, CliError> {
 
 /// Runs `clamber plan`.
 pub fn run(a: Args) -> Result<ExitCode, CliError> {
+    if let Some(out) = &a.out {
+        let classifier_file = Path::new(&a.classifier);
+        crate::output::prepare("--out", out, &[a.problem.as_path(), classifier_file], &["json"])?;
+    }
     let problem: Problem = clamber::load_problem(&a.problem)?;
     let settings = MspSettings {
         explore_budget: a.explore_budget,
@@ -109,16 +122,30 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         heuristic_weight: a.heuristic_weight,
         prm_milestones: a.prm_milestones,
         prm_requery_milestones: a.prm_requery_milestones,
+        max_graph: a.max_graph,
         wall_clock_s: a.time_limit,
         ..MspSettings::default()
     };
     settings.validate().map_err(|e| CliError::Usage(e.to_string()))?;
     let classifier = match a.planner {
-        Which::BasicMsp => None,
-        _ => Some(
-            TransitionClassifier::from_file(&load_classifier(&a.classifier)?, &problem.robot)
-                .map_err(|e| CliError::Usage(e.to_string()))?,
-        ),
+        Which::BasicMsp => {
+            if a.classifier != "nn" {
+                eprintln!("warning: --classifier {} is ignored: basic-msp uses no classifier", a.classifier);
+            }
+            None
+        }
+        _ => {
+            let file = load_classifier(&a.classifier)?;
+            if let Some(m) = file.physics_mismatch(&problem.terrain) {
+                eprintln!(
+                    "warning: {m}; its predictions describe other physics. Label and train for this wall with \
+                     `clamber data --incline {:.1} --friction {}` and `clamber train`",
+                    problem.terrain.incline().to_degrees(),
+                    problem.terrain.friction()
+                );
+            }
+            Some(TransitionClassifier::from_file(&file, &problem.robot).map_err(|e| CliError::Usage(e.to_string()))?)
+        }
     };
     let posterior = match a.posterior {
         PosteriorArg::Binary => Posterior::Binary,
@@ -134,14 +161,17 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     let s = &result.stats;
     let status = match result.status {
         PlanStatus::Found => "found".to_string(),
-        PlanStatus::NotFound(r) => format!("not found within budget ({r:?})"),
+        PlanStatus::NotFound(r) => format!("not found within budget: {r}"),
     };
-    println!("{} on {}: {status}", planner.name(), problem.name);
-    println!(
+    // With the plan on standard output, the summary goes to standard error.
+    let dash = PathBuf::from("-");
+    let sink = if a.out.as_deref().is_some_and(crate::output::is_stdout) { dash.as_path() } else { Path::new("") };
+    crate::output::note(sink, format_args!("{} on {}: {status}", planner.name(), problem.name));
+    crate::output::note(sink, format_args!(
         "  path length {} motions; time {:.3} s (sampling {:.3}, classifier {:.3}, planning {:.3}, other {:.3})",
         s.path_length, s.time_s.total, s.time_s.sampling, s.time_s.classifier, s.time_s.planning, s.time_s.other
-    );
-    println!(
+    ));
+    crate::output::note(sink, format_args!(
         "  transitions sampled {} ({} feasible), classified {} ({} predicted feasible); PRM queries {} ({} failed); {} expansions",
         s.transitions_sampled,
         s.transitions_sampled_feasible,
@@ -150,13 +180,14 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         s.prm_queries,
         s.prm_failures,
         s.expansions
-    );
+    ));
     if let Some(out) = &a.out {
         let info = PlannerInfo::new(&planner, a.seed, &settings);
         let file = PlanFile::new(problem.spec(), info, &result);
-        std::fs::write(out, serde_json::to_string(&file).expect("serialisable"))
-            .map_err(|e| CliError::Usage(format!("{}: {e}", out.display())))?;
-        println!("  plan written to {}", out.display());
+        let mut text = file.to_json(!a.no_times);
+        text.push('\n');
+        crate::output::write(out, text.as_bytes())?;
+        crate::output::note(out, format_args!("  plan written to {}", out.display()));
     }
     Ok(if result.status == PlanStatus::Found { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }

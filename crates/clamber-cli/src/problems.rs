@@ -2,7 +2,7 @@
 
 use crate::CliError;
 use clamber::model::{Inline, Problem, Robot};
-use clamber::search::generate::{TerrainParams, choose_goal, min_steps, random_problem};
+use clamber::search::generate::{TerrainParams, choose_goal, min_steps, min_steps_until, random_problem};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -53,15 +53,25 @@ pub struct TerrainArgs {
 
 /// Runs `clamber terrain`.
 pub fn terrain(a: TerrainArgs) -> Result<ExitCode, CliError> {
-    if a.holds < 5
-        || !(a.width > 0.0 && a.height > 0.0 && a.min_spacing >= 0.0)
+    let finite_in = |v: f64, lo: f64, hi: f64| v.is_finite() && v >= lo && v <= hi;
+    if !(5..=100_000).contains(&a.holds)
+        || !(finite_in(a.width, 1e-3, 1000.0) && finite_in(a.height, 1e-3, 1000.0))
+        || !finite_in(a.min_spacing, 0.0, 100.0)
+        || !finite_in(a.normal_spread, 0.0, 360.0)
+        || a.ladder_rung.is_some_and(|r| !finite_in(r, 1e-3, 100.0))
         || a.steps < 2
+        || a.steps > 1000
         || !a.steps.is_multiple_of(2)
+        || a.budget == 0
     {
         return Err(CliError::Usage(
-            "--holds >= 5, positive --width/--height, and an even --steps >= 2 are required".into(),
+            "--holds in 5..=100000, --width and --height in [0.001, 1000] m, --min-spacing in [0, 100] m, \
+             --normal-spread in [0, 360] degrees, --ladder-rung in [0.001, 100] m, a positive --budget, and an \
+             even --steps in 2..=1000 are required"
+                .into(),
         ));
     }
+    crate::output::prepare("--out", &a.out, &[], &["ron", "json"])?;
     let robot = Robot::lemur2b();
     let params = TerrainParams {
         holds: a.holds,
@@ -80,9 +90,11 @@ pub fn terrain(a: TerrainArgs) -> Result<ExitCode, CliError> {
             for d in depths.values() {
                 *hist.entry(*d).or_insert(0) += 1;
             }
+            let counts: Vec<String> = hist.iter().map(|(d, n)| format!("{n} after {d}")).collect();
             eprintln!(
-                "seed {seed}: no hold first graspable after exactly {} motions (holds per step count: {hist:?})",
-                a.steps
+                "seed {seed}: no hold is first graspable after exactly {} motions (holds first graspable: {})",
+                a.steps,
+                if counts.is_empty() { "none".to_string() } else { counts.join(", ") }
             );
             continue;
         };
@@ -109,8 +121,8 @@ pub fn terrain(a: TerrainArgs) -> Result<ExitCode, CliError> {
             a.steps
         );
         let text = if a.out.extension().and_then(|e| e.to_str()) == Some("json") { text } else { header + &text };
-        std::fs::write(&a.out, text).map_err(|e| CliError::Usage(format!("{}: {e}", a.out.display())))?;
-        println!(
+        crate::output::write(&a.out, text.as_bytes())?;
+        crate::say!(
             "seed {seed}: {} holds, goal hold {goal} first graspable after {} motions -> {}",
             a.holds,
             a.steps,
@@ -118,7 +130,7 @@ pub fn terrain(a: TerrainArgs) -> Result<ExitCode, CliError> {
         );
         return Ok(ExitCode::SUCCESS);
     }
-    println!("no seed in {}..{} gives a {}-step problem", a.seed, a.seed + a.tries, a.steps);
+    crate::say!("no seed in {}..{} gives a {}-step problem", a.seed, a.seed + a.tries, a.steps);
     Ok(ExitCode::from(1))
 }
 
@@ -136,22 +148,39 @@ pub struct StepsArgs {
     /// Seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Wall-clock cap in seconds; the answer is then a lower bound at most.
+    #[arg(long)]
+    time_limit: Option<f64>,
 }
 
 /// Runs `clamber steps`.
 pub fn steps(a: StepsArgs) -> Result<ExitCode, CliError> {
+    if a.budget == 0 || a.max_steps == 0 || a.max_steps > 1000 {
+        return Err(CliError::Usage("--budget must be positive and --max-steps in 1..=1000".into()));
+    }
+    let limit = crate::time_limit(a.time_limit)?;
     let problem: Problem = clamber::load_problem(&a.problem)?;
-    let depths = min_steps(&problem, a.budget, a.max_steps, 2_000_000, a.seed);
+    let deadline = limit.map(|d| std::time::Instant::now() + d);
+    eprintln!("exhaustive search over stances up to {} motions (this can take minutes)...", a.max_steps);
+    let (depths, finished) = min_steps_until(&problem, a.budget, a.max_steps, 2_000_000, a.seed, deadline);
+    if !finished && !depths.contains_key(&problem.goal_hold) {
+        crate::say!(
+            "{}: goal hold {} not reached before the search stopped (time limit or transition cap): unknown",
+            problem.name,
+            problem.goal_hold
+        );
+        return Ok(ExitCode::from(1));
+    }
     match depths.get(&problem.goal_hold) {
         Some(m) => {
-            println!(
+            crate::say!(
                 "{}: goal hold {} first graspable after {m} motions ({}-step problem; budget {} per transition)",
                 problem.name, problem.goal_hold, m, a.budget
             );
             Ok(ExitCode::SUCCESS)
         }
         None => {
-            println!(
+            crate::say!(
                 "{}: goal hold {} not reached within {} motions (budget {})",
                 problem.name, problem.goal_hold, a.max_steps, a.budget
             );

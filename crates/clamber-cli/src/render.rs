@@ -74,7 +74,8 @@ fn robot_group(robot: &Robot, q: &Config, v: &View, colour: &str, opacity: f64) 
 
 fn terrain_group(p: &Problem, v: &View) -> Group {
     let mut g = Group::new();
-    for h in p.terrain.holds() {
+    let inside = |q: &Vector2<f64>| q.x >= v.min.x && q.x <= v.max.x && q.y >= v.min.y && q.y <= v.max.y;
+    for h in p.terrain.holds().iter().filter(|h| inside(&h.pos)) {
         // A ledge icon: the hold is the centre of the long edge; the ledge lies behind it, opposite the normal.
         let (n, t) = (h.normal, h.tangent);
         let pts = [h.pos + 0.035 * t, h.pos - 0.035 * t, h.pos - 0.02 * t - 0.025 * n, h.pos + 0.02 * t - 0.025 * n];
@@ -137,14 +138,52 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
             (p, Vec::new(), t)
         }
     };
+    if !(a.seconds.is_finite() && a.seconds > 0.0 && a.seconds <= 86_400.0) {
+        return Err(CliError::Usage(format!("--seconds must be in (0, 86400], got {}", a.seconds)));
+    }
+    crate::output::prepare("--out", &a.out, &[a.plan.as_path()], &["svg"])?;
+    if let Some(p) = &a.animate {
+        crate::output::prepare("--animate", p, &[a.plan.as_path(), a.out.as_path()], &["svg"])?;
+    }
+    // The picture covers every hold on a wall of at most MAX_HOLDS_DRAWN holds; on a larger one, the part
+    // around the plan (or the start stance and the goal), so that the file stays small.
+    const MAX_HOLDS_DRAWN: usize = 20_000;
     let mut min = Vector2::repeat(f64::INFINITY);
     let mut max = Vector2::repeat(f64::NEG_INFINITY);
-    for h in problem.terrain.holds() {
-        min = min.inf(&h.pos);
-        max = max.sup(&h.pos);
+    let mut grow = |p: Vector2<f64>| {
+        min = min.inf(&p);
+        max = max.sup(&p);
+    };
+    let holds = problem.terrain.holds();
+    let cropped = holds.len() > MAX_HOLDS_DRAWN;
+    if cropped {
+        let focus = (0..4).filter_map(|l| problem.start_stance.hold(l)).chain(std::iter::once(problem.goal_hold));
+        for id in focus {
+            if let Some(h) = problem.terrain.hold(id) {
+                grow(h.pos);
+            }
+        }
+        for q in motions.iter().flat_map(|m| &m.waypoints) {
+            grow(Vector2::new(q.x(), q.y()));
+        }
+    } else {
+        holds.iter().for_each(|h| grow(h.pos));
     }
-    let margin = Vector2::repeat(0.5);
+    let margin = Vector2::repeat(if cropped { 1.0 } else { 0.5 });
     let v = View { min: min - margin, max: max + margin };
+    if cropped {
+        let shown = holds
+            .iter()
+            .filter(|h| h.pos.x >= v.min.x && h.pos.x <= v.max.x && h.pos.y >= v.min.y && h.pos.y <= v.max.y)
+            .count();
+        if shown > MAX_HOLDS_DRAWN || v.size().0 * v.size().1 > 1e9 {
+            return Err(CliError::Usage(format!(
+                "{} holds lie around the plan ({shown} in view): too many to draw in one SVG",
+                holds.len()
+            )));
+        }
+        crate::say!("note: {} holds; drawing the {shown} around the start, the goal and the plan", holds.len());
+    }
     let (w, h) = v.size();
     let background = Rectangle::new().set("width", w).set("height", h).set("fill", "#f4efe6");
     let caption = Text::new(format!("{title}; wall incline {:.0} deg", problem.terrain.incline().to_degrees()))
@@ -174,8 +213,8 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         doc = doc.add(robot_group(&problem.robot, q, &v, colour, if i == 0 || last { 0.9 } else { 0.35 }));
     }
     doc = doc.add(caption.clone());
-    svg::save(&a.out, &doc).map_err(|e| CliError::Usage(format!("{}: {e}", a.out.display())))?;
-    println!("picture written to {}", a.out.display());
+    crate::output::write(&a.out, doc.to_string().as_bytes())?;
+    crate::say!("picture written to {}", a.out.display());
     if let Some(path) = &a.animate {
         let all: Vec<Config> = motions.iter().flat_map(|m| m.waypoints.iter().copied()).collect();
         if all.is_empty() {
@@ -227,8 +266,8 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
             .add(terrain_group(&problem, &v))
             .add(g)
             .add(caption);
-        svg::save(path, &doc).map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))?;
-        println!("animation ({} frames, {:.0} s) written to {}", keys.len(), a.seconds, path.display());
+        crate::output::write(path, doc.to_string().as_bytes())?;
+        crate::say!("animation ({} frames, {:.0} s) written to {}", keys.len(), a.seconds, path.display());
     }
     Ok(ExitCode::SUCCESS)
 }

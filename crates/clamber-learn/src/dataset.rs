@@ -32,7 +32,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
-use std::io::{BufRead, Write};
+use std::io::{BufRead, Read, Write};
 use std::path::Path;
 
 /// The format tag of labels files.
@@ -67,6 +67,49 @@ pub struct DataSettings {
 
 /// Metres per radian when normals and positions share a distance (density estimates, nearest neighbours).
 pub const NORMAL_SCALE: f64 = 0.1;
+
+/// The most records one run of [`generate`] may be asked for (ten billion).
+pub const MAX_COUNT: u64 = 10_000_000_000;
+
+impl DataSettings {
+    /// Checks every field: incline in `[0, 90]` degrees, friction in `[0, 10]`, a positive label budget of at
+    /// most 10^9 samples, a domain in `(0, 10]` m, block size in `1..=1,000,000`, finite non-negative
+    /// perturbations (at most 10 m and 100 rad), a positive density radius, a keep probability in `[0, 1]`.
+    pub fn validate(&self) -> Result<(), DataError> {
+        let bad = |field: &str, why: &str, v: f64| Err(DataError::Invalid(format!("{field}: {why}, got {v}")));
+        if !(0.0..=90.0).contains(&self.incline_deg) {
+            return bad("incline", "must be in [0, 90] degrees", self.incline_deg);
+        }
+        if !(0.0..=clamber_model::terrain::MAX_FRICTION).contains(&self.friction) {
+            return bad("friction", "must be in [0, 10]", self.friction);
+        }
+        if !(1..=1_000_000_000).contains(&self.label_budget) {
+            return bad("budget", "must be in 1..=1000000000 samples", self.label_budget as f64);
+        }
+        if !(self.domain > 0.0 && self.domain <= 10.0) {
+            return bad("domain", "must be in (0, 10] m", self.domain);
+        }
+        if !(1..=1_000_000).contains(&self.block_size) {
+            return bad("block_size", "must be in 1..=1000000", self.block_size as f64);
+        }
+        if !(0.0..=10.0).contains(&self.sigma_position) {
+            return bad("sigma-position", "must be in [0, 10] m", self.sigma_position);
+        }
+        if !(0.0..=100.0).contains(&self.sigma_normal) {
+            return bad("sigma-normal", "must be in [0, 100] rad", self.sigma_normal);
+        }
+        if !(self.density_radius > 0.0 && self.density_radius.is_finite()) {
+            return bad("density_radius", "must be a finite positive number", self.density_radius);
+        }
+        if !(0.0..=1.0).contains(&self.keep_uniform_negatives) {
+            return bad("keep_uniform_negatives", "must be in [0, 1]", self.keep_uniform_negatives);
+        }
+        if self.uniform_positives == 0 || self.max_uniform == 0 {
+            return bad("uniform_positives/max_uniform", "must be positive", 0.0);
+        }
+        Ok(())
+    }
+}
 
 impl Default for DataSettings {
     fn default() -> Self {
@@ -104,6 +147,24 @@ pub struct LabelsHeader {
     /// The generation settings, when the file was made by `clamber data`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settings: Option<DataSettings>,
+    /// Records of the whole run (all shards), when made by `clamber data`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub count: Option<u64>,
+    /// The shard this part of the file holds (`K/N`), when made by `clamber data --shard`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<String>,
+    /// Records that follow this header line (until the next header or the end of the file). A reader
+    /// refuses a file with fewer or more: it was cut short, or lines were lost or added.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub records: Option<u64>,
+}
+
+impl LabelsHeader {
+    /// Whether `self` and `other` describe the same run and part of it, so that a partial file written
+    /// under `other` can be resumed under `self`.
+    pub fn same_run(&self, other: &LabelsHeader) -> bool {
+        self == other
+    }
 }
 
 #[derive(Serialize, Deserialize)]
@@ -118,13 +179,16 @@ pub struct LabelRecord {
     pub holds: [[f64; 3]; 4],
     /// The free limb.
     pub free_limb: usize,
-    /// Canonical features.
+    /// Canonical features (optional on input: derived from `holds` and `free_limb` when absent).
+    #[serde(default)]
     pub features: Vec<f64>,
     /// Whether a witness was found.
     pub label: bool,
     /// The witness configuration of a positive.
+    #[serde(default)]
     pub witness: Option<Config>,
-    /// Samples the sampler drew.
+    /// Samples the sampler drew (optional on input).
+    #[serde(default)]
     pub samples_used: u64,
 }
 
@@ -161,7 +225,15 @@ pub enum DataError {
     Invalid(String),
 }
 
+/// The outcome of labelling one transition: found (with its witness), or not within budget, and the
+/// samples drawn.
+pub type Label = (bool, Option<Config>, u64);
+
 /// Labels one transition with the transition sampler.
+///
+/// Errors when the transition's support set cannot be set up, e.g. when its support-region LP ends without
+/// an answer on degenerate geometry; generation skips such a transition and counts it
+/// ([`GenerationStats::label_failures`]).
 pub fn label_transition(
     robot: &Robot,
     incline_deg: f64,
@@ -169,16 +241,16 @@ pub fn label_transition(
     t: &Transition,
     budget: u64,
     rng: &mut ChaCha8Rng,
-) -> (bool, Option<Config>, u64) {
-    let terrain = t.terrain(incline_deg, friction).expect("finite generated holds");
+) -> Result<Label, String> {
+    let terrain = t.terrain(incline_deg, friction).map_err(|e| e.to_string())?;
     let statics = Statics::new(robot.clone(), terrain);
     let stance = Stance::new([Some(0), Some(1), Some(2), Some(3)]);
-    let mut sampler = StanceSampler::transition(&statics, stance, t.free_limb).expect("holds exist");
+    let mut sampler = StanceSampler::transition(&statics, stance, t.free_limb).map_err(|e| e.to_string())?;
     let out = sampler.sample(rng, &Budget::count(budget));
-    (out.config().is_some(), out.config().copied(), out.samples())
+    Ok((out.config().is_some(), out.config().copied(), out.samples()))
 }
 
-fn record(encoder: &Encoder, t: &Transition, label: (bool, Option<Config>, u64)) -> LabelRecord {
+fn record(encoder: &Encoder, t: &Transition, label: Label) -> LabelRecord {
     LabelRecord {
         holds: t.holds.map(|h| [h[0], h[1], h[2].to_degrees()]),
         free_limb: t.free_limb,
@@ -200,6 +272,10 @@ pub struct GenerationStats {
     pub records: u64,
     /// Of which positive.
     pub positives: u64,
+    /// Transitions drawn but not labelled because their support set could not be set up (a numeric failure
+    /// on degenerate geometry); each was skipped and another drawn in its place.
+    #[serde(default)]
+    pub label_failures: u64,
 }
 
 impl GenerationStats {
@@ -208,6 +284,7 @@ impl GenerationStats {
         self.uniform_positives += o.uniform_positives;
         self.records += o.records;
         self.positives += o.positives;
+        self.label_failures += o.label_failures;
     }
 }
 
@@ -228,6 +305,16 @@ fn scaled_dist2(a: &Features, b: &[f64]) -> f64 {
         .sum()
 }
 
+/// A uniform draw: the free limb's hold at the origin, the others at offsets in `[-domain, domain]^2`, all
+/// normals uniform.
+fn uniform_holds(rng: &mut ChaCha8Rng, domain: f64) -> [[f64; 3]; 4] {
+    let mut holds = [[0.0, 0.0, rng.random_range(-PI..PI)]; 4];
+    for h in holds.iter_mut().skip(1) {
+        *h = [rng.random_range(-domain..domain), rng.random_range(-domain..domain), rng.random_range(-PI..PI)];
+    }
+    holds
+}
+
 /// Generates block `block` of `len` records (see the module docs).
 pub fn generate_block(
     robot: &Robot,
@@ -236,23 +323,40 @@ pub fn generate_block(
     block: u64,
     len: usize,
 ) -> (Vec<LabelRecord>, GenerationStats) {
-    let encoder = Encoder::new(robot).expect("the robot's hips are evenly spaced");
+    let never = std::sync::atomic::AtomicBool::new(false);
+    generate_block_cancellable(robot, s, seed, block, len, &never).unwrap_or_default()
+}
+
+/// [`generate_block`], abandoned (`None`) as soon as `cancel` is true.
+fn generate_block_cancellable(
+    robot: &Robot,
+    s: &DataSettings,
+    seed: u64,
+    block: u64,
+    len: usize,
+    cancel: &std::sync::atomic::AtomicBool,
+) -> Option<(Vec<LabelRecord>, GenerationStats)> {
+    let cancelled = || cancel.load(std::sync::atomic::Ordering::Relaxed);
+    // Robots without evenly spaced hips have no canonical encoding; `generate` refuses them up front.
+    let Ok(encoder) = Encoder::new(robot) else { return Some(Default::default()) };
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ block.wrapping_mul(0x9E37_79B9_7F4A_7C15).rotate_left(17));
     let mut out: Vec<LabelRecord> = Vec::with_capacity(len);
     let mut stats = GenerationStats::default();
     let mut positives: Vec<usize> = Vec::new();
     // 1. Uniform phase.
-    while positives.len() < s.uniform_positives && (stats.uniform_draws as usize) < s.max_uniform && out.len() < len {
-        let mut holds = [[0.0, 0.0, rng.random_range(-PI..PI)]; 4];
-        for h in holds.iter_mut().skip(1) {
-            *h = [
-                rng.random_range(-s.domain..s.domain),
-                rng.random_range(-s.domain..s.domain),
-                rng.random_range(-PI..PI),
-            ];
+    // Failures count against the draw cap, so that a robot whose every transition fails still ends.
+    while positives.len() < s.uniform_positives
+        && ((stats.uniform_draws + stats.label_failures) as usize) < s.max_uniform
+        && out.len() < len
+    {
+        if cancelled() {
+            return None;
         }
-        let t = Transition { holds, free_limb: 0 };
-        let l = label_transition(robot, s.incline_deg, s.friction, &t, s.label_budget, &mut rng);
+        let t = Transition { holds: uniform_holds(&mut rng, s.domain), free_limb: 0 };
+        let Ok(l) = label_transition(robot, s.incline_deg, s.friction, &t, s.label_budget, &mut rng) else {
+            stats.label_failures += 1;
+            continue;
+        };
         stats.uniform_draws += 1;
         if l.0 {
             stats.uniform_positives += 1;
@@ -265,7 +369,11 @@ pub fn generate_block(
     // 2. Densifying phase: parents chosen with probability inversely proportional to local density.
     const BATCH: usize = 32;
     let r2 = s.density_radius * s.density_radius;
-    while out.len() < len && !positives.is_empty() {
+    let failure_cap = s.max_uniform as u64 + 10 * len as u64;
+    while out.len() < len && !positives.is_empty() && stats.label_failures < failure_cap {
+        if cancelled() {
+            return None;
+        }
         let weights: Vec<f64> = positives
             .iter()
             .map(|&i| {
@@ -295,16 +403,32 @@ pub fn generate_block(
                 }
             }
             let t = encoder.decode(&child);
-            let l = label_transition(robot, s.incline_deg, s.friction, &t, s.label_budget, &mut rng);
+            let Ok(l) = label_transition(robot, s.incline_deg, s.friction, &t, s.label_budget, &mut rng) else {
+                stats.label_failures += 1;
+                continue;
+            };
             if l.0 {
                 positives.push(out.len());
             }
             out.push(record(&encoder, &t, l));
         }
     }
+    // 3. A block whose uniform phase found no positive (a robot or physics where feasible transitions are
+    //    very rare) is filled with further uniform draws, all kept, so that every block has exactly `len`
+    //    records: a file's record count then tells whether it is complete.
+    while out.len() < len && stats.label_failures < failure_cap {
+        if cancelled() {
+            return None;
+        }
+        let t = Transition { holds: uniform_holds(&mut rng, s.domain), free_limb: 0 };
+        match label_transition(robot, s.incline_deg, s.friction, &t, s.label_budget, &mut rng) {
+            Ok(l) => out.push(record(&encoder, &t, l)),
+            Err(_) => stats.label_failures += 1,
+        }
+    }
     stats.records = out.len() as u64;
     stats.positives = out.iter().filter(|r| r.label).count() as u64;
-    (out, stats)
+    Some((out, stats))
 }
 
 /// Which part of a run to generate: shard `index` of `count` (contiguous ranges of blocks).
@@ -336,6 +460,29 @@ impl std::str::FromStr for Shard {
     }
 }
 
+/// The blocks `[b0, b1)` of shard `shard` of a run of `count` records in blocks of `block_size`.
+pub fn shard_blocks(count: u64, block_size: u64, shard: Option<Shard>) -> std::ops::Range<u64> {
+    let blocks = count.div_ceil(block_size.max(1));
+    let shard = shard.unwrap_or(Shard { index: 0, count: 1 });
+    // u128: blocks * index cannot overflow.
+    let at = |k: u64| (blocks as u128 * k as u128 / shard.count as u128) as u64;
+    at(shard.index)..at(shard.index + 1)
+}
+
+/// Records in block `b` of a run of `count` records in blocks of `block_size`.
+pub fn block_len(count: u64, block_size: u64, b: u64) -> u64 {
+    block_size.min(count.saturating_sub(b * block_size))
+}
+
+fn check_run(robot: &Robot, s: &DataSettings, count: u64) -> Result<(), DataError> {
+    s.validate()?;
+    if count == 0 || count > MAX_COUNT {
+        return Err(DataError::Invalid(format!("count: must be in 1..={MAX_COUNT}, got {count}")));
+    }
+    Encoder::new(robot).map_err(|e| DataError::Invalid(e.to_string()))?;
+    Ok(())
+}
+
 /// Generates records `[0, count)` of the run with `seed` (or shard `shard` of them), blocks in parallel.
 /// `progress` is called with the number of records finished so far (from any thread).
 pub fn generate(
@@ -346,65 +493,247 @@ pub fn generate(
     shard: Option<Shard>,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<(Vec<LabelRecord>, GenerationStats), DataError> {
-    if s.block_size == 0 || s.label_budget == 0 || s.domain.is_nan() || s.domain <= 0.0 {
-        return Err(DataError::Invalid("block_size, label_budget and domain must be positive".into()));
-    }
-    Encoder::new(robot).map_err(|e| DataError::Invalid(e.to_string()))?;
-    let bs = s.block_size as u64;
-    let blocks = count.div_ceil(bs);
-    let shard = shard.unwrap_or(Shard { index: 0, count: 1 });
-    let (b0, b1) = (blocks * shard.index / shard.count, blocks * (shard.index + 1) / shard.count);
-    let done = std::sync::atomic::AtomicU64::new(0);
-    let parts: Vec<(Vec<LabelRecord>, GenerationStats)> = (b0..b1)
-        .into_par_iter()
-        .map(|b| {
-            let len = bs.min(count - b * bs) as usize;
-            let r = generate_block(robot, s, seed, b, len);
-            progress(done.fetch_add(r.0.len() as u64, std::sync::atomic::Ordering::Relaxed) + r.0.len() as u64);
-            r
-        })
-        .collect();
-    let mut stats = GenerationStats::default();
     let mut records = Vec::new();
-    for (r, st) in parts {
-        stats.merge(&st);
-        records.extend(r);
-    }
+    let blocks = shard_blocks(count, s.block_size as u64, shard);
+    let never = std::sync::atomic::AtomicBool::new(false);
+    let (stats, _) = generate_blocks(robot, s, seed, count, blocks, &never, progress, &mut |_, r| {
+        records.extend_from_slice(r);
+        Ok(())
+    })?;
     Ok((records, stats))
 }
 
-/// Writes a labels file: the header line, then one record per line.
-pub fn write_labels(path: &Path, header: &LabelsHeader, records: &[LabelRecord]) -> Result<(), DataError> {
-    let io = |source| DataError::Io { path: path.display().to_string(), source };
-    let mut w = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
-    let h = serde_json::to_string(&HeaderLine { header: header.clone() }).expect("serialisable");
-    writeln!(w, "{h}").map_err(io)?;
-    for r in records {
-        writeln!(w, "{}", serde_json::to_string(r).expect("serialisable")).map_err(io)?;
+/// Generates blocks `blocks` of the run of `count` records with `seed`, in parallel, handing each finished
+/// block to `sink` in block order (so a file written by `sink` is always a prefix of the whole run).
+///
+/// Stops early, cleanly, when `cancel` becomes true: blocks in progress are abandoned, the finished ones
+/// before them have been handed over. Returns the statistics of the blocks handed over and the first block
+/// not handed over (`blocks.end` when all were).
+#[allow(clippy::too_many_arguments)]
+pub fn generate_blocks(
+    robot: &Robot,
+    s: &DataSettings,
+    seed: u64,
+    count: u64,
+    blocks: std::ops::Range<u64>,
+    cancel: &std::sync::atomic::AtomicBool,
+    progress: &(dyn Fn(u64) + Sync),
+    sink: &mut dyn FnMut(u64, &[LabelRecord]) -> Result<(), DataError>,
+) -> Result<(GenerationStats, u64), DataError> {
+    use std::sync::atomic::Ordering;
+    check_run(robot, s, count)?;
+    let bs = s.block_size as u64;
+    let done = std::sync::atomic::AtomicU64::new(0);
+    let mut stats = GenerationStats::default();
+    // A few blocks per thread at a time: enough to keep every core busy, few enough that memory stays
+    // bounded and an interruption loses little.
+    let chunk = (2 * rayon::current_num_threads()).max(2) as u64;
+    let mut next = blocks.start;
+    while next < blocks.end {
+        if cancel.load(Ordering::Relaxed) {
+            return Ok((stats, next));
+        }
+        let hi = (next + chunk).min(blocks.end);
+        let parts: Vec<Option<(Vec<LabelRecord>, GenerationStats)>> = (next..hi)
+            .into_par_iter()
+            .map(|b| {
+                let len = block_len(count, bs, b) as usize;
+                let r = generate_block_cancellable(robot, s, seed, b, len, cancel)?;
+                progress(done.fetch_add(r.0.len() as u64, Ordering::Relaxed) + r.0.len() as u64);
+                Some(r)
+            })
+            .collect();
+        for (b, part) in (next..hi).zip(parts) {
+            let Some((records, st)) = part else { return Ok((stats, b)) };
+            let len = block_len(count, bs, b);
+            if records.len() as u64 != len {
+                return Err(DataError::Invalid(format!(
+                    "block {b}: only {} of {len} transitions could be labelled ({} label failures): the support \
+                     LP fails on almost every transition of this robot and physics",
+                    records.len(),
+                    st.label_failures
+                )));
+            }
+            sink(b, &records)?;
+            stats.merge(&st);
+        }
+        next = hi;
     }
-    w.flush().map_err(io)
+    Ok((stats, blocks.end))
+}
+
+/// Writes a labels file: the header line, then one record per line (atomically: into a temporary file
+/// that is renamed over `path`).
+pub fn write_labels(path: &Path, header: &LabelsHeader, records: &[LabelRecord]) -> Result<(), DataError> {
+    let mut w = LabelsWriter::create(&clamber_model::io::temporary_path(path), header)?;
+    w.append(records)?;
+    w.finish(path)
+}
+
+/// A labels file being written block by block: after each [`append`](Self::append) the file on disk ends
+/// with complete lines, so an interrupted run leaves a file that [`LabelsWriter::resume`] can continue.
+pub struct LabelsWriter {
+    path: std::path::PathBuf,
+    w: std::io::BufWriter<std::fs::File>,
+    written: u64,
+}
+
+fn line_of<T: Serialize>(v: &T) -> Result<String, DataError> {
+    serde_json::to_string(v).map_err(|e| DataError::Invalid(format!("cannot serialise a record: {e}")))
+}
+
+impl LabelsWriter {
+    /// Creates (or replaces) `path` and writes the header line.
+    pub fn create(path: &Path, header: &LabelsHeader) -> Result<LabelsWriter, DataError> {
+        let io = |source| DataError::Io { path: path.display().to_string(), source };
+        let mut w = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
+        writeln!(w, "{}", line_of(&HeaderLine { header: header.clone() })?).map_err(io)?;
+        w.flush().map_err(io)?;
+        Ok(LabelsWriter { path: path.to_path_buf(), w, written: 0 })
+    }
+
+    /// Opens the partial file `path` of an interrupted run to continue it. Its header must be `header`
+    /// exactly (the same robot, physics, seed, settings, count and shard). Keeps the whole blocks of
+    /// `blocks` that the file holds, cuts off anything after them (a block cut short, a torn last line),
+    /// and returns the writer and the first block still to generate.
+    pub fn resume(
+        path: &Path,
+        header: &LabelsHeader,
+        count: u64,
+        block_size: u64,
+        blocks: std::ops::Range<u64>,
+    ) -> Result<(LabelsWriter, u64), DataError> {
+        let p = path.display().to_string();
+        let io = |source| DataError::Io { path: p.clone(), source };
+        let text = clamber_model::io::read_text(path).map_err(|e| DataError::Invalid(e.to_string()))?;
+        let mut lines = text.split_inclusive('\n');
+        let first = lines.next().unwrap_or("");
+        let found: HeaderLine = serde_json::from_str(first.trim_end())
+            .map_err(|e| DataError::Parse { path: p.clone(), line: 1, message: format!("not a labels header: {e}") })?;
+        if !found.header.same_run(header) {
+            return Err(DataError::Invalid(format!(
+                "{p}: this partial file belongs to another run (its header differs from this command's: seed, \
+                 count, shard, robot or settings); remove it or run the command that made it"
+            )));
+        }
+        // Whole, parseable record lines after the header.
+        let mut offset = first.len();
+        let mut complete = Vec::new();
+        for line in lines {
+            if !line.ends_with('\n') || serde_json::from_str::<LabelRecord>(line.trim_end()).is_err() {
+                break;
+            }
+            offset += line.len();
+            complete.push(offset);
+        }
+        // Keep whole blocks only.
+        let (mut kept, mut next) = (0u64, blocks.start);
+        while next < blocks.end {
+            let len = block_len(count, block_size, next);
+            if kept + len > complete.len() as u64 {
+                break;
+            }
+            kept += len;
+            next += 1;
+        }
+        let keep_bytes = if kept == 0 { first.len() } else { complete[kept as usize - 1] };
+        let file = std::fs::OpenOptions::new().write(true).open(path).map_err(io)?;
+        file.set_len(keep_bytes as u64).map_err(io)?;
+        let file = std::fs::OpenOptions::new().append(true).open(path).map_err(io)?;
+        Ok((LabelsWriter { path: path.to_path_buf(), w: std::io::BufWriter::new(file), written: kept }, next))
+    }
+
+    /// Appends records and flushes them to the file.
+    pub fn append(&mut self, records: &[LabelRecord]) -> Result<(), DataError> {
+        let io = |source| DataError::Io { path: self.path.display().to_string(), source };
+        for r in records {
+            writeln!(self.w, "{}", line_of(r)?).map_err(io)?;
+        }
+        self.w.flush().map_err(io)?;
+        self.written += records.len() as u64;
+        Ok(())
+    }
+
+    /// Records written so far (including those kept by [`resume`](Self::resume)).
+    pub fn written(&self) -> u64 {
+        self.written
+    }
+
+    /// Flushes the file to disk and renames it to `path`.
+    pub fn finish(self, path: &Path) -> Result<(), DataError> {
+        let io = |source| DataError::Io { path: path.display().to_string(), source };
+        let file = self.w.into_inner().map_err(|e| io(e.into_error()))?;
+        file.sync_all().map_err(io)?;
+        std::fs::rename(&self.path, path).map_err(io)
+    }
 }
 
 /// Reads a labels file. Repeated header lines (from concatenated shards) must agree with the first, apart
-/// from the shard they name.
+/// from the shard they name. Refuses special files and lines longer than 1 MiB, records with holds that
+/// are not finite or farther than 1 km, a `free_limb` that is not a limb, a witness that is not finite, and
+/// given `features` that disagree with the ones derived from `holds` (absent ones are derived). Where a
+/// header says how many records follow it (`records`, written by `clamber data`), a section with more or
+/// fewer is refused: the file was cut short or spliced.
 pub fn read_labels(path: &Path) -> Result<(LabelsHeader, Vec<LabelRecord>), DataError> {
+    const MAX_LINE: usize = 1 << 20;
     let p = path.display().to_string();
-    let file = std::fs::File::open(path).map_err(|source| DataError::Io { path: p.clone(), source })?;
+    let file = clamber_model::io::open_regular(path).map_err(|e| DataError::Invalid(e.to_string()))?;
     let mut header: Option<LabelsHeader> = None;
+    let mut encoder: Option<Encoder> = None;
     let mut records = Vec::new();
-    for (i, line) in std::io::BufReader::new(file).lines().enumerate() {
-        let line = line.map_err(|source| DataError::Io { path: p.clone(), source })?;
+    // (line of the header, records it announces, records seen since).
+    let mut section: Option<(usize, Option<u64>, u64)> = None;
+    let close = |section: Option<(usize, Option<u64>, u64)>| -> Result<(), DataError> {
+        if let Some((line, Some(want), got)) = section
+            && want != got
+        {
+            let what = if got < want { "the file was cut short" } else { "lines were added" };
+            return Err(DataError::Parse {
+                path: p.clone(),
+                line,
+                message: format!("this header announces {want} records, {got} follow it: {what}"),
+            });
+        }
+        Ok(())
+    };
+    let mut reader = std::io::BufReader::new(file);
+    let mut line = String::new();
+    let mut i = 0;
+    loop {
+        line.clear();
+        let n = (&mut reader)
+            .take(MAX_LINE as u64 + 1)
+            .read_line(&mut line)
+            .map_err(|source| DataError::Io { path: p.clone(), source })?;
+        if n == 0 {
+            break;
+        }
+        i += 1;
+        let perr = |message: String| DataError::Parse { path: p.clone(), line: i, message };
+        if n > MAX_LINE {
+            return Err(perr(format!("line longer than {MAX_LINE} bytes")));
+        }
         if line.trim().is_empty() {
             continue;
         }
-        let perr = |message: String| DataError::Parse { path: p.clone(), line: i + 1, message };
         if line.trim_start().starts_with("{\"header\"") {
             let h: HeaderLine = serde_json::from_str(&line).map_err(|e| perr(e.to_string()))?;
             if h.header.format != LABELS_FORMAT {
                 return Err(perr(format!("format `{}`, expected `{LABELS_FORMAT}`", h.header.format)));
             }
+            let robot = Robot::from_spec(h.header.robot.clone()).map_err(|e| perr(format!("header: {e}")))?;
+            if !(0.0..=90.0).contains(&h.header.incline_deg)
+                || !(0.0..=clamber_model::terrain::MAX_FRICTION).contains(&h.header.friction)
+            {
+                return Err(perr("header: incline must be in [0, 90] degrees and friction in [0, 10]".into()));
+            }
+            close(section.take())?;
+            section = Some((i, h.header.records, 0));
             match &header {
-                None => header = Some(h.header),
+                None => {
+                    encoder = Encoder::new(&robot).ok();
+                    header = Some(h.header);
+                }
                 Some(first)
                     if first.robot != h.header.robot
                         || first.incline_deg != h.header.incline_deg
@@ -421,15 +750,39 @@ pub fn read_labels(path: &Path) -> Result<(LabelsHeader, Vec<LabelRecord>), Data
         if header.is_none() {
             return Err(perr("the first line must be the header".into()));
         }
-        let r: LabelRecord = serde_json::from_str(&line).map_err(|e| perr(e.to_string()))?;
+        let mut r: LabelRecord = serde_json::from_str(&line).map_err(|e| perr(e.to_string()))?;
         if r.free_limb >= 4 {
             return Err(perr(format!("free_limb {} is not a limb (0..3)", r.free_limb)));
         }
-        if r.holds.iter().flatten().any(|v| !v.is_finite()) {
-            return Err(perr("holds must be finite numbers".into()));
+        if r.holds.iter().flatten().any(|v| !(v.is_finite() && v.abs() <= 1000.0)) {
+            return Err(perr("holds must be finite numbers within +-1000".into()));
+        }
+        if let Some(w) = &r.witness
+            && w.0.iter().any(|v| !v.is_finite())
+        {
+            return Err(perr("witness must be finite numbers".into()));
+        }
+        if let Some(enc) = &encoder {
+            let derived = enc.encode(&r.transition());
+            if r.features.is_empty() {
+                r.features = derived.to_vec();
+            } else if r.features.len() != FEATURE_DIM
+                || r.features.iter().zip(&derived).enumerate().any(|(k, (a, b))| {
+                    let d = if k % 3 == 2 { clamber_model::wrap_angle(a - b) } else { a - b };
+                    !(d.abs() <= 1e-6)
+                })
+            {
+                return Err(perr("features disagree with the ones derived from holds and free_limb".into()));
+            }
+        } else if r.features.len() != FEATURE_DIM {
+            return Err(perr(format!("features: expected {FEATURE_DIM} numbers, got {}", r.features.len())));
+        }
+        if let Some(s) = section.as_mut() {
+            s.2 += 1;
         }
         records.push(r);
     }
+    close(section)?;
     let header =
         header.ok_or_else(|| DataError::Parse { path: p, line: 1, message: "empty file: no header".into() })?;
     Ok((header, records))
@@ -459,7 +812,7 @@ pub fn label_noise(
                 header.budget * factor,
                 &mut rng,
             )
-            .0
+            .is_ok_and(|l| l.0)
         })
         .count();
     (negatives.len(), flipped)

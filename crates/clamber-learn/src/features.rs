@@ -90,6 +90,24 @@ impl Preprocess {
         Preprocess { map, mean, std }
     }
 
+    /// Checks a deserialised preprocessing: one finite mean and one finite positive standard deviation per
+    /// input of the map. `what` names the field in the error (e.g. `model.Mlp.pre`).
+    pub fn validate(&self, what: &str) -> Result<(), String> {
+        let d = self.dim();
+        for (name, v) in [("mean", &self.mean), ("std", &self.std)] {
+            if v.len() != d {
+                return Err(format!("{what}.{name}: {} values, but the {:?} feature map has {d} inputs", v.len(), self.map));
+            }
+        }
+        if let Some(i) = self.mean.iter().position(|m| !m.is_finite()) {
+            return Err(format!("{what}.mean[{i}]: must be a finite number, got {}", self.mean[i]));
+        }
+        if let Some(i) = self.std.iter().position(|s| !(s.is_finite() && *s > 0.0)) {
+            return Err(format!("{what}.std[{i}]: must be a finite positive number, got {}", self.std[i]));
+        }
+        Ok(())
+    }
+
     /// Input dimension.
     pub fn dim(&self) -> usize {
         self.map.dim()

@@ -254,6 +254,45 @@ fn sigmoid(v: f64) -> f64 {
 }
 
 impl Mlp {
+    /// Checks a deserialised network: preprocessing of the right size, at least one layer, each layer's
+    /// inputs equal to the previous layer's outputs (the first to the preprocessing's), widths in
+    /// `1..=MAX_WIDTH`, one output unit, `n_out x n_in` finite weights and `n_out` finite biases.
+    /// Inference may index freely once this holds. `what` names the field in errors.
+    pub fn validate(&self, what: &str) -> Result<(), String> {
+        self.pre.validate(&format!("{what}.pre"))?;
+        if self.layers.is_empty() {
+            return Err(format!("{what}.layers: a network needs at least one layer"));
+        }
+        let mut n_in = self.pre.dim();
+        for (k, l) in self.layers.iter().enumerate() {
+            let at = format!("{what}.layers[{k}]");
+            if l.n_in != n_in {
+                return Err(format!("{at}.n_in: {} inputs, but the layer before gives {n_in}", l.n_in));
+            }
+            if l.n_out == 0 || l.n_out > MAX_WIDTH {
+                return Err(format!("{at}.n_out: must be in 1..={MAX_WIDTH}, got {}", l.n_out));
+            }
+            // n_in <= MAX_WIDTH by induction, so the product cannot overflow.
+            if l.w.len() != l.n_in * l.n_out {
+                return Err(format!("{at}.w: {} weights, expected n_out x n_in = {}", l.w.len(), l.n_in * l.n_out));
+            }
+            if l.b.len() != l.n_out {
+                return Err(format!("{at}.b: {} biases, expected n_out = {}", l.b.len(), l.n_out));
+            }
+            if let Some(i) = l.w.iter().position(|v| !v.is_finite()) {
+                return Err(format!("{at}.w[{i}]: must be a finite number, got {}", l.w[i]));
+            }
+            if let Some(i) = l.b.iter().position(|v| !v.is_finite()) {
+                return Err(format!("{at}.b[{i}]: must be a finite number, got {}", l.b[i]));
+            }
+            n_in = l.n_out;
+        }
+        if n_in != 1 {
+            return Err(format!("{what}.layers: the last layer must have one output, got {n_in}"));
+        }
+        Ok(())
+    }
+
     /// The network's output logit for `f` (single-precision inference, 8-lane SIMD).
     #[inline]
     pub fn logit(&self, f: &Features) -> f64 {

@@ -88,68 +88,97 @@ pub struct ModelFile {
 /// Errors of reading and writing model files.
 #[derive(Debug, thiserror::Error)]
 pub enum ModelFileError {
-    /// I/O.
+    /// The file could not be read, parsed or written (it names the file and, for parse errors, the line).
+    #[error(transparent)]
+    File(#[from] clamber_model::ModelError),
+    /// The file parsed, but is not a usable model: a wrong format tag, shapes that do not match, numbers that
+    /// are not finite, physics outside the model's range.
     #[error("{path}: {message}")]
-    Io {
-        /// The file.
+    Invalid {
+        /// The file (or `<shipped name>` for a built-in model).
         path: String,
-        /// What failed.
-        message: String,
-    },
-    /// Not a model file.
-    #[error("{path}: {message}")]
-    Format {
-        /// The file.
-        path: String,
-        /// What is wrong.
+        /// The field and what is wrong with it.
         message: String,
     },
 }
 
 impl ModelFile {
-    /// Writes the file as JSON or RON (by extension).
+    /// Writes the file as JSON or RON (by extension), atomically.
     pub fn save(&self, path: &Path) -> Result<(), ModelFileError> {
-        let p = path.display().to_string();
-        let text = match path.extension().and_then(|e| e.to_str()) {
-            Some("ron") => ron::ser::to_string(self)
-                .map_err(|e| ModelFileError::Format { path: p.clone(), message: e.to_string() })?,
-            Some("json") => serde_json::to_string(self)
-                .map_err(|e| ModelFileError::Format { path: p.clone(), message: e.to_string() })?,
-            _ => {
-                return Err(ModelFileError::Format {
-                    path: p,
-                    message: "unknown extension (expected .json or .ron)".into(),
-                });
-            }
-        };
-        std::fs::write(path, text).map_err(|e| ModelFileError::Io { path: p, message: e.to_string() })
+        Ok(clamber_model::io::write_file(path, self)?)
     }
 
-    /// Reads a JSON or RON model file.
+    /// Reads a JSON or RON model file and [validates](Self::validate) it.
     pub fn load(path: &Path) -> Result<ModelFile, ModelFileError> {
-        let p = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ModelFileError::Io { path: p.clone(), message: e.to_string() })?;
-        let f: ModelFile = match path.extension().and_then(|e| e.to_str()) {
-            Some("ron") => {
-                ron::from_str(&text).map_err(|e| ModelFileError::Format { path: p.clone(), message: e.to_string() })?
-            }
-            Some("json") => serde_json::from_str(&text)
-                .map_err(|e| ModelFileError::Format { path: p.clone(), message: e.to_string() })?,
-            _ => {
-                return Err(ModelFileError::Format {
-                    path: p,
-                    message: "unknown extension (expected .json or .ron)".into(),
-                });
-            }
-        };
-        if f.format != MODEL_FORMAT {
-            return Err(ModelFileError::Format {
-                path: p,
-                message: format!("format `{}`, expected `{MODEL_FORMAT}`", f.format),
-            });
-        }
+        let f: ModelFile = clamber_model::io::read_file(path)?;
+        f.validate().map_err(|message| ModelFileError::Invalid { path: path.display().to_string(), message })?;
         Ok(f)
+    }
+
+    /// Parses and [validates](Self::validate) a model file's JSON text; `origin` names it in errors.
+    pub fn from_json(text: &str, origin: &str) -> Result<ModelFile, ModelFileError> {
+        let f: ModelFile = clamber_model::io::parse_str(text, clamber_model::io::Format::Json, Path::new(origin))?;
+        f.validate().map_err(|message| ModelFileError::Invalid { path: origin.to_owned(), message })?;
+        Ok(f)
+    }
+
+    /// Checks everything a planner relies on, so that a model that loads can be evaluated without a panic
+    /// and gives finite probabilities: the format tag, a valid robot, an incline in `[0, 90]` degrees and a
+    /// friction in `[0, 10]`, the model's shapes and numbers ([`Mlp::validate`], [`Svm::validate`]), and
+    /// accuracies and prior in `[0, 1]`. Returns the offending field and the reason.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.format != MODEL_FORMAT {
+            return Err(format!("format `{}`, expected `{MODEL_FORMAT}`", self.format));
+        }
+        if self.name.is_empty() || self.name.len() > 200 {
+            return Err("name: must be 1 to 200 bytes".into());
+        }
+        clamber_model::Robot::from_spec(self.robot.clone()).map_err(|e| e.to_string())?;
+        if !(0.0..=90.0).contains(&self.incline_deg) {
+            return Err(format!("incline_deg: must be in [0, 90] degrees, got {}", self.incline_deg));
+        }
+        if !(0.0..=clamber_model::terrain::MAX_FRICTION).contains(&self.friction) {
+            return Err(format!("friction: must be in [0, 10], got {}", self.friction));
+        }
+        match &self.model {
+            Model::Mlp(m) => m.validate("model.Mlp")?,
+            Model::Svm(m) => m.validate("model.Svm")?,
+        }
+        if let Some(ev) = &self.evaluation {
+            let unit = |name: &str, v: f64| {
+                if (0.0..=1.0).contains(&v) { Ok(()) } else { Err(format!("evaluation.{name}: must be in [0, 1], got {v}")) }
+            };
+            unit("pooled.eps_plus", ev.pooled.eps_plus)?;
+            unit("pooled.eps_minus", ev.pooled.eps_minus)?;
+            unit("prior_positive", ev.prior_positive)?;
+            // The posterior of equations (1)-(2) divides by these; both zero only for a classifier that is
+            // always wrong on one class and always right on the other.
+            if ev.pooled.eps_plus + (1.0 - ev.pooled.eps_minus) <= 0.0
+                || ev.pooled.eps_minus + (1.0 - ev.pooled.eps_plus) <= 0.0
+            {
+                return Err("evaluation.pooled: eps_plus and eps_minus leave the posterior undefined".into());
+            }
+        }
+        Ok(())
+    }
+
+    /// How the physics the model was trained for differs from `terrain`'s, if it does: a sentence naming
+    /// both inclines or frictions, for a warning. `None` when incline and friction agree to 0.5 degrees and
+    /// 0.01.
+    pub fn physics_mismatch(&self, terrain: &clamber_model::Terrain) -> Option<String> {
+        let incline = terrain.incline().to_degrees();
+        let mut parts = Vec::new();
+        if (incline - self.incline_deg).abs() > 0.5 {
+            parts.push(format!("incline {} degrees (the problem's is {incline:.1})", self.incline_deg));
+        }
+        if (terrain.friction() - self.friction).abs() > 0.01 {
+            parts.push(format!("friction {} (the problem's is {})", self.friction, terrain.friction()));
+        }
+        if parts.is_empty() {
+            None
+        } else {
+            Some(format!("model `{}` was trained for {}", self.name, parts.join(" and ")))
+        }
     }
 
     /// Probability that transition `t` is non-empty (encoded with `encoder`).

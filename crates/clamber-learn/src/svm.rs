@@ -98,6 +98,37 @@ pub struct Svm {
 }
 
 impl Svm {
+    /// Checks a deserialised SVM: preprocessing of the right size, `coef.len()` support vectors of
+    /// `pre.dim()` inputs each, a finite positive `gamma`, and finite coefficients, bias and Platt sigmoid.
+    /// `what` names the field in errors.
+    pub fn validate(&self, what: &str) -> Result<(), String> {
+        self.pre.validate(&format!("{what}.pre"))?;
+        let d = self.pre.dim();
+        if self.coef.is_empty() {
+            return Err(format!("{what}.coef: an SVM needs at least one support vector"));
+        }
+        if self.support.len() != self.coef.len() * d {
+            return Err(format!(
+                "{what}.support: {} numbers, expected {} support vectors x {d} inputs = {}",
+                self.support.len(),
+                self.coef.len(),
+                self.coef.len() * d
+            ));
+        }
+        if !(self.gamma.is_finite() && self.gamma > 0.0) {
+            return Err(format!("{what}.gamma: must be a finite positive number, got {}", self.gamma));
+        }
+        for (name, v) in [("support", &self.support), ("coef", &self.coef)] {
+            if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+                return Err(format!("{what}.{name}[{i}]: must be a finite number, got {}", v[i]));
+            }
+        }
+        if !self.rho.is_finite() || !self.platt.iter().all(|p| p.is_finite()) {
+            return Err(format!("{what}.rho/platt: must be finite numbers"));
+        }
+        Ok(())
+    }
+
     /// Number of support vectors.
     pub fn num_support(&self) -> usize {
         self.coef.len()

@@ -11,6 +11,20 @@ pub enum Exhausted {
     WallClock,
     /// A progress callback asked to stop.
     Cancelled,
+    /// A memory cap ran out (a multi-step search's node cap), so the search stopped before its other
+    /// budgets did.
+    Memory,
+}
+
+impl std::fmt::Display for Exhausted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Exhausted::Count => "the sample, milestone or expansion count ran out",
+            Exhausted::WallClock => "the time limit ran out",
+            Exhausted::Cancelled => "cancelled",
+            Exhausted::Memory => "the node cap (memory budget) ran out",
+        })
+    }
 }
 
 /// A sample count plus an optional wall-clock cap.

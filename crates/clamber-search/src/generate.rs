@@ -120,6 +120,19 @@ pub fn min_steps(
     max_transitions: usize,
     seed: u64,
 ) -> HashMap<HoldId, u32> {
+    min_steps_until(problem, budget, max_steps, max_transitions, seed, None).0
+}
+
+/// [`min_steps`] that stops at `deadline`: returns the step counts found so far and whether the search
+/// finished (`false` when the deadline ended it, so a hold's absence then proves nothing).
+pub fn min_steps_until(
+    problem: &Problem,
+    budget: u64,
+    max_steps: u32,
+    max_transitions: usize,
+    seed: u64,
+    deadline: Option<std::time::Instant>,
+) -> (HashMap<HoldId, u32>, bool) {
     let statics = Statics::new(problem.robot.clone(), problem.terrain.clone());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut feasible: HashMap<(Stance, usize), bool> = HashMap::new();
@@ -138,13 +151,22 @@ pub fn min_steps(
     seen.insert((problem.start_stance, None));
     let (robot, terrain) = (&problem.robot, &problem.terrain);
     let mut sampled = 0;
+    let mut finished = true;
     while let Some((s, last, steps)) = queue.pop_front() {
+        if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+            finished = false;
+            break;
+        }
         if steps + 2 > max_steps {
             continue;
         }
         for limb in (0..NUM_LIMBS).filter(|&l| Some(l) != last) {
             sampled += 1;
-            if sampled > max_transitions || !test(s, limb, &mut rng) {
+            if sampled > max_transitions {
+                finished = false;
+                continue;
+            }
+            if !test(s, limb, &mut rng) {
                 continue;
             }
             for h in grasp_candidates(robot, terrain, s, limb).collect::<Vec<_>>() {
@@ -160,7 +182,13 @@ pub fn min_steps(
             }
         }
     }
-    best
+    // The start stance's holds are held after 0 motions (as `plan` answers with the empty plan).
+    for l in 0..NUM_LIMBS {
+        if let Some(h) = problem.start_stance.hold(l) {
+            best.insert(h, 0);
+        }
+    }
+    (best, finished)
 }
 
 /// Picks as goal a hold first graspable after exactly `steps` motions (the highest such hold), if any.

@@ -89,3 +89,117 @@ impl PlanFile {
         }
     }
 }
+
+/// Errors of reading and writing plan files.
+#[derive(Debug, thiserror::Error)]
+pub enum PlanFileError {
+    /// The file could not be read or written, or is not JSON of the plan schema (names the file and line).
+    #[error(transparent)]
+    File(#[from] clamber_model::ModelError),
+    /// The file has fields the `clamber-plan/1` schema does not define (strict reading only).
+    #[error("{path}: unknown field{} {}", if fields.len() == 1 { "" } else { "s" }, fields.join(", "))]
+    UnknownFields {
+        /// The file.
+        path: String,
+        /// Dotted paths of the unknown fields, e.g. `stats.foo`, `motions[3].bar`.
+        fields: Vec<String>,
+    },
+}
+
+impl PlanFile {
+    /// Reads a plan file (through the bounded reader of [`clamber_model::io`]). Fields the schema does not
+    /// define are ignored, as FORMATS.md allows; [`PlanFile::load_strict`] refuses them.
+    pub fn load(path: &std::path::Path) -> Result<PlanFile, PlanFileError> {
+        let text = clamber_model::io::read_text(path)?;
+        Ok(clamber_model::io::parse_str(&text, clamber_model::io::Format::Json, path)?)
+    }
+
+    /// Reads a plan file and refuses any field the `clamber-plan/1` schema does not define, naming each.
+    pub fn load_strict(path: &std::path::Path) -> Result<PlanFile, PlanFileError> {
+        let text = clamber_model::io::read_text(path)?;
+        let file: PlanFile = clamber_model::io::parse_str(&text, clamber_model::io::Format::Json, path)?;
+        let value: serde_json::Value = clamber_model::io::parse_str(&text, clamber_model::io::Format::Json, path)?;
+        let mut fields = Vec::new();
+        unknown_fields(&value, &schema_reference(), "", &mut fields);
+        if !fields.is_empty() {
+            return Err(PlanFileError::UnknownFields { path: path.display().to_string(), fields });
+        }
+        Ok(file)
+    }
+
+    /// Writes the plan as JSON, atomically. With `times` false the measured times (`stats.time_s`) are
+    /// left out, so that runs with the same problem, settings and seed give byte-identical files.
+    pub fn save(&self, path: &std::path::Path, times: bool) -> Result<(), PlanFileError> {
+        let text = self.to_json(times);
+        Ok(clamber_model::io::write_atomic(path, text.as_bytes())?)
+    }
+
+    /// The plan as one line of JSON; without `times`, no `stats.time_s`.
+    pub fn to_json(&self, times: bool) -> String {
+        let mut value = serde_json::to_value(self).unwrap_or(serde_json::Value::Null);
+        if !times && let Some(stats) = value.get_mut("stats").and_then(|s| s.as_object_mut()) {
+            stats.remove("time_s");
+        }
+        value.to_string()
+    }
+}
+
+/// A plan file with every optional field present, serialised: the set of field names the schema defines.
+fn schema_reference() -> serde_json::Value {
+    let robot = clamber_model::Robot::lemur2b().spec().clone();
+    let problem = ProblemSpec {
+        name: String::new(),
+        robot: clamber_model::Inline::Inline(robot),
+        terrain: clamber_model::Inline::Inline(clamber_model::TerrainSpec {
+            incline_deg: 60.0,
+            friction: 0.5,
+            holds: vec![clamber_model::HoldSpec { id: clamber_model::HoldId(0), x: 0.0, y: 0.0, normal_deg: 90.0 }],
+        }),
+        start: clamber_model::StartSpec { stance: Stance::new([Some(0); 4]), config: Some(vec![0.0; 11]) },
+        goal_hold: clamber_model::HoldId(0),
+    };
+    let file = PlanFile {
+        format: PLAN_FORMAT.into(),
+        problem,
+        planner: PlannerInfo {
+            name: String::new(),
+            classifier: Some(String::new()),
+            seed: 0,
+            settings: PlanSettingsRecord { msp: MspSettings::default(), posterior: Some(String::new()) },
+        },
+        status: String::new(),
+        motions: vec![Motion { stance: Stance::new([Some(0); 4]), waypoints: Vec::new() }],
+        goal_stance: None,
+        stats: MspStats::default(),
+    };
+    let mut v = serde_json::to_value(&file).unwrap_or(serde_json::Value::Null);
+    // Optional fields that serialise only when set.
+    if let Some(t) = v.pointer_mut("/problem/robot").and_then(|r| r.as_object_mut()) {
+        t.insert("torque_limits".into(), serde_json::Value::Null);
+    }
+    v
+}
+
+/// Appends to `out` the dotted paths of the keys of `value` that `reference` lacks, recursively. Arrays are
+/// compared element by element with the reference's first element; a reference of any other kind (or
+/// `null`) accepts everything below it.
+fn unknown_fields(value: &serde_json::Value, reference: &serde_json::Value, at: &str, out: &mut Vec<String>) {
+    use serde_json::Value;
+    match (value, reference) {
+        (Value::Object(v), Value::Object(r)) => {
+            for (k, sub) in v {
+                let path = if at.is_empty() { k.clone() } else { format!("{at}.{k}") };
+                match r.get(k) {
+                    Some(rs) => unknown_fields(sub, rs, &path, out),
+                    None => out.push(path),
+                }
+            }
+        }
+        (Value::Array(v), Value::Array(r)) if !r.is_empty() => {
+            for (i, sub) in v.iter().enumerate() {
+                unknown_fields(sub, &r[0], &format!("{at}[{i}]"), out);
+            }
+        }
+        _ => {}
+    }
+}

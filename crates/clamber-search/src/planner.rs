@@ -148,6 +148,11 @@ pub struct MspSettings {
     pub prm_samples_per_milestone: u64,
     /// Node expansions before giving up.
     pub max_expansions: u64,
+    /// Cap on the search graph's size, in nodes plus edges; the search ends "not found within budget"
+    /// ([`Exhausted::Memory`](clamber_prm::Exhausted::Memory)) when it is reached. Bounds the memory of a
+    /// run: about 100 bytes per node or edge, so the default of 10,000,000 is about 1 GB.
+    #[serde(default = "default_max_graph")]
+    pub max_graph: u64,
     /// Optional wall-clock cap (s); without it a run is a pure function of problem, settings and seed.
     pub wall_clock_s: Option<f64>,
     /// Prior `P+` of a feasible transition among those the planner meets (Fuzzy-MSP).
@@ -162,6 +167,10 @@ fn default_prm_requery_milestones() -> u64 {
     MspSettings::default().prm_requery_milestones
 }
 
+fn default_max_graph() -> u64 {
+    10_000_000
+}
+
 impl Default for MspSettings {
     fn default() -> Self {
         MspSettings {
@@ -172,6 +181,7 @@ impl Default for MspSettings {
             prm_requery_milestones: 50,
             prm_samples_per_milestone: 200,
             max_expansions: 1_000_000,
+            max_graph: default_max_graph(),
             wall_clock_s: None,
             prior: 0.1,
             heuristic_weight: 0.0,
@@ -190,8 +200,9 @@ impl MspSettings {
             || self.prm_requery_milestones == 0
             || self.prm_samples_per_milestone == 0
             || self.max_expansions == 0
+            || self.max_graph == 0
         {
-            return bad("PRM budgets and max_expansions must be positive");
+            return bad("PRM budgets, max_expansions and max_graph must be positive");
         }
         if !(self.prior > 0.0 && self.prior < 1.0) {
             return bad("prior must be in (0, 1)");
@@ -199,8 +210,8 @@ impl MspSettings {
         if !(self.heuristic_weight >= 0.0 && self.heuristic_weight.is_finite()) {
             return bad("heuristic_weight must be finite and non-negative");
         }
-        if self.wall_clock_s.is_some_and(|t| !(t > 0.0)) {
-            return bad("wall_clock_s must be positive");
+        if self.wall_clock_s.is_some_and(|t| !(t > 0.0 && t <= MAX_WALL_CLOCK_S)) {
+            return bad("the time limit (wall_clock_s) must be positive and at most 10^7 s (about 115 days)");
         }
         Ok(())
     }
@@ -214,9 +225,13 @@ impl MspSettings {
     }
 
     pub(crate) fn wall_clock(&self) -> Option<Duration> {
-        self.wall_clock_s.map(Duration::from_secs_f64)
+        // `validate` bounds the value; `try_from` keeps an unvalidated one from panicking.
+        self.wall_clock_s.and_then(|s| Duration::try_from_secs_f64(s).ok())
     }
 }
+
+/// The longest time limit a run accepts (s).
+pub const MAX_WALL_CLOCK_S: f64 = 1e7;
 
 /// Seconds spent per phase (FORMATS.md `stats.time_s`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -236,7 +251,8 @@ pub struct PhaseTimes {
 /// Counters of a run (FORMATS.md `stats`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct MspStats {
-    /// Time per phase.
+    /// Time per phase (absent from plan files written without times, e.g. `clamber plan --no-times`).
+    #[serde(default)]
     pub time_s: PhaseTimes,
     /// Transitions the sampler ran on.
     pub transitions_sampled: u64,

@@ -768,6 +768,12 @@ impl<'a> Engine<'a> {
             if self.stats.expansions >= self.settings.max_expansions {
                 return Err(Exhausted::Count);
             }
+            // Node ids are 32-bit (heap keys); the graph cap bounds memory well before that.
+            if (self.nodes.len() + self.edges.len()) as u64 >= self.settings.max_graph
+                || self.nodes.len() >= u32::MAX as usize / 2
+            {
+                return Err(Exhausted::Memory);
+            }
             self.expand(n);
         }
         Err(Exhausted::Count)

@@ -35,11 +35,49 @@ pub const MAX_STEP: (f64, f64) = (0.01, std::f64::consts::PI / 180.0);
 /// Checks a plan file's plan against MODEL.md sections 5 and 6. `solver` decides equilibrium (the reference
 /// is slower but shares nothing with the planners' hot path).
 pub fn verify(file: &PlanFile, solver: EquilibriumSolver) -> Result<Report, Violation> {
+    let problem = Problem::from_spec(&file.problem, Path::new("."), "plan.problem")
+        .map_err(|e| Violation { rule: e.to_string() })?;
+    verify_against(file, &problem, solver)
+}
+
+/// The plan file's own record: the format tag, a planner name FORMATS.md knows, a classifier exactly when
+/// the planner uses one, a known status, motions only when found, a goal stance when found, and
+/// `stats.path_length` equal to the number of motions.
+pub fn check_record(file: &PlanFile) -> Result<(), Violation> {
     if file.format != PLAN_FORMAT {
         return fail(format!("format is `{}`, not `{PLAN_FORMAT}`", file.format));
     }
-    let problem = Problem::from_spec(&file.problem, Path::new("."), "plan.problem")
-        .map_err(|e| Violation { rule: e.to_string() })?;
+    let name = file.planner.name.as_str();
+    match (name, &file.planner.classifier) {
+        ("basic-msp", None) | ("pruned-msp" | "fuzzy-msp", Some(_)) => {}
+        ("basic-msp", Some(c)) => return fail(format!("planner.classifier is `{c}`, but basic-msp uses none")),
+        ("pruned-msp" | "fuzzy-msp", None) => return fail(format!("planner.classifier is null, but {name} uses one")),
+        _ => return fail(format!("planner.name `{name}` is not basic-msp, pruned-msp or fuzzy-msp")),
+    }
+    if !matches!(file.status.as_str(), "found" | "not_found" | "cancelled") {
+        return fail(format!("status `{}` is not found, not_found or cancelled", file.status));
+    }
+    if file.status != "found" && !file.motions.is_empty() {
+        return fail(format!("status is `{}`, but the file has motions", file.status));
+    }
+    if file.status == "found" && file.goal_stance.is_none() {
+        return fail("status is `found`, but goal_stance is null");
+    }
+    if file.stats.path_length != file.motions.len() as u64 {
+        return fail(format!(
+            "stats.path_length is {}, but the file has {} motions",
+            file.stats.path_length,
+            file.motions.len()
+        ));
+    }
+    Ok(())
+}
+
+/// Checks a plan file's plan against `problem` (the original problem file, say) rather than the problem
+/// the plan embeds: the same rules as [`verify`], on `problem`'s robot, terrain, start and goal.
+pub fn verify_against(file: &PlanFile, problem: &Problem, solver: EquilibriumSolver) -> Result<Report, Violation> {
+    check_record(file)?;
+    let problem = problem.clone();
     if file.status != "found" {
         return fail(format!("status is `{}`: there is no plan to verify", file.status));
     }
