@@ -75,7 +75,12 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         problem.terrain.incline().to_degrees(),
         problem.terrain.friction()
     );
-    crate::say!("robot    {} ({:.2} kg, torque limits {:?} N m)", robot.name(), robot.total_mass(), robot.torque_limits());
+    crate::say!(
+        "robot    {} ({:.2} kg, torque limits {:?} N m)",
+        robot.name(),
+        robot.total_mass(),
+        robot.torque_limits()
+    );
     crate::say!("stance   {stance}, support limbs {:?}", support.iter().collect::<Vec<_>>());
     let pose = robot.forward(&q);
     let com = robot.center_of_mass(&pose);

@@ -155,7 +155,8 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         &mut |_, records| {
             positives += records.iter().filter(|r| r.label).count() as u64;
             if noise_pool.len() < args.noise_check {
-                noise_pool.extend(records.iter().filter(|r| !r.label).take(args.noise_check - noise_pool.len()).cloned());
+                noise_pool
+                    .extend(records.iter().filter(|r| !r.label).take(args.noise_check - noise_pool.len()).cloned());
             }
             writer.append(records)
         },

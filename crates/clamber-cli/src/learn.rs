@@ -215,7 +215,11 @@ pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
         model,
     };
     // Training on data that is finite can still diverge: never write a model that cannot be loaded.
-    file.validate().map_err(|e| CliError::Usage(format!("training produced an unusable model ({e}); try a smaller --learning-rate or --positive-weight")))?;
+    file.validate().map_err(|e| {
+        CliError::Usage(format!(
+            "training produced an unusable model ({e}); try a smaller --learning-rate or --positive-weight"
+        ))
+    })?;
     file.save(&a.out).map_err(|e| CliError::Usage(e.to_string()))?;
     crate::say!("trained on {} examples in {secs:.1} s -> {}", x.len(), a.out.display());
     Ok(ExitCode::SUCCESS)

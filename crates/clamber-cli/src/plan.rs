@@ -167,20 +167,26 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     let dash = PathBuf::from("-");
     let sink = if a.out.as_deref().is_some_and(crate::output::is_stdout) { dash.as_path() } else { Path::new("") };
     crate::output::note(sink, format_args!("{} on {}: {status}", planner.name(), problem.name));
-    crate::output::note(sink, format_args!(
-        "  path length {} motions; time {:.3} s (sampling {:.3}, classifier {:.3}, planning {:.3}, other {:.3})",
-        s.path_length, s.time_s.total, s.time_s.sampling, s.time_s.classifier, s.time_s.planning, s.time_s.other
-    ));
-    crate::output::note(sink, format_args!(
-        "  transitions sampled {} ({} feasible), classified {} ({} predicted feasible); PRM queries {} ({} failed); {} expansions",
-        s.transitions_sampled,
-        s.transitions_sampled_feasible,
-        s.transitions_classified,
-        s.transitions_predicted_feasible,
-        s.prm_queries,
-        s.prm_failures,
-        s.expansions
-    ));
+    crate::output::note(
+        sink,
+        format_args!(
+            "  path length {} motions; time {:.3} s (sampling {:.3}, classifier {:.3}, planning {:.3}, other {:.3})",
+            s.path_length, s.time_s.total, s.time_s.sampling, s.time_s.classifier, s.time_s.planning, s.time_s.other
+        ),
+    );
+    crate::output::note(
+        sink,
+        format_args!(
+            "  transitions sampled {} ({} feasible), classified {} ({} predicted feasible); PRM queries {} ({} failed); {} expansions",
+            s.transitions_sampled,
+            s.transitions_sampled_feasible,
+            s.transitions_classified,
+            s.transitions_predicted_feasible,
+            s.prm_queries,
+            s.prm_failures,
+            s.expansions
+        ),
+    );
     if let Some(out) = &a.out {
         let info = PlannerInfo::new(&planner, a.seed, &settings);
         let file = PlanFile::new(problem.spec(), info, &result);

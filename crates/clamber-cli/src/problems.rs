@@ -54,16 +54,16 @@ pub struct TerrainArgs {
 /// Runs `clamber terrain`.
 pub fn terrain(a: TerrainArgs) -> Result<ExitCode, CliError> {
     let finite_in = |v: f64, lo: f64, hi: f64| v.is_finite() && v >= lo && v <= hi;
-    if !(5..=100_000).contains(&a.holds)
-        || !(finite_in(a.width, 1e-3, 1000.0) && finite_in(a.height, 1e-3, 1000.0))
-        || !finite_in(a.min_spacing, 0.0, 100.0)
-        || !finite_in(a.normal_spread, 0.0, 360.0)
-        || a.ladder_rung.is_some_and(|r| !finite_in(r, 1e-3, 100.0))
-        || a.steps < 2
-        || a.steps > 1000
-        || !a.steps.is_multiple_of(2)
-        || a.budget == 0
-    {
+    let valid = (5..=100_000).contains(&a.holds)
+        && finite_in(a.width, 1e-3, 1000.0)
+        && finite_in(a.height, 1e-3, 1000.0)
+        && finite_in(a.min_spacing, 0.0, 100.0)
+        && finite_in(a.normal_spread, 0.0, 360.0)
+        && a.ladder_rung.is_none_or(|r| finite_in(r, 1e-3, 100.0))
+        && (2..=1000).contains(&a.steps)
+        && a.steps.is_multiple_of(2)
+        && a.budget > 0;
+    if !valid {
         return Err(CliError::Usage(
             "--holds in 5..=100000, --width and --height in [0.001, 1000] m, --min-spacing in [0, 100] m, \
              --normal-spread in [0, 360] degrees, --ladder-rung in [0.001, 100] m, a positive --budget, and an \
@@ -175,14 +175,20 @@ pub fn steps(a: StepsArgs) -> Result<ExitCode, CliError> {
         Some(m) => {
             crate::say!(
                 "{}: goal hold {} first graspable after {m} motions ({}-step problem; budget {} per transition)",
-                problem.name, problem.goal_hold, m, a.budget
+                problem.name,
+                problem.goal_hold,
+                m,
+                a.budget
             );
             Ok(ExitCode::SUCCESS)
         }
         None => {
             crate::say!(
                 "{}: goal hold {} not reached within {} motions (budget {})",
-                problem.name, problem.goal_hold, a.max_steps, a.budget
+                problem.name,
+                problem.goal_hold,
+                a.max_steps,
+                a.budget
             );
             Ok(ExitCode::from(1))
         }

@@ -503,6 +503,9 @@ pub fn generate(
     Ok((records, stats))
 }
 
+/// Receives each finished block (its index and records) in block order; an error ends the run.
+pub type BlockSink<'a> = dyn FnMut(u64, &[LabelRecord]) -> Result<(), DataError> + 'a;
+
 /// Generates blocks `blocks` of the run of `count` records with `seed`, in parallel, handing each finished
 /// block to `sink` in block order (so a file written by `sink` is always a prefix of the whole run).
 ///
@@ -518,7 +521,7 @@ pub fn generate_blocks(
     blocks: std::ops::Range<u64>,
     cancel: &std::sync::atomic::AtomicBool,
     progress: &(dyn Fn(u64) + Sync),
-    sink: &mut dyn FnMut(u64, &[LabelRecord]) -> Result<(), DataError>,
+    sink: &mut BlockSink<'_>,
 ) -> Result<(GenerationStats, u64), DataError> {
     use std::sync::atomic::Ordering;
     check_run(robot, s, count)?;
@@ -608,8 +611,11 @@ impl LabelsWriter {
         let text = clamber_model::io::read_text(path).map_err(|e| DataError::Invalid(e.to_string()))?;
         let mut lines = text.split_inclusive('\n');
         let first = lines.next().unwrap_or("");
-        let found: HeaderLine = serde_json::from_str(first.trim_end())
-            .map_err(|e| DataError::Parse { path: p.clone(), line: 1, message: format!("not a labels header: {e}") })?;
+        let found: HeaderLine = serde_json::from_str(first.trim_end()).map_err(|e| DataError::Parse {
+            path: p.clone(),
+            line: 1,
+            message: format!("not a labels header: {e}"),
+        })?;
         if !found.header.same_run(header) {
             return Err(DataError::Invalid(format!(
                 "{p}: this partial file belongs to another run (its header differs from this command's: seed, \

@@ -96,7 +96,11 @@ impl Preprocess {
         let d = self.dim();
         for (name, v) in [("mean", &self.mean), ("std", &self.std)] {
             if v.len() != d {
-                return Err(format!("{what}.{name}: {} values, but the {:?} feature map has {d} inputs", v.len(), self.map));
+                return Err(format!(
+                    "{what}.{name}: {} values, but the {:?} feature map has {d} inputs",
+                    v.len(),
+                    self.map
+                ));
             }
         }
         if let Some(i) = self.mean.iter().position(|m| !m.is_finite()) {

@@ -146,7 +146,11 @@ impl ModelFile {
         }
         if let Some(ev) = &self.evaluation {
             let unit = |name: &str, v: f64| {
-                if (0.0..=1.0).contains(&v) { Ok(()) } else { Err(format!("evaluation.{name}: must be in [0, 1], got {v}")) }
+                if (0.0..=1.0).contains(&v) {
+                    Ok(())
+                } else {
+                    Err(format!("evaluation.{name}: must be in [0, 1], got {v}"))
+                }
             };
             unit("pooled.eps_plus", ev.pooled.eps_plus)?;
             unit("pooled.eps_minus", ev.pooled.eps_minus)?;

@@ -60,6 +60,9 @@ fn labels_files_round_trip_and_reject_bad_lines() {
         seed: 3,
         budget: 3000,
         settings: None,
+        count: None,
+        shard: None,
+        records: None,
     };
     let dir = std::env::temp_dir().join(format!("clamber-learn-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -80,6 +83,100 @@ fn labels_files_round_trip_and_reject_bad_lines() {
         let e = read_labels(&p).unwrap_err().to_string();
         assert!(e.contains(msg), "`{e}` lacks `{msg}`");
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_header_that_counts_its_records_catches_a_file_cut_at_a_line_boundary() {
+    let robot = Robot::lemur2b();
+    let (records, _) = generate(&robot, &small(), 3, 40, None, &|_| {}).unwrap();
+    let header = LabelsHeader {
+        format: LABELS_FORMAT.into(),
+        robot: robot.spec().clone(),
+        incline_deg: 60.0,
+        friction: 0.5,
+        seed: 3,
+        budget: 3000,
+        settings: Some(small()),
+        count: Some(40),
+        shard: None,
+        records: Some(40),
+    };
+    let dir = std::env::temp_dir().join(format!("clamber-learn-cut-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("l.jsonl");
+    write_labels(&p, &header, &records).unwrap();
+    assert_eq!(read_labels(&p).unwrap().1.len(), 40);
+    let text = std::fs::read_to_string(&p).unwrap();
+    let cut: String = text.lines().take(30).map(|l| format!("{l}\n")).collect();
+    std::fs::write(&p, &cut).unwrap();
+    let e = read_labels(&p).unwrap_err().to_string();
+    assert!(e.contains("announces 40 records, 29 follow") && e.contains("cut short"), "{e}");
+    // Records without the optional features are accepted (derived from the holds); wrong ones are not.
+    let lines: Vec<&str> = text.lines().collect();
+    let mut rec: serde_json::Value = serde_json::from_str(lines[1]).unwrap();
+    rec.as_object_mut().unwrap().remove("features");
+    let no_header_count = lines[0].replace(",\"records\":40", "");
+    std::fs::write(&p, format!("{no_header_count}\n{rec}\n")).unwrap();
+    assert_eq!(read_labels(&p).unwrap().1[0].features, records[0].features);
+    rec["features"] = serde_json::json!(vec![0.0; 9]);
+    std::fs::write(&p, format!("{no_header_count}\n{rec}\n")).unwrap();
+    assert!(read_labels(&p).unwrap_err().to_string().contains("features disagree"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn an_interrupted_run_resumes_to_the_same_file() {
+    use clamber_learn::dataset::{LabelsWriter, block_len, generate_blocks, shard_blocks};
+    use std::sync::atomic::AtomicBool;
+    let robot = Robot::lemur2b();
+    let s = DataSettings { block_size: 10, ..small() };
+    let count = 45;
+    let blocks = shard_blocks(count, 10, None);
+    let expected: u64 = blocks.clone().map(|b| block_len(count, 10, b)).sum();
+    assert_eq!(expected, 45);
+    let header = LabelsHeader {
+        format: LABELS_FORMAT.into(),
+        robot: robot.spec().clone(),
+        incline_deg: s.incline_deg,
+        friction: s.friction,
+        seed: 5,
+        budget: s.label_budget,
+        settings: Some(s),
+        count: Some(count),
+        shard: None,
+        records: Some(expected),
+    };
+    let dir = std::env::temp_dir().join(format!("clamber-learn-resume-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // The whole run in one go.
+    let whole = dir.join("whole.jsonl");
+    let (all, _) = generate(&robot, &s, 5, count, None, &|_| {}).unwrap();
+    write_labels(&whole, &header, &all).unwrap();
+    // The same run, stopped after two blocks, with a torn line appended as by a killed writer.
+    let partial = dir.join("part.jsonl.partial");
+    let mut w = LabelsWriter::create(&partial, &header).unwrap();
+    let never = AtomicBool::new(false);
+    generate_blocks(&robot, &s, 5, count, 0..2, &never, &|_| {}, &mut |_, r| w.append(r)).unwrap();
+    drop(w);
+    let mut torn = std::fs::read_to_string(&partial).unwrap();
+    torn.push_str("{\"holds\": [[0.1, 0.2");
+    std::fs::write(&partial, torn).unwrap();
+    // A cancelled generation hands over nothing and says where it stopped.
+    let stop = AtomicBool::new(true);
+    let (_, next) = generate_blocks(&robot, &s, 5, count, 2..5, &stop, &|_| {}, &mut |_, _| panic!()).unwrap();
+    assert_eq!(next, 2);
+    // Resume: two whole blocks kept, the torn line dropped, the rest generated.
+    let (mut w, first) = LabelsWriter::resume(&partial, &header, count, 10, blocks.clone()).unwrap();
+    assert_eq!((first, w.written()), (2, 20));
+    generate_blocks(&robot, &s, 5, count, first..blocks.end, &never, &|_| {}, &mut |_, r| w.append(r)).unwrap();
+    let done = dir.join("part.jsonl");
+    w.finish(&done).unwrap();
+    assert_eq!(std::fs::read_to_string(&done).unwrap(), std::fs::read_to_string(&whole).unwrap());
+    // Another run's partial file is refused.
+    let other = LabelsHeader { seed: 6, ..header.clone() };
+    std::fs::copy(&done, &partial).unwrap();
+    assert!(LabelsWriter::resume(&partial, &other, count, 10, blocks).is_err());
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -195,8 +195,8 @@ impl<'a> StanceSampler<'a> {
             hi = hi.inf(&(c + Vector2::repeat(self.r_max)));
         }
         // `!(lo <= hi)` also rejects NaN; an unbounded box (no contacts) cannot be sampled uniformly.
-        if !(lo.x <= hi.x && lo.y <= hi.y) || !(lo.x.is_finite() && lo.y.is_finite() && hi.x.is_finite() && hi.y.is_finite())
-        {
+        let finite = lo.x.is_finite() && lo.y.is_finite() && hi.x.is_finite() && hi.y.is_finite();
+        if !(lo.x <= hi.x && lo.y <= hi.y && finite) {
             return None;
         }
         let c = Vector2::new(rng.random_range(lo.x..=hi.x), rng.random_range(lo.y..=hi.y));

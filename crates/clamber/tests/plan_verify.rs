@@ -92,8 +92,38 @@ fn the_verifier_catches_broken_plans() {
     let mut bad = good.clone();
     bad.goal_stance = Some(p.start_stance);
     assert!(verify(&bad, EquilibriumSolver::Fast).is_err());
-    // A plan that is not found.
-    let mut bad = good;
+    // A plan that is not found, but has motions.
+    let mut bad = good.clone();
     bad.status = "not_found".into();
-    assert!(verify(&bad, EquilibriumSolver::Fast).unwrap_err().rule.contains("no plan"));
+    assert!(verify(&bad, EquilibriumSolver::Fast).unwrap_err().rule.contains("but the file has motions"));
+    // The plan's record: planner name, classifier, status, path length.
+    type Break = fn(&mut clamber::search::PlanFile);
+    let record_breaks: [(&str, Break); 5] = [
+        ("is not basic-msp", |f| f.planner.name = "bogus-msp".into()),
+        ("classifier is null", |f| f.planner.classifier = None),
+        ("status `maybe`", |f| f.status = "maybe".into()),
+        ("path_length", |f| f.stats.path_length += 1),
+        ("goal_stance is null", |f| f.goal_stance = None),
+    ];
+    for (want, breaks) in record_breaks {
+        let mut bad = good.clone();
+        breaks(&mut bad);
+        let e = verify(&bad, EquilibriumSolver::Fast).unwrap_err().rule;
+        assert!(e.contains(want), "`{e}` lacks `{want}`");
+    }
+    // Everything shifted by 10 m is a consistent plan of another problem: only the original catches it.
+    let mut shifted = good.clone();
+    if let clamber::model::Inline::Inline(t) = &mut shifted.problem.terrain {
+        t.holds.iter_mut().for_each(|h| h.x += 10.0);
+    }
+    for m in &mut shifted.motions {
+        m.waypoints.iter_mut().for_each(|q| q.0[0] += 10.0);
+    }
+    if let Some(c) = &mut shifted.problem.start.config {
+        c[0] += 10.0;
+    }
+    verify(&shifted, EquilibriumSolver::Fast).unwrap();
+    let e = clamber::verify::verify_against(&shifted, &p, EquilibriumSolver::Fast).unwrap_err();
+    assert!(e.rule.contains("motion 0"), "{e}");
+    clamber::verify::verify_against(&good, &p, EquilibriumSolver::Fast).unwrap();
 }
