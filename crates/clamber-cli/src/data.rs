@@ -51,6 +51,10 @@ pub struct Args {
     /// Perturbation of normals in the densifying phase (rad, standard deviation).
     #[arg(long, default_value_t = DataSettings::default().sigma_normal)]
     sigma_normal: f64,
+    /// Records per block: the unit of parallel work, of sharding and of resumption (each block has its own
+    /// seeded generator, so the block size is part of what a seed means).
+    #[arg(long, default_value_t = DataSettings::default().block_size)]
+    block_size: usize,
     /// Afterwards, relabel this many negatives with a 10x budget and report how many flip.
     #[arg(long, default_value_t = 0)]
     noise_check: usize,
@@ -76,6 +80,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         friction: args.friction,
         sigma_position: args.sigma_position,
         sigma_normal: args.sigma_normal,
+        block_size: args.block_size,
         ..DataSettings::default()
     };
     settings.validate().map_err(|e| CliError::Usage(format!("--{e}")))?;
@@ -97,7 +102,8 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let expected: u64 = blocks.clone().map(|b| block_len(args.count, bs, b)).sum();
     if expected == 0 {
         crate::say!(
-            "note: shard {} of a {}-record run gets no block of {bs} records; the file will hold only its header",
+            "note: shard {} of a {}-record run gets no block of {bs} records; the file will hold only its header \
+             (a smaller --block-size spreads the records over the shards)",
             args.shard.map(|s| s.to_string()).unwrap_or_default(),
             args.count
         );

@@ -128,3 +128,163 @@ fn every_shipped_network_plans_and_is_named_in_the_plan() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("clamber-cli-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn outputs_are_checked_before_the_work_and_never_replace_an_input() {
+    let d = scratch("out");
+    let problem = d.join("self.json");
+    // A JSON copy of paper-1: the problem a plan file embeds.
+    let plan = d.join("p.json");
+    let (code, _, err) = clamber(&["plan", "fixtures/problems/paper-1.ron", "--out", plan.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&plan).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    std::fs::write(&problem, v["problem"].to_string()).unwrap();
+    let before = std::fs::read_to_string(&problem).unwrap();
+    let p = problem.to_str().unwrap();
+    let (txt, ttxt) = (d.join("p.txt"), d.join("t.txt"));
+    let cases: &[(&[&str], &str)] = &[
+        (&["plan", p, "--out", p], "refusing to overwrite"),
+        (&["plan", p, "--out", p, "--force"], "refusing to overwrite"),
+        (&["plan", p, "--out", plan.to_str().unwrap()], "file exists (pass --force"),
+        (&["plan", p, "--out", "/nonexistent-dir/p.json"], "does not exist"),
+        (&["plan", p, "--out", txt.to_str().unwrap()], "must end in .json"),
+        (&["terrain", "--steps", "4", "--out", ttxt.to_str().unwrap()], "must end in .ron or .json"),
+        (&["render", plan.to_str().unwrap(), "--out", plan.to_str().unwrap()], "must end in .svg"),
+    ];
+    for (args, msg) in cases {
+        let (code, out, err) = clamber(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(msg), "{args:?}: `{err}` lacks `{msg}`");
+        // Refused before planning: no summary was printed.
+        assert!(!out.contains("found"), "{args:?}: {out}");
+    }
+    assert_eq!(std::fs::read_to_string(&problem).unwrap(), before, "the input is untouched");
+    assert_eq!(std::fs::read_to_string(&plan).unwrap(), text, "the existing output is untouched");
+    // --force replaces an existing output; no temporary file is left behind.
+    let (code, _, err) = clamber(&["plan", p, "--out", plan.to_str().unwrap(), "--force"]);
+    assert_eq!(code, 0, "{err}");
+    let leftovers: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty());
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn plans_go_to_standard_output_and_are_byte_identical_without_times() {
+    // `-` is standard output: the plan there, the summary on standard error.
+    let (code, out, err) = clamber(&["plan", "fixtures/problems/paper-2.ron", "--out", "-", "--no-times"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("stdout holds exactly the plan");
+    assert_eq!(v["status"], "found");
+    assert!(v["stats"].get("time_s").is_none(), "--no-times leaves the times out");
+    assert!(err.contains("fuzzy-msp on paper-2: found"), "{err}");
+    // The same seed at another thread count: the same bytes.
+    let again = Command::new(env!("CARGO_BIN_EXE_clamber"))
+        .args(["plan", "fixtures/problems/paper-2.ron", "--out", "-", "--no-times"])
+        .env("RAYON_NUM_THREADS", "1")
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .output()
+        .unwrap();
+    assert_eq!(String::from_utf8_lossy(&again.stdout), out);
+}
+
+#[test]
+fn negative_numbers_are_values_and_nonsense_limits_are_refused() {
+    let (code, _, err) = clamber(&["plan", "fixtures/problems/paper-1.ron", "--prior", "-1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("prior must be in (0, 1)"), "{err}");
+    for limit in ["inf", "1e20", "NaN", "0"] {
+        let (code, _, err) = clamber(&["plan", "fixtures/problems/paper-1.ron", "--time-limit", limit]);
+        assert_eq!(code, 2, "{limit}: {err}");
+        assert!(err.contains("time limit"), "{limit}: {err}");
+    }
+}
+
+#[test]
+fn a_classifier_for_other_physics_is_used_with_a_warning() {
+    let d = scratch("phys");
+    let plan = d.join("p.json");
+    let (code, _, err) = clamber(&["plan", "fixtures/problems/paper-1.ron", "--out", plan.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&plan).unwrap()).unwrap();
+    v["problem"]["terrain"]["incline_deg"] = serde_json::json!(75.0);
+    let problem = d.join("steep.json");
+    std::fs::write(&problem, v["problem"].to_string()).unwrap();
+    let (_, _, err) = clamber(&["plan", problem.to_str().unwrap(), "--max-expansions", "2000", "--time-limit", "30"]);
+    assert!(err.contains("warning: model `nn` was trained for incline 60"), "{err}");
+    assert!(err.contains("clamber data --incline 75.0"), "{err}");
+    let (_, _, err) = clamber(&[
+        "plan",
+        problem.to_str().unwrap(),
+        "--planner",
+        "basic-msp",
+        "--classifier",
+        "svm",
+        "--max-expansions",
+        "50",
+    ]);
+    assert!(err.contains("--classifier svm is ignored"), "{err}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn an_interrupted_labelling_run_keeps_its_blocks_and_resumes_to_the_same_file() {
+    let d = scratch("data");
+    let whole = d.join("whole.jsonl");
+    let part = d.join("part.jsonl");
+    // About 2.5 s of labelling on 2 cores, in 30 blocks of 40.
+    let common = ["--count", "1200", "--block-size", "40", "--budget", "5000", "--seed", "4"];
+    let mut args = vec!["data", "--out", whole.to_str().unwrap()];
+    args.extend(common);
+    let (code, out, err) = clamber(&args);
+    assert_eq!(code, 0, "{out}{err}");
+    // Interrupt a second run with SIGINT, as Ctrl-C does, once its partial file holds a block.
+    let child = Command::new(env!("CARGO_BIN_EXE_clamber"))
+        .args(["data", "--out", part.to_str().unwrap()])
+        .args(common)
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let partial = d.join("part.jsonl.partial");
+    let t0 = std::time::Instant::now();
+    while std::fs::read_to_string(&partial).map(|t| t.lines().count()).unwrap_or(0) < 41 && t0.elapsed().as_secs() < 60
+    {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    if out.status.code() == Some(0) {
+        // The run finished before the signal arrived: nothing to resume (a very fast machine).
+        assert_eq!(std::fs::read_to_string(&part).unwrap(), std::fs::read_to_string(&whole).unwrap());
+        return;
+    }
+    assert_eq!(out.status.code(), Some(130), "{stdout}");
+    assert!(stdout.contains("interrupted") && stdout.contains("--resume"), "{stdout}");
+    assert!(!part.exists() && partial.exists());
+    // Without --resume the partial file is not silently replaced.
+    let mut args = vec!["data", "--out", part.to_str().unwrap()];
+    args.extend(common);
+    let (code, _, err) = clamber(&args);
+    assert_eq!(code, 2);
+    assert!(err.contains("pass --resume"), "{err}");
+    args.push("--resume");
+    let (code, out, err) = clamber(&args);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("resuming"), "{out}");
+    assert_eq!(std::fs::read_to_string(&part).unwrap(), std::fs::read_to_string(&whole).unwrap());
+    std::fs::remove_dir_all(&d).ok();
+}
