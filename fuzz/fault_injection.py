@@ -66,12 +66,12 @@ def main():
             f.write(text)
         return p
 
-    paper1 = json.load(open(os.path.join(FIX, "problems/paper-1.json"))) if os.path.exists(
-        os.path.join(FIX, "problems/paper-1.json")) else None
     # A small valid problem in JSON with robot and terrain inline, made by the binary itself.
     base = os.path.join(work, "base.json")
     case("setup", ["plan", os.path.join(FIX, "problems/paper-1.ron"), "--out", os.path.join(work, "plan.json"),
                    "--no-times"], expect=[0])
+    if not os.path.exists(os.path.join(work, "plan.json")):  # an older binary without --no-times
+        case("setup", ["plan", os.path.join(FIX, "problems/paper-1.ron"), "--out", os.path.join(work, "plan.json")])
     plan = json.load(open(os.path.join(work, "plan.json")))
     problem = plan["problem"]
     json.dump(problem, open(base, "w"))
@@ -96,7 +96,6 @@ def main():
     for path in numeric_paths(problem):
         for bad in BAD_NUMBERS:
             p = json.loads(json.dumps(problem))
-            text = json.dumps(p)
             set_path(p, path, "__BAD__")
             text = json.dumps(p).replace('"__BAD__"', bad if bad not in ("NaN", "inf", "-inf") else "null")
             f = write("num.json", text)
@@ -107,7 +106,6 @@ def main():
     fifo = os.path.join(work, "fifo.json")
     os.mkfifo(fifo)
     special.append(fifo)
-    big = write("big.json", "[" + "0," * (300 << 20 // 2) + "0]") if False else None
     for f in special:
         for cmd in (["plan", f], ["verify", f], ["render", f, "--out", os.path.join(work, "r.svg")],
                     ["check", f], ["steps", f, "--time-limit", "5"], ["eval", "--model", f, "--labels", f],

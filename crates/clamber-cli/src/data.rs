@@ -1,4 +1,4 @@
-//! `clamber data`: labelled training transitions (FORMATS.md "Labelled transitions").
+//! `clamber data`: labelled training transitions (docs/formats.md "Labelled transitions").
 
 use crate::CliError;
 use clamber::learn::dataset::{

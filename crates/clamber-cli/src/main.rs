@@ -60,7 +60,7 @@ pub fn exit_broken_pipe() -> ! {
 enum Command {
     /// Plan a problem: a multi-step motion from the start stance until a hand grasps the goal hold.
     Plan(plan::Args),
-    /// Re-check a plan file against every rule of MODEL.md sections 5-6 (exit 0 valid, 1 invalid).
+    /// Re-check a plan file against every rule of docs/model.md sections 5-6 (exit 0 valid, 1 invalid).
     Verify(verify::Args),
     /// Draw a plan (or a problem) as SVG, optionally animated.
     Render(render::Args),

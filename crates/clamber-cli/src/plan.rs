@@ -16,7 +16,7 @@ pub const SHIPPED: &[(&str, &str)] = &[
 
 /// Which planner.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-// The variants spell the command-line values FORMATS.md fixes: basic-msp, pruned-msp, fuzzy-msp.
+// The variants spell the command-line values docs/formats.md fixes: basic-msp, pruned-msp, fuzzy-msp.
 #[allow(clippy::enum_variant_names)]
 pub enum Which {
     /// Basic-MSP (no classifier).

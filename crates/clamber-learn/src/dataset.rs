@@ -1,5 +1,5 @@
 //! Labelled transitions: generation (uniform, then boundary-densifying), labelling, and the JSON Lines file
-//! format of FORMATS.md ("Labelled transitions").
+//! format of docs/formats.md ("Labelled transitions").
 //!
 //! ## Generation
 //!

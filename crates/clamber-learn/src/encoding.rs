@@ -1,4 +1,4 @@
-//! The canonical 9-D encoding of a transition (MODEL.md section 7).
+//! The canonical 9-D encoding of a transition (docs/model.md section 7).
 //!
 //! A transition between a 3-hold stance and an adjacent 4-hold stance is fixed by the 4-hold stance's holds,
 //! each with its limb, and by which limb is free. The encoding:

@@ -1,4 +1,4 @@
-//! Forward and inverse kinematics, and the centre of mass (MODEL.md section 2).
+//! Forward and inverse kinematics, and the centre of mass (docs/model.md section 2).
 
 use crate::robot::NUM_LIMBS;
 use crate::{Config, Robot};

@@ -1,6 +1,6 @@
 //! # clamber-model
 //!
-//! The robot and the world it climbs, as fixed by clamber's MODEL.md: a planar four-limbed free-climbing
+//! The robot and the world it climbs, as fixed by clamber's docs/model.md: a planar four-limbed free-climbing
 //! robot (LEMUR IIb by default) on an inclined wall of point holds. This crate is layer 1 of clamber; it
 //! knows geometry and files, not physics (feasibility lives in `clamber-statics`).
 //!

@@ -1,4 +1,4 @@
-//! Multi-step planning problems (MODEL.md section 5, FORMATS.md "Robot, terrain, problem").
+//! Multi-step planning problems (docs/model.md section 5, docs/formats.md "Robot, terrain, problem").
 
 use crate::{Config, HoldId, ModelError, Robot, RobotSpec, Stance, Terrain, TerrainSpec, io};
 use serde::{Deserialize, Serialize};

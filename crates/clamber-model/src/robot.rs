@@ -1,4 +1,4 @@
-//! The robot: a circular chassis with four identical two-link planar limbs (MODEL.md section 2).
+//! The robot: a circular chassis with four identical two-link planar limbs (docs/model.md section 2).
 
 use crate::error::{bounded, finite, positive_at_most};
 use crate::{ModelError, io};
@@ -24,7 +24,7 @@ pub mod bounds {
 /// Standard gravity, m/s^2.
 pub const GRAVITY: f64 = 9.81;
 
-/// A robot as written in a file: the fields of MODEL.md section 2, angles in degrees.
+/// A robot as written in a file: the fields of docs/model.md section 2, angles in degrees.
 ///
 /// Convert to a validated [`Robot`] with [`Robot::from_spec`] (or `Robot::try_from`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -73,7 +73,7 @@ pub struct Robot {
 }
 
 impl Robot {
-    /// The LEMUR IIb robot of MODEL.md section 2 (the same values as `fixtures/robots/lemur2b.ron`).
+    /// The LEMUR IIb robot of docs/model.md section 2 (the same values as `fixtures/robots/lemur2b.ron`).
     pub fn lemur2b() -> Robot {
         Robot::from_spec(RobotSpec {
             name: "LEMUR IIb".into(),

@@ -1,7 +1,7 @@
 //! Serde helpers: fixed-length arrays that accept both `[a, b]` and RON's tuple form `(a, b)`.
 //!
 //! serde's own `[T; N]` impl asks for a tuple, which RON writes only as `( )`; users write lists in `[ ]`,
-//! as FORMATS.md does. These helpers read either and check the length, naming it in the error.
+//! as docs/formats.md does. These helpers read either and check the length, naming it in the error.
 
 use serde::Deserializer;
 use serde::de::{Deserialize, Error, SeqAccess, Visitor};

@@ -1,4 +1,4 @@
-//! The wall and its holds (MODEL.md sections 1 and 3).
+//! The wall and its holds (docs/model.md sections 1 and 3).
 
 use crate::error::{bounded, finite};
 use crate::robot::GRAVITY;
@@ -79,7 +79,7 @@ fn default_friction() -> f64 {
     0.5
 }
 
-/// A terrain as written in a file (MODEL.md section 3).
+/// A terrain as written in a file (docs/model.md section 3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TerrainSpec {

@@ -1,7 +1,7 @@
-//! MODEL.md section 7's calibration: the fraction of random transitions a 1000-sample sampler finds feasible.
+//! docs/model.md section 7's calibration: the fraction of random transitions a 1000-sample sampler finds feasible.
 //!
 //! The new hold (the free limb's, limb 0) is at the origin; the three shared holds are at offsets uniform in
-//! `[-h, h]^2`; all normals are uniform. MODEL.md reports about 3% for h = 0.6 and 1.9% for h = 0.8.
+//! `[-h, h]^2`; all normals are uniform. docs/model.md reports about 3% for h = 0.6 and 1.9% for h = 0.8.
 //!
 //! Run: `cargo run --release -p clamber-prm --example calibration -- [COUNT] [SEED] [BUDGET]`
 

@@ -1,7 +1,7 @@
 //! Success rate of the transition sampler against its budget, on a fixed set of feasible transitions, and its
 //! single-thread speed. The figures in docs/performance.md come from this program.
 //!
-//! Transitions are drawn as in MODEL.md section 7's calibration (free limb 0's hold at the origin, shared holds
+//! Transitions are drawn as in docs/model.md section 7's calibration (free limb 0's hold at the origin, shared holds
 //! uniform in [-0.6, 0.6]^2, normals uniform, 60-degree wall); those for which a 200,000-sample run finds a
 //! witness form the fixed set. Each is then sampled with 10 fresh seeds per budget.
 //!

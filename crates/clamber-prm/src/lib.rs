@@ -1,13 +1,13 @@
 //! # clamber-prm
 //!
 //! Layer 3 of clamber: sampling in a stance's feasible space and in transitions, and the one-step PRM
-//! planner that connects two configurations inside one stance (MODEL.md sections 5, 6 and 8).
+//! planner that connects two configurations inside one stance (docs/model.md sections 5, 6 and 8).
 //!
 //! - [`StanceSampler`]: feasible configurations at a stance and support set; [`StanceSampler::transition`]
 //!   samples the transition out of a 4-hold stance that releases a given limb (witnesses of non-empty
 //!   transitions).
 //! - [`prm::plan`]: a one-step motion between two configurations of one stance, as waypoints meeting
-//!   MODEL.md section 6.
+//!   docs/model.md section 6.
 //! - [`Budget`]: sample or milestone counts plus an optional wall clock. Exhausting a budget answers "not
 //!   found within budget" ([`Exhausted`]), never "infeasible".
 //!

@@ -6,7 +6,7 @@
 //! planner. Plain (eager) edge checking was chosen over lazy PRM because a 3-to-5-D stance space gives short
 //! edges and the checks are cheap (about a microsecond each); a lazy roadmap would mostly re-check the same
 //! edges. Once start and goal share a component, the shortest roadmap path (Dijkstra) is shortcut and
-//! discretised into waypoints that each pass the feasibility check and each step of which meets MODEL.md
+//! discretised into waypoints that each pass the feasibility check and each step of which meets docs/model.md
 //! section 6's bounds.
 
 use crate::budget::{Budget, Exhausted};

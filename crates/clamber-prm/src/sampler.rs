@@ -1,4 +1,4 @@
-//! Sampling feasible configurations at a stance, and witnesses of transitions (MODEL.md section 5).
+//! Sampling feasible configurations at a stance, and witnesses of transitions (docs/model.md section 5).
 //!
 //! A sample draws the chassis orientation first, uniformly, then the chassis centre uniformly in the
 //! bounding box of the intersection of the contact limbs' reach annuli (each hip must lie within reach of its

@@ -10,10 +10,10 @@
 use clamber_model::{Branch, Config, NUM_LIMBS, wrap_angle};
 use clamber_statics::{FailureCounts, StanceChecker};
 
-/// Largest chassis displacement between consecutive waypoints (m). MODEL.md section 6 allows 0.01;
+/// Largest chassis displacement between consecutive waypoints (m). docs/model.md section 6 allows 0.01;
 /// the margin absorbs rounding.
 pub const MAX_STEP_XY: f64 = 0.0095;
-/// Largest change of any angle between consecutive waypoints (rad). MODEL.md section 6 allows 1 degree.
+/// Largest change of any angle between consecutive waypoints (rad). docs/model.md section 6 allows 1 degree.
 pub const MAX_STEP_ANGLE: f64 = 0.95 * std::f64::consts::PI / 180.0;
 
 /// How far the local planner may subdivide a segment whose IK angles change too fast.
@@ -120,7 +120,7 @@ impl<'a> StanceSpace<'a> {
         std::array::from_fn(|i| a[i] + (b[i] - a[i]) * t)
     }
 
-    /// Whether consecutive waypoints satisfy MODEL.md section 6's step bounds.
+    /// Whether consecutive waypoints satisfy docs/model.md section 6's step bounds.
     pub fn step_ok(p: &Config, q: &Config) -> bool {
         let dxy = ((q.x() - p.x()).powi(2) + (q.y() - p.y()).powi(2)).sqrt();
         dxy <= MAX_STEP_XY && (2..p.0.len()).all(|i| wrap_angle(q.0[i] - p.0[i]).abs() <= MAX_STEP_ANGLE)

@@ -1,4 +1,4 @@
-//! One-step PRM queries, re-checked waypoint by waypoint and step by step against MODEL.md sections 4 and 6.
+//! One-step PRM queries, re-checked waypoint by waypoint and step by step against docs/model.md sections 4 and 6.
 
 use clamber_model::{Branch, Config, Problem, Stance, wrap_angle};
 use clamber_prm::{Budget, Exhausted, PrmError, PrmSettings, PrmStatus, StanceSampler, prm};
@@ -13,7 +13,7 @@ fn demo() -> Statics {
 
 const FOUR: Stance = Stance::new_const([Some(0), Some(1), Some(2), Some(3)]);
 
-/// MODEL.md section 6 with its exact bounds, and section 4 with the clarabel reference solver.
+/// docs/model.md section 6 with its exact bounds, and section 4 with the clarabel reference solver.
 fn assert_valid_motion(statics: &Statics, stance: Stance, path: &[Config], start: &Config, goal: &Config) {
     assert_eq!(path.first(), Some(start), "starts at the start");
     assert_eq!(path.last(), Some(goal), "ends at the goal");

@@ -3,7 +3,7 @@
 use clamber_model::{HoldId, NUM_LIMBS, Robot, Stance, Terrain, Vector2};
 
 /// A transition: the 4-hold stance and the limb that is free in the adjacent 3-hold stance. Its feasible
-/// set is `F_{stance - limb} ∩ C_stance` (MODEL.md section 5).
+/// set is `F_{stance - limb} ∩ C_stance` (docs/model.md section 5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct TransitionKey {
     /// The 4-hold stance.

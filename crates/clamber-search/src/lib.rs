@@ -12,7 +12,7 @@
 //!   candidate paths, lowest-cost predecessors repaired incrementally when nodes and edges fail (Fuzzy-MSP).
 //!
 //! [`plan`] runs any of them and returns a [`PlanResult`] with the motions, status and the counters of
-//! FORMATS.md's plan file.
+//! docs/formats.md's plan file.
 
 pub mod generate;
 pub mod graph;

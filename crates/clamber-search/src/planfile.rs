@@ -1,4 +1,4 @@
-//! The plan file of FORMATS.md (`clamber-plan/1`): what `clamber plan` writes and `clamber verify` and
+//! The plan file of docs/formats.md (`clamber-plan/1`): what `clamber plan` writes and `clamber verify` and
 //! `clamber render` read.
 
 use crate::planner::{Motion, MspSettings, MspStats, PlanResult, PlanStatus, Planner, Posterior};
@@ -108,7 +108,7 @@ pub enum PlanFileError {
 
 impl PlanFile {
     /// Reads a plan file (through the bounded reader of [`clamber_model::io`]). Fields the schema does not
-    /// define are ignored, as FORMATS.md allows; [`PlanFile::load_strict`] refuses them.
+    /// define are ignored, as docs/formats.md allows; [`PlanFile::load_strict`] refuses them.
     pub fn load(path: &std::path::Path) -> Result<PlanFile, PlanFileError> {
         let text = clamber_model::io::read_text(path)?;
         Ok(clamber_model::io::parse_str(&text, clamber_model::io::Format::Json, path)?)

@@ -149,7 +149,7 @@ pub struct MspSettings {
     /// Node expansions before giving up.
     pub max_expansions: u64,
     /// Cap on the search graph's size, in nodes plus edges; the search ends "not found within budget"
-    /// ([`Exhausted::Memory`](clamber_prm::Exhausted::Memory)) when it is reached. Bounds the memory of a
+    /// ([`Exhausted::Memory`]) when it is reached. Bounds the memory of a
     /// run: about 100 bytes per node or edge, so the default of 10,000,000 is about 1 GB.
     #[serde(default = "default_max_graph")]
     pub max_graph: u64,
@@ -233,7 +233,7 @@ impl MspSettings {
 /// The longest time limit a run accepts (s).
 pub const MAX_WALL_CLOCK_S: f64 = 1e7;
 
-/// Seconds spent per phase (FORMATS.md `stats.time_s`).
+/// Seconds spent per phase (docs/formats.md `stats.time_s`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct PhaseTimes {
     /// Transition and start-configuration sampling.
@@ -248,7 +248,7 @@ pub struct PhaseTimes {
     pub total: f64,
 }
 
-/// Counters of a run (FORMATS.md `stats`).
+/// Counters of a run (docs/formats.md `stats`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct MspStats {
     /// Time per phase (absent from plan files written without times, e.g. `clamber plan --no-times`).
@@ -279,7 +279,7 @@ pub struct MspStats {
 pub struct Motion {
     /// The stance the motion goes through.
     pub stance: Stance,
-    /// Waypoints (MODEL.md section 6).
+    /// Waypoints (docs/model.md section 6).
     pub waypoints: Vec<Config>,
 }
 

@@ -1,4 +1,4 @@
-//! Self-collision (MODEL.md section 4, condition 3).
+//! Self-collision (docs/model.md section 4, condition 3).
 //!
 //! Links are capsules of radius `r` around their segments; the chassis is a disc of radius `R`. Two capsules
 //! overlap when their segments are closer than `2r`; a distal link overlaps the chassis when its segment is

@@ -1,5 +1,5 @@
 //! One entry point for "is configuration `q` feasible at stance `s` with support set `S`?"
-//! (MODEL.md section 4), cheapest test first, reporting which test failed.
+//! (docs/model.md section 4), cheapest test first, reporting which test failed.
 
 use crate::collision::{Collision, first_collision};
 use crate::equilibrium::{EquilibriumError, EquilibriumLp, Strip, StripCache, SupportGeometry, fast, reference};

@@ -1,6 +1,6 @@
 //! # clamber-statics
 //!
-//! Is this configuration physically possible? Layer 2 of clamber answers MODEL.md section 4 for a
+//! Is this configuration physically possible? Layer 2 of clamber answers docs/model.md section 4 for a
 //! configuration at a stance with a support set: joint limits, hands on holds, no self-collision, and
 //! frictional static equilibrium within the joints' torque limits.
 //!

@@ -1,4 +1,4 @@
-//! Joint limits (MODEL.md section 4, condition 2).
+//! Joint limits (docs/model.md section 4, condition 2).
 
 use clamber_model::{Config, NUM_LIMBS, Robot};
 

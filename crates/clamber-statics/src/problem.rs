@@ -4,7 +4,7 @@ use crate::Statics;
 use clamber_model::{ModelError, Problem};
 
 /// Checks what the model layer cannot: that the problem's start configuration, if given, is feasible at
-/// the start stance (MODEL.md section 4, full support). The error names `start.config` and the failed test.
+/// the start stance (docs/model.md section 4, full support). The error names `start.config` and the failed test.
 pub fn validate_problem(problem: &Problem, context: &str) -> Result<(), ModelError> {
     let Some(q) = &problem.start_config else {
         return Ok(());

@@ -103,7 +103,7 @@ fn torque_limits_decide_a_sideways_stretch() {
     }
 }
 
-/// The LP's formulation against MODEL.md section 4 written out independently: for every instance the
+/// The LP's formulation against docs/model.md section 4 written out independently: for every instance the
 /// reference accepts, rebuild the contact forces from its cone multipliers and check, in newtons and
 /// newton-metres, force balance, moment balance, the friction cones and every joint torque (via
 /// `joint_torques`, which implements the section's torque formulas directly).

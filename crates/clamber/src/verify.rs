@@ -1,4 +1,4 @@
-//! Independent plan verification: every rule of MODEL.md sections 5 and 6, from the plan file alone.
+//! Independent plan verification: every rule of docs/model.md sections 5 and 6, from the plan file alone.
 //!
 //! Uses only the model and statics layers (not the planner's bookkeeping): the problem embedded in the plan is
 //! re-validated, and every waypoint, step and junction is re-checked.
@@ -29,10 +29,10 @@ pub struct Report {
     pub waypoints: usize,
 }
 
-/// Chassis step bound (m) and angle step bound (rad) of MODEL.md section 6.
+/// Chassis step bound (m) and angle step bound (rad) of docs/model.md section 6.
 pub const MAX_STEP: (f64, f64) = (0.01, std::f64::consts::PI / 180.0);
 
-/// Checks a plan file's plan against MODEL.md sections 5 and 6. `solver` decides equilibrium (the reference
+/// Checks a plan file's plan against docs/model.md sections 5 and 6. `solver` decides equilibrium (the reference
 /// is slower but shares nothing with the planners' hot path).
 pub fn verify(file: &PlanFile, solver: EquilibriumSolver) -> Result<Report, Violation> {
     let problem = Problem::from_spec(&file.problem, Path::new("."), "plan.problem")
@@ -40,7 +40,7 @@ pub fn verify(file: &PlanFile, solver: EquilibriumSolver) -> Result<Report, Viol
     verify_against(file, &problem, solver)
 }
 
-/// The plan file's own record: the format tag, a planner name FORMATS.md knows, a classifier exactly when
+/// The plan file's own record: the format tag, a planner name docs/formats.md knows, a classifier exactly when
 /// the planner uses one, a known status, motions only when found, a goal stance when found, and
 /// `stats.path_length` equal to the number of motions.
 pub fn check_record(file: &PlanFile) -> Result<(), Violation> {
@@ -170,7 +170,7 @@ pub fn verify_against(file: &PlanFile, problem: &Problem, solver: EquilibriumSol
     Ok(report)
 }
 
-/// MODEL.md section 5: a 4-hold and a 3-hold stance are adjacent when the 4-hold one is the 3-hold one plus a
+/// docs/model.md section 5: a 4-hold and a 3-hold stance are adjacent when the 4-hold one is the 3-hold one plus a
 /// hold for its free limb; a limb only releases its own hold, and a released limb grasps a different hold.
 fn adjacent(a: Stance, b: Stance) -> Result<(), String> {
     let diff: Vec<usize> = (0..NUM_LIMBS).filter(|&i| a.hold(i) != b.hold(i)).collect();
@@ -198,7 +198,7 @@ fn step_ok(p: &Config, q: &Config) -> Result<(), String> {
     Ok(())
 }
 
-/// Checks that each grasp takes a different hold from the one the limb released (MODEL.md section 5).
+/// Checks that each grasp takes a different hold from the one the limb released (docs/model.md section 5).
 pub fn released_limbs_grasp_other_holds(file: &PlanFile) -> Result<(), Violation> {
     let mut last_released: [Option<clamber_model::HoldId>; NUM_LIMBS] = [None; NUM_LIMBS];
     let mut stances: Vec<Stance> = file.motions.iter().map(|m| m.stance).collect();

@@ -1,4 +1,4 @@
-//! Frictional static equilibrium within joint torque limits (MODEL.md section 4, condition 4).
+//! Frictional static equilibrium within joint torque limits (docs/model.md section 4, condition 4).
 //!
 //! The contact force at support hold `j` is written `f_j = l_j1 e_j1 + l_j2 e_j2` with `l >= 0` and
 //! `e = n_j +- mu t_j` the edges of its friction cone, so the cone constraint is `l >= 0`. Forces are
@@ -197,7 +197,7 @@ impl EquilibriumLp {
 }
 
 /// Static joint torques `[hip, elbow]` (N m) of every limb for hand forces `forces[i]` (N, the hold's force
-/// on limb `i`'s hand; zero for a limb that carries none), per MODEL.md section 4. For reports and tests.
+/// on limb `i`'s hand; zero for a limb that carries none), per docs/model.md section 4. For reports and tests.
 pub fn joint_torques(
     robot: &Robot,
     terrain: &Terrain,
