@@ -2,8 +2,8 @@
 //! selection (Fan, Chen and Lin, 2005) and a kernel-row cache, per-class penalties to trade `eps+` against
 //! `eps-`, Platt-scaled probabilities, and a pattern search over `(C, gamma)` (the paper's model selection).
 //!
-//! Written here rather than taken from linfa-svm, which keeps a dense `n x n` kernel matrix (3.1 GB and 178 s
-//! at 20,000 points per clamber's DEPENDENCIES.md) and panics with shrinking enabled.
+//! Written here rather than taken from linfa-svm, which keeps a dense `n x n` kernel matrix (20,000^2 f64
+//! values, 3.2 GB, at the paper's 20,000 training points) and panics with shrinking enabled.
 
 use crate::encoding::Features;
 use crate::features::{FeatureMap, MAX_INPUTS, Preprocess};
