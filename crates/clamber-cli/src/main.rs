@@ -13,6 +13,7 @@ mod problems;
 mod progress;
 mod render;
 mod verify;
+mod viewer;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
