@@ -23,6 +23,9 @@ pub struct Args {
     /// it is complete.
     #[arg(long)]
     out: PathBuf,
+    /// Stop after this many seconds as Ctrl-C would: finished blocks stay in `FILE.partial` for `--resume`.
+    #[arg(long)]
+    time_limit: Option<f64>,
     /// Continue an interrupted run from its `FILE.partial`: the blocks it holds are kept, the rest labelled.
     /// The command line must be the one that started the run.
     #[arg(long)]
@@ -91,6 +94,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
             args.count
         )));
     }
+    let limit = crate::time_limit(args.time_limit)?;
     if crate::output::is_stdout(&args.out) {
         return Err(CliError::Usage("--out -: labels are written to a file (it can be resumed)".into()));
     }
@@ -144,6 +148,13 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         // the partial file still holds every finished block).
         let _ = ctrlc::set_handler(move || cancel.store(true, std::sync::atomic::Ordering::Relaxed));
     }
+    if let Some(limit) = limit {
+        let cancel = cancel.clone();
+        std::thread::spawn(move || {
+            std::thread::sleep(limit);
+            cancel.store(true, std::sync::atomic::Ordering::Relaxed);
+        });
+    }
     let kept = writer.written();
     let bar = crate::progress::bar(expected, "labelling");
     bar.set_position(kept);
@@ -172,14 +183,17 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let secs = t0.elapsed().as_secs_f64();
     let written = writer.written();
     if next < blocks.end {
+        let timed_out = limit.is_some_and(|l| t0.elapsed() >= l);
         crate::say!(
-            "interrupted: {written} of {expected} records ({} of {} blocks) are kept in {}; run the same command \
+            "{}: {written} of {expected} records ({} of {} blocks) are kept in {}; run the same command \
              with --resume to finish",
+            if timed_out { "time limit reached" } else { "interrupted" },
             next - blocks.start,
             blocks.end - blocks.start,
             partial.display()
         );
-        return Ok(ExitCode::from(130));
+        // Exit 1 for a budget that ran out, 130 (the shell's code for SIGINT) for an interruption.
+        return Ok(ExitCode::from(if timed_out { 1 } else { 130 }));
     }
     writer.finish(&args.out).map_err(|e| CliError::Usage(e.to_string()))?;
     crate::say!(

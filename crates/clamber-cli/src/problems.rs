@@ -161,6 +161,14 @@ pub fn steps(a: StepsArgs) -> Result<ExitCode, CliError> {
     let limit = crate::time_limit(a.time_limit)?;
     let problem: Problem = clamber::load_problem(&a.problem)?;
     let deadline = limit.map(|d| std::time::Instant::now() + d);
+    if problem.start_stance.uses(problem.goal_hold) {
+        crate::say!(
+            "{}: goal hold {} is held at the start: 0 motions (0-step problem)",
+            problem.name,
+            problem.goal_hold
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
     eprintln!("exhaustive search over stances up to {} motions (this can take minutes)...", a.max_steps);
     let (depths, finished) = min_steps_until(&problem, a.budget, a.max_steps, 2_000_000, a.seed, deadline);
     if !finished && !depths.contains_key(&problem.goal_hold) {
