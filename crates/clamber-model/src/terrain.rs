@@ -97,6 +97,8 @@ pub struct TerrainSpec {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Terrain {
     incline: f64,
+    /// The incline as given (degrees), so that `spec` gives back exactly what was read.
+    incline_deg: f64,
     friction: f64,
     holds: Vec<Hold>,
     index: HashMap<HoldId, usize>,
@@ -147,7 +149,13 @@ impl Terrain {
             }
             holds.push(Hold::new(h.id, h.x, h.y, h.normal_deg.to_radians()));
         }
-        Ok(Terrain { incline: spec.incline_deg.to_radians(), friction: spec.friction, holds, index })
+        Ok(Terrain {
+            incline: spec.incline_deg.to_radians(),
+            incline_deg: spec.incline_deg,
+            friction: spec.friction,
+            holds,
+            index,
+        })
     }
 
     /// Loads and validates a terrain file (`.ron` or `.json`).
@@ -160,7 +168,7 @@ impl Terrain {
     /// The file representation.
     pub fn spec(&self) -> TerrainSpec {
         TerrainSpec {
-            incline_deg: self.incline.to_degrees(),
+            incline_deg: self.incline_deg,
             friction: self.friction,
             holds: self.holds.iter().map(Hold::spec).collect(),
         }
