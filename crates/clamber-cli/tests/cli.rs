@@ -90,17 +90,22 @@ fn plan_verify_render_round_trip() {
 
 #[test]
 fn an_unreachable_goal_exits_1_with_not_found() {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
-    let text = std::fs::read_to_string(format!("{root}/fixtures/problems/demo.ron")).unwrap();
-    let robot = std::path::Path::new(root).join("fixtures/robots/lemur2b.ron").canonicalize().unwrap();
-    let text = text
-        .replace("\"../robots/lemur2b.ron\"", &format!("{:?}", robot.display().to_string()))
-        .replace("goal_hold: 7,", "goal_hold: 99,")
-        .replace("        (id: 7,", "        (id: 99, x: 0.0, y: 20.0, normal_deg: 90.0),\n        (id: 7,");
     let dir = std::env::temp_dir().join(format!("clamber-unreachable-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join("far.ron");
-    std::fs::write(&p, text).unwrap();
+    // The demo problem, with the goal moved to a hold 20 m up the wall.
+    let first = dir.join("demo-plan.json");
+    let (code, _, err) = clamber(&["plan", "fixtures/problems/demo.ron", "--out", first.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let mut problem: serde_json::Value =
+        serde_json::from_str::<serde_json::Value>(&std::fs::read_to_string(&first).unwrap()).unwrap()["problem"]
+            .clone();
+    problem["terrain"]["holds"]
+        .as_array_mut()
+        .unwrap()
+        .push(serde_json::json!({ "id": 99, "x": 0.0, "y": 20.0, "normal_deg": 90.0 }));
+    problem["goal_hold"] = serde_json::json!(99);
+    let p = dir.join("far.json");
+    std::fs::write(&p, problem.to_string()).unwrap();
     let out = dir.join("plan.json");
     let (code, stdout, stderr) = clamber(&["plan", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert_eq!(code, 1, "{stdout}{stderr}");
