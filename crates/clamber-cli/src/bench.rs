@@ -39,6 +39,10 @@ pub struct Args {
     /// Output directory (runs.json, runs.csv, fig2.svg, tables.md).
     #[arg(long, default_value = "bench-out")]
     out_dir: PathBuf,
+    /// A smoke run of about a minute: 2 seeds of Basic-MSP and Fuzzy-MSP with nn on the paper problems
+    /// (overrides --seeds, --planners and --classifiers).
+    #[arg(long)]
+    quick: bool,
 }
 
 #[derive(Serialize, Clone)]
@@ -61,7 +65,12 @@ fn median(v: &mut [f64]) -> f64 {
 }
 
 /// Runs `clamber bench`.
-pub fn run(a: Args) -> Result<ExitCode, CliError> {
+pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
+    if a.quick {
+        a.seeds = 2;
+        a.planners = vec!["basic".into(), "fuzzy".into()];
+        a.classifiers = vec!["nn".into()];
+    }
     let paths = a
         .problems
         .clone()
@@ -245,48 +254,55 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
 
 /// A chart in the spirit of the paper's Fig. 2: per problem, one bar per planner, the mean time split into
 /// sampling / classifier / planning / other, with min-max whiskers of the total. Log scale.
+/// Fig. 2: per problem and planner, the mean total time on a log axis with min-max whiskers (top), and
+/// beneath it, on a linear 0-100% axis, how the mean time splits into phases. A log axis cannot show a sum
+/// of parts truthfully, so the parts are shares of their own bar.
 fn chart(problems: &[Problem], names: &[String], runs: &[Run]) -> String {
     let colours = ["#4e79a7", "#f28e2b", "#59a14f", "#bab0ac"];
-    let (bar_w, gap, left, top, h) = (22.0, 30.0, 70.0, 40.0, 320.0);
+    let (bar_w, gap, left, top, h, share_h) = (22.0, 30.0, 70.0, 40.0, 260.0, 110.0);
+    let share_top = top + h + 70.0;
+    let height = share_top + share_h + 60.0;
     let group_w = names.len() as f64 * bar_w + gap;
     let width = left + problems.len() as f64 * group_w + 180.0;
     let all: Vec<f64> = runs.iter().map(|r| r.stats.time_s.total.max(1e-3)).collect();
     let (lo, hi) =
         (1e-2f64.min(all.iter().copied().fold(f64::INFINITY, f64::min)), all.iter().copied().fold(1.0, f64::max) * 1.5);
     let y = |t: f64| top + h * (1.0 - (t.max(lo).ln() - lo.ln()) / (hi.ln() - lo.ln()));
-    let mut doc =
-        Document::new().set("viewBox", (0, 0, width, h + top + 80.0)).set("width", width).set("height", h + top + 80.0);
-    doc = doc.add(Rectangle::new().set("width", width).set("height", h + top + 80.0).set("fill", "white"));
-    doc = doc.add(
-        Text::new("planning time per problem and planner (s, log scale): mean split by phase, whiskers min-max")
-            .set("x", 10)
-            .set("y", 20)
-            .set("font-size", 13)
-            .set("font-family", "sans-serif"),
-    );
+    let ys = |f: f64| share_top + share_h * (1.0 - f);
+    let label = |s: String, x: f64, y: f64, size: f64| {
+        Text::new(s).set("x", x).set("y", y).set("font-size", size).set("font-family", "sans-serif")
+    };
+    let mut doc = Document::new().set("viewBox", (0, 0, width, height)).set("width", width).set("height", height);
+    doc = doc.add(Rectangle::new().set("width", width).set("height", height).set("fill", "white"));
+    doc = doc.add(label(
+        "mean total planning time (s, log scale); whiskers: min and max over seeds".into(),
+        10.0,
+        20.0,
+        13.0,
+    ));
+    doc = doc.add(label("share of the mean time per phase (linear, 0-100%)".into(), 10.0, share_top - 12.0, 13.0));
     let mut t = lo;
     while t <= hi {
         doc = doc.add(
             Line::new().set("x1", left).set("x2", width - 170.0).set("y1", y(t)).set("y2", y(t)).set("stroke", "#ddd"),
         );
-        doc = doc.add(
-            Text::new(format!("{t}"))
-                .set("x", 5)
-                .set("y", y(t) + 4.0)
-                .set("font-size", 10)
-                .set("font-family", "sans-serif"),
-        );
+        doc = doc.add(label(format!("{t}"), 5.0, y(t) + 4.0, 10.0));
         t *= 10.0;
+    }
+    for f in [0.0, 0.5, 1.0] {
+        doc = doc.add(
+            Line::new()
+                .set("x1", left)
+                .set("x2", width - 170.0)
+                .set("y1", ys(f))
+                .set("y2", ys(f))
+                .set("stroke", "#ddd"),
+        );
+        doc = doc.add(label(format!("{:.0}%", 100.0 * f), 5.0, ys(f) + 4.0, 10.0));
     }
     for (pi, pr) in problems.iter().enumerate() {
         let x0 = left + pi as f64 * group_w;
-        doc = doc.add(
-            Text::new(pr.name.clone())
-                .set("x", x0)
-                .set("y", top + h + 18.0)
-                .set("font-size", 12)
-                .set("font-family", "sans-serif"),
-        );
+        doc = doc.add(label(pr.name.clone(), x0, top + h + 18.0, 12.0));
         for (ni, n) in names.iter().enumerate() {
             let g: Vec<&Run> = runs.iter().filter(|r| &r.planner == n && r.problem == pr.name).collect();
             if g.is_empty() {
@@ -299,23 +315,29 @@ fn chart(problems: &[Problem], names: &[String], runs: &[Run]) -> String {
                 g.iter().map(|r| r.stats.time_s.planning).sum::<f64>() / k,
                 g.iter().map(|r| r.stats.time_s.other).sum::<f64>() / k,
             ];
+            let total: f64 = phases.iter().sum();
             let x = x0 + ni as f64 * bar_w;
-            // Stack in linear time, drawn on the log axis by cumulative sums.
+            doc = doc.add(
+                Rectangle::new()
+                    .set("x", x)
+                    .set("y", y(total.max(lo)))
+                    .set("width", bar_w - 3.0)
+                    .set("height", (y(lo) - y(total.max(lo))).max(0.5))
+                    .set("fill", "#6b8fb5"),
+            );
+            // Phase shares on their own linear axis.
             let mut acc = 0.0;
             for (c, v) in phases.iter().enumerate() {
-                let (a, b) = (acc, acc + v);
-                acc = b;
-                if b <= lo {
-                    continue;
-                }
+                let f = if total > 0.0 { v / total } else { 0.0 };
                 doc = doc.add(
                     Rectangle::new()
                         .set("x", x)
-                        .set("y", y(b))
+                        .set("y", ys(acc + f))
                         .set("width", bar_w - 3.0)
-                        .set("height", (y(a.max(lo)) - y(b)).max(0.5))
+                        .set("height", (ys(acc) - ys(acc + f)).max(0.0))
                         .set("fill", colours[c]),
                 );
+                acc += f;
             }
             let (mn, mx) = (
                 g.iter().map(|r| r.stats.time_s.total).fold(f64::INFINITY, f64::min),
@@ -324,26 +346,15 @@ fn chart(problems: &[Problem], names: &[String], runs: &[Run]) -> String {
             let cx = x + (bar_w - 3.0) / 2.0;
             doc = doc
                 .add(Line::new().set("x1", cx).set("x2", cx).set("y1", y(mn)).set("y2", y(mx)).set("stroke", "black"));
-            doc = doc.add(
-                Text::new(format!("{}", ni + 1))
-                    .set("x", cx - 3.0)
-                    .set("y", top + h + 32.0)
-                    .set("font-size", 9)
-                    .set("font-family", "sans-serif"),
-            );
+            doc = doc.add(label(format!("{}", ni + 1), cx - 3.0, top + h + 32.0, 9.0));
+            doc = doc.add(label(format!("{}", ni + 1), cx - 3.0, share_top + share_h + 14.0, 9.0));
         }
     }
     for (ni, n) in names.iter().enumerate() {
-        doc = doc.add(
-            Text::new(format!("{}: {n}", ni + 1))
-                .set("x", width - 165.0)
-                .set("y", top + 14.0 * ni as f64)
-                .set("font-size", 10)
-                .set("font-family", "sans-serif"),
-        );
+        doc = doc.add(label(format!("{}: {n}", ni + 1), width - 165.0, top + 14.0 * ni as f64, 10.0));
     }
-    for (c, label) in ["sampling", "classifier", "planning", "other"].iter().enumerate() {
-        let yy = top + 14.0 * (names.len() + 1 + c) as f64;
+    for (c, name) in ["sampling", "classifier", "planning", "other"].iter().enumerate() {
+        let yy = share_top + 14.0 * c as f64;
         doc = doc.add(
             Rectangle::new()
                 .set("x", width - 165.0)
@@ -352,13 +363,7 @@ fn chart(problems: &[Problem], names: &[String], runs: &[Run]) -> String {
                 .set("height", 10)
                 .set("fill", colours[c]),
         );
-        doc = doc.add(
-            Text::new(label.to_string())
-                .set("x", width - 150.0)
-                .set("y", yy)
-                .set("font-size", 10)
-                .set("font-family", "sans-serif"),
-        );
+        doc = doc.add(label(name.to_string(), width - 150.0, yy, 10.0));
     }
     doc.to_string()
 }

@@ -22,6 +22,9 @@ pub struct Args {
     /// Limbs that carry load, comma-separated (default: every limb on a hold).
     #[arg(long, value_delimiter = ',')]
     support: Option<Vec<usize>>,
+    /// Print one JSON object (the verdict, the failed test, centre of mass, strip) instead of the report.
+    #[arg(long)]
+    json: bool,
 }
 
 fn parse_stance(s: &str, problem: &Problem) -> Result<Stance, CliError> {
@@ -68,6 +71,27 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let robot = &problem.robot;
     let statics = Statics::new(robot.clone(), problem.terrain.clone());
     let checker = statics.checker(stance, support)?;
+    let pose = robot.forward(&q);
+    let com = robot.center_of_mass(&pose);
+    let strip = checker.strip();
+    if args.json {
+        let verdict = checker.check(&q);
+        let reference = checker.clone().with_solver(EquilibriumSolver::Reference).check(&q);
+        let bound = |v: f64| if v.is_finite() { serde_json::json!(v) } else { serde_json::Value::Null };
+        let out = serde_json::json!({
+            "problem": problem.name,
+            "stance": stance.to_string(),
+            "support": support.iter().collect::<Vec<_>>(),
+            "feasible": verdict.is_ok(),
+            "failed_test": verdict.as_ref().err().map(|f| f.test().to_string()),
+            "reason": verdict.as_ref().err().map(|f| f.to_string()),
+            "reference_feasible": reference.is_ok(),
+            "center_of_mass": [com.x, com.y],
+            "strip": [bound(strip.lo), bound(strip.hi)],
+        });
+        crate::say!("{out}");
+        return Ok(if verdict.is_ok() { ExitCode::SUCCESS } else { ExitCode::from(1) });
+    }
     crate::say!(
         "problem  {} ({} holds, incline {:.1} deg, friction {})",
         problem.name,
@@ -76,15 +100,16 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         problem.terrain.friction()
     );
     crate::say!(
-        "robot    {} ({:.2} kg, torque limits {:?} N m)",
+        "robot    {} ({:.2} kg, torque limits {})",
         robot.name(),
         robot.total_mass(),
-        robot.torque_limits()
+        match robot.torque_limits() {
+            Some([hip, elbow]) => format!("hip {hip} N m, elbow {elbow} N m"),
+            None => "none".into(),
+        }
     );
-    crate::say!("stance   {stance}, support limbs {:?}", support.iter().collect::<Vec<_>>());
-    let pose = robot.forward(&q);
-    let com = robot.center_of_mass(&pose);
-    let strip = checker.strip();
+    let limbs: Vec<String> = support.iter().map(|l| l.to_string()).collect();
+    crate::say!("stance   {stance}, support limbs {}", limbs.join(", "));
     crate::say!("centre of mass ({:.4}, {:.4}) m; support strip [{:.4}, {:.4}] m", com.x, com.y, strip.lo, strip.hi);
     let t0 = Instant::now();
     let verdict = checker.check(&q);
@@ -96,7 +121,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let ref_verdict = ref_checker.check(&q);
     match &verdict {
         Ok(()) => crate::say!("verdict  FEASIBLE (checked in {:.2} us)", fast_time.as_secs_f64() * 1e6),
-        Err(f) => crate::say!("verdict  INFEASIBLE: {f} [test: {:?}]", f.test()),
+        Err(f) => crate::say!("verdict  INFEASIBLE: {f} (failed test: {})", f.test()),
     }
     crate::say!(
         "reference (clarabel): equilibrium LP {}, full check {}",

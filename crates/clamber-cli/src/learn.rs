@@ -176,7 +176,9 @@ pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
     );
     let evaluation: Option<Evaluation> = if a.folds > 0 {
         let t0 = Instant::now();
+        let spin = crate::progress::spinner(&format!("{}-fold cross-validation on {} examples", a.folds, x.len()));
         let ev = cross_validate(&params, &x, &y, a.folds, a.seed).map_err(|e| CliError::Usage(e.to_string()))?;
+        spin.finish_and_clear();
         crate::say!("{}-fold cross-validation ({:.1} s):", a.folds, t0.elapsed().as_secs_f64());
         crate::say!("| fold | eps+ | eps- | accuracy | AUC | time per query |");
         crate::say!("|---|---|---|---|---|---|");
@@ -193,7 +195,9 @@ pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
         None
     };
     let t0 = Instant::now();
+    let spin = crate::progress::spinner(&format!("final fit on {} examples", x.len()));
     let model = params.fit(&x, &y).map_err(|e| CliError::Usage(e.to_string()))?;
+    spin.finish_and_clear();
     let secs = t0.elapsed().as_secs_f64();
     if let (ModelParams::Svm(_), clamber::learn::Model::Svm(s)) = (&mut params, &model) {
         crate::say!("final SVM: {} support vectors, {} SMO iterations", s.num_support(), s.iterations);

@@ -79,6 +79,12 @@ enum Command {
     Train(learn::TrainArgs),
     /// Score a saved classifier on any labels file: eps+, eps-, accuracy, AUC, time per query.
     Eval(learn::EvalArgs),
+    /// Print a shell completion script, e.g. `clamber completions bash > ~/.local/share/bash-completion/completions/clamber`.
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
 }
 
 /// An error that ends the program with exit code 2 (bad input).
@@ -109,6 +115,12 @@ fn main() -> ExitCode {
         Command::Data(args) => data::run(args),
         Command::Train(args) => learn::train(args),
         Command::Eval(args) => learn::eval(args),
+        Command::Completions { shell } => {
+            use clap::CommandFactory;
+            let mut out = Vec::new();
+            clap_complete::generate(shell, &mut Cli::command(), "clamber", &mut out);
+            output::write(std::path::Path::new("-"), &out).map(|()| ExitCode::SUCCESS)
+        }
     };
     match result {
         Ok(code) => code,

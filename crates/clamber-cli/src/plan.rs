@@ -57,6 +57,10 @@ pub struct Args {
     /// Write the plan here (JSON, format `clamber-plan/1`; `-` for standard output).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Print one JSON object on standard output (status, reason, path length, every counter) instead of the
+    /// summary.
+    #[arg(long)]
+    json: bool,
     /// Leave the measured times out of the plan file, so that the same problem, settings and seed give a
     /// byte-identical file at any thread count.
     #[arg(long)]
@@ -109,6 +113,9 @@ pub fn load_classifier(name: &str) -> Result<ModelFile, CliError> {
 
 /// Runs `clamber plan`.
 pub fn run(a: Args) -> Result<ExitCode, CliError> {
+    if a.json && a.out.as_deref().is_some_and(crate::output::is_stdout) {
+        return Err(CliError::Usage("--json and --out - both want standard output; give --out a file".into()));
+    }
     if let Some(out) = &a.out {
         let classifier_file = Path::new(&a.classifier);
         crate::output::prepare("--out", out, &[a.problem.as_path(), classifier_file], &["json"])?;
@@ -127,6 +134,26 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         ..MspSettings::default()
     };
     settings.validate().map_err(|e| CliError::Usage(e.to_string()))?;
+    // Options the chosen planner does not read: say so rather than ignore them silently.
+    let d = MspSettings::default();
+    let unused: Vec<&str> = [
+        (a.planner != Which::FuzzyMsp && a.posterior != PosteriorArg::Binary, "--posterior"),
+        (a.planner != Which::FuzzyMsp && a.prior != d.prior, "--prior"),
+        (a.planner != Which::FuzzyMsp && a.heuristic_weight != d.heuristic_weight, "--heuristic-weight"),
+        (a.planner != Which::BasicMsp && a.explore_budget != d.explore_budget, "--explore-budget"),
+        (a.planner == Which::BasicMsp && a.path_budget != d.path_budget, "--path-budget"),
+    ]
+    .into_iter()
+    .filter_map(|(unused, flag)| unused.then_some(flag))
+    .collect();
+    if !unused.is_empty() {
+        let name = match a.planner {
+            Which::BasicMsp => "basic-msp",
+            Which::PrunedMsp => "pruned-msp",
+            Which::FuzzyMsp => "fuzzy-msp",
+        };
+        eprintln!("warning: {} {} not used by {name}", unused.join(", "), if unused.len() == 1 { "is" } else { "are" });
+    }
     let classifier = match a.planner {
         Which::BasicMsp => {
             if a.classifier != "nn" {
@@ -157,15 +184,19 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         (Which::FuzzyMsp, Some(c)) => Planner::Fuzzy(c, posterior),
         _ => unreachable!("classifier loaded for classifier planners"),
     };
-    let result = plan(&problem, planner, &settings, a.seed).map_err(|e| CliError::Usage(e.to_string()))?;
+    let spin = crate::progress::spinner(&format!("{} on {}", planner.name(), problem.name));
+    let result = plan(&problem, planner, &settings, a.seed).map_err(|e| CliError::Usage(e.to_string()));
+    spin.finish_and_clear();
+    let result = result?;
     let s = &result.stats;
     let status = match result.status {
         PlanStatus::Found => "found".to_string(),
         PlanStatus::NotFound(r) => format!("not found within budget: {r}"),
     };
-    // With the plan on standard output, the summary goes to standard error.
+    // With the plan (or --json) on standard output, the summary goes to standard error.
     let dash = PathBuf::from("-");
-    let sink = if a.out.as_deref().is_some_and(crate::output::is_stdout) { dash.as_path() } else { Path::new("") };
+    let sink =
+        if a.json || a.out.as_deref().is_some_and(crate::output::is_stdout) { dash.as_path() } else { Path::new("") };
     crate::output::note(sink, format_args!("{} on {}: {status}", planner.name(), problem.name));
     crate::output::note(
         sink,
@@ -193,7 +224,23 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         let mut text = file.to_json(!a.no_times);
         text.push('\n');
         crate::output::write(out, text.as_bytes())?;
-        crate::output::note(out, format_args!("  plan written to {}", out.display()));
+        crate::output::note(
+            if a.json { dash.as_path() } else { out },
+            format_args!("  plan written to {}", out.display()),
+        );
+    }
+    if a.json {
+        let (status, reason) = match result.status {
+            PlanStatus::Found => ("found", None),
+            PlanStatus::NotFound(clamber::prm::Exhausted::Cancelled) => ("cancelled", None),
+            PlanStatus::NotFound(r) => ("not_found", Some(r.to_string())),
+        };
+        let out = serde_json::json!({
+            "problem": problem.name, "planner": planner.name(), "classifier": planner.classifier(),
+            "seed": a.seed, "status": status, "reason": reason, "path_length": s.path_length,
+            "plan_file": a.out, "stats": s,
+        });
+        crate::say!("{out}");
     }
     Ok(if result.status == PlanStatus::Found { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }

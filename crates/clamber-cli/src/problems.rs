@@ -82,7 +82,9 @@ pub fn terrain(a: TerrainArgs) -> Result<ExitCode, CliError> {
         normal_spread_deg: a.normal_spread,
         ..TerrainParams::default()
     };
-    for seed in a.seed..a.seed + a.tries {
+    let spin = crate::progress::spinner("generating terrains and searching their step counts");
+    for seed in a.seed..a.seed.saturating_add(a.tries) {
+        spin.set_message(format!("seed {seed}: generating a terrain and searching its step count"));
         let Some(mut problem) = random_problem(&robot, &params, seed, &a.name) else { continue };
         let depths = min_steps(&problem, a.budget, a.steps, 200_000, seed);
         let Some(goal) = choose_goal(&problem, &depths, a.steps) else {
@@ -91,11 +93,13 @@ pub fn terrain(a: TerrainArgs) -> Result<ExitCode, CliError> {
                 *hist.entry(*d).or_insert(0) += 1;
             }
             let counts: Vec<String> = hist.iter().map(|(d, n)| format!("{n} after {d}")).collect();
-            eprintln!(
-                "seed {seed}: no hold is first graspable after exactly {} motions (holds first graspable: {})",
-                a.steps,
-                if counts.is_empty() { "none".to_string() } else { counts.join(", ") }
-            );
+            spin.suspend(|| {
+                eprintln!(
+                    "seed {seed}: no hold is first graspable after exactly {} motions (holds first graspable: {})",
+                    a.steps,
+                    if counts.is_empty() { "none".to_string() } else { counts.join(", ") }
+                )
+            });
             continue;
         };
         problem.goal_hold = goal;
@@ -169,8 +173,9 @@ pub fn steps(a: StepsArgs) -> Result<ExitCode, CliError> {
         );
         return Ok(ExitCode::SUCCESS);
     }
-    eprintln!("exhaustive search over stances up to {} motions (this can take minutes)...", a.max_steps);
+    let spin = crate::progress::spinner(&format!("exhaustive search over stances, up to {} motions", a.max_steps));
     let (depths, finished) = min_steps_until(&problem, a.budget, a.max_steps, 2_000_000, a.seed, deadline);
+    spin.finish_and_clear();
     if !finished && !depths.contains_key(&problem.goal_hold) {
         crate::say!(
             "{}: goal hold {} not reached before the search stopped (time limit or transition cap): unknown",

@@ -18,6 +18,24 @@ pub struct Args {
     /// Decide equilibrium with the clarabel reference instead of the fast simplex.
     #[arg(long)]
     reference: bool,
+    /// Print one JSON object (`valid`, `violation`, counts, warnings) instead of a sentence.
+    #[arg(long)]
+    json: bool,
+}
+
+fn report(a: &Args, valid: bool, violation: Option<String>, counts: (usize, usize), warnings: &[String]) -> ExitCode {
+    if a.json {
+        let out = serde_json::json!({
+            "plan": a.plan, "valid": valid, "violation": violation,
+            "motions": counts.0, "waypoints": counts.1, "warnings": warnings,
+        });
+        crate::say!("{out}");
+    } else if valid {
+        crate::say!("{}: valid ({} motions, {} waypoints checked)", a.plan.display(), counts.0, counts.1);
+    } else {
+        crate::say!("{}: INVALID: {}", a.plan.display(), violation.as_deref().unwrap_or(""));
+    }
+    if valid { ExitCode::SUCCESS } else { ExitCode::from(1) }
 }
 
 /// Reads a plan file (lenient about unknown fields, as `render` needs).
@@ -31,38 +49,30 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     let file = match PlanFile::load_strict(&a.plan) {
         Ok(f) => f,
         Err(PlanFileError::UnknownFields { fields, .. }) => {
-            crate::say!(
-                "{}: INVALID: fields the clamber-plan/1 format does not define: {}",
-                a.plan.display(),
-                fields.join(", ")
-            );
-            return Ok(ExitCode::from(1));
+            let v = format!("fields the clamber-plan/1 format does not define: {}", fields.join(", "));
+            return Ok(report(&a, false, Some(v), (0, 0), &[]));
         }
         Err(e) => return Err(CliError::Usage(format!("not a plan file: {e}"))),
     };
     let solver = if a.reference { EquilibriumSolver::Reference } else { EquilibriumSolver::Fast };
+    let mut warnings = Vec::new();
     let result = match &original {
         Some(problem) => {
             if problem.spec() != file.problem {
-                eprintln!(
-                    "warning: the problem embedded in {} differs from {}; checking against {}",
-                    a.plan.display(),
-                    a.problem.as_ref().map(|p| p.display().to_string()).unwrap_or_default(),
-                    a.problem.as_ref().map(|p| p.display().to_string()).unwrap_or_default()
+                let shown = a.problem.as_ref().map(|p| p.display().to_string()).unwrap_or_default();
+                let w = format!(
+                    "the problem embedded in {} differs from {shown}; checking against {shown}",
+                    a.plan.display()
                 );
+                eprintln!("warning: {w}");
+                warnings.push(w);
             }
             clamber::verify::verify_against(&file, problem, solver)
         }
         None => clamber::verify::verify(&file, solver),
     };
-    match result {
-        Ok(r) => {
-            crate::say!("{}: valid ({} motions, {} waypoints checked)", a.plan.display(), r.motions, r.waypoints);
-            Ok(ExitCode::SUCCESS)
-        }
-        Err(v) => {
-            crate::say!("{}: INVALID: {v}", a.plan.display());
-            Ok(ExitCode::from(1))
-        }
-    }
+    Ok(match result {
+        Ok(r) => report(&a, true, None, (r.motions, r.waypoints), &warnings),
+        Err(v) => report(&a, false, Some(v.to_string()), (file.motions.len(), 0), &warnings),
+    })
 }

@@ -293,3 +293,86 @@ fn an_interrupted_labelling_run_keeps_its_blocks_and_resumes_to_the_same_file() 
     assert_eq!(std::fs::read_to_string(&part).unwrap(), std::fs::read_to_string(&whole).unwrap());
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[test]
+fn plan_verify_and_check_speak_json() {
+    let d = scratch("json");
+    let plan = d.join("p.json");
+    let (code, out, err) = clamber(&["plan", "fixtures/problems/demo.ron", "--json", "--out", plan.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("stdout is one JSON object");
+    assert_eq!((v["status"].as_str(), v["planner"].as_str()), (Some("found"), Some("fuzzy-msp")));
+    assert_eq!(v["path_length"], v["stats"]["path_length"]);
+    let (code, out, _) = clamber(&["verify", plan.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["valid"], true);
+    assert!(v["waypoints"].as_u64().unwrap() > 100);
+    let (code, out, _) =
+        clamber(&["check", "fixtures/problems/demo.ron", "--json", "--config", "0,0,0,0,0,0,0,0,0,0,0"]);
+    assert_eq!(code, 1);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!((v["feasible"].as_bool(), v["failed_test"].as_str()), (Some(false), Some("contact")));
+    // --json and a plan on standard output cannot share it.
+    let (code, _, err) = clamber(&["plan", "fixtures/problems/demo.ron", "--json", "--out", "-"]);
+    assert_eq!(code, 2, "{err}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn messages_are_worded_for_people() {
+    // Options a planner does not read are named, not silently ignored.
+    let (code, _, err) = clamber(&["plan", "fixtures/problems/demo.ron", "--planner", "basic-msp", "--prior", "0.3"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("warning: --prior is not used by basic-msp"), "{err}");
+    // No Rust debug names in reports.
+    let (_, out, _) = clamber(&["check", "fixtures/problems/demo.ron", "--config", "0,0,0,0,0,0,0,0,0,0,0"]);
+    assert!(out.contains("failed test: contact") && out.contains("hip 8 N m, elbow 8 N m"), "{out}");
+    assert!(!out.contains("Some(") && !out.contains("[test:"), "{out}");
+    // Shell completions.
+    let (code, out, _) = clamber(&["completions", "bash"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("_clamber()") && out.contains("verify"), "a bash completion script");
+}
+
+#[test]
+fn render_writes_a_player_and_pictures_that_degrade_without_smil() {
+    let d = scratch("render");
+    let plan = d.join("p.json");
+    let (code, _, err) = clamber(&["plan", "fixtures/problems/demo.ron", "--out", plan.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let (html, svg, anim) = (d.join("p.html"), d.join("p.svg"), d.join("a.svg"));
+    let (code, _, err) = clamber(&[
+        "render",
+        plan.to_str().unwrap(),
+        "--html",
+        html.to_str().unwrap(),
+        "--out",
+        svg.to_str().unwrap(),
+        "--animate",
+        anim.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let page = std::fs::read_to_string(&html).unwrap();
+    // Self-contained: no script, style or image from anywhere else.
+    for remote in ["src=\"http", "href=\"http", "src=\"//", "@import"] {
+        assert!(!page.contains(remote), "the player loads nothing from the network ({remote})");
+    }
+    assert!(page.contains("id=\"scrubber\"") && page.contains("\"motions\":[{"), "controls and data");
+    let picture = std::fs::read_to_string(&svg).unwrap();
+    for part in ["Legend", "0.5 m", "down-slope", "goal"] {
+        assert!(picture.contains(part), "the picture has {part}");
+    }
+    // Without SMIL, every animated element still has the start pose's coordinates.
+    let animation = std::fs::read_to_string(&anim).unwrap();
+    let animated: Vec<&str> =
+        animation.split("<line").skip(1).filter(|e| e.split("</line>").next().unwrap().contains("<animate")).collect();
+    assert_eq!(animated.len(), 8, "four limbs of two links are animated");
+    for e in &animated {
+        let start_tag = e.split('>').next().unwrap();
+        assert!(["x1=", "y1=", "x2=", "y2="].iter().all(|a| start_tag.contains(a)), "static coordinates: {start_tag}");
+    }
+    let chassis = animation.split("<circle").skip(1).find(|e| e.contains("<animate")).expect("an animated chassis");
+    assert!(chassis.split('>').next().unwrap().contains("cx="), "the chassis has static coordinates");
+    std::fs::remove_dir_all(&d).ok();
+}

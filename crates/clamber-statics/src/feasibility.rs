@@ -59,6 +59,18 @@ pub enum Test {
     Torque,
 }
 
+impl std::fmt::Display for Test {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Test::JointLimit => "joint limits",
+            Test::Contact => "contact",
+            Test::Strip => "support strip",
+            Test::Collision => "collision",
+            Test::Torque => "equilibrium within torque limits",
+        })
+    }
+}
+
 impl Failure {
     /// The test that produced this failure.
     pub fn test(&self) -> Test {
