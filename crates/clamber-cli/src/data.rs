@@ -55,12 +55,21 @@ pub struct Args {
     #[arg(long, default_value_t = DataSettings::default().sigma_normal)]
     sigma_normal: f64,
     /// Records per block: the unit of parallel work, of sharding and of resumption (each block has its own
-    /// seeded generator, so the block size is part of what a seed means).
-    #[arg(long, default_value_t = DataSettings::default().block_size)]
-    block_size: usize,
+    /// seeded generator, so the block size is part of what a seed means). Default: `count / 64` rounded up,
+    /// at most 1000, so that a run splits into up to 64 shards of nearly equal size whatever its count.
+    #[arg(long)]
+    block_size: Option<usize>,
     /// Afterwards, relabel this many negatives with a 10x budget and report how many flip.
     #[arg(long, default_value_t = 0)]
     noise_check: usize,
+}
+
+/// The default block size of a run of `count` records: `ceil(count / 64)`, between 1 and 1000. Runs of
+/// 64,000 records or more use blocks of 1000 (the size the shipped training sets were made with); smaller
+/// runs still have 64 blocks to share among shards. It depends on the count only, never on the shard, so
+/// the shards of a run concatenate to the unsharded run.
+pub fn default_block_size(count: u64) -> usize {
+    count.div_ceil(64).clamp(1, DataSettings::default().block_size as u64) as usize
 }
 
 /// The partial file of a run writing `out`.
@@ -83,7 +92,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         friction: args.friction,
         sigma_position: args.sigma_position,
         sigma_normal: args.sigma_normal,
-        block_size: args.block_size,
+        block_size: args.block_size.unwrap_or_else(|| default_block_size(args.count)),
         ..DataSettings::default()
     };
     settings.validate().map_err(|e| CliError::Usage(format!("--{e}")))?;

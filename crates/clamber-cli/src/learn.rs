@@ -232,7 +232,7 @@ pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
 /// Arguments of `clamber eval`.
 #[derive(clap::Args)]
 pub struct EvalArgs {
-    /// Model file (.json or .ron).
+    /// A shipped classifier (`nn`, `nn-large`, `svm`) or a model file (.json or .ron).
     #[arg(long)]
     model: PathBuf,
     /// Labels file (JSON Lines); features are recomputed from the holds.
@@ -248,7 +248,8 @@ pub fn eval(a: EvalArgs) -> Result<ExitCode, CliError> {
     if let Some(p) = &a.json {
         crate::output::prepare("--json", p, &[a.model.as_path(), a.labels.as_path()], &["json"])?;
     }
-    let file = ModelFile::load(&a.model).map_err(|e| CliError::Usage(e.to_string()))?;
+    // A shipped name (`nn`, `nn-large`, `svm`) or a model file.
+    let file = crate::plan::load_classifier(&a.model.to_string_lossy())?;
     let (header, robot, records) = load(&a.labels)?;
     if header.robot != file.robot || header.incline_deg != file.incline_deg || header.friction != file.friction {
         eprintln!("warning: the labels were made for another robot, incline or friction than the model");

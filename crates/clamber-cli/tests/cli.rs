@@ -376,3 +376,30 @@ fn render_writes_a_player_and_pictures_that_degrade_without_smil() {
     assert!(chassis.split('>').next().unwrap().contains("cx="), "the chassis has static coordinates");
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[test]
+fn small_runs_split_evenly_into_shards_that_concatenate_to_the_whole_run() {
+    let d = scratch("shards");
+    let mut parts = String::new();
+    for k in 0..2 {
+        let p = d.join(format!("s{k}.jsonl"));
+        let shard = format!("{k}/2");
+        let (code, out, err) =
+            clamber(&["data", "--count", "20", "--budget", "2000", "--shard", &shard, "--out", p.to_str().unwrap()]);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.starts_with("10 labelled transitions"), "{out}");
+        parts.push_str(&std::fs::read_to_string(&p).unwrap());
+    }
+    let whole = d.join("all.jsonl");
+    let (code, _, err) = clamber(&["data", "--count", "20", "--budget", "2000", "--out", whole.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let records = |t: &str| t.lines().filter(|l| !l.starts_with("{\"header\"")).map(str::to_owned).collect::<Vec<_>>();
+    assert_eq!(records(&parts), records(&std::fs::read_to_string(&whole).unwrap()));
+    // The concatenated shards are one valid labels file.
+    let joined = d.join("joined.jsonl");
+    std::fs::write(&joined, &parts).unwrap();
+    let (code, out, err) = clamber(&["eval", "--model", "nn", "--labels", joined.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("20 examples"), "{out}");
+    std::fs::remove_dir_all(&d).ok();
+}
