@@ -35,3 +35,17 @@ models:
     cargo run --release -- train --labels data/lemur-100k.jsonl --model nn --out fixtures/models/nn.json --folds 5
     cargo run --release -- train --labels data/lemur-600k.jsonl --model nn --hidden 128,64 --positive-weight 0.8 --folds 3 --name nn-large --out fixtures/models/nn-large.json
     cargo run --release -- train --labels data/lemur-100k.jsonl --model svm --max-examples 20000 --search 4000 --folds 5 --out fixtures/models/svm.json
+
+# The HTML plan player in headless Chromium (apt-get install chromium); see tests/browser/viewer.sh.
+viewer-test:
+    cargo build --release
+    bash tests/browser/viewer.sh target/release/clamber
+
+# Fault injection against the release binary (docs/reliability.md); about 5 minutes.
+fault:
+    cargo build --release
+    python3 fuzz/fault_injection.py --mutations 10000 --out fault-report.json
+
+# A half-minute smoke run of the benchmark.
+bench-quick:
+    cargo run --release -- bench --quick --out-dir bench-quick
