@@ -20,6 +20,7 @@ use svg::node::element::{Line, Rectangle, Text};
 
 /// Arguments of `clamber bench`.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Problem files (default: fixtures/problems/paper-1..4.ron).
     #[arg(long, value_delimiter = ',')]

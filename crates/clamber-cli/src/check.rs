@@ -10,6 +10,7 @@ use std::time::Instant;
 
 /// Arguments of `clamber check`.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Problem file (.ron or .json).
     problem: PathBuf,

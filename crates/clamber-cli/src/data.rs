@@ -12,6 +12,7 @@ use std::time::Instant;
 
 /// Arguments of `clamber data`.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Number of labelled transitions (of the whole run; a shard writes its part).
     #[arg(long)]

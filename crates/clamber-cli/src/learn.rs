@@ -28,6 +28,7 @@ pub enum Kind {
 
 /// Arguments of `clamber train`.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct TrainArgs {
     /// Labels file (JSON Lines, from `clamber data`).
     #[arg(long)]
@@ -231,6 +232,7 @@ pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
 
 /// Arguments of `clamber eval`.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct EvalArgs {
     /// A shipped classifier (`nn`, `nn-large`, `svm`) or a model file (.json or .ron).
     #[arg(long)]

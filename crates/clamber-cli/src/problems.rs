@@ -8,6 +8,7 @@ use std::process::ExitCode;
 
 /// Arguments of `clamber terrain`.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct TerrainArgs {
     /// Number of holds.
     #[arg(long, default_value_t = 20)]
@@ -140,6 +141,7 @@ pub fn terrain(a: TerrainArgs) -> Result<ExitCode, CliError> {
 
 /// Arguments of `clamber steps`.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct StepsArgs {
     /// Problem file.
     problem: PathBuf,

@@ -12,6 +12,7 @@ use svg::node::element::{Animate, Circle, Group, Line, Polygon, Rectangle, Text}
 
 /// Arguments of `clamber render`.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Plan file (JSON); a problem file also works (terrain and start only).
     plan: PathBuf,

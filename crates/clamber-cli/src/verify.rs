@@ -8,6 +8,7 @@ use std::process::ExitCode;
 
 /// Arguments of `clamber verify`.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Plan file (JSON).
     plan: PathBuf,
