@@ -8,8 +8,9 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+/// The symmetric start of `fixtures/problems/symmetric.ron`.
 fn demo() -> Statics {
-    let p = Problem::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../fixtures/problems/demo.ron")).unwrap();
+    let p = Problem::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../fixtures/problems/symmetric.ron")).unwrap();
     Statics::new(p.robot, p.terrain)
 }
 

@@ -102,6 +102,8 @@ pub struct Terrain {
     friction: f64,
     holds: Vec<Hold>,
     index: HashMap<HoldId, usize>,
+    /// `(x, position in holds)` sorted by `x`: range queries on large walls without a scan of every hold.
+    by_x: Vec<(f64, u32)>,
 }
 
 impl Terrain {
@@ -149,12 +151,15 @@ impl Terrain {
             }
             holds.push(Hold::new(h.id, h.x, h.y, h.normal_deg.to_radians()));
         }
+        let mut by_x: Vec<(f64, u32)> = holds.iter().enumerate().map(|(i, h)| (h.pos.x, i as u32)).collect();
+        by_x.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         Ok(Terrain {
             incline: spec.incline_deg.to_radians(),
             incline_deg: spec.incline_deg,
             friction: spec.friction,
             holds,
             index,
+            by_x,
         })
     }
 
@@ -172,6 +177,23 @@ impl Terrain {
             friction: self.friction,
             holds: self.holds.iter().map(Hold::spec).collect(),
         }
+    }
+
+    /// The holds inside the box `[min.x, max.x] x [min.y, max.y]`, in terrain order. Costs a binary search
+    /// and a pass over the holds whose `x` lies in range, not a scan of the whole wall.
+    pub fn holds_in_box(&self, min: Vector2<f64>, max: Vector2<f64>) -> Vec<&Hold> {
+        if !(min.x <= max.x && min.y <= max.y) {
+            return Vec::new();
+        }
+        let start = self.by_x.partition_point(|&(x, _)| x < min.x);
+        let mut idx: Vec<u32> = self.by_x[start..]
+            .iter()
+            .take_while(|&&(x, _)| x <= max.x)
+            .filter(|&&(_, i)| (min.y..=max.y).contains(&self.holds[i as usize].pos.y))
+            .map(|&(_, i)| i)
+            .collect();
+        idx.sort_unstable();
+        idx.into_iter().map(|i| &self.holds[i as usize]).collect()
     }
 
     /// Wall incline `alpha` (rad).

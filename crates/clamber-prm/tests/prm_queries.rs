@@ -6,8 +6,9 @@ use clamber_statics::{EquilibriumSolver, Statics};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+/// The symmetric start of `fixtures/problems/symmetric.ron`.
 fn demo() -> Statics {
-    let p = Problem::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/problems/demo.ron")).unwrap();
+    let p = Problem::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/problems/symmetric.ron")).unwrap();
     Statics::new(p.robot, p.terrain)
 }
 

@@ -49,15 +49,22 @@ pub fn within_reach(robot: &Robot, terrain: &Terrain, stance: &Stance, limb: usi
 
 /// Holds limb `limb` may grasp from the 3-hold stance `stance` minus `limb`: not used by any limb of `stance`
 /// (so also not the one it releases) and within reach, in terrain order.
-pub fn grasp_candidates<'a>(
-    robot: &'a Robot,
-    terrain: &'a Terrain,
-    stance: Stance,
-    limb: usize,
-) -> impl Iterator<Item = HoldId> + 'a {
-    terrain
-        .holds()
-        .iter()
-        .filter(move |h| !stance.uses(h.id) && within_reach(robot, terrain, &stance, limb, h.pos))
+pub fn grasp_candidates(robot: &Robot, terrain: &Terrain, stance: Stance, limb: usize) -> std::vec::IntoIter<HoldId> {
+    // Every other limb's hold bounds where this hand can be: the intersection of their boxes is all that
+    // needs to be looked at, so a wall of a million holds costs what its neighbourhood costs.
+    let (mut lo, mut hi) = (Vector2::repeat(f64::NEG_INFINITY), Vector2::repeat(f64::INFINITY));
+    for k in (0..NUM_LIMBS).filter(|&k| k != limb) {
+        if let Some(h) = stance.hold(k).and_then(|h| terrain.hold(h)) {
+            let b = hand_distance_bound(robot, limb, k);
+            lo = lo.sup(&(h.pos - Vector2::repeat(b)));
+            hi = hi.inf(&(h.pos + Vector2::repeat(b)));
+        }
+    }
+    let near: Vec<HoldId> = terrain
+        .holds_in_box(lo, hi)
+        .into_iter()
+        .filter(|h| !stance.uses(h.id) && within_reach(robot, terrain, &stance, limb, h.pos))
         .map(|h| h.id)
+        .collect();
+    near.into_iter()
 }

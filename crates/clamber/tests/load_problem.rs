@@ -6,7 +6,8 @@ use std::path::Path;
 fn demo_problem_loads_and_its_start_is_feasible() {
     let p = clamber::load_problem(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/problems/demo.ron")).unwrap();
     assert_eq!(p.name, "demo");
-    assert_eq!(p.terrain.holds().len(), 8);
+    assert_eq!(p.terrain.holds().len(), 18);
+    assert!(p.start_config.is_some());
 }
 
 #[test]
@@ -15,9 +16,11 @@ fn an_infeasible_start_configuration_is_rejected_with_its_reason() {
     let text = std::fs::read_to_string(root.join("problems/demo.ron")).unwrap();
     let robot = root.join("robots/lemur2b.ron").canonicalize().unwrap();
     // Move the chassis 5 cm: the hands leave their holds.
-    let bad = text
-        .replace("\"../robots/lemur2b.ron\"", &format!("{:?}", robot.display().to_string()))
-        .replace("config: [0.0, 0.0, 0.0,", "config: [0.05, 0.0, 0.0,");
+    let bad = text.replace("\"../robots/lemur2b.ron\"", &format!("{:?}", robot.display().to_string())).replacen(
+        "config: Some([\n            0.0,",
+        "config: Some([\n            0.05,",
+        1,
+    );
     assert_ne!(bad, text);
     let path = std::env::temp_dir().join(format!("clamber-bad-start-{}.ron", std::process::id()));
     std::fs::write(&path, bad).unwrap();
