@@ -125,6 +125,15 @@ pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
         records.truncate(n);
     }
     let (x, y) = features_of(&records, &robot)?;
+    let positives = y.iter().filter(|&&l| l).count();
+    if positives == 0 || positives == y.len() {
+        return Err(CliError::Usage(format!(
+            "{}: all {} examples are {}; a classifier needs feasible and infeasible examples",
+            a.labels.display(),
+            y.len(),
+            if positives == 0 { "infeasible" } else { "feasible" }
+        )));
+    }
     let mut params = match a.model {
         Kind::Nn | Kind::NnPaper => {
             let mut p = if a.model == Kind::Nn { MlpParams::default() } else { MlpParams::paper() };

@@ -330,7 +330,19 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
             let stats = serde_json::to_value(f.stats).unwrap_or_default();
             (p, f.motions, title, stats)
         }
-        Err(_) => {
+        Err(plan_error) => {
+            // Not a plan: a problem, unless the file says it is a plan (then the plan's error is the useful one).
+            let head = {
+                use std::io::Read;
+                let mut buf = Vec::new();
+                if let Ok(f) = clamber::model::io::open_regular(&a.plan) {
+                    let _ = f.take(4096).read_to_end(&mut buf);
+                }
+                String::from_utf8_lossy(&buf).into_owned()
+            };
+            if head.contains("clamber-plan/") {
+                return Err(plan_error);
+            }
             let p = clamber::load_problem(&a.plan)?;
             let t = format!("{} ({} holds)", p.name, p.terrain.holds().len());
             (p, Vec::new(), t, serde_json::Value::Null)

@@ -56,7 +56,7 @@ impl Config {
             return Err(ModelError::invalid(
                 context,
                 format!("{field}[{i}]"),
-                format!("must be within +-10000 (m or rad), got {}", values[i]),
+                format!("must be within +-10000 (m or rad), got {}", crate::error::show(values[i])),
             ));
         }
         let mut q = [0.0; CONFIG_DIM];

@@ -78,6 +78,12 @@ impl ModelError {
     }
 }
 
+/// A number for an error message: plain when it reads well, in scientific notation when it is very large
+/// or very small (`1e308` rather than 309 digits).
+pub fn show(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e7).contains(&v.abs()) { format!("{v:e}") } else { format!("{v}") }
+}
+
 /// Checks that `value` is finite.
 pub(crate) fn finite(ctx: &str, field: &str, value: f64) -> Result<f64, ModelError> {
     if value.is_finite() {
@@ -93,7 +99,7 @@ pub(crate) fn bounded(ctx: &str, field: &str, value: f64, bound: f64, unit: &str
     if value.abs() <= bound {
         Ok(value)
     } else {
-        Err(ModelError::invalid(ctx, field, format!("must be within +-{bound} {unit}, got {value}")))
+        Err(ModelError::invalid(ctx, field, format!("must be within +-{bound} {unit}, got {}", show(value))))
     }
 }
 
@@ -103,12 +109,16 @@ pub(crate) fn positive_at_most(ctx: &str, field: &str, value: f64, max: f64, uni
     if value <= max {
         Ok(value)
     } else {
-        Err(ModelError::invalid(ctx, field, format!("must be at most {max} {unit}, got {value}")))
+        Err(ModelError::invalid(ctx, field, format!("must be at most {max} {unit}, got {}", show(value))))
     }
 }
 
 /// Checks that `value` is finite and strictly positive.
 pub(crate) fn positive(ctx: &str, field: &str, value: f64) -> Result<f64, ModelError> {
     finite(ctx, field, value)?;
-    if value > 0.0 { Ok(value) } else { Err(ModelError::invalid(ctx, field, format!("must be positive, got {value}"))) }
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(ModelError::invalid(ctx, field, format!("must be positive, got {}", show(value))))
+    }
 }

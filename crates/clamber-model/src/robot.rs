@@ -112,7 +112,7 @@ impl Robot {
             return Err(ModelError::invalid(
                 CTX,
                 "link_mass",
-                format!("must be in [0, {MAX_MASS_KG}] kg, got {}", spec.link_mass),
+                format!("must be in [0, {MAX_MASS_KG}] kg, got {}", crate::error::show(spec.link_mass)),
             ));
         }
         for (i, &h) in spec.hip_angles_deg.iter().enumerate() {

@@ -118,7 +118,7 @@ impl Terrain {
             return Err(ModelError::invalid(
                 CTX,
                 "incline_deg",
-                format!("must be between 0 and 90 degrees, got {}", spec.incline_deg),
+                format!("must be between 0 and 90 degrees, got {}", crate::error::show(spec.incline_deg)),
             ));
         }
         finite(CTX, "friction", spec.friction)?;
@@ -126,7 +126,7 @@ impl Terrain {
             return Err(ModelError::invalid(
                 CTX,
                 "friction",
-                format!("must be in [0, {MAX_FRICTION}], got {}", spec.friction),
+                format!("must be in [0, {MAX_FRICTION}], got {}", crate::error::show(spec.friction)),
             ));
         }
         if spec.holds.len() > MAX_HOLDS {

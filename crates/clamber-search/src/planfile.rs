@@ -111,13 +111,31 @@ impl PlanFile {
     /// define are ignored, as docs/formats.md allows; [`PlanFile::load_strict`] refuses them.
     pub fn load(path: &std::path::Path) -> Result<PlanFile, PlanFileError> {
         let text = clamber_model::io::read_text(path)?;
-        Ok(clamber_model::io::parse_str(&text, clamber_model::io::Format::Json, path)?)
+        let file: PlanFile = clamber_model::io::parse_str(&text, clamber_model::io::Format::Json, path)?;
+        file.check_waypoints(path)?;
+        Ok(file)
+    }
+
+    /// Every waypoint coordinate within +-10^4 (metres or radians), as for a problem's start
+    /// configuration: larger values are a corrupted file, and would draw or check as nonsense.
+    fn check_waypoints(&self, path: &std::path::Path) -> Result<(), PlanFileError> {
+        for (k, m) in self.motions.iter().enumerate() {
+            for (i, q) in m.waypoints.iter().enumerate() {
+                clamber_model::Config::from_slice(
+                    &q.0,
+                    &path.display().to_string(),
+                    &format!("motions[{k}].waypoints[{i}]"),
+                )?;
+            }
+        }
+        Ok(())
     }
 
     /// Reads a plan file and refuses any field the `clamber-plan/1` schema does not define, naming each.
     pub fn load_strict(path: &std::path::Path) -> Result<PlanFile, PlanFileError> {
         let text = clamber_model::io::read_text(path)?;
         let file: PlanFile = clamber_model::io::parse_str(&text, clamber_model::io::Format::Json, path)?;
+        file.check_waypoints(path)?;
         let value: serde_json::Value = clamber_model::io::parse_str(&text, clamber_model::io::Format::Json, path)?;
         let mut fields = Vec::new();
         unknown_fields(&value, &schema_reference(), "", &mut fields);
