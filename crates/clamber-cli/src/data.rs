@@ -238,3 +238,29 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     }
     Ok(ExitCode::SUCCESS)
 }
+
+/// Arguments of `clamber merge`.
+#[derive(clap::Args)]
+pub struct MergeArgs {
+    /// The shard files of one `clamber data --shard K/N` run, in any order.
+    #[arg(required = true)]
+    shards: Vec<PathBuf>,
+    /// The merged labels file (JSON Lines, `.jsonl`).
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// Runs `clamber merge`.
+pub fn merge(a: MergeArgs) -> Result<ExitCode, CliError> {
+    let inputs: Vec<&std::path::Path> = a.shards.iter().map(PathBuf::as_path).collect();
+    crate::output::prepare("--out", &a.out, &inputs, &["jsonl"])?;
+    let r = clamber::learn::dataset::merge_shards(&inputs, &a.out).map_err(|e| CliError::Usage(e.to_string()))?;
+    crate::say!(
+        "{} shards, {} blocks, {} records: checked and merged -> {}",
+        r.shards,
+        r.blocks,
+        r.records,
+        a.out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -75,6 +75,9 @@ enum Command {
     Check(check::Args),
     /// Generate labelled training transitions (JSON Lines), in parallel, deterministic for a seed.
     Data(data::Args),
+    /// Merge the shard files of one `data --shard K/N` run, checking that no shard or block is missing or
+    /// repeated and that their headers agree.
+    Merge(data::MergeArgs),
     /// Train a transition classifier (MLP or SVM) on a labels file, with k-fold cross-validation.
     Train(learn::TrainArgs),
     /// Score a saved classifier on any labels file: eps+, eps-, accuracy, AUC, time per query.
@@ -113,6 +116,7 @@ fn main() -> ExitCode {
         Command::Terrain(args) => problems::terrain(args),
         Command::Steps(args) => problems::steps(args),
         Command::Data(args) => data::run(args),
+        Command::Merge(args) => data::merge(args),
         Command::Train(args) => learn::train(args),
         Command::Eval(args) => learn::eval(args),
         Command::Completions { shell } => {

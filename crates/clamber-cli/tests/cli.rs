@@ -395,6 +395,25 @@ fn small_runs_split_evenly_into_shards_that_concatenate_to_the_whole_run() {
     assert_eq!(code, 0, "{err}");
     let records = |t: &str| t.lines().filter(|l| !l.starts_with("{\"header\"")).map(str::to_owned).collect::<Vec<_>>();
     assert_eq!(records(&parts), records(&std::fs::read_to_string(&whole).unwrap()));
+    // `clamber merge` checks the shards and gives back the unsharded run, byte for byte.
+    let (s0, s1, merged) = (d.join("s0.jsonl"), d.join("s1.jsonl"), d.join("merged.jsonl"));
+    let (code, out, err) =
+        clamber(&["merge", s1.to_str().unwrap(), s0.to_str().unwrap(), "--out", merged.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert_eq!(std::fs::read(&merged).unwrap(), std::fs::read(&whole).unwrap());
+    let (code, _, err) = clamber(&["merge", s0.to_str().unwrap(), "--out", d.join("m1.jsonl").to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("shard 1/2 is missing"), "{err}");
+    let (code, _, err) = clamber(&[
+        "merge",
+        s0.to_str().unwrap(),
+        s0.to_str().unwrap(),
+        s1.to_str().unwrap(),
+        "--out",
+        d.join("m2.jsonl").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("given more than once"), "{err}");
     // The concatenated shards are one valid labels file.
     let joined = d.join("joined.jsonl");
     std::fs::write(&joined, &parts).unwrap();

@@ -794,6 +794,81 @@ pub fn read_labels(path: &Path) -> Result<(LabelsHeader, Vec<LabelRecord>), Data
     Ok((header, records))
 }
 
+/// What [`merge_shards`] checked and wrote.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct MergeReport {
+    /// Shards merged (`N` of `K/N`).
+    pub shards: u64,
+    /// Blocks of the whole run.
+    pub blocks: u64,
+    /// Records written.
+    pub records: u64,
+}
+
+/// Merges the shard files of one `clamber data` run into one labels file, in shard order, after checking
+/// that they belong together: every file has one header, all headers agree on robot, incline, friction,
+/// seed, budget, settings and count, their shards are `0/N .. N-1/N` each exactly once (so no block is
+/// missing or repeated), and each file holds exactly the records its shard's blocks have. The output is
+/// written atomically, with one header for the whole run.
+pub fn merge_shards(inputs: &[&Path], out: &Path) -> Result<MergeReport, DataError> {
+    let bad = |m: String| Err(DataError::Invalid(m));
+    if inputs.is_empty() {
+        return bad("no shard files to merge".into());
+    }
+    let mut parts: Vec<(Shard, LabelsHeader, Vec<LabelRecord>, String)> = Vec::new();
+    for p in inputs {
+        let name = p.display().to_string();
+        let (h, records) = read_labels(p)?;
+        let Some(shard) = h.shard.as_deref() else {
+            return bad(format!("{name}: its header names no shard (was it made with --shard K/N?)"));
+        };
+        let shard: Shard = shard.parse().map_err(|e: DataError| DataError::Invalid(format!("{name}: {e}")))?;
+        if h.count.is_none() || h.settings.is_none() {
+            return bad(format!("{name}: its header lacks the run's count or settings (not made by clamber data)"));
+        }
+        parts.push((shard, h, records, name));
+    }
+    let (first, first_name) = (parts[0].1.clone(), parts[0].3.clone());
+    let n = parts[0].0.count;
+    for (shard, h, _, name) in &parts {
+        let same = LabelsHeader { shard: first.shard.clone(), records: first.records, ..h.clone() };
+        if same != first {
+            return bad(format!(
+                "{name}: its header differs from {first_name}'s (robot, physics, seed, budget, settings or count): \
+                 the shards come from different runs"
+            ));
+        }
+        if shard.count != n {
+            return bad(format!("{name}: shard {shard}, but {first_name} is one of {n}"));
+        }
+    }
+    parts.sort_by_key(|p| p.0.index);
+    for k in 0..n {
+        let with: Vec<&String> = parts.iter().filter(|p| p.0.index == k).map(|p| &p.3).collect();
+        match with.len() {
+            0 => return bad(format!("shard {k}/{n} is missing: its blocks would be missing from the run")),
+            1 => {}
+            _ => {
+                return bad(format!("shard {k}/{n} is given more than once ({}): its blocks would repeat", with.len()));
+            }
+        }
+    }
+    let count = first.count.unwrap_or(0);
+    let bs = first.settings.map(|s| s.block_size as u64).unwrap_or(1);
+    let mut total = 0;
+    for (shard, _, records, name) in &parts {
+        let want: u64 = shard_blocks(count, bs, Some(*shard)).map(|b| block_len(count, bs, b)).sum();
+        if records.len() as u64 != want {
+            return bad(format!("{name}: shard {shard} holds {} records, its blocks have {want}", records.len()));
+        }
+        total += want;
+    }
+    let header = LabelsHeader { shard: None, records: Some(total), ..first };
+    let all: Vec<LabelRecord> = parts.into_iter().flat_map(|p| p.2).collect();
+    write_labels(out, &header, &all)?;
+    Ok(MergeReport { shards: n, blocks: count.div_ceil(bs), records: total })
+}
+
 /// Label noise: of `n` negatives (the first `n` in `records`), how many a `factor` times longer budget
 /// turns positive. Returns `(checked, flipped)`.
 pub fn label_noise(
