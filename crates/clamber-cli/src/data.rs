@@ -65,6 +65,45 @@ pub struct Args {
     noise_check: usize,
 }
 
+impl Args {
+    /// The arguments of a plain labelling run (the defaults of `clamber data` otherwise), for `clamber learn`.
+    pub fn new(
+        robot: Option<PathBuf>,
+        count: u64,
+        seed: u64,
+        budget: u64,
+        incline: f64,
+        friction: f64,
+        out: PathBuf,
+    ) -> Args {
+        let d = DataSettings::default();
+        Args {
+            count,
+            seed,
+            out,
+            time_limit: None,
+            resume: false,
+            shard: None,
+            robot,
+            budget,
+            domain: d.domain,
+            incline,
+            friction,
+            sigma_position: d.sigma_position,
+            sigma_normal: d.sigma_normal,
+            block_size: None,
+            noise_check: 0,
+        }
+    }
+
+    /// Continue from the partial file, and stop after `limit` seconds.
+    pub fn resuming(mut self, resume: bool, limit: Option<f64>) -> Args {
+        self.resume = resume;
+        self.time_limit = limit;
+        self
+    }
+}
+
 /// The default block size of a run of `count` records: `ceil(count / 64)`, between 1 and 1000. Runs of
 /// 64,000 records or more use blocks of 1000 (the size the shipped training sets were made with); smaller
 /// runs still have 64 blocks to share among shards. It depends on the count only, never on the shard, so

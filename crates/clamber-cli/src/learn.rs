@@ -1,4 +1,4 @@
-//! `clamber train` and `clamber eval`: classifiers of transition feasibility.
+//! `clamber train`, `clamber eval` and `clamber learn`: classifiers of transition feasibility.
 
 use crate::CliError;
 use clamber::learn::dataset::{LabelRecord, LabelsHeader, read_labels};
@@ -287,5 +287,150 @@ pub fn eval(a: EvalArgs) -> Result<ExitCode, CliError> {
         let text = serde_json::to_string_pretty(&out).map_err(|e| CliError::Usage(e.to_string()))?;
         crate::output::write(p, text.as_bytes())?;
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Arguments of `clamber learn`.
+#[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
+pub struct LearnArgs {
+    /// Robot file (.ron or .json).
+    robot: PathBuf,
+    /// Labels to make (the size budget).
+    #[arg(long, default_value_t = 100_000)]
+    count: u64,
+    /// Seed of the labelling run and of training.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Wall incline of the training transitions (degrees).
+    #[arg(long, default_value_t = 60.0)]
+    incline: f64,
+    /// Friction of the training transitions.
+    #[arg(long, default_value_t = 0.5)]
+    friction: f64,
+    /// Samples the transition sampler may draw per label.
+    #[arg(long, default_value_t = clamber::learn::dataset::DataSettings::default().label_budget)]
+    budget: u64,
+    /// Cross-validation folds (the accuracies Fuzzy-MSP's posterior uses).
+    #[arg(long, default_value_t = 3)]
+    folds: usize,
+    /// Stop labelling after this many seconds (the time budget); run the same command again to resume.
+    #[arg(long)]
+    time_limit: Option<f64>,
+    /// Where the labels are kept (default: `work/` in the model registry).
+    #[arg(long)]
+    work_dir: Option<PathBuf>,
+    /// Also write the model here.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Do not register the model (with --out).
+    #[arg(long)]
+    no_register: bool,
+}
+
+/// Runs `clamber learn`: labels (resumably), trains with cross-validation, and registers a classifier for
+/// the robot, which `clamber plan` then uses by default for problems with that robot.
+pub fn learn(a: LearnArgs) -> Result<ExitCode, CliError> {
+    let t0 = Instant::now();
+    let robot = Robot::load(&a.robot)?;
+    Encoder::new(&robot).map_err(|e| CliError::Usage(format!("{}: {e}", a.robot.display())))?;
+    if a.no_register && a.out.is_none() {
+        return Err(CliError::Usage("--no-register needs --out: the model would go nowhere".into()));
+    }
+    if let Some(out) = &a.out {
+        crate::output::prepare("--out", out, &[a.robot.as_path()], &["json"])?;
+    }
+    let registry = clamber::learn::registry::dir();
+    let work = match (&a.work_dir, &registry) {
+        (Some(w), _) => w.clone(),
+        (None, Some(r)) => r.join("work"),
+        (None, None) => return Err(CliError::Usage("no home directory: give --work-dir".into())),
+    };
+    std::fs::create_dir_all(&work).map_err(|e| CliError::Usage(format!("{}: {e}", work.display())))?;
+    let key = clamber::learn::registry::robot_key(robot.spec());
+    let labels = work.join(format!(
+        "labels-{key}-n{}-s{}-{:.1}deg-mu{:.2}-b{}.jsonl",
+        a.count, a.seed, a.incline, a.friction, a.budget
+    ));
+    // 1. Labels: made once, resumed when a run was interrupted, reused when complete.
+    let t_label = Instant::now();
+    if labels.is_file() {
+        crate::say!("1/3 labels: reusing {}", labels.display());
+    } else {
+        let partial = crate::data::partial_path(&labels);
+        crate::say!("1/3 labels: {} transitions -> {}", a.count, labels.display());
+        let args = crate::data::Args::new(
+            Some(a.robot.clone()),
+            a.count,
+            a.seed,
+            a.budget,
+            a.incline,
+            a.friction,
+            labels.clone(),
+        )
+        .resuming(partial.is_file(), a.time_limit);
+        let code = crate::data::run(args)?;
+        if !labels.is_file() {
+            crate::say!("labelling stopped before the end; run the same `clamber learn` command to resume it");
+            return Ok(code);
+        }
+    }
+    let label_s = t_label.elapsed().as_secs_f64();
+    // 2. Train: clamber's network, cross-validated, then fitted on everything.
+    let (header, robot, records) = load(&labels)?;
+    let (x, y) = features_of(&records, &robot)?;
+    let positives = y.iter().filter(|&&l| l).count();
+    if positives == 0 || positives == y.len() {
+        return Err(CliError::Usage(format!(
+            "the {} labels are all {}: this robot and physics give no classifier to learn",
+            y.len(),
+            if positives == 0 { "infeasible" } else { "feasible" }
+        )));
+    }
+    let params = ModelParams::Mlp(MlpParams { seed: a.seed, ..MlpParams::default() });
+    let t_train = Instant::now();
+    crate::say!("2/3 training: {}-fold cross-validation, then the final fit, on {} examples", a.folds, x.len());
+    let spin = crate::progress::spinner("cross-validation");
+    let ev = cross_validate(&params, &x, &y, a.folds, a.seed).map_err(|e| CliError::Usage(e.to_string()));
+    spin.finish_and_clear();
+    let ev = ev?;
+    let spin = crate::progress::spinner("final fit");
+    let model = params.fit(&x, &y).map_err(|e| CliError::Usage(e.to_string()));
+    spin.finish_and_clear();
+    let model = model?;
+    let train_s = t_train.elapsed().as_secs_f64();
+    let slug: String =
+        robot.name().chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '-' }).collect();
+    let file = ModelFile {
+        format: MODEL_FORMAT.into(),
+        name: format!("nn-{}", slug.trim_matches('-')),
+        robot: header.robot.clone(),
+        incline_deg: header.incline_deg,
+        friction: header.friction,
+        evaluation: Some(ev.clone()),
+        provenance: std::env::args().collect::<Vec<_>>().join(" "),
+        model,
+    };
+    file.validate().map_err(|e| CliError::Usage(format!("training produced an unusable model ({e})")))?;
+    // 3. Register (and write).
+    crate::say!(
+        "3/3 model `{}`: eps+ {:.2}%, eps- {:.2}%, accuracy {:.2}%, AUC {:.4} ({}-fold), {:.2} us per query",
+        file.name,
+        100.0 * ev.pooled.eps_plus,
+        100.0 * ev.pooled.eps_minus,
+        100.0 * ev.pooled.accuracy,
+        ev.pooled.auc,
+        a.folds,
+        ev.eval_ns / 1000.0
+    );
+    if let Some(out) = &a.out {
+        file.save(out).map_err(|e| CliError::Usage(e.to_string()))?;
+        crate::say!("written to {}", out.display());
+    }
+    if !a.no_register {
+        let path = clamber::learn::registry::register(&file).map_err(|e| CliError::Usage(e.to_string()))?;
+        crate::say!("registered: {} (clamber plan uses it for robot `{}`)", path.display(), robot.name());
+    }
+    crate::say!("done in {:.1} s (labelling {label_s:.1} s, training {train_s:.1} s)", t0.elapsed().as_secs_f64());
     Ok(ExitCode::SUCCESS)
 }

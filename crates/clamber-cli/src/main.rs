@@ -75,6 +75,8 @@ enum Command {
     Check(check::Args),
     /// Generate labelled training transitions (JSON Lines), in parallel, deterministic for a seed.
     Data(data::Args),
+    /// Make a classifier for a robot in one command: label (resumably), train, evaluate, register.
+    Learn(learn::LearnArgs),
     /// Merge the shard files of one `data --shard K/N` run, checking that no shard or block is missing or
     /// repeated and that their headers agree.
     Merge(data::MergeArgs),
@@ -117,6 +119,7 @@ fn main() -> ExitCode {
         Command::Steps(args) => problems::steps(args),
         Command::Data(args) => data::run(args),
         Command::Merge(args) => data::merge(args),
+        Command::Learn(args) => learn::learn(args),
         Command::Train(args) => learn::train(args),
         Command::Eval(args) => learn::eval(args),
         Command::Completions { shell } => {

@@ -45,9 +45,10 @@ pub struct Args {
     /// Planner.
     #[arg(long, value_enum, default_value_t = Which::FuzzyMsp)]
     planner: Which,
-    /// Classifier: a shipped one (`nn`, `nn-large`, `svm`) or a model file path.
-    #[arg(long, default_value = "nn")]
-    classifier: String,
+    /// Classifier: a shipped one (`nn`, `nn-large`, `svm`) or a model file path. Default: `nn` for LEMUR IIb,
+    /// else the classifier registered for the problem's robot (`clamber learn`), else none: Basic-MSP.
+    #[arg(long)]
+    classifier: Option<String>,
     /// Fuzzy-MSP's posterior.
     #[arg(long, value_enum, default_value_t = PosteriorArg::Binary)]
     posterior: PosteriorArg,
@@ -94,6 +95,47 @@ pub struct Args {
     time_limit: Option<f64>,
 }
 
+/// Wraps a model file for `problem`, warning when it was trained for other physics. An explicitly named
+/// model for another robot is an error that says what to do.
+fn classifier_for(file: &ModelFile, problem: &Problem, named: bool) -> Result<TransitionClassifier, CliError> {
+    if let Some(m) = file.physics_mismatch(&problem.terrain) {
+        eprintln!(
+            "warning: {m}; its predictions describe other physics. Label and train for this wall with \
+             `clamber data --incline {:.1} --friction {}` and `clamber train` (or `clamber learn`)",
+            problem.terrain.incline().to_degrees(),
+            problem.terrain.friction()
+        );
+    }
+    TransitionClassifier::from_file(file, &problem.robot).map_err(|e| {
+        CliError::Usage(if named {
+            format!(
+                "{e}; for robot `{}`, make a classifier with `clamber learn ROBOT.ron`, or plan without one \
+                 (--planner basic-msp)",
+                problem.robot.name()
+            )
+        } else {
+            e.to_string()
+        })
+    })
+}
+
+/// The classifier used when none is named: the shipped `nn` for its robot, else the one registered for the
+/// problem's robot (closest physics), else none.
+fn default_classifier(problem: &Problem) -> Result<Option<TransitionClassifier>, CliError> {
+    let nn = load_classifier("nn")?;
+    if &nn.robot == problem.robot.spec() {
+        return classifier_for(&nn, problem, false).map(Some);
+    }
+    let incline = problem.terrain.incline().to_degrees();
+    match clamber::learn::registry::find(problem.robot.spec(), incline, problem.terrain.friction()) {
+        Some((path, file)) => {
+            eprintln!("using the classifier registered for robot `{}`: {}", problem.robot.name(), path.display());
+            classifier_for(&file, problem, false).map(Some)
+        }
+        None => Ok(None),
+    }
+}
+
 /// Loads a shipped classifier by name, or a model file.
 pub fn load_classifier(name: &str) -> Result<ModelFile, CliError> {
     if let Some((_, text)) = SHIPPED.iter().find(|(n, _)| *n == name) {
@@ -117,7 +159,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         return Err(CliError::Usage("--json and --out - both want standard output; give --out a file".into()));
     }
     if let Some(out) = &a.out {
-        let classifier_file = Path::new(&a.classifier);
+        let classifier_file = Path::new(a.classifier.as_deref().unwrap_or(""));
         crate::output::prepare("--out", out, &[a.problem.as_path(), classifier_file], &["json"])?;
     }
     let problem: Problem = clamber::load_problem(&a.problem)?;
@@ -154,31 +196,31 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         };
         eprintln!("warning: {} {} not used by {name}", unused.join(", "), if unused.len() == 1 { "is" } else { "are" });
     }
-    let classifier = match a.planner {
-        Which::BasicMsp => {
-            if a.classifier != "nn" {
-                eprintln!("warning: --classifier {} is ignored: basic-msp uses no classifier", a.classifier);
+    let (classifier, which) = match (a.planner, &a.classifier) {
+        (Which::BasicMsp, given) => {
+            if let Some(c) = given {
+                eprintln!("warning: --classifier {c} is ignored: basic-msp uses no classifier");
             }
-            None
+            (None, Which::BasicMsp)
         }
-        _ => {
-            let file = load_classifier(&a.classifier)?;
-            if let Some(m) = file.physics_mismatch(&problem.terrain) {
+        (which, Some(name)) => (Some(classifier_for(&load_classifier(name)?, &problem, true)?), which),
+        (which, None) => match default_classifier(&problem)? {
+            Some(c) => (Some(c), which),
+            None => {
                 eprintln!(
-                    "warning: {m}; its predictions describe other physics. Label and train for this wall with \
-                     `clamber data --incline {:.1} --friction {}` and `clamber train`",
-                    problem.terrain.incline().to_degrees(),
-                    problem.terrain.friction()
+                    "warning: no classifier for robot `{}` (the shipped ones are for LEMUR IIb): planning with \
+                     basic-msp; `clamber learn ROBOT.ron` makes and registers one",
+                    problem.robot.name()
                 );
+                (None, Which::BasicMsp)
             }
-            Some(TransitionClassifier::from_file(&file, &problem.robot).map_err(|e| CliError::Usage(e.to_string()))?)
-        }
+        },
     };
     let posterior = match a.posterior {
         PosteriorArg::Binary => Posterior::Binary,
         PosteriorArg::Calibrated => Posterior::Calibrated,
     };
-    let planner = match (a.planner, &classifier) {
+    let planner = match (which, &classifier) {
         (Which::BasicMsp, _) => Planner::Basic,
         (Which::PrunedMsp, Some(c)) => Planner::Pruned(c),
         (Which::FuzzyMsp, Some(c)) => Planner::Fuzzy(c, posterior),

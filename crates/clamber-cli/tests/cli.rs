@@ -422,3 +422,61 @@ fn small_runs_split_evenly_into_shards_that_concatenate_to_the_whole_run() {
     assert!(out.contains("20 examples"), "{out}");
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[test]
+fn another_robot_plans_without_a_classifier_then_with_the_one_learn_registers() {
+    let d = scratch("learn");
+    let registry = d.join("models");
+    let robot = d.join("long-arm.ron");
+    std::fs::write(
+        &robot,
+        r#"(name: "Long-arm", chassis_radius: 0.17, hip_angles_deg: [45, 135, 225, 315], link_lengths: [0.22, 0.20],
+            link_radius: 0.02, hip_limits_deg: [-90, 90], elbow_limits_deg: [-150, 150], chassis_mass: 5.0,
+            link_mass: 0.35, torque_limits: [10.0, 10.0])"#,
+    )
+    .unwrap();
+    // The demo's wall with this robot, and no start configuration (the planner samples one).
+    let first = d.join("demo-plan.json");
+    let (code, _, err) = clamber(&["plan", "fixtures/problems/demo.ron", "--out", first.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let mut problem: serde_json::Value =
+        serde_json::from_str::<serde_json::Value>(&std::fs::read_to_string(&first).unwrap()).unwrap()["problem"]
+            .clone();
+    problem["robot"] = serde_json::json!(robot.to_str().unwrap());
+    problem["start"].as_object_mut().unwrap().remove("config");
+    let p = d.join("long-arm-demo.json");
+    std::fs::write(&p, problem.to_string()).unwrap();
+    let run = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_clamber"))
+            .args(args)
+            .env("CLAMBER_MODELS", &registry)
+            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+            .output()
+            .unwrap();
+        (
+            out.status.code().unwrap_or(-1),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    // No classifier for this robot: the default plan falls back to Basic-MSP and says how to make one.
+    let (code, out, err) = run(&["plan", p.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(err.contains("no classifier for robot `Long-arm`") && err.contains("clamber learn"), "{err}");
+    assert!(out.contains("basic-msp on"), "{out}");
+    // One command makes and registers one (small here: 600 labels, 2 folds).
+    let (code, out, err) =
+        run(&["learn", robot.to_str().unwrap(), "--count", "600", "--budget", "3000", "--folds", "2"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("registered:"), "{out}");
+    // Now the default plan uses it.
+    let (code, out, err) = run(&["plan", p.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(err.contains("using the classifier registered for robot `Long-arm`"), "{err}");
+    assert!(out.contains("fuzzy-msp on"), "{out}");
+    // A second learn reuses the labels.
+    let (code, out, _) = run(&["learn", robot.to_str().unwrap(), "--count", "600", "--budget", "3000", "--folds", "2"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("reusing"), "{out}");
+    std::fs::remove_dir_all(&d).ok();
+}
