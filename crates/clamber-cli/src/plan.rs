@@ -66,7 +66,7 @@ pub struct Args {
     /// byte-identical file at any thread count.
     #[arg(long)]
     no_times: bool,
-    /// Cap on the search graph (nodes plus edges, about 100 bytes each): bounds the run's memory.
+    /// Cap on the search graph (nodes plus edges): bounds the run's memory (the default peaked at 0.5-1.3 GB).
     #[arg(long, default_value_t = MspSettings::default().max_graph)]
     max_graph: u64,
     /// Basic-MSP's sampler budget per transition.

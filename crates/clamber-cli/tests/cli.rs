@@ -480,3 +480,59 @@ fn another_robot_plans_without_a_classifier_then_with_the_one_learn_registers() 
     assert!(out.contains("reusing"), "{out}");
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[test]
+fn terrain_makes_tall_walls_at_a_density_with_the_goal_at_the_top() {
+    let d = scratch("wall");
+    let out = d.join("wall.json");
+    let (code, msg, err) = clamber(&[
+        "terrain",
+        "--wall",
+        "--width",
+        "1.2",
+        "--height",
+        "2",
+        "--density",
+        "20",
+        "--route-rung",
+        "0.2",
+        "--seed",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{msg}{err}");
+    let p: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let holds = p["terrain"]["holds"].as_array().unwrap();
+    // 4 start holds, 2 x 10 route holds up to 2.3 m, 20 per m^2 over 1.2 m x 2.6 m.
+    assert_eq!(holds.len(), 4 + 20 + 62, "{}", holds.len());
+    let top = holds.iter().map(|h| h["y"].as_f64().unwrap()).fold(f64::MIN, f64::max);
+    let goal = holds.iter().find(|h| h["id"] == p["goal_hold"]).unwrap();
+    assert_eq!(goal["y"].as_f64().unwrap(), top, "the goal is the highest hold");
+    // It loads, with a feasible start, and the same seed gives the same wall.
+    let (code, _, err) = clamber(&["check", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let again = d.join("again.json");
+    let (code, _, _) = clamber(&[
+        "terrain",
+        "--wall",
+        "--width",
+        "1.2",
+        "--height",
+        "2",
+        "--density",
+        "20",
+        "--route-rung",
+        "0.2",
+        "--seed",
+        "3",
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0);
+    assert_eq!(std::fs::read(&out).unwrap(), std::fs::read(&again).unwrap());
+    // Wall mode takes no step count.
+    let (code, _, err) = clamber(&["terrain", "--wall", "--steps", "4", "--out", d.join("x.ron").to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    std::fs::remove_dir_all(&d).ok();
+}

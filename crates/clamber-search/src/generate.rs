@@ -110,6 +110,92 @@ pub fn random_problem(robot: &Robot, p: &TerrainParams, seed: u64, name: &str) -
     })
 }
 
+/// Parameters of [`wall_problem`]: a tall wall at a given hold density, its goal at the top, without a
+/// prescribed step count.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WallParams {
+    /// Width of the wall (m), centred on the start.
+    pub width: f64,
+    /// Height of the wall above the start's upper holds (m).
+    pub height: f64,
+    /// Random holds per square metre (the paper's problems have about 20).
+    pub density: f64,
+    /// Smallest distance between two random holds (m).
+    pub min_spacing: f64,
+    /// Normals of random holds are `90 +- normal_spread_deg` (uniform).
+    pub normal_spread_deg: f64,
+    /// Wall incline (degrees).
+    pub incline_deg: f64,
+    /// Friction.
+    pub friction: f64,
+    /// `Some(rung)`: a guaranteed route as well, two columns of up-facing holds at `x = +-0.3` m every `rung`
+    /// metres up to the top.
+    pub route_rung: Option<f64>,
+}
+
+impl Default for WallParams {
+    fn default() -> Self {
+        WallParams {
+            width: 1.2,
+            height: 3.0,
+            density: 20.0,
+            min_spacing: 0.1,
+            normal_spread_deg: 45.0,
+            incline_deg: 60.0,
+            friction: 0.5,
+            route_rung: None,
+        }
+    }
+}
+
+/// A tall wall: the start stance on holds 0..3 under the start pose's hands, the guaranteed route if asked
+/// for, then random holds at `density` per square metre over the wall (`[-width/2, width/2] x [-0.3,
+/// height]`), at least `min_spacing` apart. The goal is the highest hold. `None` when the start is not
+/// feasible or the parameters leave no room.
+pub fn wall_problem(robot: &Robot, p: &WallParams, seed: u64, name: &str) -> Option<Problem> {
+    let q = start_pose(robot)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut holds: Vec<HoldSpec> = (0..NUM_LIMBS)
+        .map(|i| {
+            let h = robot.hand_position(&q, i);
+            HoldSpec { id: HoldId(i as u32), x: h.x, y: h.y, normal_deg: 90.0 }
+        })
+        .collect();
+    let top_start = holds.iter().map(|h| h.y).fold(f64::NEG_INFINITY, f64::max);
+    if let Some(rung) = p.route_rung.filter(|r| *r > 0.0) {
+        let mut y = top_start + rung;
+        while y <= top_start + p.height + 1e-9 {
+            for x in [-0.3, 0.3] {
+                holds.push(HoldSpec { id: HoldId(holds.len() as u32), x, y, normal_deg: 90.0 });
+            }
+            y += rung;
+        }
+    }
+    let (y0, y1) = (-0.3, top_start + p.height);
+    let target = holds.len() + (p.density * p.width * (y1 - y0)).round() as usize;
+    let mut tries = 0usize;
+    while holds.len() < target && tries < 200 * target {
+        tries += 1;
+        let (x, y) = (rng.random_range(-p.width / 2.0..p.width / 2.0), rng.random_range(y0..y1));
+        if holds.iter().all(|h| (h.x - x).hypot(h.y - y) >= p.min_spacing) {
+            let n = 90.0 + rng.random_range(-p.normal_spread_deg..=p.normal_spread_deg);
+            holds.push(HoldSpec { id: HoldId(holds.len() as u32), x, y, normal_deg: n });
+        }
+    }
+    let goal = holds.iter().skip(NUM_LIMBS).max_by(|a, b| a.y.total_cmp(&b.y))?.id;
+    let terrain = Terrain::from_spec(&TerrainSpec { incline_deg: p.incline_deg, friction: p.friction, holds }).ok()?;
+    let start = Stance::new([Some(0), Some(1), Some(2), Some(3)]);
+    Statics::new(robot.clone(), terrain.clone()).check(&q, start).ok()?.ok()?;
+    Some(Problem {
+        name: name.into(),
+        robot: robot.clone(),
+        terrain,
+        start_stance: start,
+        start_config: Some(q),
+        goal_hold: goal,
+    })
+}
+
 /// Fewest one-step motions after which each hold can be grasped, by exhaustive breadth-first search over
 /// transitions: every transition met is sampled with `budget` samples (one-step connectivity is assumed, as
 /// in Basic-MSP's first stage), up to `max_steps` motions or `max_transitions` sampled transitions.

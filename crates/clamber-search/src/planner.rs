@@ -150,7 +150,8 @@ pub struct MspSettings {
     pub max_expansions: u64,
     /// Cap on the search graph's size, in nodes plus edges; the search ends "not found within budget"
     /// ([`Exhausted::Memory`]) when it is reached. Bounds the memory of a
-    /// run: about 100 bytes per node or edge, so the default of 10,000,000 is about 1 GB.
+    /// run: the default of 10,000,000 measured 0.48 GB peak on the tall walls of `fixtures/problems/` and 1.24 GB on
+    /// a wall of 10,000 dense holds (`docs/reliability.md`).
     #[serde(default = "default_max_graph")]
     pub max_graph: u64,
     /// Optional wall-clock cap (s); without it a run is a pure function of problem, settings and seed.
