@@ -107,7 +107,7 @@ def main():
     os.mkfifo(fifo)
     special.append(fifo)
     for f in special:
-        for cmd in (["plan", f], ["verify", f], ["render", f, "--out", os.path.join(work, "r.svg")],
+        for cmd in (["plan", f], ["verify", f], ["merge", f, "--out", os.path.join(work, "mm.jsonl")], ["render", f, "--out", os.path.join(work, "r.svg")],
                     ["check", f], ["steps", f, "--time-limit", "5"], ["eval", "--model", f, "--labels", f],
                     ["train", "--labels", f, "--out", os.path.join(work, "m.json")],
                     ["plan", base, "--classifier", f], ["data", "--count", "5", "--robot", f,
@@ -143,6 +143,23 @@ def main():
         ["train", "--labels", base, "--out", os.path.join(work, "m.json"), "--positive-weight", "inf"],
         ["train", "--labels", base, "--out", os.path.join(work, "m.json"), "--folds", "1"],
         ["bench", "--seeds", "0"], ["eval", "--model", "x", "--labels", "y"],
+        ["terrain", "--wall", "--height", "inf", "--out", os.path.join(work, "w.ron")],
+        ["terrain", "--wall", "--density", "1e9", "--out", os.path.join(work, "w.ron")],
+        ["terrain", "--wall", "--route-rung", "0", "--out", os.path.join(work, "w.ron")],
+        ["terrain", "--wall", "--width", "NaN", "--out", os.path.join(work, "w.ron")],
+        ["merge", "--out", os.path.join(work, "m.jsonl"), base],
+        ["merge", "--out", os.path.join(work, "m.jsonl"), "/dev/zero"],
+        ["merge", "--out", base, base],
+        ["learn", base, "--count", "10"], ["learn", "/dev/zero"],
+        ["learn", os.path.join(FIX, "robots/lemur2b.ron"), "--count", "0"],
+        ["learn", os.path.join(FIX, "robots/lemur2b.ron"), "--no-register"],
+        ["learn", os.path.join(FIX, "robots/lemur2b.ron"), "--time-limit", "-3"],
+        ["data", "--count", "5", "--block-size", "0", "--out", os.path.join(work, "d.jsonl")],
+        ["data", "--count", "5", "--time-limit", "inf", "--out", os.path.join(work, "d.jsonl")],
+        ["completions", "nosuchshell"],
+        ["render", os.path.join(work, "plan.json")],
+        ["render", os.path.join(work, "plan.json"), "--html", os.path.join(work, "p.svg")],
+        ["plan", base, "--json", "--out", "-"],
     ]
     for f in flags:
         case("flag", f, timeout=60, expect=[2])
