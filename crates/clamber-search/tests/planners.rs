@@ -1,0 +1,96 @@
+//! Every multi-step planner must pass the same test: on the demo problem it finds a plan whose motions
+//! alternate 4-hold and 3-hold stances that are adjacent, join at shared waypoints, start at the start and
+//! end grasping the goal; the same seed gives the same plan; and every budget ends a run with its own
+//! reason, never with a wrong plan. Pruned-MSP is among them. (The independent check of every waypoint
+//! against the physics is `clamber::verify`, in the umbrella crate's tests.)
+
+use clamber_learn::ModelFile;
+use clamber_model::{NUM_LIMBS, Problem};
+use clamber_prm::Exhausted;
+use clamber_search::{MspSettings, PlanResult, PlanStatus, Planner, Posterior, TransitionClassifier, plan};
+
+fn fixture(p: &str) -> String {
+    format!("{}/../../fixtures/{p}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn demo() -> Problem {
+    Problem::load(fixture("problems/demo.ron")).unwrap()
+}
+
+fn classifier(p: &Problem) -> TransitionClassifier {
+    let file = ModelFile::load(std::path::Path::new(&fixture("models/nn.json"))).unwrap();
+    TransitionClassifier::from_file(&file, &p.robot).unwrap()
+}
+
+/// The structural rules of a plan (docs/model.md section 5), from the result alone.
+fn assert_is_a_plan(p: &Problem, r: &PlanResult, name: &str) {
+    assert_eq!(r.status, PlanStatus::Found, "{name}");
+    let m = &r.motions;
+    assert!(!m.is_empty(), "{name}: the demo's start does not hold the goal");
+    assert_eq!(r.stats.path_length, m.len() as u64, "{name}");
+    assert_eq!(m[0].stance, p.start_stance, "{name}: starts at the start stance");
+    assert_eq!(m[0].waypoints.first(), p.start_config.as_ref(), "{name}: starts at the start configuration");
+    for (k, w) in m.windows(2).enumerate() {
+        let (a, b) = (w[0].stance, w[1].stance);
+        let holds = |s: clamber_model::Stance| (0..NUM_LIMBS).filter(|&l| s.hold(l).is_some()).count();
+        assert_eq!(holds(a) + holds(b), 2 * NUM_LIMBS - 1, "{name}: motions {k}, {} alternate 4 and 3 holds", k + 1);
+        let differ = (0..NUM_LIMBS).filter(|&l| a.hold(l) != b.hold(l)).count();
+        assert_eq!(differ, 1, "{name}: stances {a} and {b} are adjacent");
+        assert_eq!(
+            w[0].waypoints.last(),
+            w[1].waypoints.first(),
+            "{name}: motions {k}, {} share their junction",
+            k + 1
+        );
+    }
+    let last = m.last().unwrap();
+    let free = last.stance.free_limb().expect("the last motion goes through a 3-hold stance");
+    let goal = r.goal_stance.expect("a goal stance");
+    assert_eq!(goal.hold(free), Some(p.goal_hold), "{name}: the free limb grasps the goal hold");
+}
+
+#[test]
+fn every_planner_plans_the_demo_and_is_deterministic() {
+    let p = demo();
+    let c = classifier(&p);
+    let settings = MspSettings::default();
+    let planners = [
+        Planner::Basic,
+        Planner::Pruned(&c),
+        Planner::Fuzzy(&c, Posterior::Binary),
+        Planner::Fuzzy(&c, Posterior::Calibrated),
+    ];
+    for (i, planner) in planners.into_iter().enumerate() {
+        let name = format!("{} (#{i})", planner.name());
+        let r = plan(&p, planner, &settings, 3).unwrap();
+        assert_is_a_plan(&p, &r, &name);
+        let again = plan(&p, planner, &settings, 3).unwrap();
+        assert_eq!(again.motions, r.motions, "{name}: the same seed gives the same plan");
+        assert_eq!(
+            (again.stats.expansions, again.stats.transitions_sampled),
+            (r.stats.expansions, r.stats.transitions_sampled)
+        );
+    }
+}
+
+#[test]
+fn each_budget_ends_a_run_with_its_own_reason() {
+    let p = demo();
+    let c = classifier(&p);
+    for planner in [Planner::Basic, Planner::Pruned(&c), Planner::Fuzzy(&c, Posterior::Binary)] {
+        let name = planner.name();
+        let r = plan(&p, planner, &MspSettings { max_expansions: 2, ..MspSettings::default() }, 1).unwrap();
+        assert_eq!(r.status, PlanStatus::NotFound(Exhausted::Count), "{name}");
+        assert!(r.motions.is_empty() && r.goal_stance.is_none(), "{name}: no plan without success");
+        let r = plan(&p, planner, &MspSettings { max_graph: 50, ..MspSettings::default() }, 1).unwrap();
+        assert_eq!(r.status, PlanStatus::NotFound(Exhausted::Memory), "{name}");
+        let r = plan(&p, planner, &MspSettings { wall_clock_s: Some(1e-9), ..MspSettings::default() }, 1).unwrap();
+        assert_eq!(r.status, PlanStatus::NotFound(Exhausted::WallClock), "{name}");
+    }
+    // Bad settings are refused, not run.
+    assert!(plan(&p, Planner::Basic, &MspSettings { max_graph: 0, ..MspSettings::default() }, 1).is_err());
+    assert!(
+        plan(&p, Planner::Basic, &MspSettings { wall_clock_s: Some(f64::INFINITY), ..MspSettings::default() }, 1)
+            .is_err()
+    );
+}
