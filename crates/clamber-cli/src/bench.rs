@@ -100,13 +100,13 @@ pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
         match kind {
             "basic" => planners.push(("basic-msp".into(), Planner::Basic)),
             "pruned" => {
-                chosen.iter().for_each(|c| planners.push((format!("pruned-msp/{}", c.name), Planner::Pruned(c))))
+                chosen.iter().for_each(|c| planners.push((format!("pruned-msp/{}", c.name), Planner::Pruned(*c))))
             }
             "fuzzy" => chosen
                 .iter()
-                .for_each(|c| planners.push((format!("fuzzy-msp/{}", c.name), Planner::Fuzzy(c, Posterior::Binary)))),
+                .for_each(|c| planners.push((format!("fuzzy-msp/{}", c.name), Planner::Fuzzy(*c, Posterior::Binary)))),
             "fuzzy-calibrated" => chosen.iter().for_each(|c| {
-                planners.push((format!("fuzzy-msp/{}-calibrated", c.name), Planner::Fuzzy(c, Posterior::Calibrated)))
+                planners.push((format!("fuzzy-msp/{}-calibrated", c.name), Planner::Fuzzy(*c, Posterior::Calibrated)))
             }),
             other => return Err(CliError::Usage(format!("--planners: unknown planner `{other}`"))),
         }

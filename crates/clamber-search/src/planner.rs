@@ -7,6 +7,34 @@ use clamber_prm::{Exhausted, PrmSettings};
 use serde::{Deserialize, Serialize};
 use std::time::Duration;
 
+/// What Pruned- and Fuzzy-MSP consult before they spend sampling time on a transition: the plug-in point for
+/// a classifier of your own. [`TransitionClassifier`] implements it for clamber's model files; the example
+/// `crates/clamber/examples/custom_predictor.rs` implements it by hand.
+///
+/// Fuzzy-MSP turns [`probability`](Self::probability) into `P(T)` with the accuracies below (the paper's
+/// equations (1)-(2)) or, with the calibrated posterior, with the training prior. A predictor is never
+/// trusted blindly by Fuzzy-MSP: a wrong answer costs time, not success.
+pub trait TransitionPredictor: Sync {
+    /// The name plan files record (e.g. `nn`).
+    fn name(&self) -> &str;
+    /// Probability that transition `t` is non-empty. `t.holds[i]` is limb `i`'s hold in the 4-hold stance
+    /// as `[x, y, normal]` (metres, radians, wall frame); the support set is the three holds other than
+    /// `t.free_limb`'s. Must be in `[0, 1]`.
+    fn probability(&self, t: &Transition) -> f64;
+    /// Accuracy on feasible transitions (`eps+`), as measured on held-out data.
+    fn eps_plus(&self) -> f64;
+    /// Accuracy on infeasible transitions (`eps-`).
+    fn eps_minus(&self) -> f64;
+    /// Fraction of feasible transitions in the training data, for the calibrated posterior (default 0.5).
+    fn training_prior(&self) -> f64 {
+        0.5
+    }
+    /// Probability at and above which a transition is predicted feasible (Pruned-MSP, the binary posterior).
+    fn threshold(&self) -> f64 {
+        0.5
+    }
+}
+
 /// A trained transition classifier, ready for the planners: the model, the encoder, and the accuracies and
 /// priors that turn its output into a probability of feasibility.
 #[derive(Debug, Clone)]
@@ -22,6 +50,28 @@ pub struct TransitionClassifier {
     /// Fraction of feasible examples in the training labels (to correct calibrated probabilities for the
     /// planner's prior).
     pub training_prior: f64,
+    threshold: f64,
+}
+
+impl TransitionPredictor for TransitionClassifier {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn probability(&self, t: &Transition) -> f64 {
+        self.model.probability(&self.encoder.encode(t))
+    }
+    fn eps_plus(&self) -> f64 {
+        self.eps_plus
+    }
+    fn eps_minus(&self) -> f64 {
+        self.eps_minus
+    }
+    fn training_prior(&self) -> f64 {
+        self.training_prior
+    }
+    fn threshold(&self) -> f64 {
+        self.threshold
+    }
 }
 
 impl TransitionClassifier {
@@ -46,7 +96,19 @@ impl TransitionClassifier {
             eps_plus: ev.pooled.eps_plus,
             eps_minus: ev.pooled.eps_minus,
             training_prior: ev.prior_positive,
+            threshold: 0.5,
         })
+    }
+
+    /// The same classifier with another decision threshold (default 0.5), in `[0, 1]`. A lower one trades
+    /// `eps-` for `eps+` (fewer feasible transitions pruned, more infeasible ones sampled); the accuracies
+    /// recorded in the model file were measured at 0.5.
+    pub fn with_threshold(mut self, threshold: f64) -> Result<TransitionClassifier, PlanError> {
+        if !(0.0..=1.0).contains(&threshold) {
+            return Err(PlanError::Settings(format!("the classifier threshold must be in [0, 1], got {threshold}")));
+        }
+        self.threshold = threshold;
+        Ok(self)
     }
 
     /// The transition of `key` on `terrain`.
@@ -60,9 +122,9 @@ impl TransitionClassifier {
         }
     }
 
-    /// The model's probability for `key`.
-    pub fn probability(&self, terrain: &Terrain, key: &TransitionKey) -> f64 {
-        self.model.probability(&self.encoder.encode(&Self::transition(terrain, key)))
+    /// The model's probability for `key` on `terrain`.
+    pub fn probability_at(&self, terrain: &Terrain, key: &TransitionKey) -> f64 {
+        TransitionPredictor::probability(self, &Self::transition(terrain, key))
     }
 }
 
@@ -78,37 +140,48 @@ pub enum Posterior {
 
 impl Posterior {
     /// `P(T)` given the model probability `p`, classifier accuracies and the prior `prior` (`P+`).
-    pub fn probability(self, p: f64, c: &TransitionClassifier, prior: f64) -> f64 {
+    pub fn probability(self, p: f64, c: &dyn TransitionPredictor, prior: f64) -> f64 {
         let pp = prior;
         let pm = 1.0 - prior;
         let q = match self {
             Posterior::Binary => {
-                let (ep, em) = (c.eps_plus, c.eps_minus);
-                if p >= 0.5 {
+                let (ep, em) = (c.eps_plus(), c.eps_minus());
+                if p >= c.threshold() {
                     pp * ep / (pp * ep + pm * (1.0 - em))
                 } else {
                     pp * (1.0 - ep) / (pm * em + pp * (1.0 - ep))
                 }
             }
             Posterior::Calibrated => {
-                let t = c.training_prior.clamp(1e-6, 1.0 - 1e-6);
+                let t = c.training_prior().clamp(1e-6, 1.0 - 1e-6);
                 let odds = (p / (1.0 - p).max(1e-12)) * (pp / pm) / (t / (1.0 - t));
                 odds / (1.0 + odds)
             }
         };
-        q.clamp(1e-6, 1.0)
+        // A predictor whose accuracies leave the posterior undefined gets the prior.
+        if q.is_nan() { prior } else { q.clamp(1e-6, 1.0) }
     }
 }
 
-/// Which multi-step planner.
-#[derive(Debug, Clone, Copy)]
+/// Which multi-step planner, with the predictor it consults.
+#[derive(Clone, Copy)]
 pub enum Planner<'a> {
     /// Basic-MSP: lazy breadth-first search, every transition met sampled with `explore_budget`.
     Basic,
-    /// Pruned-MSP: breadth-first over transitions the classifier predicts feasible.
-    Pruned(&'a TransitionClassifier),
+    /// Pruned-MSP: breadth-first over transitions the predictor says are feasible.
+    Pruned(&'a dyn TransitionPredictor),
     /// Fuzzy-MSP: uniform-cost search on `-sum ln P(T)`.
-    Fuzzy(&'a TransitionClassifier, Posterior),
+    Fuzzy(&'a dyn TransitionPredictor, Posterior),
+}
+
+impl std::fmt::Debug for Planner<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Planner::Basic => write!(f, "Basic"),
+            Planner::Pruned(c) => write!(f, "Pruned({})", c.name()),
+            Planner::Fuzzy(c, p) => write!(f, "Fuzzy({}, {p:?})", c.name()),
+        }
+    }
 }
 
 impl Planner<'_> {
@@ -124,7 +197,7 @@ impl Planner<'_> {
     pub fn classifier(&self) -> Option<&str> {
         match self {
             Planner::Basic => None,
-            Planner::Pruned(c) | Planner::Fuzzy(c, _) => Some(&c.name),
+            Planner::Pruned(c) | Planner::Fuzzy(c, _) => Some(c.name()),
         }
     }
 }

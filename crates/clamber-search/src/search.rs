@@ -17,7 +17,10 @@
 //! the search is deterministic.
 
 use crate::graph::{NodeKey, Role, TransitionKey, grasp_candidates};
-use crate::planner::{Motion, MspSettings, MspStats, PlanError, PlanResult, PlanStatus, Planner, TransitionClassifier};
+use crate::planner::{
+    Motion, MspSettings, MspStats, PlanError, PlanResult, PlanStatus, Planner, TransitionClassifier,
+    TransitionPredictor,
+};
 use clamber_model::{Config, LimbSet, NUM_LIMBS, Problem, Stance};
 use clamber_prm::{Budget, Exhausted, PrmSettings, PrmStatus, Roadmap, StanceSampler, prm};
 use clamber_statics::Statics;
@@ -355,15 +358,17 @@ impl<'a> Engine<'a> {
 
     /// The classifier's probability for `t`: `known` if it was classified before (the caller records a new
     /// one in `trans`).
-    fn classify(&mut self, c: &TransitionClassifier, t: TransitionKey, known: f64) -> f64 {
+    fn classify(&mut self, c: &dyn TransitionPredictor, t: TransitionKey, known: f64) -> f64 {
         if !known.is_nan() {
             return known;
         }
         let t0 = Instant::now();
-        let p = c.probability(&self.problem.terrain, &t);
+        // A user's predictor may answer outside [0, 1] or NaN: clamp, and treat NaN as "no information".
+        let p = c.probability(&TransitionClassifier::transition(&self.problem.terrain, &t));
+        let p = if p.is_nan() { 0.5 } else { p.clamp(0.0, 1.0) };
         self.stats.time_s.classifier += t0.elapsed().as_secs_f64();
         self.stats.transitions_classified += 1;
-        if p >= 0.5 {
+        if p >= c.threshold() {
             self.stats.transitions_predicted_feasible += 1;
         }
         p
@@ -386,7 +391,7 @@ impl<'a> Engine<'a> {
                     return (Some(1.0), known);
                 }
                 let p = self.classify(c, t, known);
-                ((p >= 0.5).then_some(1.0), p)
+                ((p >= c.threshold()).then_some(1.0), p)
             }
             Planner::Fuzzy(c, posterior) => {
                 if sampled.is_some() {

@@ -127,3 +127,31 @@ fn the_verifier_catches_broken_plans() {
     assert!(e.rule.contains("motion 0"), "{e}");
     clamber::verify::verify_against(&good, &p, EquilibriumSolver::Fast).unwrap();
 }
+
+/// A predictor that knows nothing (always 0.5) must not cost Fuzzy-MSP its success: its answers only
+/// order the search. Plans found with it verify.
+#[test]
+fn fuzzy_msp_with_an_uninformative_predictor_still_plans() {
+    struct Coin;
+    impl clamber::search::TransitionPredictor for Coin {
+        fn name(&self) -> &str {
+            "coin"
+        }
+        fn probability(&self, _: &clamber::learn::Transition) -> f64 {
+            0.5
+        }
+        fn eps_plus(&self) -> f64 {
+            0.5
+        }
+        fn eps_minus(&self) -> f64 {
+            0.5
+        }
+    }
+    let p = clamber::load_problem(fixture("problems/demo.ron")).unwrap();
+    let planner = Planner::Fuzzy(&Coin, Posterior::Binary);
+    let r = plan(&p, planner, &MspSettings::default(), 2).unwrap();
+    assert_eq!(r.status, PlanStatus::Found);
+    let file = to_file(&p, &planner, 2, &r);
+    assert_eq!(file.planner.classifier.as_deref(), Some("coin"));
+    verify(&file, EquilibriumSolver::Fast).unwrap();
+}
