@@ -3,7 +3,7 @@
 use crate::CliError;
 use clamber::learn::ModelFile;
 use clamber::model::Problem;
-use clamber::search::{MspSettings, PlanFile, PlanStatus, Planner, PlannerInfo, Posterior, TransitionClassifier, plan};
+use clamber::search::{MspSettings, PlanFile, PlanStatus, Planner, PlannerInfo, Posterior, TransitionClassifier};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -227,12 +227,21 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         _ => unreachable!("classifier loaded for classifier planners"),
     };
     let spin = crate::progress::spinner(&format!("{} on {}", planner.name(), problem.name));
-    let result = plan(&problem, planner, &settings, a.seed).map_err(|e| CliError::Usage(e.to_string()));
+    // Ctrl-C (or SIGTERM) cancels the run: it ends promptly with status `cancelled`.
+    let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    {
+        let cancel = cancel.clone();
+        let _ = ctrlc::set_handler(move || cancel.store(true, std::sync::atomic::Ordering::Relaxed));
+    }
+    let stop = clamber::prm::Termination::never().or_cancel(cancel);
+    let result = clamber::search::plan_until(&problem, planner, &settings, a.seed, &stop)
+        .map_err(|e| CliError::Usage(e.to_string()));
     spin.finish_and_clear();
     let result = result?;
     let s = &result.stats;
     let status = match result.status {
         PlanStatus::Found => "found".to_string(),
+        PlanStatus::NotFound(clamber::prm::Exhausted::Cancelled) => "cancelled (Ctrl-C or SIGTERM)".to_string(),
         PlanStatus::NotFound(r) => format!("not found within budget: {r}"),
     };
     // With the plan (or --json) on standard output, the summary goes to standard error.
@@ -284,5 +293,9 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         });
         crate::say!("{out}");
     }
-    Ok(if result.status == PlanStatus::Found { ExitCode::SUCCESS } else { ExitCode::from(1) })
+    Ok(match result.status {
+        PlanStatus::Found => ExitCode::SUCCESS,
+        PlanStatus::NotFound(clamber::prm::Exhausted::Cancelled) => ExitCode::from(130),
+        PlanStatus::NotFound(_) => ExitCode::from(1),
+    })
 }

@@ -60,3 +60,62 @@ impl Deadline {
         self.0.is_some_and(|t| Instant::now() >= t)
     }
 }
+
+/// When work must stop regardless of its counts: a deadline, a cancel flag that another thread may raise, or
+/// both (like OMPL's combined termination conditions). Cheap to clone and to test; [`Termination::never`]
+/// (the default) never stops anything, so a run without one stays a pure function of its inputs and seed.
+///
+/// ```
+/// use clamber_prm::{Exhausted, Termination};
+/// use std::sync::{Arc, atomic::{AtomicBool, Ordering}};
+/// let flag = Arc::new(AtomicBool::new(false));
+/// let stop = Termination::after(std::time::Duration::from_secs(60)).or_cancel(flag.clone());
+/// assert_eq!(stop.reason(), None);
+/// flag.store(true, Ordering::Relaxed);
+/// assert_eq!(stop.reason(), Some(Exhausted::Cancelled));
+/// ```
+#[derive(Debug, Clone, Default)]
+pub struct Termination {
+    deadline: Option<Instant>,
+    cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+}
+
+impl Termination {
+    /// Never stops.
+    pub fn never() -> Termination {
+        Termination::default()
+    }
+    /// Stops at `deadline`.
+    pub fn at(deadline: Instant) -> Termination {
+        Termination { deadline: Some(deadline), cancel: None }
+    }
+    /// Stops `d` from now (a `d` too large to represent never stops).
+    pub fn after(d: Duration) -> Termination {
+        Termination { deadline: Instant::now().checked_add(d), cancel: None }
+    }
+    /// Also stops at `deadline` (the earlier of the two deadlines counts).
+    pub fn or_at(mut self, deadline: Instant) -> Termination {
+        self.deadline = Some(self.deadline.map_or(deadline, |d| d.min(deadline)));
+        self
+    }
+    /// Also stops once `flag` is true (set it from any thread: a UI, a signal handler, a supervisor).
+    pub fn or_cancel(mut self, flag: std::sync::Arc<std::sync::atomic::AtomicBool>) -> Termination {
+        self.cancel = Some(flag);
+        self
+    }
+    /// Why work must stop now, if it must: [`Exhausted::Cancelled`] once the flag is raised, else
+    /// [`Exhausted::WallClock`] once the deadline has passed.
+    pub fn reason(&self) -> Option<Exhausted> {
+        if self.cancel.as_ref().is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed)) {
+            return Some(Exhausted::Cancelled);
+        }
+        if self.deadline.is_some_and(|d| Instant::now() >= d) {
+            return Some(Exhausted::WallClock);
+        }
+        None
+    }
+    /// Whether this can ever stop anything.
+    pub fn is_never(&self) -> bool {
+        self.deadline.is_none() && self.cancel.is_none()
+    }
+}

@@ -137,11 +137,27 @@ impl<'a> StanceSampler<'a> {
 
     /// Draws samples until one is feasible or the budget runs out.
     pub fn sample<R: Rng + ?Sized>(&mut self, rng: &mut R, budget: &Budget) -> SampleOutcome {
+        self.sample_until(rng, budget, &crate::Termination::never())
+    }
+
+    /// [`sample`](Self::sample) that also stops when `stop` says so (checked every 64 samples), answering
+    /// "not found" with its reason ([`Exhausted::WallClock`] or [`Exhausted::Cancelled`]).
+    pub fn sample_until<R: Rng + ?Sized>(
+        &mut self,
+        rng: &mut R,
+        budget: &Budget,
+        stop: &crate::Termination,
+    ) -> SampleOutcome {
         let deadline = budget.deadline();
         let mut samples = 0;
         while samples < budget.count {
-            if samples % 64 == 63 && deadline.passed() {
-                return SampleOutcome::NotFound { samples, reason: Exhausted::WallClock };
+            if samples % 64 == 63 {
+                if deadline.passed() {
+                    return SampleOutcome::NotFound { samples, reason: Exhausted::WallClock };
+                }
+                if let Some(reason) = stop.reason() {
+                    return SampleOutcome::NotFound { samples, reason };
+                }
             }
             samples += 1;
             if let Some(config) = self.try_once(rng) {

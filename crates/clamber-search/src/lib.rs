@@ -24,5 +24,5 @@ pub use graph::{NodeKey, Role, TransitionKey};
 pub use planfile::{PLAN_FORMAT, PlanFile, PlanFileError, PlannerInfo};
 pub use planner::{
     Motion, MspSettings, MspStats, PhaseTimes, PlanError, PlanResult, PlanStatus, Planner, Posterior,
-    TransitionClassifier, TransitionPredictor, plan,
+    TransitionClassifier, TransitionPredictor, plan, plan_until,
 };

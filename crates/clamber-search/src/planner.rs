@@ -3,7 +3,7 @@
 use crate::graph::TransitionKey;
 use clamber_learn::{Classifier, Encoder, Model, ModelFile, Transition};
 use clamber_model::{Config, Problem, Robot, Stance, Terrain};
-use clamber_prm::{Exhausted, PrmSettings};
+use clamber_prm::{Exhausted, PrmSettings, Termination};
 use serde::{Deserialize, Serialize};
 use std::time::Duration;
 
@@ -400,6 +400,21 @@ pub fn plan(
     settings: &MspSettings,
     seed: u64,
 ) -> Result<PlanResult, PlanError> {
+    plan_until(problem, planner, settings, seed, &Termination::never())
+}
+
+/// [`plan`] that also stops when `stop` says so: a deadline or a cancel flag raised from another thread.
+/// `stop` reaches the search loop, every transition sample and every one-step PRM query, so a cancelled run
+/// ends promptly with [`PlanStatus::NotFound`]`(`[`Exhausted::Cancelled`]`)` (`cancelled` in a plan file),
+/// and one past its deadline with [`Exhausted::WallClock`]. Nothing an interrupted query did not finish is
+/// taken as infeasible.
+pub fn plan_until(
+    problem: &Problem,
+    planner: Planner<'_>,
+    settings: &MspSettings,
+    seed: u64,
+    stop: &Termination,
+) -> Result<PlanResult, PlanError> {
     settings.validate()?;
-    crate::search::run(problem, planner, settings, seed)
+    crate::search::run(problem, planner, settings, seed, stop)
 }

@@ -22,7 +22,7 @@ use crate::planner::{
     TransitionPredictor,
 };
 use clamber_model::{Config, LimbSet, NUM_LIMBS, Problem, Stance};
-use clamber_prm::{Budget, Exhausted, PrmSettings, PrmStatus, Roadmap, StanceSampler, prm};
+use clamber_prm::{Budget, Exhausted, PrmSettings, PrmStatus, Roadmap, StanceSampler, Termination, prm};
 use clamber_statics::Statics;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -133,7 +133,11 @@ struct Engine<'a> {
     seq: u64,
     start_config: Config,
     stats: MspStats,
-    deadline: Option<Instant>,
+    /// The run's deadline and cancel flag; seen by the search loop, the sampler and the PRM.
+    stop: Termination,
+    /// Set once `stop` has fired inside a sampler or PRM call, so that its "not found" is never taken
+    /// for infeasibility.
+    stopped: Option<Exhausted>,
 }
 
 /// The stance a motion into the node `key` goes through.
@@ -157,6 +161,7 @@ pub(crate) fn run(
     planner: Planner<'_>,
     settings: &MspSettings,
     seed: u64,
+    stop: &Termination,
 ) -> Result<PlanResult, PlanError> {
     let t_total = Instant::now();
     if problem.start_stance.num_holds() != NUM_LIMBS {
@@ -165,7 +170,10 @@ pub(crate) fn run(
     let statics = Statics::new(problem.robot.clone(), problem.terrain.clone());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut stats = MspStats::default();
-    let deadline = settings.wall_clock().map(|d| t_total + d);
+    let stop = match settings.wall_clock().and_then(|d| t_total.checked_add(d)) {
+        Some(deadline) => stop.clone().or_at(deadline),
+        None => stop.clone(),
+    };
     let empty = |status, stats| Ok(PlanResult { status, motions: Vec::new(), goal_stance: None, stats });
     // The start configuration: given, or sampled in F_start.
     let start_config = match problem.start_config {
@@ -179,13 +187,13 @@ pub(crate) fn run(
             let checker = statics
                 .checker(problem.start_stance, problem.start_stance.limbs())
                 .map_err(|e| PlanError::Problem(e.to_string()))?;
-            let out = StanceSampler::new(checker).sample(&mut rng, &Budget::count(settings.start_budget));
+            let out = StanceSampler::new(checker).sample_until(&mut rng, &Budget::count(settings.start_budget), &stop);
             stats.time_s.sampling += t.elapsed().as_secs_f64();
-            match out.config() {
-                Some(q) => *q,
-                None => {
+            match out {
+                clamber_prm::SampleOutcome::Found { config, .. } => config,
+                clamber_prm::SampleOutcome::NotFound { reason, .. } => {
                     stats.time_s.total = t_total.elapsed().as_secs_f64();
-                    return empty(PlanStatus::NotFound(Exhausted::Count), stats);
+                    return empty(PlanStatus::NotFound(reason), stats);
                 }
             }
         }
@@ -221,7 +229,8 @@ pub(crate) fn run(
         seq: 0,
         start_config,
         stats,
-        deadline,
+        stop,
+        stopped: None,
     };
     let start = e.new_node(NodeKey::Start, 0.0);
     e.nodes[start].g = 0.0;
@@ -310,8 +319,9 @@ impl<'a> Engine<'a> {
         matches!(key, NodeKey::At(t, Role::Grasp) if t.stance.hold(t.free_limb) == Some(self.problem.goal_hold))
     }
 
-    fn out_of_time(&self) -> bool {
-        self.deadline.is_some_and(|d| Instant::now() >= d)
+    /// Why the run must stop now (deadline or cancellation), if it must.
+    fn stop_reason(&self) -> Option<Exhausted> {
+        self.stopped.or_else(|| self.stop.reason())
     }
 
     /// Samples transition `t` with `budget` (cached). With `near` (the configuration a motion to the witness
@@ -322,23 +332,50 @@ impl<'a> Engine<'a> {
         if let Some(s) = self.samples.get(&t) {
             return *s;
         }
+        // A stopped run samples nothing more; its callers see `stopped` and end (nothing is recorded).
+        if self.stopped.is_some() {
+            return Sample::Infeasible;
+        }
         let t0 = Instant::now();
+        let stop = &self.stop;
+        // Ok(None): not found within the count; Err: interrupted by `stop` (which proves nothing).
+        let draw =
+            |s: &mut StanceSampler, rng: &mut ChaCha8Rng, n: u64| match s.sample_until(rng, &Budget::count(n), stop) {
+                clamber_prm::SampleOutcome::Found { config, .. } => Ok(Some(config)),
+                clamber_prm::SampleOutcome::NotFound { reason: Exhausted::Count, .. } => Ok(None),
+                clamber_prm::SampleOutcome::NotFound { reason, .. } => Err(reason),
+            };
+        let mut interrupted = None;
         let s = match StanceSampler::transition(&self.statics, t.stance, t.free_limb) {
             Ok(s) => {
                 let found = match near {
                     Some((q, kept)) => {
                         let mut s = s.require_branches_of(&q, kept);
-                        let strict = s.sample(&mut self.rng, &Budget::count(budget / 2)).config().copied();
-                        strict.or_else(|| {
-                            s.relax();
-                            s.sample(&mut self.rng, &Budget::count(budget - budget / 2)).config().copied()
-                        })
+                        match draw(&mut s, &mut self.rng, budget / 2) {
+                            Ok(None) => {
+                                s.relax();
+                                draw(&mut s, &mut self.rng, budget - budget / 2)
+                            }
+                            other => other,
+                        }
                     }
                     None => {
                         let mut s = s;
-                        s.sample(&mut self.rng, &Budget::count(budget)).config().copied()
+                        draw(&mut s, &mut self.rng, budget)
                     }
                 };
+                let found = match found {
+                    Ok(found) => found,
+                    Err(reason) => {
+                        interrupted = Some(reason);
+                        None
+                    }
+                };
+                if let Some(reason) = interrupted {
+                    self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
+                    self.stopped = Some(reason);
+                    return Sample::Infeasible;
+                }
                 match found {
                     Some(q) => Sample::Feasible(q),
                     None => Sample::Infeasible,
@@ -666,15 +703,18 @@ impl<'a> Engine<'a> {
             let n = path[k];
             let t = transition_of(self.nodes[n].key).expect("transition");
             if !self.samples.contains_key(&t) {
-                if self.out_of_time() {
+                if let Some(reason) = self.stop_reason() {
                     self.certain(&found);
-                    return Err(Exhausted::WallClock);
+                    return Err(reason);
                 }
                 let near = self.config_of(path[k - 1]).map(|q| (q, motion_stance(self.nodes[n].key).limbs()));
                 match self.sample(t, self.settings.path_budget, near) {
                     Sample::Feasible(_) => found.push(t),
                     Sample::Infeasible => {
                         self.certain(&found);
+                        if let Some(reason) = self.stopped {
+                            return Err(reason);
+                        }
                         self.remove_transition(t);
                         return Ok(false);
                     }
@@ -691,8 +731,8 @@ impl<'a> Engine<'a> {
                 if self.motions.contains_key(&(a, b)) {
                     break;
                 }
-                if self.out_of_time() {
-                    return Err(Exhausted::WallClock);
+                if let Some(reason) = self.stop_reason() {
+                    return Err(reason);
                 }
                 let (qa, qb) = (self.config_of(a).expect("sampled"), self.config_of(b).expect("sampled"));
                 let stance = self.motion_stance(b);
@@ -702,7 +742,11 @@ impl<'a> Engine<'a> {
                 // budget only adds `prm_requery_milestones` attempts (its milestones already cover the stance).
                 let (rm, attempts) = self.roadmaps.entry(stance).or_insert_with(|| (Roadmap::new(stance), 0));
                 let settings = if *attempts >= prm_settings.budget.count { &requery_settings } else { &prm_settings };
-                let r = prm::plan_on(&self.statics, rm, &qa, &qb, settings, &mut self.rng, None);
+                let stop = &self.stop;
+                let mut watch = |_: &clamber_prm::Progress| stop.reason().is_none();
+                let progress: Option<&mut dyn FnMut(&clamber_prm::Progress) -> bool> =
+                    if stop.is_never() { None } else { Some(&mut watch) };
+                let r = prm::plan_on(&self.statics, rm, &qa, &qb, settings, &mut self.rng, progress);
                 if let Ok(r) = &r {
                     *attempts += r.stats.attempts;
                 }
@@ -712,6 +756,12 @@ impl<'a> Engine<'a> {
                 {
                     self.motions.insert((a, b), r.path.clone());
                     break;
+                }
+                if let Ok(r) = &r
+                    && let PrmStatus::NotFound(Exhausted::Cancelled | Exhausted::WallClock) = r.status
+                    && let Some(reason) = self.stop_reason()
+                {
+                    return Err(reason);
                 }
                 self.stats.prm_failures += 1;
                 // The witness of b may lie in another component of its transition (or on other elbow
@@ -730,6 +780,9 @@ impl<'a> Engine<'a> {
                     _ => self.settings.path_budget,
                 };
                 if let Sample::Infeasible = self.sample(t, budget, Some((qa, stance.limbs()))) {
+                    if let Some(reason) = self.stopped {
+                        return Err(reason);
+                    }
                     // No other witness found: keep the transition (it has one), lose only this edge.
                     self.samples.insert(t, Sample::Feasible(qb));
                     self.remove_edge(a, b);
@@ -756,8 +809,8 @@ impl<'a> Engine<'a> {
             if !node.alive || node.expanded || !node.g.is_finite() || f != node.g + self.heuristic(n) {
                 continue;
             }
-            if self.out_of_time() {
-                return Err(Exhausted::WallClock);
+            if let Some(reason) = self.stop_reason() {
+                return Err(reason);
             }
             if self.is_goal(node.key) {
                 let path = self.path_to(n);

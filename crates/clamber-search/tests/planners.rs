@@ -94,3 +94,37 @@ fn each_budget_ends_a_run_with_its_own_reason() {
             .is_err()
     );
 }
+
+#[test]
+fn a_run_cancelled_from_another_thread_stops_promptly() {
+    use std::sync::{
+        Arc,
+        atomic::{AtomicBool, Ordering},
+    };
+    // A 3 m wall that today's planner does not solve: it would search for seconds, up to its node cap.
+    let p = Problem::load(fixture("problems/wall-3m.ron")).unwrap();
+    let c = classifier(&p);
+    for planner in [Planner::Basic, Planner::Fuzzy(&c, Posterior::Binary)] {
+        let flag = Arc::new(AtomicBool::new(false));
+        let stop = clamber_prm::Termination::never().or_cancel(flag.clone());
+        let raiser = {
+            let flag = flag.clone();
+            std::thread::spawn(move || {
+                std::thread::sleep(std::time::Duration::from_millis(150));
+                flag.store(true, Ordering::Relaxed);
+            })
+        };
+        let t0 = std::time::Instant::now();
+        let r = clamber_search::plan_until(&p, planner, &MspSettings::default(), 1, &stop).unwrap();
+        let secs = t0.elapsed().as_secs_f64();
+        raiser.join().unwrap();
+        assert_eq!(r.status, PlanStatus::NotFound(Exhausted::Cancelled), "{}", planner.name());
+        assert!(r.motions.is_empty());
+        // Promptly: well before the search would have ended by itself (seconds), with slack for slow CI.
+        assert!(secs < 1.5, "{}: stopped {secs:.3} s after the start, the flag was raised at 0.15 s", planner.name());
+    }
+    // A deadline through the same value.
+    let stop = clamber_prm::Termination::after(std::time::Duration::from_millis(100));
+    let r = clamber_search::plan_until(&p, Planner::Basic, &MspSettings::default(), 1, &stop).unwrap();
+    assert_eq!(r.status, PlanStatus::NotFound(Exhausted::WallClock));
+}
