@@ -7,13 +7,6 @@ use clamber::search::{MspSettings, PlanFile, PlanStatus, Planner, PlannerInfo, P
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-/// The classifiers shipped with clamber (rebuilt by the commands in `docs/learning.md`).
-pub const SHIPPED: &[(&str, &str)] = &[
-    ("nn", include_str!("../../../fixtures/models/nn.json")),
-    ("nn-large", include_str!("../../../fixtures/models/nn-large.json")),
-    ("svm", include_str!("../../../fixtures/models/svm.json")),
-];
-
 /// Which planner.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 // The variants spell the command-line values docs/formats.md fixes: basic-msp, pruned-msp, fuzzy-msp.
@@ -25,6 +18,16 @@ pub enum Which {
     PrunedMsp,
     /// Fuzzy-MSP.
     FuzzyMsp,
+}
+
+impl From<Which> for clamber::search::PlannerKind {
+    fn from(w: Which) -> Self {
+        match w {
+            Which::BasicMsp => clamber::search::PlannerKind::Basic,
+            Which::PrunedMsp => clamber::search::PlannerKind::Pruned,
+            Which::FuzzyMsp => clamber::search::PlannerKind::Fuzzy,
+        }
+    }
 }
 
 /// Fuzzy-MSP's posterior.
@@ -138,13 +141,12 @@ fn default_classifier(problem: &Problem) -> Result<Option<TransitionClassifier>,
 
 /// Loads a shipped classifier by name, or a model file.
 pub fn load_classifier(name: &str) -> Result<ModelFile, CliError> {
-    if let Some((_, text)) = SHIPPED.iter().find(|(n, _)| *n == name) {
-        return ModelFile::from_json(text, &format!("shipped classifier `{name}`"))
-            .map_err(|e| CliError::Usage(e.to_string()));
+    if let Some(file) = clamber::shipped::get(name) {
+        return file.map_err(|e| CliError::Usage(e.to_string()));
     }
     let p = Path::new(name);
     if !p.exists() {
-        let names: Vec<&str> = SHIPPED.iter().map(|(n, _)| *n).collect();
+        let names = clamber::shipped::NAMES;
         return Err(CliError::Usage(format!(
             "--classifier `{name}`: neither a shipped classifier ({}) nor a file",
             names.join(", ")
@@ -189,11 +191,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     .filter_map(|(unused, flag)| unused.then_some(flag))
     .collect();
     if !unused.is_empty() {
-        let name = match a.planner {
-            Which::BasicMsp => "basic-msp",
-            Which::PrunedMsp => "pruned-msp",
-            Which::FuzzyMsp => "fuzzy-msp",
-        };
+        let name = clamber::search::PlannerKind::from(a.planner);
         eprintln!("warning: {} {} not used by {name}", unused.join(", "), if unused.len() == 1 { "is" } else { "are" });
     }
     let (classifier, which) = match (a.planner, &a.classifier) {

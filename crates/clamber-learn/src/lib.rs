@@ -24,5 +24,5 @@ pub use encoding::{Encoder, EncodingError, FEATURE_DIM, Features, Transition};
 pub use features::FeatureMap;
 pub use metrics::Scores;
 pub use mlp::{Mlp, MlpParams, ParamError};
-pub use model::{Classifier, Evaluation, Model, ModelFile, ModelParams, cross_validate};
+pub use model::{Classifier, Evaluation, Model, ModelFile, ModelFileError, ModelParams, cross_validate};
 pub use svm::{Svm, SvmParams, pattern_search};

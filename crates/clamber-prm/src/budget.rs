@@ -14,6 +14,10 @@ pub enum Exhausted {
     /// A memory cap ran out (a multi-step search's node cap), so the search stopped before its other
     /// budgets did.
     Memory,
+    /// A multi-step search ran out of places to look: every transition it could reach was tried with its
+    /// budgets and none led to the goal. Still not a proof of infeasibility (the budgets are finite), but
+    /// more time per query, not a longer search, is what could change the answer.
+    SearchSpace,
 }
 
 impl std::fmt::Display for Exhausted {
@@ -23,6 +27,9 @@ impl std::fmt::Display for Exhausted {
             Exhausted::WallClock => "the time limit ran out",
             Exhausted::Cancelled => "cancelled",
             Exhausted::Memory => "the node cap (memory budget) ran out",
+            Exhausted::SearchSpace => {
+                "the search space was exhausted: every reachable transition was tried within its budgets"
+            }
         })
     }
 }

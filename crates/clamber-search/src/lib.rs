@@ -23,6 +23,6 @@ mod search;
 pub use graph::{NodeKey, Role, TransitionKey};
 pub use planfile::{PLAN_FORMAT, PlanFile, PlanFileError, PlannerInfo};
 pub use planner::{
-    Motion, MspSettings, MspStats, PhaseTimes, PlanError, PlanResult, PlanStatus, Planner, Posterior,
+    Motion, MspSettings, MspStats, PhaseTimes, PlanError, PlanResult, PlanStatus, Planner, PlannerKind, Posterior,
     TransitionClassifier, TransitionPredictor, plan, plan_until,
 };

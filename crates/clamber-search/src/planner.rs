@@ -174,6 +174,61 @@ pub enum Planner<'a> {
     Fuzzy(&'a dyn TransitionPredictor, Posterior),
 }
 
+/// The three multi-step planners by name, without their predictors: what plan files record and command
+/// lines name. `basic-msp`, `pruned-msp` and `fuzzy-msp` parse (as do `basic`, `pruned`, `fuzzy`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PlannerKind {
+    /// Basic-MSP.
+    Basic,
+    /// Pruned-MSP.
+    Pruned,
+    /// Fuzzy-MSP.
+    Fuzzy,
+}
+
+impl PlannerKind {
+    /// All three, in the paper's order.
+    pub const ALL: [PlannerKind; 3] = [PlannerKind::Basic, PlannerKind::Pruned, PlannerKind::Fuzzy];
+    /// The name plan files use.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlannerKind::Basic => "basic-msp",
+            PlannerKind::Pruned => "pruned-msp",
+            PlannerKind::Fuzzy => "fuzzy-msp",
+        }
+    }
+    /// Whether the planner consults a predictor.
+    pub fn uses_predictor(self) -> bool {
+        self != PlannerKind::Basic
+    }
+}
+
+impl std::fmt::Display for PlannerKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for PlannerKind {
+    type Err = PlanError;
+    fn from_str(s: &str) -> Result<PlannerKind, PlanError> {
+        match s {
+            "basic-msp" | "basic" => Ok(PlannerKind::Basic),
+            "pruned-msp" | "pruned" => Ok(PlannerKind::Pruned),
+            "fuzzy-msp" | "fuzzy" => Ok(PlannerKind::Fuzzy),
+            other => {
+                Err(PlanError::Settings(format!("`{other}` is not a planner (basic-msp, pruned-msp or fuzzy-msp)")))
+            }
+        }
+    }
+}
+
+impl std::fmt::Display for Planner<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 impl std::fmt::Debug for Planner<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
@@ -187,10 +242,14 @@ impl std::fmt::Debug for Planner<'_> {
 impl Planner<'_> {
     /// The name used in plan files: `basic-msp`, `pruned-msp`, `fuzzy-msp`.
     pub fn name(&self) -> &'static str {
+        self.kind().name()
+    }
+    /// Which planner, without its predictor.
+    pub fn kind(&self) -> PlannerKind {
         match self {
-            Planner::Basic => "basic-msp",
-            Planner::Pruned(_) => "pruned-msp",
-            Planner::Fuzzy(..) => "fuzzy-msp",
+            Planner::Basic => PlannerKind::Basic,
+            Planner::Pruned(_) => PlannerKind::Pruned,
+            Planner::Fuzzy(..) => PlannerKind::Fuzzy,
         }
     }
     /// The classifier's name, if any.

@@ -834,7 +834,8 @@ impl<'a> Engine<'a> {
             }
             self.expand(n);
         }
-        Err(Exhausted::Count)
+        // The frontier is empty: nothing reachable is left to try.
+        Err(Exhausted::SearchSpace)
     }
 
     fn assemble(&self, path: &[usize]) -> Vec<Motion> {

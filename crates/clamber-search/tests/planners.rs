@@ -87,6 +87,10 @@ fn each_budget_ends_a_run_with_its_own_reason() {
         let r = plan(&p, planner, &MspSettings { wall_clock_s: Some(1e-9), ..MspSettings::default() }, 1).unwrap();
         assert_eq!(r.status, PlanStatus::NotFound(Exhausted::WallClock), "{name}");
     }
+    // A problem whose goal no plan reaches: the frontier empties, a reason of its own.
+    let sym = Problem::load(fixture("problems/symmetric.ron")).unwrap();
+    let r = plan(&sym, Planner::Basic, &MspSettings::default(), 1).unwrap();
+    assert_eq!(r.status, PlanStatus::NotFound(Exhausted::SearchSpace));
     // Bad settings are refused, not run.
     assert!(plan(&p, Planner::Basic, &MspSettings { max_graph: 0, ..MspSettings::default() }, 1).is_err());
     assert!(

@@ -30,12 +30,18 @@
 //! clamber::verify::verify(&file, clamber::statics::EquilibriumSolver::Fast).unwrap();
 //! ```
 
+#[doc(inline)]
 pub use clamber_learn as learn;
+#[doc(inline)]
 pub use clamber_model as model;
+#[doc(inline)]
 pub use clamber_prm as prm;
+#[doc(inline)]
 pub use clamber_search as search;
+#[doc(inline)]
 pub use clamber_statics as statics;
 
+pub mod shipped;
 pub mod verify;
 
 use std::path::Path;

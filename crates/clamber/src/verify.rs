@@ -48,11 +48,14 @@ pub fn check_record(file: &PlanFile) -> Result<(), Violation> {
         return fail(format!("format is `{}`, not `{PLAN_FORMAT}`", file.format));
     }
     let name = file.planner.name.as_str();
-    match (name, &file.planner.classifier) {
-        ("basic-msp", None) | ("pruned-msp" | "fuzzy-msp", Some(_)) => {}
-        ("basic-msp", Some(c)) => return fail(format!("planner.classifier is `{c}`, but basic-msp uses none")),
-        ("pruned-msp" | "fuzzy-msp", None) => return fail(format!("planner.classifier is null, but {name} uses one")),
-        _ => return fail(format!("planner.name `{name}` is not basic-msp, pruned-msp or fuzzy-msp")),
+    // Exactly the names plan files are written with (not the short aliases FromStr also takes).
+    let Some(kind) = clamber_search::PlannerKind::ALL.into_iter().find(|k| k.name() == name) else {
+        return fail(format!("planner.name `{name}` is not basic-msp, pruned-msp or fuzzy-msp"));
+    };
+    match (kind.uses_predictor(), &file.planner.classifier) {
+        (false, None) | (true, Some(_)) => {}
+        (false, Some(c)) => return fail(format!("planner.classifier is `{c}`, but {name} uses none")),
+        (true, None) => return fail(format!("planner.classifier is null, but {name} uses one")),
     }
     if !matches!(file.status.as_str(), "found" | "not_found" | "cancelled") {
         return fail(format!("status `{}` is not found, not_found or cancelled", file.status));
