@@ -77,22 +77,18 @@ impl TransitionPredictor for TransitionClassifier {
 impl TransitionClassifier {
     /// Wraps a model file, taking `eps+`, `eps-` and the training prior from its cross-validation figures.
     pub fn from_file(file: &ModelFile, robot: &Robot) -> Result<TransitionClassifier, PlanError> {
-        let ev = file.evaluation.as_ref().ok_or_else(|| {
-            PlanError::Classifier(format!(
-                "model `{}` has no cross-validated accuracies (train it with --folds)",
-                file.name
-            ))
-        })?;
+        let ev = file.evaluation.as_ref().ok_or_else(|| PlanError::NoAccuracies { model: file.name.clone() })?;
         if &file.robot != robot.spec() {
-            return Err(PlanError::Classifier(format!(
-                "model `{}` was trained for robot `{}`",
-                file.name, file.robot.name
-            )));
+            return Err(PlanError::WrongRobot {
+                model: file.name.clone(),
+                trained_for: file.robot.name.clone(),
+                robot: robot.name().to_owned(),
+            });
         }
         Ok(TransitionClassifier {
             name: file.name.clone(),
             model: file.model.clone(),
-            encoder: Encoder::new(robot).map_err(|e| PlanError::Classifier(e.to_string()))?,
+            encoder: Encoder::new(robot)?,
             eps_plus: ev.pooled.eps_plus,
             eps_minus: ev.pooled.eps_minus,
             training_prior: ev.prior_positive,
@@ -438,18 +434,40 @@ pub struct PlanResult {
     pub stats: MspStats,
 }
 
-/// Why a run could not start.
+/// Why a run could not start (never why a plan was not found: that is a [`PlanStatus`]).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlanError {
-    /// Invalid settings.
+    /// Invalid settings; the text names the setting and its allowed range.
     #[error("invalid planner settings: {0}")]
     Settings(String),
-    /// The classifier cannot be used.
+    /// The model file has no cross-validated accuracies, which Fuzzy-MSP's posterior needs.
+    #[error("classifier: model `{model}` has no cross-validated accuracies (train it with --folds)")]
+    NoAccuracies {
+        /// The model's name.
+        model: String,
+    },
+    /// The model was trained for another robot.
+    #[error("classifier: model `{model}` was trained for robot `{trained_for}`")]
+    WrongRobot {
+        /// The model's name.
+        model: String,
+        /// The robot it was trained for.
+        trained_for: String,
+        /// The problem's robot.
+        robot: String,
+    },
+    /// The robot has no canonical encoding (its hips are not evenly spaced).
     #[error("classifier: {0}")]
-    Classifier(String),
-    /// The problem is malformed for planning.
+    Encoding(#[from] clamber_learn::EncodingError),
+    /// The start stance does not have four holds.
+    #[error("problem: the start stance must have 4 holds")]
+    StartStance,
+    /// The start stance's support could not be set up.
     #[error("problem: {0}")]
-    Problem(String),
+    Statics(#[from] clamber_statics::StaticsError),
+    /// The problem's start configuration fails a feasibility test.
+    #[error("problem: the start configuration is infeasible: {0}")]
+    InfeasibleStart(clamber_statics::Failure),
 }
 
 /// Plans `problem` with `planner`, all randomness from `seed`.

@@ -165,7 +165,7 @@ pub(crate) fn run(
 ) -> Result<PlanResult, PlanError> {
     let t_total = Instant::now();
     if problem.start_stance.num_holds() != NUM_LIMBS {
-        return Err(PlanError::Problem("the start stance must have 4 holds".into()));
+        return Err(PlanError::StartStance);
     }
     let statics = Statics::new(problem.robot.clone(), problem.terrain.clone());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -178,15 +178,12 @@ pub(crate) fn run(
     // The start configuration: given, or sampled in F_start.
     let start_config = match problem.start_config {
         Some(q) => {
-            let v = statics.check(&q, problem.start_stance).map_err(|e| PlanError::Problem(e.to_string()))?;
-            v.map_err(|f| PlanError::Problem(format!("the start configuration is infeasible: {f}")))?;
+            statics.check(&q, problem.start_stance)?.map_err(PlanError::InfeasibleStart)?;
             q
         }
         None => {
             let t = Instant::now();
-            let checker = statics
-                .checker(problem.start_stance, problem.start_stance.limbs())
-                .map_err(|e| PlanError::Problem(e.to_string()))?;
+            let checker = statics.checker(problem.start_stance, problem.start_stance.limbs())?;
             let out = StanceSampler::new(checker).sample_until(&mut rng, &Budget::count(settings.start_budget), &stop);
             stats.time_s.sampling += t.elapsed().as_secs_f64();
             match out {
