@@ -1,22 +1,29 @@
 //! Plan a problem with Fuzzy-MSP and the shipped classifier, verify the plan, and save it.
 //!
-//! Run: `cargo run --release -p clamber --example plan_and_verify -- fixtures/problems/paper-4.ron plan.json`
+//! Run from any directory: `cargo run --release -p clamber --example plan_and_verify -- [PROBLEM] [PLAN.json]`
+//! (default problem: the repository's `fixtures/problems/paper-4.ron`).
 
-use clamber::learn::ModelFile;
 use clamber::search::{MspSettings, PlanFile, PlanStatus, Planner, PlannerInfo, Posterior, TransitionClassifier, plan};
 use clamber::statics::EquilibriumSolver;
-use std::path::Path;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
-    let problem_path = args.get(1).map(String::as_str).unwrap_or("fixtures/problems/paper-4.ron");
-    let problem = clamber::load_problem(problem_path)?;
-    let model = ModelFile::load(Path::new("fixtures/models/nn.json"))?;
+    let default = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/problems/paper-4.ron");
+    let problem = clamber::load_problem(args.get(1).map(String::as_str).unwrap_or(default))?;
+    // The shipped classifier is embedded in the library: no path to get wrong.
+    let model = clamber::shipped::load("nn")?;
     let classifier = TransitionClassifier::from_file(&model, &problem.robot)?;
     let planner = Planner::Fuzzy(&classifier, Posterior::Binary);
     let settings = MspSettings::default();
     let result = plan(&problem, planner, &settings, 1)?;
-    println!("{:?} after {:.3} s: {} motions", result.status, result.stats.time_s.total, result.stats.path_length);
+    let status = match result.status {
+        PlanStatus::Found => "found".to_string(),
+        PlanStatus::NotFound(why) => format!("not found within budget: {why}"),
+    };
+    println!(
+        "{planner} on {}: {status} in {:.3} s, {} motions",
+        problem.name, result.stats.time_s.total, result.stats.path_length
+    );
     if result.status != PlanStatus::Found {
         return Ok(());
     }
@@ -25,7 +32,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let report = clamber::verify::verify(&file, EquilibriumSolver::Fast)?;
     println!("verified: {} waypoints", report.waypoints);
     if let Some(out) = args.get(2) {
-        std::fs::write(out, serde_json::to_string(&file)?)?;
+        // Atomically, without the machine-dependent times.
+        file.save(std::path::Path::new(out), false)?;
+        println!("written to {out}");
     }
     Ok(())
 }
