@@ -65,6 +65,17 @@ fn median(v: &mut [f64]) -> f64 {
     if n % 2 == 1 { v[n / 2] } else { (v[n / 2 - 1] + v[n / 2]) / 2.0 }
 }
 
+/// A shipped problem: `fixtures/problems/NAME` under the working directory, else in the source tree this
+/// binary was built from, so the bench's defaults work from any directory of a checkout.
+fn default_problem(name: &str) -> PathBuf {
+    let here = PathBuf::from("fixtures/problems").join(name);
+    if here.is_file() {
+        return here;
+    }
+    let built = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/problems")).join(name);
+    if built.is_file() { built } else { here }
+}
+
 /// Runs `clamber bench`.
 pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
     if a.quick {
@@ -72,10 +83,8 @@ pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
         a.planners = vec!["basic".into(), "fuzzy".into()];
         a.classifiers = vec!["nn".into()];
     }
-    let paths = a
-        .problems
-        .clone()
-        .unwrap_or_else(|| (1..=4).map(|k| PathBuf::from(format!("fixtures/problems/paper-{k}.ron"))).collect());
+    let paths =
+        a.problems.clone().unwrap_or_else(|| (1..=4).map(|k| default_problem(&format!("paper-{k}.ron"))).collect());
     let problems: Vec<Problem> = paths.iter().map(clamber::load_problem).collect::<Result<_, _>>()?;
     let robot = &problems[0].robot;
     let classifiers: Vec<TransitionClassifier> = a
