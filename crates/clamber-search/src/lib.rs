@@ -24,5 +24,6 @@ pub use graph::{NodeKey, Role, TransitionKey};
 pub use planfile::{PLAN_FORMAT, PlanFile, PlanFileError, PlannerInfo};
 pub use planner::{
     Motion, MspSettings, MspStats, PhaseTimes, PlanError, PlanResult, PlanStatus, Planner, PlannerKind, Posterior,
-    TransitionClassifier, TransitionPredictor, plan, plan_until,
+    TransitionClassifier, TransitionPredictor,
 };
+pub use search::{plan, plan_until};

@@ -2,8 +2,8 @@
 
 use crate::graph::TransitionKey;
 use clamber_learn::{Classifier, Encoder, Model, ModelFile, Transition};
-use clamber_model::{Config, Problem, Robot, Stance, Terrain};
-use clamber_prm::{Exhausted, PrmSettings, Termination};
+use clamber_model::{Config, Robot, Stance, Terrain};
+use clamber_prm::{Exhausted, PrmSettings};
 use serde::{Deserialize, Serialize};
 use std::time::Duration;
 
@@ -468,30 +468,4 @@ pub enum PlanError {
     /// The problem's start configuration fails a feasibility test.
     #[error("problem: the start configuration is infeasible: {0}")]
     InfeasibleStart(clamber_statics::Failure),
-}
-
-/// Plans `problem` with `planner`, all randomness from `seed`.
-pub fn plan(
-    problem: &Problem,
-    planner: Planner<'_>,
-    settings: &MspSettings,
-    seed: u64,
-) -> Result<PlanResult, PlanError> {
-    plan_until(problem, planner, settings, seed, &Termination::never())
-}
-
-/// [`plan`] that also stops when `stop` says so: a deadline or a cancel flag raised from another thread.
-/// `stop` reaches the search loop, every transition sample and every one-step PRM query, so a cancelled run
-/// ends promptly with [`PlanStatus::NotFound`]`(`[`Exhausted::Cancelled`]`)` (`cancelled` in a plan file),
-/// and one past its deadline with [`Exhausted::WallClock`]. Nothing an interrupted query did not finish is
-/// taken as infeasible.
-pub fn plan_until(
-    problem: &Problem,
-    planner: Planner<'_>,
-    settings: &MspSettings,
-    seed: u64,
-    stop: &Termination,
-) -> Result<PlanResult, PlanError> {
-    settings.validate()?;
-    crate::search::run(problem, planner, settings, seed, stop)
 }

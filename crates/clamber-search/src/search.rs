@@ -156,6 +156,32 @@ fn transition_of(key: NodeKey) -> Option<TransitionKey> {
     }
 }
 
+/// Plans `problem` with `planner`, all randomness from `seed`.
+pub fn plan(
+    problem: &Problem,
+    planner: Planner<'_>,
+    settings: &MspSettings,
+    seed: u64,
+) -> Result<PlanResult, PlanError> {
+    plan_until(problem, planner, settings, seed, &Termination::never())
+}
+
+/// [`plan`] that also stops when `stop` says so: a deadline or a cancel flag raised from another thread.
+/// `stop` reaches the search loop, every transition sample and every one-step PRM query, so a cancelled run
+/// ends promptly with [`PlanStatus::NotFound`]`(`[`Exhausted::Cancelled`]`)` (`cancelled` in a plan file),
+/// and one past its deadline with [`Exhausted::WallClock`]. Nothing an interrupted query did not finish is
+/// taken as infeasible.
+pub fn plan_until(
+    problem: &Problem,
+    planner: Planner<'_>,
+    settings: &MspSettings,
+    seed: u64,
+    stop: &Termination,
+) -> Result<PlanResult, PlanError> {
+    settings.validate()?;
+    run(problem, planner, settings, seed, stop)
+}
+
 pub(crate) fn run(
     problem: &Problem,
     planner: Planner<'_>,
