@@ -21,7 +21,7 @@ pub mod planner;
 mod search;
 
 pub use graph::{NodeKey, Role, TransitionKey};
-pub use planfile::{PLAN_FORMAT, PlanFile, PlanFileError, PlannerInfo};
+pub use planfile::{PLAN_FORMAT, PlanFile, PlanFileError, PlanFileStatus, PlannerInfo, PosteriorName};
 pub use planner::{
     Motion, MspSettings, MspStats, PhaseTimes, PlanError, PlanResult, PlanStatus, Planner, PlannerKind, Posterior,
     TransitionClassifier, TransitionPredictor,

@@ -22,6 +22,38 @@ pub struct PlannerInfo {
     pub settings: PlanSettingsRecord,
 }
 
+/// How a run ended, as a plan file records it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlanFileStatus {
+    /// A plan was found; the file has its motions.
+    Found,
+    /// A budget ran out (counts, time, memory, or the search space): no plan.
+    NotFound,
+    /// The run was cancelled: no plan.
+    Cancelled,
+}
+
+impl std::fmt::Display for PlanFileStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            PlanFileStatus::Found => "found",
+            PlanFileStatus::NotFound => "not_found",
+            PlanFileStatus::Cancelled => "cancelled",
+        })
+    }
+}
+
+/// Fuzzy-MSP's posterior, as a plan file records it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PosteriorName {
+    /// The paper's equations (1)-(2).
+    Binary,
+    /// The calibrated probability.
+    Calibrated,
+}
+
 /// Settings as recorded in a plan file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PlanSettingsRecord {
@@ -30,7 +62,7 @@ pub struct PlanSettingsRecord {
     pub msp: MspSettings,
     /// Fuzzy-MSP's posterior (`binary` or `calibrated`), if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub posterior: Option<String>,
+    pub posterior: Option<PosteriorName>,
 }
 
 impl PlannerInfo {
@@ -38,8 +70,8 @@ impl PlannerInfo {
     /// Fuzzy-MSP, its posterior.
     pub fn new(planner: &Planner<'_>, seed: u64, settings: &MspSettings) -> PlannerInfo {
         let posterior = match planner {
-            Planner::Fuzzy(_, Posterior::Binary) => Some("binary".to_owned()),
-            Planner::Fuzzy(_, Posterior::Calibrated) => Some("calibrated".to_owned()),
+            Planner::Fuzzy(_, Posterior::Binary) => Some(PosteriorName::Binary),
+            Planner::Fuzzy(_, Posterior::Calibrated) => Some(PosteriorName::Calibrated),
             _ => None,
         };
         PlannerInfo {
@@ -61,7 +93,7 @@ pub struct PlanFile {
     /// The planner.
     pub planner: PlannerInfo,
     /// `found`, `not_found` or `cancelled`.
-    pub status: String,
+    pub status: PlanFileStatus,
     /// The motions (empty unless found).
     pub motions: Vec<Motion>,
     /// The 4-hold stance that grasps the goal hold.
@@ -74,15 +106,15 @@ impl PlanFile {
     /// The plan file of a result.
     pub fn new(problem: ProblemSpec, planner: PlannerInfo, result: &PlanResult) -> PlanFile {
         let status = match result.status {
-            PlanStatus::Found => "found",
-            PlanStatus::NotFound(Exhausted::Cancelled) => "cancelled",
-            PlanStatus::NotFound(_) => "not_found",
+            PlanStatus::Found => PlanFileStatus::Found,
+            PlanStatus::NotFound(Exhausted::Cancelled) => PlanFileStatus::Cancelled,
+            PlanStatus::NotFound(_) => PlanFileStatus::NotFound,
         };
         PlanFile {
             format: PLAN_FORMAT.into(),
             problem,
             planner,
-            status: status.into(),
+            status,
             motions: result.motions.clone(),
             goal_stance: result.goal_stance,
             stats: result.stats,
@@ -183,9 +215,9 @@ fn schema_reference() -> serde_json::Value {
             name: String::new(),
             classifier: Some(String::new()),
             seed: 0,
-            settings: PlanSettingsRecord { msp: MspSettings::default(), posterior: Some(String::new()) },
+            settings: PlanSettingsRecord { msp: MspSettings::default(), posterior: Some(PosteriorName::Binary) },
         },
-        status: String::new(),
+        status: PlanFileStatus::Found,
         motions: vec![Motion { stance: Stance::new([Some(0); 4]), waypoints: Vec::new() }],
         goal_stance: None,
         stats: MspStats::default(),

@@ -4,7 +4,7 @@
 //! re-validated, and every waypoint, step and junction is re-checked.
 
 use clamber_model::{Config, LimbSet, NUM_LIMBS, Problem, Stance, wrap_angle};
-use clamber_search::{PLAN_FORMAT, PlanFile};
+use clamber_search::{PLAN_FORMAT, PlanFile, PlanFileStatus};
 use clamber_statics::{EquilibriumSolver, Statics};
 use std::path::Path;
 
@@ -41,7 +41,7 @@ pub fn verify(file: &PlanFile, solver: EquilibriumSolver) -> Result<Report, Viol
 }
 
 /// The plan file's own record: the format tag, a planner name docs/formats.md knows, a classifier exactly when
-/// the planner uses one, a known status, motions only when found, a goal stance when found, and
+/// the planner uses one (the status is one of three by its type), motions only when found, a goal stance when found, and
 /// `stats.path_length` equal to the number of motions.
 pub fn check_record(file: &PlanFile) -> Result<(), Violation> {
     if file.format != PLAN_FORMAT {
@@ -57,13 +57,11 @@ pub fn check_record(file: &PlanFile) -> Result<(), Violation> {
         (false, Some(c)) => return fail(format!("planner.classifier is `{c}`, but {name} uses none")),
         (true, None) => return fail(format!("planner.classifier is null, but {name} uses one")),
     }
-    if !matches!(file.status.as_str(), "found" | "not_found" | "cancelled") {
-        return fail(format!("status `{}` is not found, not_found or cancelled", file.status));
-    }
-    if file.status != "found" && !file.motions.is_empty() {
+    let found = file.status == PlanFileStatus::Found;
+    if !found && !file.motions.is_empty() {
         return fail(format!("status is `{}`, but the file has motions", file.status));
     }
-    if file.status == "found" && file.goal_stance.is_none() {
+    if found && file.goal_stance.is_none() {
         return fail("status is `found`, but goal_stance is null");
     }
     if file.stats.path_length != file.motions.len() as u64 {
@@ -81,7 +79,7 @@ pub fn check_record(file: &PlanFile) -> Result<(), Violation> {
 pub fn verify_against(file: &PlanFile, problem: &Problem, solver: EquilibriumSolver) -> Result<Report, Violation> {
     check_record(file)?;
     let problem = problem.clone();
-    if file.status != "found" {
+    if file.status != PlanFileStatus::Found {
         return fail(format!("status is `{}`: there is no plan to verify", file.status));
     }
     let statics = Statics::new(problem.robot.clone(), problem.terrain.clone());

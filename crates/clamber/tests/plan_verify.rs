@@ -34,7 +34,8 @@ fn fuzzy_and_basic_plans_of_paper_4_verify() {
             Planner::Fuzzy(_, Posterior::Calibrated) => Some("calibrated"),
             _ => None,
         };
-        assert_eq!(file.planner.settings.posterior.as_deref(), want);
+        let json = serde_json::to_value(&file).unwrap();
+        assert_eq!(json["planner"]["settings"]["posterior"].as_str(), want, "the file spells the posterior");
         let report = verify(&file, EquilibriumSolver::Fast).unwrap_or_else(|v| panic!("{}: {v}", planner.name()));
         assert_eq!(report.motions as u64, r.stats.path_length);
         // A JSON round trip keeps the plan valid (what `clamber verify` reads).
@@ -94,14 +95,13 @@ fn the_verifier_catches_broken_plans() {
     assert!(verify(&bad, EquilibriumSolver::Fast).is_err());
     // A plan that is not found, but has motions.
     let mut bad = good.clone();
-    bad.status = "not_found".into();
+    bad.status = clamber::search::PlanFileStatus::NotFound;
     assert!(verify(&bad, EquilibriumSolver::Fast).unwrap_err().rule.contains("but the file has motions"));
     // The plan's record: planner name, classifier, status, path length.
     type Break = fn(&mut clamber::search::PlanFile);
-    let record_breaks: [(&str, Break); 5] = [
+    let record_breaks: [(&str, Break); 4] = [
         ("is not basic-msp", |f| f.planner.name = "bogus-msp".into()),
         ("classifier is null", |f| f.planner.classifier = None),
-        ("status `maybe`", |f| f.status = "maybe".into()),
         ("path_length", |f| f.stats.path_length += 1),
         ("goal_stance is null", |f| f.goal_stance = None),
     ];
