@@ -63,18 +63,38 @@ pub fn start_pose(robot: &Robot) -> Option<Config> {
     Some(q)
 }
 
+/// Holds 0..3 exactly under the hands of the start pose `q`, ledges facing up.
+fn start_holds(robot: &Robot, q: &Config) -> Vec<HoldSpec> {
+    (0..NUM_LIMBS)
+        .map(|i| {
+            let h = robot.hand_position(q, i);
+            HoldSpec { id: HoldId(i as u32), x: h.x, y: h.y, normal_deg: 90.0 }
+        })
+        .collect()
+}
+
+/// The problem on `terrain` from the start pose `q` on holds 0..3 to `goal`, if that start is feasible.
+fn finish(robot: &Robot, q: Config, terrain: TerrainSpec, goal: HoldId, name: &str) -> Option<Problem> {
+    let terrain = Terrain::from_spec(&terrain).ok()?;
+    let start = Stance::new([Some(0), Some(1), Some(2), Some(3)]);
+    Statics::new(robot.clone(), terrain.clone()).check(&q, start).ok()?.ok()?;
+    Some(Problem {
+        name: name.into(),
+        robot: robot.clone(),
+        terrain,
+        start_stance: start,
+        start_config: Some(q),
+        goal_hold: goal,
+    })
+}
+
 /// A random terrain with the start stance on holds 0..3 under the start pose's hands (ledges facing up), extra
 /// holds uniform in the region above it with a minimum spacing, and goal hold `holds - 1` (to be replaced
 /// by [`choose_goal`]).
 pub fn random_problem(robot: &Robot, p: &TerrainParams, seed: u64, name: &str) -> Option<Problem> {
     let q = start_pose(robot)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut holds: Vec<HoldSpec> = (0..NUM_LIMBS)
-        .map(|i| {
-            let h = robot.hand_position(&q, i);
-            HoldSpec { id: HoldId(i as u32), x: h.x, y: h.y, normal_deg: 90.0 }
-        })
-        .collect();
+    let mut holds = start_holds(robot, &q);
     if let Some(rung) = p.ladder_rung {
         let top = holds.iter().map(|h| h.y).fold(f64::NEG_INFINITY, f64::max);
         for k in 0..p.holds - NUM_LIMBS {
@@ -97,17 +117,8 @@ pub fn random_problem(robot: &Robot, p: &TerrainParams, seed: u64, name: &str) -
     if holds.len() < p.holds {
         return None;
     }
-    let terrain = Terrain::from_spec(&TerrainSpec { incline_deg: p.incline_deg, friction: p.friction, holds }).ok()?;
-    let start = Stance::new([Some(0), Some(1), Some(2), Some(3)]);
-    Statics::new(robot.clone(), terrain.clone()).check(&q, start).ok()?.ok()?;
-    Some(Problem {
-        name: name.into(),
-        robot: robot.clone(),
-        terrain,
-        start_stance: start,
-        start_config: Some(q),
-        goal_hold: HoldId(p.holds as u32 - 1),
-    })
+    let terrain = TerrainSpec { incline_deg: p.incline_deg, friction: p.friction, holds };
+    finish(robot, q, terrain, HoldId(p.holds as u32 - 1), name)
 }
 
 /// Parameters of [`wall_problem`]: a tall wall at a given hold density, its goal at the top, without a
@@ -155,12 +166,7 @@ impl Default for WallParams {
 pub fn wall_problem(robot: &Robot, p: &WallParams, seed: u64, name: &str) -> Option<Problem> {
     let q = start_pose(robot)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut holds: Vec<HoldSpec> = (0..NUM_LIMBS)
-        .map(|i| {
-            let h = robot.hand_position(&q, i);
-            HoldSpec { id: HoldId(i as u32), x: h.x, y: h.y, normal_deg: 90.0 }
-        })
-        .collect();
+    let mut holds = start_holds(robot, &q);
     let top_start = holds.iter().map(|h| h.y).fold(f64::NEG_INFINITY, f64::max);
     if let Some(rung) = p.route_rung.filter(|r| *r > 0.0) {
         let mut y = top_start + rung;
@@ -183,17 +189,8 @@ pub fn wall_problem(robot: &Robot, p: &WallParams, seed: u64, name: &str) -> Opt
         }
     }
     let goal = holds.iter().skip(NUM_LIMBS).max_by(|a, b| a.y.total_cmp(&b.y))?.id;
-    let terrain = Terrain::from_spec(&TerrainSpec { incline_deg: p.incline_deg, friction: p.friction, holds }).ok()?;
-    let start = Stance::new([Some(0), Some(1), Some(2), Some(3)]);
-    Statics::new(robot.clone(), terrain.clone()).check(&q, start).ok()?.ok()?;
-    Some(Problem {
-        name: name.into(),
-        robot: robot.clone(),
-        terrain,
-        start_stance: start,
-        start_config: Some(q),
-        goal_hold: goal,
-    })
+    let terrain = TerrainSpec { incline_deg: p.incline_deg, friction: p.friction, holds };
+    finish(robot, q, terrain, goal, name)
 }
 
 /// Fewest one-step motions after which each hold can be grasped, by exhaustive breadth-first search over

@@ -179,16 +179,6 @@ pub fn plan_until(
     stop: &Termination,
 ) -> Result<PlanResult, PlanError> {
     settings.validate()?;
-    run(problem, planner, settings, seed, stop)
-}
-
-pub(crate) fn run(
-    problem: &Problem,
-    planner: Planner<'_>,
-    settings: &MspSettings,
-    seed: u64,
-    stop: &Termination,
-) -> Result<PlanResult, PlanError> {
     let t_total = Instant::now();
     if problem.start_stance.num_holds() != NUM_LIMBS {
         return Err(PlanError::StartStance);
