@@ -190,13 +190,9 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         }
         (LabelsWriter::create(&partial, &header).map_err(|e| CliError::Usage(e.to_string()))?, blocks.start)
     };
-    let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    {
-        let cancel = cancel.clone();
-        // Only one handler per process; if one cannot be installed, Ctrl-C simply ends the process (and
-        // the partial file still holds every finished block).
-        let _ = ctrlc::set_handler(move || cancel.store(true, std::sync::atomic::Ordering::Relaxed));
-    }
+    // Ctrl-C stops the run after the blocks in progress are abandoned; the finished ones stay in the
+    // partial file (a second Ctrl-C ends the program at once, and they stay too).
+    let cancel = crate::interrupt::arm();
     if let Some(limit) = limit {
         let cancel = cancel.clone();
         std::thread::spawn(move || {
@@ -210,7 +206,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let t0 = Instant::now();
     let mut positives = 0u64;
     let mut noise_pool: Vec<LabelRecord> = Vec::new();
-    let (stats, next) = generate_blocks(
+    let stats_next = generate_blocks(
         &robot,
         &settings,
         args.seed,
@@ -227,8 +223,10 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
             writer.append(records)
         },
     )
-    .map_err(|e| CliError::Usage(e.to_string()))?;
+    .map_err(|e| CliError::Usage(e.to_string()));
+    crate::interrupt::disarm();
     bar.finish_and_clear();
+    let (stats, next) = stats_next?;
     let secs = t0.elapsed().as_secs_f64();
     let written = writer.written();
     if next < blocks.end {

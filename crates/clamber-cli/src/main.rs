@@ -6,6 +6,7 @@
 mod bench;
 mod check;
 mod data;
+mod interrupt;
 mod learn;
 mod output;
 mod plan;

@@ -226,14 +226,10 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     };
     let spin = crate::progress::spinner(&format!("{} on {}", planner.name(), problem.name));
     // Ctrl-C (or SIGTERM) cancels the run: it ends promptly with status `cancelled`.
-    let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    {
-        let cancel = cancel.clone();
-        let _ = ctrlc::set_handler(move || cancel.store(true, std::sync::atomic::Ordering::Relaxed));
-    }
-    let stop = clamber::prm::Termination::never().or_cancel(cancel);
+    let stop = clamber::prm::Termination::never().or_cancel(crate::interrupt::arm());
     let result = clamber::search::plan_until(&problem, planner, &settings, a.seed, &stop)
         .map_err(|e| CliError::Usage(e.to_string()));
+    crate::interrupt::disarm();
     spin.finish_and_clear();
     let result = result?;
     let s = &result.stats;
