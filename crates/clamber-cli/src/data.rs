@@ -2,8 +2,7 @@
 
 use crate::CliError;
 use clamber::learn::dataset::{
-    DataSettings, LABELS_FORMAT, LabelRecord, LabelsHeader, LabelsWriter, Shard, block_len, generate_blocks,
-    label_noise, shard_blocks,
+    DataSettings, LabelRecord, LabelsHeader, LabelsWriter, Shard, block_len, generate_blocks, label_noise, shard_blocks,
 };
 use clamber::model::Robot;
 use std::path::PathBuf;
@@ -161,18 +160,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
             args.count
         );
     }
-    let header = LabelsHeader {
-        format: LABELS_FORMAT.into(),
-        robot: robot.spec().clone(),
-        incline_deg: settings.incline_deg,
-        friction: settings.friction,
-        seed: args.seed,
-        budget: settings.label_budget,
-        settings: Some(settings),
-        count: Some(args.count),
-        shard: args.shard.map(|s| s.to_string()),
-        records: Some(expected),
-    };
+    let header = LabelsHeader::for_run(&robot, &settings, args.seed, args.count, args.shard);
     let (mut writer, first) = if args.resume {
         if !partial.is_file() {
             return Err(CliError::Usage(format!("--resume: there is no {} to resume", partial.display())));

@@ -3,8 +3,15 @@
 use std::process::Command;
 
 fn clamber(args: &[&str]) -> (i32, String, String) {
+    clamber_with(args, &[])
+}
+
+/// The binary run from the repository's root with `args` and extra environment variables: exit code,
+/// standard output, standard error.
+fn clamber_with(args: &[&str], env: &[(&str, &std::ffi::OsStr)]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_clamber"))
         .args(args)
+        .envs(env.iter().copied())
         .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
         .output()
         .expect("runs");
@@ -13,6 +20,15 @@ fn clamber(args: &[&str]) -> (i32, String, String) {
         String::from_utf8_lossy(&out.stdout).into(),
         String::from_utf8_lossy(&out.stderr).into(),
     )
+}
+
+/// The demo problem with robot and terrain inline, as a plan of it embeds it (made in `dir`).
+fn demo_problem(dir: &std::path::Path) -> serde_json::Value {
+    let plan = dir.join("demo-plan.json");
+    let (code, _, err) = clamber(&["plan", "fixtures/problems/demo.ron", "--out", plan.to_str().unwrap(), "--force"]);
+    assert_eq!(code, 0, "{err}");
+    let file: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&plan).unwrap()).unwrap();
+    file["problem"].clone()
 }
 
 #[test]
@@ -93,12 +109,7 @@ fn an_unreachable_goal_exits_1_with_not_found() {
     let dir = std::env::temp_dir().join(format!("clamber-unreachable-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     // The demo problem, with the goal moved to a hold 20 m up the wall.
-    let first = dir.join("demo-plan.json");
-    let (code, _, err) = clamber(&["plan", "fixtures/problems/demo.ron", "--out", first.to_str().unwrap()]);
-    assert_eq!(code, 0, "{err}");
-    let mut problem: serde_json::Value =
-        serde_json::from_str::<serde_json::Value>(&std::fs::read_to_string(&first).unwrap()).unwrap()["problem"]
-            .clone();
+    let mut problem = demo_problem(&dir);
     problem["terrain"]["holds"]
         .as_array_mut()
         .unwrap()
@@ -194,13 +205,12 @@ fn plans_go_to_standard_output_and_are_byte_identical_without_times() {
     assert!(v["stats"].get("time_s").is_none(), "--no-times leaves the times out");
     assert!(err.contains("fuzzy-msp on paper-2: found"), "{err}");
     // The same seed at another thread count: the same bytes.
-    let again = Command::new(env!("CARGO_BIN_EXE_clamber"))
-        .args(["plan", "fixtures/problems/paper-2.ron", "--out", "-", "--no-times"])
-        .env("RAYON_NUM_THREADS", "1")
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-        .output()
-        .unwrap();
-    assert_eq!(String::from_utf8_lossy(&again.stdout), out);
+    let one = std::ffi::OsStr::new("1");
+    let (_, again, _) = clamber_with(
+        &["plan", "fixtures/problems/paper-2.ron", "--out", "-", "--no-times"],
+        &[("RAYON_NUM_THREADS", one)],
+    );
+    assert_eq!(again, out);
 }
 
 #[test]
@@ -436,29 +446,12 @@ fn another_robot_plans_without_a_classifier_then_with_the_one_learn_registers() 
     )
     .unwrap();
     // The demo's wall with this robot, and no start configuration (the planner samples one).
-    let first = d.join("demo-plan.json");
-    let (code, _, err) = clamber(&["plan", "fixtures/problems/demo.ron", "--out", first.to_str().unwrap()]);
-    assert_eq!(code, 0, "{err}");
-    let mut problem: serde_json::Value =
-        serde_json::from_str::<serde_json::Value>(&std::fs::read_to_string(&first).unwrap()).unwrap()["problem"]
-            .clone();
+    let mut problem = demo_problem(&d);
     problem["robot"] = serde_json::json!(robot.to_str().unwrap());
     problem["start"].as_object_mut().unwrap().remove("config");
     let p = d.join("long-arm-demo.json");
     std::fs::write(&p, problem.to_string()).unwrap();
-    let run = |args: &[&str]| {
-        let out = Command::new(env!("CARGO_BIN_EXE_clamber"))
-            .args(args)
-            .env("CLAMBER_MODELS", &registry)
-            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-            .output()
-            .unwrap();
-        (
-            out.status.code().unwrap_or(-1),
-            String::from_utf8_lossy(&out.stdout).into_owned(),
-            String::from_utf8_lossy(&out.stderr).into_owned(),
-        )
-    };
+    let run = |args: &[&str]| clamber_with(args, &[("CLAMBER_MODELS", registry.as_os_str())]);
     // No classifier for this robot: the default plan falls back to Basic-MSP and says how to make one.
     let (code, out, err) = run(&["plan", p.to_str().unwrap()]);
     assert_eq!(code, 0, "{out}{err}");
@@ -485,22 +478,25 @@ fn another_robot_plans_without_a_classifier_then_with_the_one_learn_registers() 
 fn terrain_makes_tall_walls_at_a_density_with_the_goal_at_the_top() {
     let d = scratch("wall");
     let out = d.join("wall.json");
-    let (code, msg, err) = clamber(&[
-        "terrain",
-        "--wall",
-        "--width",
-        "1.2",
-        "--height",
-        "2",
-        "--density",
-        "20",
-        "--route-rung",
-        "0.2",
-        "--seed",
-        "3",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let wall = |out: &std::path::Path| {
+        clamber(&[
+            "terrain",
+            "--wall",
+            "--width",
+            "1.2",
+            "--height",
+            "2",
+            "--density",
+            "20",
+            "--route-rung",
+            "0.2",
+            "--seed",
+            "3",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    let (code, msg, err) = wall(&out);
     assert_eq!(code, 0, "{msg}{err}");
     let p: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     let holds = p["terrain"]["holds"].as_array().unwrap();
@@ -513,22 +509,7 @@ fn terrain_makes_tall_walls_at_a_density_with_the_goal_at_the_top() {
     let (code, _, err) = clamber(&["check", out.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     let again = d.join("again.json");
-    let (code, _, _) = clamber(&[
-        "terrain",
-        "--wall",
-        "--width",
-        "1.2",
-        "--height",
-        "2",
-        "--density",
-        "20",
-        "--route-rung",
-        "0.2",
-        "--seed",
-        "3",
-        "--out",
-        again.to_str().unwrap(),
-    ]);
+    let (code, _, _) = wall(&again);
     assert_eq!(code, 0);
     assert_eq!(std::fs::read(&out).unwrap(), std::fs::read(&again).unwrap());
     // Wall mode takes no step count.

@@ -160,6 +160,26 @@ pub struct LabelsHeader {
 }
 
 impl LabelsHeader {
+    /// The header `clamber data` writes for shard `shard` (or the whole) of the run of `count` records with
+    /// `seed` and settings `s`: the physics and budget from `s`, and the number of records that shard's
+    /// blocks hold.
+    pub fn for_run(robot: &Robot, s: &DataSettings, seed: u64, count: u64, shard: Option<Shard>) -> LabelsHeader {
+        let bs = s.block_size as u64;
+        let records = shard_blocks(count, bs, shard).map(|b| block_len(count, bs, b)).sum();
+        LabelsHeader {
+            format: LABELS_FORMAT.into(),
+            robot: robot.spec().clone(),
+            incline_deg: s.incline_deg,
+            friction: s.friction,
+            seed,
+            budget: s.label_budget,
+            settings: Some(*s),
+            count: Some(count),
+            shard: shard.map(|s| s.to_string()),
+            records: Some(records),
+        }
+    }
+
     /// Whether `self` and `other` describe the same run and part of it, so that a partial file written
     /// under `other` can be resumed under `self`.
     pub fn same_run(&self, other: &LabelsHeader) -> bool {

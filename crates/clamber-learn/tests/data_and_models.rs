@@ -52,17 +52,12 @@ fn generation_is_deterministic_for_any_thread_count_and_shards_concatenate_to_on
 fn labels_files_round_trip_and_reject_bad_lines() {
     let robot = Robot::lemur2b();
     let (records, _) = generate(&robot, &small(), 3, 40, None, &|_| {}).unwrap();
+    // A header as other tools write it: no settings, count or record count.
     let header = LabelsHeader {
-        format: LABELS_FORMAT.into(),
-        robot: robot.spec().clone(),
-        incline_deg: 60.0,
-        friction: 0.5,
-        seed: 3,
-        budget: 3000,
         settings: None,
         count: None,
-        shard: None,
         records: None,
+        ..LabelsHeader::for_run(&robot, &small(), 3, 40, None)
     };
     let dir = std::env::temp_dir().join(format!("clamber-learn-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -90,18 +85,8 @@ fn labels_files_round_trip_and_reject_bad_lines() {
 fn a_header_that_counts_its_records_catches_a_file_cut_at_a_line_boundary() {
     let robot = Robot::lemur2b();
     let (records, _) = generate(&robot, &small(), 3, 40, None, &|_| {}).unwrap();
-    let header = LabelsHeader {
-        format: LABELS_FORMAT.into(),
-        robot: robot.spec().clone(),
-        incline_deg: 60.0,
-        friction: 0.5,
-        seed: 3,
-        budget: 3000,
-        settings: Some(small()),
-        count: Some(40),
-        shard: None,
-        records: Some(40),
-    };
+    let header = LabelsHeader::for_run(&robot, &small(), 3, 40, None);
+    assert_eq!(header.records, Some(40));
     let dir = std::env::temp_dir().join(format!("clamber-learn-cut-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let p = dir.join("l.jsonl");
@@ -135,18 +120,8 @@ fn an_interrupted_run_resumes_to_the_same_file() {
     let blocks = shard_blocks(count, 10, None);
     let expected: u64 = blocks.clone().map(|b| block_len(count, 10, b)).sum();
     assert_eq!(expected, 45);
-    let header = LabelsHeader {
-        format: LABELS_FORMAT.into(),
-        robot: robot.spec().clone(),
-        incline_deg: s.incline_deg,
-        friction: s.friction,
-        seed: 5,
-        budget: s.label_budget,
-        settings: Some(s),
-        count: Some(count),
-        shard: None,
-        records: Some(expected),
-    };
+    let header = LabelsHeader::for_run(&robot, &s, 5, count, None);
+    assert_eq!(header.records, Some(expected));
     let dir = std::env::temp_dir().join(format!("clamber-learn-resume-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     // The whole run in one go.
