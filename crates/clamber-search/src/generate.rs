@@ -1,6 +1,6 @@
 //! Random terrains and problems, and exhaustive step counts.
 
-use crate::graph::grasp_candidates;
+use crate::transition::grasp_candidates;
 use clamber_model::{
     Branch, Config, HoldId, HoldSpec, NUM_LIMBS, Problem, Robot, Stance, Terrain, TerrainSpec, Vector2,
 };

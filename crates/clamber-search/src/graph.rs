@@ -1,70 +1,394 @@
-//! The stance graph's vocabulary: transitions, node roles, successors and the reach prefilter.
+//! The stance graph: flat storage for the explored part of the search graph, with shortest paths from the start
+//! kept exact under growth, cost decreases and removals.
+//!
+//! The multi-step planners search a graph too large to build (every transition of every stance the robot could
+//! reach), so they grow it: a node's out-edges are made when the node is *expanded*, all at once. Each node
+//! carries its own cost (the price of entering it; an edge costs what its head costs) and a heuristic term that
+//! orders the frontier by `g + h`. Shortest-path values `g` and predecessors are maintained incrementally, as the
+//! planners learn that a transition has a witness (its cost drops), has none (its nodes go), or that a one-step
+//! motion cannot be planned (its edge goes):
+//!
+//! - a **decrease** propagates forward from the changed nodes, Dijkstra-like, through expanded nodes; every
+//!   unexpanded node it lowers re-enters the frontier;
+//! - a **removal** invalidates only the shortest-path subtree below the removed node or edge, re-seeds each
+//!   invalidated node from its best surviving predecessor, and propagates from there.
+//!
+//! After every operation, each alive node's `g` is its exact distance from the source over the alive nodes and
+//! edges made so far (infinite when unreachable), and its predecessor lies on such a shortest path. The tests
+//! (`tests/stance_graph.rs`) check this against a from-scratch Dijkstra on random graphs under random edits.
+//!
+//! Storage is flat: nodes and edges live in two arrays, a node's out-edges are a contiguous range (they are made
+//! together) and its in-edges a linked list through the edge array, so growing the graph allocates nothing per
+//! node. Frontier ties are broken by insertion order, so the search is deterministic. The graph knows nothing of
+//! stances or planners: callers keep their own map from node ids to what the nodes mean.
+//!
+//! ```
+//! use clamber_search::graph::StanceGraph;
+//!
+//! let mut g = StanceGraph::new();
+//! let s = g.add_node(0.0, 0.0);
+//! let (a, b) = (g.add_node(1.0, 0.0), g.add_node(5.0, 0.0));
+//! g.set_source(s);
+//! assert_eq!(g.pop(), Some(s));
+//! g.expand(s, [a, b]);
+//! assert_eq!(g.pop(), Some(a));
+//! g.expand(a, [b]);
+//! assert_eq!(g.g(b), 5.0); // directly: 0 + 5; through a: 1 + 5
+//! g.lower_costs(&[b], 0.5);
+//! assert_eq!(g.g(b), 0.5);
+//! g.remove_edge(s, b);
+//! assert_eq!((g.g(b), g.pred(b)), (1.5, Some(a)));
+//! assert_eq!(g.path_to(b), vec![s, a, b]);
+//! ```
 
-use clamber_model::{HoldId, NUM_LIMBS, Robot, Stance, Terrain, Vector2};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 
-/// A transition: the 4-hold stance and the limb that is free in the adjacent 3-hold stance. Its feasible
-/// set is `F_{stance - limb} ∩ C_stance` (docs/model.md section 5).
+/// A node of a [`StanceGraph`]: an index into its node array, in creation order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct TransitionKey {
-    /// The 4-hold stance.
-    pub stance: Stance,
-    /// The free limb of the 3-hold side.
-    pub free_limb: usize,
+pub struct NodeId(u32);
+
+impl NodeId {
+    pub(crate) const fn new(index: u32) -> NodeId {
+        NodeId(index)
+    }
+
+    /// The node's index (0 for the first node made).
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
 }
 
-/// How the search arrives at a transition.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Role {
-    /// At the 4-hold stance, about to release `free_limb` (the next motion goes through the 3-hold stance).
-    Release,
-    /// Just grasped with `free_limb` (the previous motion came through the 3-hold stance; the next goes
-    /// through the 4-hold stance).
-    Grasp,
+/// No edge (or no node).
+const NONE: u32 = u32::MAX;
+
+/// Node ids are 32-bit and travel in the low half of a heap key's tie-breaker.
+const MAX_NODES: usize = u32::MAX as usize / 2;
+
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    /// The cost of entering the node.
+    cost: f64,
+    /// The frontier's heuristic term.
+    h: f64,
+    g: f64,
+    pred: u32,
+    /// Out-edges: `edges[out.0 .. out.0 + out.1]`.
+    out: (u32, u32),
+    /// The most recent in-edge; the others follow through [`Edge::next_in`].
+    first_in: u32,
+    expanded: bool,
+    alive: bool,
 }
 
-/// A search node: a transition in a role, or the start.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum NodeKey {
-    /// The start configuration at the start stance.
-    Start,
-    /// A transition in a role.
-    At(TransitionKey, Role),
+#[derive(Debug, Clone, Copy)]
+struct Edge {
+    from: u32,
+    to: u32,
+    /// The next (older) in-edge of `to`, or [`NONE`].
+    next_in: u32,
+    alive: bool,
 }
 
-/// Upper bound on the distance between the hands of limbs `a` and `b`: hip distance plus two reaches.
-pub fn hand_distance_bound(robot: &Robot, a: usize, b: usize) -> f64 {
-    let d = robot.hip_angles()[a] - robot.hip_angles()[b];
-    2.0 * robot.chassis_radius() * (d / 2.0).sin().abs() + 2.0 * robot.max_reach()
+/// A heap key: a non-negative cost in the high 64 bits (the bits of a non-negative f64 order as the f64 does),
+/// a tie-breaker in the low 64. One integer compare per heap step, and 16 bytes per entry.
+fn heap_key(cost: f64, low: u64) -> u128 {
+    debug_assert!(cost >= 0.0, "costs are non-negative");
+    // `+ 0.0` turns -0.0 (from -ln 1) into +0.0, whose bits order correctly.
+    (((cost + 0.0).to_bits() as u128) << 64) | low as u128
 }
 
-/// Whether limb `limb` could hold `hold` while the other limbs of `stance` hold theirs: every pairwise hand
-/// distance within [`hand_distance_bound`]. A necessary condition (a proof of infeasibility when it fails),
-/// used by every planner.
-pub fn within_reach(robot: &Robot, terrain: &Terrain, stance: &Stance, limb: usize, hold: Vector2<f64>) -> bool {
-    (0..NUM_LIMBS).filter(|&k| k != limb).all(|k| match stance.hold(k).and_then(|h| terrain.hold(h)) {
-        Some(h) => (h.pos - hold).norm() <= hand_distance_bound(robot, limb, k),
-        None => true,
-    })
+fn heap_cost(key: u128) -> f64 {
+    f64::from_bits((key >> 64) as u64)
 }
 
-/// Holds limb `limb` may grasp from the 3-hold stance `stance` minus `limb`: not used by any limb of `stance`
-/// (so also not the one it releases) and within reach, in terrain order.
-pub fn grasp_candidates(robot: &Robot, terrain: &Terrain, stance: Stance, limb: usize) -> std::vec::IntoIter<HoldId> {
-    // Every other limb's hold bounds where this hand can be: the intersection of their boxes is all that
-    // needs to be looked at, so a wall of a million holds costs what its neighbourhood costs.
-    let (mut lo, mut hi) = (Vector2::repeat(f64::NEG_INFINITY), Vector2::repeat(f64::INFINITY));
-    for k in (0..NUM_LIMBS).filter(|&k| k != limb) {
-        if let Some(h) = stance.hold(k).and_then(|h| terrain.hold(h)) {
-            let b = hand_distance_bound(robot, limb, k);
-            lo = lo.sup(&(h.pos - Vector2::repeat(b)));
-            hi = hi.inf(&(h.pos + Vector2::repeat(b)));
+/// The explored search graph with incrementally repaired shortest paths and a frontier; see the
+/// [module documentation](self).
+#[derive(Debug, Clone, Default)]
+pub struct StanceGraph {
+    nodes: Vec<Node>,
+    edges: Vec<Edge>,
+    /// Entries `heap_key(g + h, seq << 32 | id)`: ties broken by insertion order. Entries left behind by
+    /// changes carry outdated keys and are skipped by [`pop`](Self::pop).
+    frontier: BinaryHeap<Reverse<u128>>,
+    seq: u64,
+}
+
+impl StanceGraph {
+    /// An empty graph.
+    pub fn new() -> StanceGraph {
+        StanceGraph::default()
+    }
+
+    /// Makes a node that costs `cost` to enter, with frontier heuristic `h` (both finite and non-negative),
+    /// unreachable until an edge or [`set_source`](Self::set_source) reaches it.
+    ///
+    /// # Panics
+    /// When `cost` or `h` is negative or not finite, or past 2^31 nodes (callers bound the graph's size far
+    /// below that, see [`size`](Self::size)).
+    pub fn add_node(&mut self, cost: f64, h: f64) -> NodeId {
+        assert!(cost >= 0.0 && cost.is_finite() && h >= 0.0 && h.is_finite(), "costs are finite and non-negative");
+        assert!(self.nodes.len() < MAX_NODES, "at most 2^31 nodes");
+        let id = self.nodes.len() as u32;
+        self.nodes.push(Node {
+            cost,
+            h,
+            g: f64::INFINITY,
+            pred: NONE,
+            out: (0, 0),
+            first_in: NONE,
+            expanded: false,
+            alive: true,
+        });
+        NodeId(id)
+    }
+
+    /// Makes `n` the source: distance 0, on the frontier.
+    pub fn set_source(&mut self, n: NodeId) {
+        self.nodes[n.index()].g = 0.0;
+        self.push(n);
+    }
+
+    /// Nodes made (alive or not).
+    pub fn num_nodes(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Edges made (alive or not).
+    pub fn num_edges(&self) -> usize {
+        self.edges.len()
+    }
+
+    /// Nodes plus edges made: what the planners' `max_graph` bounds (memory grows with it).
+    pub fn size(&self) -> u64 {
+        (self.nodes.len() + self.edges.len()) as u64
+    }
+
+    /// Whether another node can be made (ids are 32-bit).
+    pub fn has_room(&self) -> bool {
+        self.nodes.len() < MAX_NODES
+    }
+
+    /// The distance of `n` from the source (infinite when unreachable or removed).
+    pub fn g(&self, n: NodeId) -> f64 {
+        self.nodes[n.index()].g
+    }
+
+    /// The cost of entering `n`.
+    pub fn cost(&self, n: NodeId) -> f64 {
+        self.nodes[n.index()].cost
+    }
+
+    /// The predecessor of `n` on its shortest path, if it is reachable and not the source.
+    pub fn pred(&self, n: NodeId) -> Option<NodeId> {
+        let p = self.nodes[n.index()].pred;
+        (p != NONE).then_some(NodeId(p))
+    }
+
+    /// Whether `n` has not been removed.
+    pub fn is_alive(&self, n: NodeId) -> bool {
+        self.nodes[n.index()].alive
+    }
+
+    /// Whether `n`'s out-edges have been made.
+    pub fn is_expanded(&self, n: NodeId) -> bool {
+        self.nodes[n.index()].expanded
+    }
+
+    /// The heads of the alive out-edges of `n`, in the order they were made.
+    pub fn successors(&self, n: NodeId) -> impl Iterator<Item = NodeId> + '_ {
+        self.out_edges(n.index()).filter(|&e| self.edges[e].alive).map(|e| NodeId(self.edges[e].to))
+    }
+
+    /// Puts `n` on the frontier at its current `g + h` (the key is looked up again when it is popped).
+    pub fn push(&mut self, n: NodeId) {
+        self.seq += 1;
+        let node = &self.nodes[n.index()];
+        let f = node.g + node.h;
+        self.frontier.push(Reverse(heap_key(f, (self.seq << 32) | n.0 as u64)));
+    }
+
+    /// Takes the frontier's best node: the lowest `g + h`, the earliest pushed among equals, skipping entries that
+    /// changes have outdated and nodes that are removed, expanded or unreachable. `None` when the frontier is
+    /// empty. A popped node stays unexpanded until [`expand`](Self::expand); to try it again later, [`push`](Self::push) it.
+    pub fn pop(&mut self) -> Option<NodeId> {
+        while let Some(Reverse(key)) = self.frontier.pop() {
+            let (f, n) = (heap_cost(key), key as u32 as usize);
+            let node = &self.nodes[n];
+            if node.alive && !node.expanded && node.g.is_finite() && f == node.g + node.h {
+                return Some(NodeId(n as u32));
+            }
+        }
+        None
+    }
+
+    /// Expands `n`: makes an edge from `n` to each alive node of `to` (distinct, not `n`), relaxes their
+    /// distances and passes any decrease on. Removed targets get no edge.
+    ///
+    /// # Panics
+    /// When `n` is already expanded.
+    pub fn expand(&mut self, n: NodeId, to: impl IntoIterator<Item = NodeId>) {
+        let u = n.index();
+        assert!(!self.nodes[u].expanded, "a node is expanded once");
+        self.nodes[u].expanded = true;
+        self.nodes[u].out = (self.edges.len() as u32, 0);
+        for m in to {
+            let v = m.index();
+            if !self.nodes[v].alive {
+                continue;
+            }
+            let e = self.edges.len() as u32;
+            self.edges.push(Edge { from: n.0, to: m.0, next_in: self.nodes[v].first_in, alive: true });
+            self.nodes[v].first_in = e;
+            self.nodes[u].out.1 += 1;
+            let cand = self.nodes[u].g + self.nodes[v].cost;
+            if cand < self.nodes[v].g {
+                self.nodes[v].g = cand;
+                self.nodes[v].pred = n.0;
+                // An unexpanded node only needs its frontier entry; an expanded one passes the decrease on.
+                if self.nodes[v].expanded { self.propagate(vec![v]) } else { self.push(m) }
+            }
         }
     }
-    let near: Vec<HoldId> = terrain
-        .holds_in_box(lo, hi)
-        .into_iter()
-        .filter(|h| !stance.uses(h.id) && within_reach(robot, terrain, &stance, limb, h.pos))
-        .map(|h| h.id)
-        .collect();
-    near.into_iter()
+
+    /// Lowers the cost of each alive node of `ns` whose cost is above `cost` to `cost` and propagates the
+    /// decreases in one pass, so that a region downstream of several of them is updated once.
+    pub fn lower_costs(&mut self, ns: &[NodeId], cost: f64) {
+        assert!(cost >= 0.0 && cost.is_finite(), "costs are finite and non-negative");
+        let mut seeds = Vec::new();
+        for &m in ns {
+            let node = &mut self.nodes[m.index()];
+            if node.alive && node.cost > cost {
+                node.cost = cost;
+                seeds.push(m.index());
+            }
+        }
+        // A seed's predecessors may be seeds too: recompute each from all of them, then propagate.
+        let mut lowered = Vec::with_capacity(seeds.len());
+        for m in seeds {
+            if let Some((g, p)) = self.best_pred(m) {
+                let cand = g + self.nodes[m].cost;
+                if cand < self.nodes[m].g {
+                    self.nodes[m].g = cand;
+                    self.nodes[m].pred = p as u32;
+                    lowered.push(m);
+                }
+            }
+        }
+        self.propagate(lowered);
+    }
+
+    /// Removes node `n` (and so every edge into or out of it) and repairs the distances that went through it.
+    pub fn remove_node(&mut self, n: NodeId) {
+        if self.nodes[n.index()].alive {
+            self.nodes[n.index()].alive = false;
+            self.repair_subtree(n.index());
+        }
+    }
+
+    /// Removes the edge from `a` to `b`, if there is one, and repairs the distances that went through it.
+    pub fn remove_edge(&mut self, a: NodeId, b: NodeId) {
+        for e in self.out_edges(a.index()) {
+            if self.edges[e].to == b.0 {
+                self.edges[e].alive = false;
+            }
+        }
+        if self.nodes[b.index()].pred == a.0 {
+            self.repair_subtree(b.index());
+        }
+    }
+
+    /// The shortest path from the source to `n`, following predecessors (just `[n]` when `n` has none).
+    pub fn path_to(&self, n: NodeId) -> Vec<NodeId> {
+        let mut path = vec![n];
+        while let Some(p) = self.pred(*path.last().expect("non-empty")) {
+            path.push(p);
+        }
+        path.reverse();
+        path
+    }
+
+    /// The out-edges of `n` (alive or not), as edge indices.
+    fn out_edges(&self, n: usize) -> std::ops::Range<usize> {
+        let (start, len) = self.nodes[n].out;
+        start as usize..(start + len) as usize
+    }
+
+    /// The alive predecessor of `u` with the lowest finite `g`, with that `g`. Ties go to the oldest edge.
+    fn best_pred(&self, u: usize) -> Option<(f64, usize)> {
+        let mut best: Option<(f64, usize)> = None;
+        let mut e = self.nodes[u].first_in;
+        while e != NONE {
+            let edge = self.edges[e as usize];
+            let p = edge.from as usize;
+            let g = self.nodes[p].g;
+            if edge.alive && self.nodes[p].alive && g.is_finite() && best.is_none_or(|(b, _)| g <= b) {
+                best = Some((g, p));
+            }
+            e = edge.next_in;
+        }
+        best
+    }
+
+    /// Forward propagation of lowered `g` values from `seeds` (whose `g` and `pred` are already set): expanded
+    /// nodes pass the decrease on to their successors; every touched unexpanded node re-enters the frontier.
+    fn propagate(&mut self, seeds: Vec<usize>) {
+        let mut heap: BinaryHeap<Reverse<u128>> =
+            seeds.iter().map(|&s| Reverse(heap_key(self.nodes[s].g, s as u64))).collect();
+        while let Some(Reverse(key)) = heap.pop() {
+            let (g, u) = (heap_cost(key), key as u32 as usize);
+            if g != self.nodes[u].g || !self.nodes[u].alive {
+                continue;
+            }
+            if !self.nodes[u].expanded {
+                self.push(NodeId(u as u32));
+                continue;
+            }
+            for e in self.out_edges(u) {
+                let edge = self.edges[e];
+                let v = edge.to as usize;
+                let cand = g + self.nodes[v].cost;
+                if edge.alive && self.nodes[v].alive && cand < self.nodes[v].g {
+                    self.nodes[v].g = cand;
+                    self.nodes[v].pred = u as u32;
+                    heap.push(Reverse(heap_key(cand, v as u64)));
+                }
+            }
+        }
+    }
+
+    /// Invalidates the shortest-path subtree rooted at `root` and re-seeds it from surviving predecessors.
+    fn repair_subtree(&mut self, root: usize) {
+        let mut subtree = vec![root];
+        let mut marked = vec![false; self.nodes.len()];
+        marked[root] = true;
+        let mut k = 0;
+        while k < subtree.len() {
+            let u = subtree[k];
+            for e in self.out_edges(u) {
+                let v = self.edges[e].to as usize;
+                if self.edges[e].alive && self.nodes[v].pred == u as u32 && !marked[v] {
+                    marked[v] = true;
+                    subtree.push(v);
+                }
+            }
+            k += 1;
+        }
+        for &u in &subtree {
+            self.nodes[u].g = f64::INFINITY;
+            self.nodes[u].pred = NONE;
+        }
+        let mut seeds = Vec::new();
+        for &u in &subtree {
+            if !self.nodes[u].alive {
+                continue;
+            }
+            if let Some((g, p)) = self.best_pred(u) {
+                self.nodes[u].g = g + self.nodes[u].cost;
+                self.nodes[u].pred = p as u32;
+                seeds.push(u);
+            }
+        }
+        self.propagate(seeds);
+    }
 }

@@ -6,24 +6,44 @@
 //!
 //! - [`Planner::Basic`]: lazy breadth-first search that samples every transition it meets with a low budget
 //!   (Basic-MSP).
-//! - [`Planner::Pruned`]: breadth-first search over transitions the classifier predicts feasible; sampling
+//! - [`Planner::Pruned`]: breadth-first search over transitions the predictor says are feasible; sampling
 //!   (high budget) only along candidate paths (Pruned-MSP).
-//! - [`Planner::Fuzzy`]: uniform-cost search on `-sum ln P(T)` with `P` from the classifier, sampling along
+//! - [`Planner::Fuzzy`]: uniform-cost search on `-sum ln P(T)` with `P` from the predictor, sampling along
 //!   candidate paths, lowest-cost predecessors repaired incrementally when nodes and edges fail (Fuzzy-MSP).
 //!
 //! [`plan`] runs any of them and returns a [`PlanResult`] with the motions, status and the counters of
-//! docs/formats.md's plan file.
+//! docs/formats.md's plan file; [`plan_until`] also takes a [`Termination`](clamber_prm::Termination)
+//! (deadline, cancel flag from another thread).
+//!
+//! Where each idea lives:
+//!
+//! | file | what |
+//! |---|---|
+//! | [`transition`] | transitions, node roles, the successor rules, the reach prefilter |
+//! | [`graph`] | [`StanceGraph`]: flat storage, frontier, incremental shortest-path repair |
+//! | [`predictor`] | [`TransitionPredictor`], the plug-in point for classifiers; clamber's own; the posterior |
+//! | `policy.rs` | what Basic, Pruned and Fuzzy do differently (how a transition enters, what it costs) |
+//! | `queries.rs` | the sampler, predictor and PRM calls, cached, timed and bounded by the termination |
+//! | `engine.rs` | the search loop and the validation of candidate paths |
+//! | `search.rs` | [`plan`] and [`plan_until`] |
+//! | [`planner`] | [`Planner`], settings, statistics, results, errors |
+//! | [`planfile`] | the plan file |
+//! | [`generate`] | problem generators |
 
+mod engine;
 pub mod generate;
 pub mod graph;
 pub mod planfile;
 pub mod planner;
+mod policy;
+pub mod predictor;
+mod queries;
 mod search;
+pub mod transition;
 
-pub use graph::{NodeKey, Role, TransitionKey};
+pub use graph::{NodeId, StanceGraph};
 pub use planfile::{PLAN_FORMAT, PlanFile, PlanFileError, PlanFileStatus, PlannerInfo, PosteriorName};
-pub use planner::{
-    Motion, MspSettings, MspStats, PhaseTimes, PlanError, PlanResult, PlanStatus, Planner, PlannerKind, Posterior,
-    TransitionClassifier, TransitionPredictor,
-};
+pub use planner::{Motion, MspSettings, MspStats, PhaseTimes, PlanError, PlanResult, PlanStatus, Planner, PlannerKind};
+pub use predictor::{ClassifierError, Posterior, TransitionClassifier, TransitionPredictor};
 pub use search::{plan, plan_until};
+pub use transition::{NodeKey, Role, TransitionKey};

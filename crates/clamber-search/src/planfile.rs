@@ -1,7 +1,8 @@
 //! The plan file of docs/formats.md (`clamber-plan/1`): what `clamber plan` writes and `clamber verify` and
 //! `clamber render` read.
 
-use crate::planner::{Motion, MspSettings, MspStats, PlanResult, PlanStatus, Planner, Posterior};
+use crate::planner::{Motion, MspSettings, MspStats, PlanResult, PlanStatus, Planner};
+use crate::predictor::Posterior;
 use clamber_model::{ProblemSpec, Stance};
 use clamber_prm::Exhausted;
 use serde::{Deserialize, Serialize};

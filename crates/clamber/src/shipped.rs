@@ -14,9 +14,9 @@ use crate::learn::{ModelFile, ModelFileError};
 pub const NAMES: [&str; 3] = ["nn", "nn-large", "svm"];
 
 const FILES: [(&str, &str); 3] = [
-    ("nn", include_str!("../../../fixtures/models/nn.json")),
-    ("nn-large", include_str!("../../../fixtures/models/nn-large.json")),
-    ("svm", include_str!("../../../fixtures/models/svm.json")),
+    ("nn", include_str!("../shipped/models/nn.json")),
+    ("nn-large", include_str!("../shipped/models/nn-large.json")),
+    ("svm", include_str!("../shipped/models/svm.json")),
 ];
 
 /// The shipped classifier `name` (one of [`NAMES`]), parsed and validated; `None` for another name.

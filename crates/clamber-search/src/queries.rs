@@ -1,0 +1,239 @@
+//! The three expensive questions the search asks about the physics, each answered once, timed, counted and
+//! bounded by the run's [`Termination`]:
+//!
+//! - *is this transition non-empty?* The sampler looks for a witness ([`Queries::sample`]); a witness found
+//!   proves it, a budget spent without one proves nothing but is remembered as "infeasible" for this run;
+//! - *what does the predictor say?* ([`Queries::classify`]);
+//! - *can these two witnesses be joined?* A one-step PRM query through the stance they share
+//!   ([`Queries::plan_motion`]), on a roadmap kept per stance and reused by later queries.
+//!
+//! A question cut short by the termination (deadline, cancel flag) records nothing and sets
+//! [`Queries::stopped`], so that an interrupted "not found" is never taken for infeasibility.
+
+use crate::planner::{MspSettings, MspStats};
+use crate::predictor::{TransitionClassifier, TransitionPredictor};
+use crate::transition::TransitionKey;
+use clamber_model::{Config, LimbSet, Problem, Stance};
+use clamber_prm::{Budget, Exhausted, PrmSettings, PrmStatus, Roadmap, SampleOutcome, StanceSampler, Termination, prm};
+use clamber_statics::Statics;
+use rand_chacha::ChaCha8Rng;
+use std::time::Instant;
+
+/// The search's maps, hashed with foldhash's fixed-seed hasher: std's SipHash, built against hash flooding,
+/// was about 9% of a Fuzzy-MSP run on paper-3, and these keys are the planner's own.
+pub(crate) type HashMap<K, V> = std::collections::HashMap<K, V, foldhash::fast::FixedState>;
+
+/// Witnesses drawn per transition before an edge into it is given up.
+const MAX_WITNESSES: u32 = 3;
+
+/// What sampling a transition found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Sample {
+    /// A witness: a configuration in the transition.
+    Feasible(Config),
+    /// None within the budget (for this run, the transition is taken as empty).
+    Infeasible,
+}
+
+/// The outcome of a one-step query.
+#[derive(Debug)]
+pub(crate) enum MotionOutcome {
+    /// The waypoints of a motion from the first configuration to the second.
+    Found(Vec<Config>),
+    /// No motion within the PRM's budget.
+    Failed,
+    /// The run's termination fired during the query.
+    Stopped(Exhausted),
+}
+
+/// The oracles of one run, with their caches and the run's random stream, counters and termination.
+pub(crate) struct Queries<'a> {
+    problem: &'a Problem,
+    statics: Statics,
+    settings: &'a MspSettings,
+    /// The run's one random stream: sampler and PRM draw from it in the order the search asks.
+    rng: ChaCha8Rng,
+    samples: HashMap<TransitionKey, Sample>,
+    /// Witnesses drawn per transition (a transition may have several components; see [`Queries::redraw`]).
+    witnesses: HashMap<TransitionKey, u32>,
+    /// One-step roadmaps per stance, with the milestone attempts spent on them.
+    roadmaps: HashMap<Stance, (Roadmap, u64)>,
+    /// The run's deadline and cancel flag; seen by the search loop, the sampler and the PRM.
+    stop: Termination,
+    /// Set once `stop` has fired inside a sampler call.
+    pub(crate) stopped: Option<Exhausted>,
+    /// The run's counters and phase times.
+    pub(crate) stats: MspStats,
+}
+
+impl<'a> Queries<'a> {
+    pub(crate) fn new(
+        problem: &'a Problem,
+        statics: Statics,
+        settings: &'a MspSettings,
+        rng: ChaCha8Rng,
+        stop: Termination,
+        stats: MspStats,
+    ) -> Queries<'a> {
+        Queries {
+            problem,
+            statics,
+            settings,
+            rng,
+            samples: HashMap::default(),
+            witnesses: HashMap::default(),
+            roadmaps: HashMap::default(),
+            stop,
+            stopped: None,
+            stats,
+        }
+    }
+
+    /// Why the run must stop now (deadline or cancellation), if it must.
+    pub(crate) fn stop_reason(&self) -> Option<Exhausted> {
+        self.stopped.or_else(|| self.stop.reason())
+    }
+
+    /// What sampling `t` found, if it has been sampled.
+    pub(crate) fn sampled(&self, t: &TransitionKey) -> Option<Sample> {
+        self.samples.get(t).copied()
+    }
+
+    /// The witness of `t`, if one has been found.
+    pub(crate) fn witness(&self, t: &TransitionKey) -> Option<Config> {
+        match self.samples.get(t) {
+            Some(Sample::Feasible(q)) => Some(*q),
+            _ => None,
+        }
+    }
+
+    /// Samples transition `t` with `budget` (cached). With `near` (the configuration a motion to the witness
+    /// would start from, and the limbs that keep their holds in that motion), the first half of the budget
+    /// requires those limbs on `near`'s elbow branches and the second half only prefers them. Contact limbs
+    /// switch branch only through an exact stretch, so a witness on other branches is often unreachable.
+    pub(crate) fn sample(&mut self, t: TransitionKey, budget: u64, near: Option<(Config, LimbSet)>) -> Sample {
+        if let Some(s) = self.samples.get(&t) {
+            return *s;
+        }
+        // A stopped run samples nothing more; its callers see `stopped` and end (nothing is recorded).
+        if self.stopped.is_some() {
+            return Sample::Infeasible;
+        }
+        let t0 = Instant::now();
+        let stop = &self.stop;
+        // Ok(None): not found within the count; Err: interrupted by `stop` (which proves nothing).
+        let draw =
+            |s: &mut StanceSampler, rng: &mut ChaCha8Rng, n: u64| match s.sample_until(rng, &Budget::count(n), stop) {
+                SampleOutcome::Found { config, .. } => Ok(Some(config)),
+                SampleOutcome::NotFound { reason: Exhausted::Count, .. } => Ok(None),
+                SampleOutcome::NotFound { reason, .. } => Err(reason),
+            };
+        let s = match StanceSampler::transition(&self.statics, t.stance, t.free_limb) {
+            Ok(s) => {
+                let found = match near {
+                    Some((q, kept)) => {
+                        let mut s = s.require_branches_of(&q, kept);
+                        match draw(&mut s, &mut self.rng, budget / 2) {
+                            Ok(None) => {
+                                s.relax();
+                                draw(&mut s, &mut self.rng, budget - budget / 2)
+                            }
+                            other => other,
+                        }
+                    }
+                    None => {
+                        let mut s = s;
+                        draw(&mut s, &mut self.rng, budget)
+                    }
+                };
+                match found {
+                    Ok(Some(q)) => Sample::Feasible(q),
+                    Ok(None) => Sample::Infeasible,
+                    Err(reason) => {
+                        self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
+                        self.stopped = Some(reason);
+                        return Sample::Infeasible;
+                    }
+                }
+            }
+            Err(_) => Sample::Infeasible,
+        };
+        self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
+        self.stats.transitions_sampled += 1;
+        match s {
+            Sample::Feasible(_) => self.stats.transitions_sampled_feasible += 1,
+            Sample::Infeasible => self.stats.sampling_failures += 1,
+        }
+        self.samples.insert(t, s);
+        s
+    }
+
+    /// Whether another witness of `t` may be drawn (at most `MAX_WITNESSES` per transition, the first
+    /// included); when it may, the current one is forgotten so that [`sample`](Self::sample) draws anew.
+    pub(crate) fn redraw(&mut self, t: TransitionKey) -> bool {
+        let drawn = self.witnesses.entry(t).or_insert(1);
+        if *drawn >= MAX_WITNESSES {
+            return false;
+        }
+        *drawn += 1;
+        self.samples.remove(&t);
+        true
+    }
+
+    /// Records `q` as the witness of `t` (to keep an old witness when a redraw found none).
+    pub(crate) fn keep_witness(&mut self, t: TransitionKey, q: Config) {
+        self.samples.insert(t, Sample::Feasible(q));
+    }
+
+    /// The predictor's probability for `t`: `known` if it was classified before (the caller keeps the answers).
+    pub(crate) fn classify(&mut self, c: &dyn TransitionPredictor, t: TransitionKey, known: f64) -> f64 {
+        if !known.is_nan() {
+            return known;
+        }
+        let t0 = Instant::now();
+        // A user's predictor may answer outside [0, 1] or NaN: clamp, and treat NaN as "no information".
+        let p = c.probability(&TransitionClassifier::transition(&self.problem.terrain, &t));
+        let p = if p.is_nan() { 0.5 } else { p.clamp(0.0, 1.0) };
+        self.stats.time_s.classifier += t0.elapsed().as_secs_f64();
+        self.stats.transitions_classified += 1;
+        if p >= c.threshold() {
+            self.stats.transitions_predicted_feasible += 1;
+        }
+        p
+    }
+
+    /// Plans a one-step motion from `qa` to `qb` through `stance`. One roadmap per stance is kept across
+    /// queries: a query on a roadmap that has had its full budget only adds `prm_requery_milestones` attempts
+    /// (its milestones already cover the stance).
+    pub(crate) fn plan_motion(&mut self, stance: Stance, qa: &Config, qb: &Config) -> MotionOutcome {
+        let prm_settings = self.settings.prm();
+        let requery_settings =
+            PrmSettings { budget: Budget::count(self.settings.prm_requery_milestones), ..prm_settings };
+        let t0 = Instant::now();
+        self.stats.prm_queries += 1;
+        let (rm, attempts) = self.roadmaps.entry(stance).or_insert_with(|| (Roadmap::new(stance), 0));
+        let settings = if *attempts >= prm_settings.budget.count { &requery_settings } else { &prm_settings };
+        let stop = &self.stop;
+        let mut watch = |_: &clamber_prm::Progress| stop.reason().is_none();
+        let progress: Option<&mut dyn FnMut(&clamber_prm::Progress) -> bool> =
+            if stop.is_never() { None } else { Some(&mut watch) };
+        let r = prm::plan_on(&self.statics, rm, qa, qb, settings, &mut self.rng, progress);
+        if let Ok(r) = &r {
+            *attempts += r.stats.attempts;
+        }
+        self.stats.time_s.planning += t0.elapsed().as_secs_f64();
+        match r {
+            Ok(r) if r.status == PrmStatus::Found => return MotionOutcome::Found(r.path),
+            Ok(r) => {
+                if let PrmStatus::NotFound(Exhausted::Cancelled | Exhausted::WallClock) = r.status
+                    && let Some(reason) = self.stop_reason()
+                {
+                    return MotionOutcome::Stopped(reason);
+                }
+            }
+            Err(_) => {}
+        }
+        self.stats.prm_failures += 1;
+        MotionOutcome::Failed
+    }
+}

@@ -1,0 +1,129 @@
+//! The search's vocabulary: transitions, the roles in which the search meets them, the successor rules and the
+//! reach prefilter.
+//!
+//! A plan alternates 4-hold and 3-hold stances. The search does not walk stances but *transitions*
+//! ([`TransitionKey`]: a 4-hold stance and the limb that is free in the adjacent 3-hold stance), each met in one
+//! of two [`Role`]s: about to release that limb, or having just grasped with it. A search node ([`NodeKey`]) is a
+//! transition in a role, or the start; [`successors`] says which nodes one one-step motion leads to.
+
+use clamber_model::{HoldId, NUM_LIMBS, Problem, Robot, Stance, Terrain, Vector2};
+
+/// A transition: the 4-hold stance and the limb that is free in the adjacent 3-hold stance. Its feasible
+/// set is `F_{stance - limb} ∩ C_stance` (docs/model.md section 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct TransitionKey {
+    /// The 4-hold stance.
+    pub stance: Stance,
+    /// The free limb of the 3-hold side.
+    pub free_limb: usize,
+}
+
+/// How the search arrives at a transition.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Role {
+    /// At the 4-hold stance, about to release `free_limb` (the next motion goes through the 3-hold stance).
+    Release,
+    /// Just grasped with `free_limb` (the previous motion came through the 3-hold stance; the next goes
+    /// through the 4-hold stance).
+    Grasp,
+}
+
+/// A search node: a transition in a role, or the start.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum NodeKey {
+    /// The start configuration at the start stance.
+    Start,
+    /// A transition in a role.
+    At(TransitionKey, Role),
+}
+
+impl NodeKey {
+    /// The transition of the node (`None` for the start).
+    pub fn transition(self) -> Option<TransitionKey> {
+        match self {
+            NodeKey::Start => None,
+            NodeKey::At(t, _) => Some(t),
+        }
+    }
+
+    /// The stance a one-step motion *into* this node goes through: the 4-hold stance for a Release node, the
+    /// 3-hold one for a Grasp node. `None` for the start, which no motion enters.
+    pub fn motion_stance(self) -> Option<Stance> {
+        match self {
+            NodeKey::At(t, Role::Release) => Some(t.stance),
+            NodeKey::At(t, Role::Grasp) => Some(t.stance.release(t.free_limb)),
+            NodeKey::Start => None,
+        }
+    }
+
+    /// Whether this node grasps `goal`: the free limb has just taken it.
+    pub fn grasps(self, goal: HoldId) -> bool {
+        matches!(self, NodeKey::At(t, Role::Grasp) if t.stance.hold(t.free_limb) == Some(goal))
+    }
+}
+
+/// Appends to `out` the nodes one one-step motion leads to from `key`:
+///
+/// - from the start, releasing any limb of the start stance;
+/// - from a Grasp node, releasing any limb other than the one that just grasped (a motion through the 4-hold
+///   stance);
+/// - from a Release node, grasping with the free limb any hold within reach that the 3-hold stance does not
+///   use (a motion through the 3-hold stance); this includes re-grasping the hold just released, which the
+///   planners skip for the Release node that released it.
+pub fn successors(problem: &Problem, key: NodeKey, out: &mut Vec<NodeKey>) {
+    match key {
+        NodeKey::Start => out.extend(
+            (0..NUM_LIMBS)
+                .map(|j| NodeKey::At(TransitionKey { stance: problem.start_stance, free_limb: j }, Role::Release)),
+        ),
+        NodeKey::At(t, Role::Grasp) => out.extend(
+            (0..NUM_LIMBS)
+                .filter(|&j| j != t.free_limb)
+                .map(|j| NodeKey::At(TransitionKey { stance: t.stance, free_limb: j }, Role::Release)),
+        ),
+        NodeKey::At(t, Role::Release) => {
+            let r = t.stance.release(t.free_limb);
+            out.extend(grasp_candidates(&problem.robot, &problem.terrain, r, t.free_limb).map(|h| {
+                NodeKey::At(TransitionKey { stance: r.grasp(t.free_limb, h), free_limb: t.free_limb }, Role::Grasp)
+            }))
+        }
+    }
+}
+
+/// Upper bound on the distance between the hands of limbs `a` and `b`: hip distance plus two reaches.
+pub fn hand_distance_bound(robot: &Robot, a: usize, b: usize) -> f64 {
+    let d = robot.hip_angles()[a] - robot.hip_angles()[b];
+    2.0 * robot.chassis_radius() * (d / 2.0).sin().abs() + 2.0 * robot.max_reach()
+}
+
+/// Whether limb `limb` could hold `hold` while the other limbs of `stance` hold theirs: every pairwise hand
+/// distance within [`hand_distance_bound`]. A necessary condition (a proof of infeasibility when it fails),
+/// used by every planner.
+pub fn within_reach(robot: &Robot, terrain: &Terrain, stance: &Stance, limb: usize, hold: Vector2<f64>) -> bool {
+    (0..NUM_LIMBS).filter(|&k| k != limb).all(|k| match stance.hold(k).and_then(|h| terrain.hold(h)) {
+        Some(h) => (h.pos - hold).norm() <= hand_distance_bound(robot, limb, k),
+        None => true,
+    })
+}
+
+/// Holds limb `limb` may grasp from the 3-hold stance `stance` minus `limb`: not used by any limb of `stance`
+/// (so also not the one it releases) and within reach, in terrain order.
+pub fn grasp_candidates(robot: &Robot, terrain: &Terrain, stance: Stance, limb: usize) -> std::vec::IntoIter<HoldId> {
+    // Every other limb's hold bounds where this hand can be: the intersection of their boxes is all that
+    // needs to be looked at, so a wall of a million holds costs what its neighbourhood costs.
+    let (mut lo, mut hi) = (Vector2::repeat(f64::NEG_INFINITY), Vector2::repeat(f64::INFINITY));
+    for k in (0..NUM_LIMBS).filter(|&k| k != limb) {
+        if let Some(h) = stance.hold(k).and_then(|h| terrain.hold(h)) {
+            let b = hand_distance_bound(robot, limb, k);
+            lo = lo.sup(&(h.pos - Vector2::repeat(b)));
+            hi = hi.inf(&(h.pos + Vector2::repeat(b)));
+        }
+    }
+    let near: Vec<HoldId> = terrain
+        .holds_in_box(lo, hi)
+        .into_iter()
+        .filter(|h| !stance.uses(h.id) && within_reach(robot, terrain, &stance, limb, h.pos))
+        .map(|h| h.id)
+        .collect();
+    near.into_iter()
+}
