@@ -7,9 +7,21 @@ use serde::{Deserialize, Serialize};
 /// An assignment of holds to limbs: entry `i` is limb `i`'s hold, or `None` for a free limb.
 ///
 /// Serialised as an array of hold ids and `null`s, e.g. `[0, 1, null, 3]`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(transparent)]
 pub struct Stance(pub [Option<HoldId>; NUM_LIMBS]);
+
+/// Hashes the four entries as two words, a free limb as `u32::MAX` (equal stances hash equally; a hold with that
+/// id only collides, and equality tells them apart). Stances are the planners' map keys, hashed millions of
+/// times a run, and the derived hash fed the hasher entry by entry: 5% of a Fuzzy-MSP run on paper-3's
+/// instruction count (callgrind).
+impl std::hash::Hash for Stance {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        let w = |h: Option<HoldId>| h.map_or(u32::MAX, |h| h.0) as u64;
+        state.write_u64(w(self.0[0]) | (w(self.0[1]) << 32));
+        state.write_u64(w(self.0[2]) | (w(self.0[3]) << 32));
+    }
+}
 
 impl<'de> Deserialize<'de> for Stance {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Stance, D::Error> {

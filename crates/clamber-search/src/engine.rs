@@ -48,6 +48,9 @@ pub(crate) struct Engine<'a, P: Policy> {
     graph: StanceGraph,
     /// What each graph node means, by node index.
     keys: Vec<NodeKey>,
+    /// Per node: for a Release node, the Grasp node of the same transition (the one an expansion skips, as it
+    /// re-grasps the hold just released), or [`NONE`]. An array read instead of a map lookup per expansion.
+    twin: Vec<u32>,
     /// Per transition met: its nodes (by role) and its probability. One map, so that meeting a transition costs
     /// one lookup.
     trans: HashMap<TransitionKey, Trans>,
@@ -78,6 +81,7 @@ impl<'a, P: Policy> Engine<'a, P> {
             queries,
             graph: StanceGraph::new(),
             keys: Vec::new(),
+            twin: Vec::new(),
             trans: HashMap::default(),
             succ_buf: Vec::new(),
             id_buf: Vec::new(),
@@ -94,8 +98,16 @@ impl<'a, P: Policy> Engine<'a, P> {
     fn new_node(&mut self, key: NodeKey, cost: f64) -> NodeId {
         let id = self.graph.add_node(cost, self.policy.heuristic(self.problem, key));
         self.keys.push(key);
+        self.twin.push(NONE);
         if let NodeKey::At(t, role) = key {
-            self.trans.entry(t).or_insert(Trans::NEW).nodes[role_index(role)] = id.index() as u32;
+            let nodes = &mut self.trans.entry(t).or_insert(Trans::NEW).nodes;
+            nodes[role_index(role)] = id.index() as u32;
+            if role == Role::Grasp && nodes[0] != NONE {
+                self.twin[nodes[0] as usize] = id.index() as u32;
+            }
+            if role == Role::Release {
+                self.twin[id.index()] = nodes[1];
+            }
         }
         id
     }
@@ -168,12 +180,13 @@ impl<'a, P: Policy> Engine<'a, P> {
             return Some(NodeId::new(m));
         }
         // A transition kept out stays out: its sample and probability are cached.
-        if let Some(Sample::Infeasible) = self.queries.sampled(&t) {
-            return None;
-        }
+        let witnessed = match self.queries.sampled(&t) {
+            Some(Sample::Infeasible) => return None,
+            sampled => sampled.is_some(),
+        };
         let near = self.config_of(n).map(|q| (q, key.motion_stance().expect("a transition").limbs()));
         let known = known.map_or(f64::NAN, |x| x.prob);
-        let (cost, p) = self.policy.admit(&mut self.queries, t, near, known);
+        let (cost, p) = self.policy.admit(&mut self.queries, t, near, known, witnessed);
         if !p.is_nan() {
             self.trans.entry(t).or_insert(Trans::NEW).prob = p;
         }
@@ -206,11 +219,9 @@ impl<'a, P: Policy> Engine<'a, P> {
                 self.release_succs.insert(r, (start, ids.len() as u32));
             }
         }
-        let regrasp = match key {
-            NodeKey::At(t, Role::Release) => self.node_of(NodeKey::At(t, Role::Grasp)),
-            _ => None,
-        };
-        self.graph.expand(n, ids.iter().copied().filter(|&m| Some(m) != regrasp));
+        // Only a Release node has a twin; NONE matches no node.
+        let regrasp = NodeId::new(self.twin[n.index()]);
+        self.graph.expand(n, ids.iter().copied().filter(|&m| m != regrasp));
         self.id_buf = ids;
     }
 

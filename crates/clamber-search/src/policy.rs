@@ -27,13 +27,14 @@ pub(crate) trait Policy {
     /// The cost of a node of `t`, met for the first time in some role, or `None` to keep it out of the graph;
     /// with the predictor's probability when this asked for it (NaN otherwise). `known` is the probability
     /// from an earlier meeting (NaN if none), `near` the configuration a motion to the node would start from and
-    /// the limbs that keep their holds in it.
+    /// the limbs that keep their holds in it, `witnessed` whether `t` already has a witness.
     fn admit(
         &self,
         q: &mut Queries<'_>,
         t: TransitionKey,
         near: Option<(Config, LimbSet)>,
         known: f64,
+        witnessed: bool,
     ) -> (Option<f64>, f64);
 
     /// The cost of a node once a witness of its transition is found on a candidate path (`None`: unchanged).
@@ -60,6 +61,7 @@ impl Policy for Basic<'_> {
         t: TransitionKey,
         near: Option<(Config, LimbSet)>,
         known: f64,
+        _witnessed: bool,
     ) -> (Option<f64>, f64) {
         match q.sample(t, self.settings.explore_budget, near) {
             Sample::Feasible(_) => (Some(1.0), known),
@@ -88,8 +90,9 @@ impl Policy for Pruned<'_> {
         t: TransitionKey,
         _near: Option<(Config, LimbSet)>,
         known: f64,
+        witnessed: bool,
     ) -> (Option<f64>, f64) {
-        if q.sampled(&t).is_some() {
+        if witnessed {
             return (Some(1.0), known);
         }
         let p = q.classify(self.predictor, t, known);
@@ -138,8 +141,9 @@ impl Policy for Fuzzy<'_> {
         t: TransitionKey,
         _near: Option<(Config, LimbSet)>,
         known: f64,
+        witnessed: bool,
     ) -> (Option<f64>, f64) {
-        if q.sampled(&t).is_some() {
+        if witnessed {
             return (Some(0.0), known);
         }
         let p = q.classify(self.predictor, t, known);
