@@ -41,6 +41,7 @@ pub use clamber_search as search;
 #[doc(inline)]
 pub use clamber_statics as statics;
 
+pub mod bench;
 pub mod shipped;
 pub mod verify;
 

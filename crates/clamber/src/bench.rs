@@ -1,0 +1,522 @@
+//! The experiment harness behind `clamber bench`: every contender (a planner, with its classifier) on every
+//! problem for several seeds, each plan re-checked by [`crate::verify`], and the report the paper's
+//! evaluation gives: per-run logs (JSON, CSV), summary tables with the paper's Tables I and II, and a chart in
+//! the manner of its Fig. 2 (SVG).
+//!
+//! ```no_run
+//! use clamber::bench::{Experiment, contenders, paper_problems};
+//! use clamber::search::TransitionClassifier;
+//!
+//! let problems = paper_problems().unwrap();
+//! let nn = TransitionClassifier::from_file(&clamber::shipped::load("nn").unwrap(), &problems[0].robot).unwrap();
+//! let classifiers = [nn];
+//! let experiment = Experiment {
+//!     contenders: contenders(&["basic", "fuzzy"], &classifiers).unwrap(),
+//!     ..Experiment::new(problems, 2)
+//! };
+//! let report = experiment.run(&|run| eprintln!("{} {} seed {}: {}", run.planner, run.problem, run.seed, run.found)).unwrap();
+//! println!("{}", report.tables());
+//! report.write_to("bench-out".as_ref()).unwrap();
+//! ```
+//!
+//! Timings are kept honest on a 2-core machine by running one planner run at a time by default (`jobs: 1`):
+//! each run then has a core to itself while the other absorbs the operating system. Two jobs halve the wall
+//! time at the cost of runs competing for memory bandwidth; the log records the setting. Every count of a run
+//! depends only on problem, planner, settings and seed, whatever `jobs` is.
+
+use crate::model::{ModelError, Problem};
+use crate::search::{
+    MspSettings, MspStats, PlanFile, PlanStatus, Planner, PlannerInfo, Posterior, TransitionClassifier, plan,
+};
+use crate::statics::EquilibriumSolver;
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use svg::Document;
+use svg::node::element::{Line, Rectangle, Text};
+
+/// Why an experiment could not be set up or its report not written.
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    /// A contender spec names no planner clamber knows.
+    #[error("unknown planner `{0}` (basic, pruned, fuzzy or fuzzy-calibrated, optionally `:classifier`)")]
+    UnknownPlanner(String),
+    /// A contender spec needs a classifier, and none of those given matches.
+    #[error("`{0}`: no such classifier among those given")]
+    NoClassifier(String),
+    /// No problems, no contenders, no seeds or no jobs.
+    #[error("an experiment needs at least one problem, contender, seed and job")]
+    Empty,
+    /// The planners' settings are invalid.
+    #[error(transparent)]
+    Settings(#[from] crate::search::PlanError),
+    /// The worker threads could not be started.
+    #[error("cannot start {jobs} worker threads: {message}")]
+    Threads {
+        /// The number asked for.
+        jobs: usize,
+        /// What the thread pool said.
+        message: String,
+    },
+    /// A problem or a report file could not be read or written.
+    #[error(transparent)]
+    File(#[from] ModelError),
+    /// The output directory could not be made.
+    #[error("{}: cannot make the output directory: {source}", path.display())]
+    OutDir {
+        /// The directory.
+        path: PathBuf,
+        /// The operating-system error.
+        source: std::io::Error,
+    },
+}
+
+/// One contender: a planner (with its classifier) and the label the report gives it (`basic-msp`,
+/// `fuzzy-msp/nn`, `fuzzy-msp/nn-calibrated`, ...).
+#[derive(Debug, Clone)]
+pub struct Contender<'a> {
+    /// The label in the report.
+    pub label: String,
+    /// The planner.
+    pub planner: Planner<'a>,
+}
+
+/// The contenders a list of specs names: `basic`; `pruned`, `fuzzy` and `fuzzy-calibrated` (Fuzzy-MSP with the
+/// calibrated posterior) once per classifier of `classifiers`, or `name:classifier` with that one only.
+pub fn contenders<'a, S: AsRef<str>>(
+    specs: &[S],
+    classifiers: &'a [TransitionClassifier],
+) -> Result<Vec<Contender<'a>>, BenchError> {
+    let mut out = Vec::new();
+    for spec in specs {
+        let spec = spec.as_ref();
+        let (kind, only) = match spec.split_once(':') {
+            Some((k, c)) => (k, Some(c)),
+            None => (spec, None),
+        };
+        let chosen: Vec<&TransitionClassifier> =
+            classifiers.iter().filter(|c| only.is_none_or(|o| o == c.name)).collect();
+        let make: fn(&'a TransitionClassifier) -> (String, Planner<'a>) = match kind {
+            "basic" => {
+                out.push(Contender { label: "basic-msp".into(), planner: Planner::Basic });
+                continue;
+            }
+            "pruned" => |c| (format!("pruned-msp/{}", c.name), Planner::Pruned(c)),
+            "fuzzy" => |c| (format!("fuzzy-msp/{}", c.name), Planner::Fuzzy(c, Posterior::Binary)),
+            "fuzzy-calibrated" => {
+                |c| (format!("fuzzy-msp/{}-calibrated", c.name), Planner::Fuzzy(c, Posterior::Calibrated))
+            }
+            _ => return Err(BenchError::UnknownPlanner(spec.to_owned())),
+        };
+        if chosen.is_empty() {
+            return Err(BenchError::NoClassifier(spec.to_owned()));
+        }
+        out.extend(chosen.into_iter().map(|c| {
+            let (label, planner) = make(c);
+            Contender { label, planner }
+        }));
+    }
+    Ok(out)
+}
+
+/// The paper problems' files, `fixtures/problems/paper-1..4.ron`: under the working directory if they are
+/// there, else in the source tree this crate was built from, so the defaults work from any directory of a
+/// checkout.
+pub fn paper_problem_paths() -> Vec<PathBuf> {
+    (1..=4).map(|k| fixture(&format!("problems/paper-{k}.ron"))).collect()
+}
+
+/// The paper problems, loaded and checked ([`crate::load_problem`]).
+pub fn paper_problems() -> Result<Vec<Problem>, ModelError> {
+    paper_problem_paths().iter().map(crate::load_problem).collect()
+}
+
+/// `fixtures/NAME` under the working directory, else in the source tree this crate was built from.
+pub fn fixture(name: &str) -> PathBuf {
+    let here = PathBuf::from("fixtures").join(name);
+    if here.is_file() {
+        return here;
+    }
+    let built = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures")).join(name);
+    if built.is_file() { built } else { here }
+}
+
+/// An experiment: every contender on every problem for seeds `1..=seeds`.
+#[derive(Debug, Clone)]
+pub struct Experiment<'a> {
+    /// The problems, in report order.
+    pub problems: Vec<Problem>,
+    /// The contenders, in report order.
+    pub contenders: Vec<Contender<'a>>,
+    /// Seeds per contender and problem.
+    pub seeds: u64,
+    /// Runs at a time.
+    pub jobs: usize,
+    /// The planners' settings.
+    pub settings: MspSettings,
+}
+
+/// One run of an experiment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Run {
+    /// The contender's label.
+    pub planner: String,
+    /// The problem's name.
+    pub problem: String,
+    /// The seed.
+    pub seed: u64,
+    /// Whether a plan was found.
+    pub found: bool,
+    /// Whether the plan passed the independent verifier ([`crate::verify::verify`]).
+    pub verified: bool,
+    /// The run's counters and times.
+    pub stats: MspStats,
+}
+
+impl<'a> Experiment<'a> {
+    /// Basic-MSP alone on `problems` for seeds `1..=seeds`, one run at a time, default settings (set the
+    /// contenders with struct update syntax).
+    pub fn new(problems: Vec<Problem>, seeds: u64) -> Experiment<'a> {
+        Experiment {
+            problems,
+            contenders: vec![Contender { label: "basic-msp".into(), planner: Planner::Basic }],
+            seeds,
+            jobs: 1,
+            settings: MspSettings::default(),
+        }
+    }
+
+    /// The number of runs.
+    pub fn len(&self) -> usize {
+        self.contenders.len() * self.problems.len() * self.seeds as usize
+    }
+
+    /// Whether there are no runs.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Runs the experiment, calling `on_run` after each run (from the worker threads, in completion order).
+    /// The report's runs are in contender, problem, seed order whatever `jobs` is.
+    pub fn run(&self, on_run: &(dyn Fn(&Run) + Sync)) -> Result<Report, BenchError> {
+        if self.is_empty() || self.jobs == 0 {
+            return Err(BenchError::Empty);
+        }
+        self.settings.validate()?;
+        let jobs: Vec<(usize, usize, u64)> = (0..self.contenders.len())
+            .flat_map(|p| (0..self.problems.len()).flat_map(move |q| (1..=self.seeds).map(move |s| (p, q, s))))
+            .collect();
+        let one = |&(p, q, seed): &(usize, usize, u64)| -> Run {
+            let contender = &self.contenders[p];
+            let problem = &self.problems[q];
+            let settings = &self.settings;
+            let (found, verified, stats) = match plan(problem, contender.planner, settings, seed) {
+                Ok(r) => {
+                    let found = r.status == PlanStatus::Found;
+                    let verified = found && {
+                        let info = PlannerInfo::new(&contender.planner, seed, settings);
+                        crate::verify::verify(&PlanFile::new(problem.spec(), info, &r), EquilibriumSolver::Fast).is_ok()
+                    };
+                    (found, verified, r.stats)
+                }
+                // A problem the planner cannot start on (a start stance of three holds, say): a failed run.
+                Err(_) => (false, false, MspStats::default()),
+            };
+            let run =
+                Run { planner: contender.label.clone(), problem: problem.name.clone(), seed, found, verified, stats };
+            on_run(&run);
+            run
+        };
+        let runs: Vec<Run> = if self.jobs == 1 {
+            jobs.iter().map(one).collect()
+        } else {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(self.jobs)
+                .build()
+                .map_err(|e| BenchError::Threads { jobs: self.jobs, message: e.to_string() })?;
+            pool.install(|| {
+                use rayon::prelude::*;
+                jobs.par_iter().map(one).collect()
+            })
+        };
+        Ok(Report {
+            jobs: self.jobs,
+            seeds: self.seeds,
+            settings: self.settings,
+            problems: self.problems.iter().map(|p| p.name.clone()).collect(),
+            planners: self.contenders.iter().map(|c| c.label.clone()).collect(),
+            runs,
+        })
+    }
+}
+
+/// What an experiment measured, and its renderings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Report {
+    /// Runs at a time.
+    pub jobs: usize,
+    /// Seeds per contender and problem.
+    pub seeds: u64,
+    /// The planners' settings.
+    pub settings: MspSettings,
+    /// Problem names, in report order.
+    pub problems: Vec<String>,
+    /// Contender labels, in report order.
+    pub planners: Vec<String>,
+    /// Every run.
+    pub runs: Vec<Run>,
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 { v[n / 2] } else { (v[n / 2 - 1] + v[n / 2]) / 2.0 }
+}
+
+impl Report {
+    /// The runs of one contender on one problem.
+    pub fn group(&self, planner: &str, problem: &str) -> Vec<&Run> {
+        self.runs.iter().filter(|r| r.planner == planner && r.problem == problem).collect()
+    }
+
+    /// `runs.json`: the settings and every run.
+    pub fn to_json(&self) -> String {
+        let value = serde_json::json!({ "jobs": self.jobs, "settings": self.settings, "runs": self.runs });
+        serde_json::to_string_pretty(&value).expect("a report serialises")
+    }
+
+    /// `runs.csv`: one line per run.
+    pub fn to_csv(&self) -> String {
+        let mut csv = String::from(
+            "planner,problem,seed,found,verified,time_total,time_sampling,time_classifier,time_planning,time_other,transitions_sampled,transitions_sampled_feasible,transitions_classified,transitions_predicted_feasible,sampling_failures,prm_queries,prm_failures,path_length,expansions\n",
+        );
+        for r in &self.runs {
+            let s = &r.stats;
+            let _ = writeln!(
+                csv,
+                "{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},{},{},{},{},{},{}",
+                r.planner,
+                r.problem,
+                r.seed,
+                r.found,
+                r.verified,
+                s.time_s.total,
+                s.time_s.sampling,
+                s.time_s.classifier,
+                s.time_s.planning,
+                s.time_s.other,
+                s.transitions_sampled,
+                s.transitions_sampled_feasible,
+                s.transitions_classified,
+                s.transitions_predicted_feasible,
+                s.sampling_failures,
+                s.prm_queries,
+                s.prm_failures,
+                s.path_length,
+                s.expansions
+            );
+        }
+        csv
+    }
+
+    /// `tables.md`: a summary per contender and problem, and the paper's Tables I (Basic-MSP) and II (the first
+    /// Fuzzy-MSP contender) on the first problem.
+    pub fn tables(&self) -> String {
+        let mut md = format!(
+            "# clamber bench\n\n{} seeds per planner and problem, {} run(s) at a time, default settings.\n\n",
+            self.seeds, self.jobs
+        );
+        md.push_str("| problem | planner | success | verified | median time (s) | min | max | mean sampling / classifier / planning / other (s) | median transitions sampled | median path length |\n|---|---|---|---|---|---|---|---|---|---|\n");
+        for pr in &self.problems {
+            for n in &self.planners {
+                let g = self.group(n, pr);
+                let ok: Vec<&&Run> = g.iter().filter(|r| r.found).collect();
+                let mut t: Vec<f64> = g.iter().map(|r| r.stats.time_s.total).collect();
+                let mean = |f: fn(&MspStats) -> f64| g.iter().map(|r| f(&r.stats)).sum::<f64>() / g.len().max(1) as f64;
+                let mut sampled: Vec<f64> = g.iter().map(|r| r.stats.transitions_sampled as f64).collect();
+                let mut len: Vec<f64> = ok.iter().map(|r| r.stats.path_length as f64).collect();
+                let (mn, mx) = (t.iter().copied().fold(f64::INFINITY, f64::min), t.iter().copied().fold(0.0, f64::max));
+                let _ = writeln!(
+                    md,
+                    "| {pr} | {n} | {}/{} | {}/{} | {:.3} | {mn:.3} | {mx:.3} | {:.3} / {:.3} / {:.3} / {:.3} | {:.0} | {:.1} |",
+                    ok.len(),
+                    g.len(),
+                    g.iter().filter(|r| r.verified).count(),
+                    ok.len(),
+                    median(&mut t),
+                    mean(|s| s.time_s.sampling),
+                    mean(|s| s.time_s.classifier),
+                    mean(|s| s.time_s.planning),
+                    mean(|s| s.time_s.other),
+                    median(&mut sampled),
+                    median(&mut len)
+                );
+            }
+        }
+        let Some(first) = self.problems.first() else { return md };
+        let avg = |n: &str, f: fn(&MspStats) -> f64| {
+            let g = self.group(n, first);
+            g.iter().map(|r| f(&r.stats)).sum::<f64>() / g.len().max(1) as f64
+        };
+        if self.planners.iter().any(|n| n == "basic-msp") {
+            let _ = write!(
+                md,
+                "\n## Table I: Basic-MSP on {first} (means over seeds)\n\n| | clamber | paper |\n|---|---|---|\n| transitions feasible / total sampled | {:.0} / {:.0} | 423 / 2865 |\n| PRM failures | {:.1} | 4.3 |\n| path length | {:.1} | 15.2 |\n",
+                avg("basic-msp", |s| s.transitions_sampled_feasible as f64),
+                avg("basic-msp", |s| s.transitions_sampled as f64),
+                avg("basic-msp", |s| s.prm_failures as f64),
+                avg("basic-msp", |s| s.path_length as f64)
+            );
+        }
+        if let Some(n) = self.planners.iter().find(|n| n.starts_with("fuzzy-msp/") && !n.ends_with("calibrated")) {
+            let _ = write!(
+                md,
+                "\n## Table II: {n} on {first} (means over seeds)\n\n| | clamber | paper (SVM) |\n|---|---|---|\n| transitions predicted feasible / total classified | {:.0} / {:.0} | 1353 / 5892 |\n| sampling failures / total | {:.1} / {:.1} | 219 / 316 |\n| PRM failures | {:.1} | 3.7 |\n| path length | {:.1} | 26.0 |\n",
+                avg(n, |s| s.transitions_predicted_feasible as f64),
+                avg(n, |s| s.transitions_classified as f64),
+                avg(n, |s| s.sampling_failures as f64),
+                avg(n, |s| s.transitions_sampled as f64),
+                avg(n, |s| s.prm_failures as f64),
+                avg(n, |s| s.path_length as f64)
+            );
+        }
+        md
+    }
+
+    /// `fig2.svg`: per problem and contender, the mean total time on a log axis with min-max whiskers, and the
+    /// shares of the phases beneath it.
+    pub fn fig2_svg(&self) -> String {
+        chart(&self.problems, &self.planners, &self.runs)
+    }
+
+    /// Writes `runs.json`, `runs.csv`, `tables.md` and `fig2.svg` into `dir` (made if missing), each atomically.
+    pub fn write_to(&self, dir: &Path) -> Result<(), BenchError> {
+        std::fs::create_dir_all(dir).map_err(|source| BenchError::OutDir { path: dir.to_path_buf(), source })?;
+        for (name, text) in [
+            ("runs.json", self.to_json()),
+            ("runs.csv", self.to_csv()),
+            ("tables.md", self.tables()),
+            ("fig2.svg", self.fig2_svg()),
+        ] {
+            crate::model::io::write_atomic(&dir.join(name), text.as_bytes())?;
+        }
+        Ok(())
+    }
+}
+
+/// Fig. 2: per problem and planner, the mean total time on a log axis with min-max whiskers (top), and
+/// beneath it, on a linear 0-100% axis, how the mean time splits into phases. A log axis cannot show a sum
+/// of parts truthfully, so the parts are shares of their own bar.
+fn chart(problems: &[String], names: &[String], runs: &[Run]) -> String {
+    let colours = ["#4e79a7", "#f28e2b", "#59a14f", "#bab0ac"];
+    let (bar_w, gap, left, top, h, share_h) = (22.0, 30.0, 70.0, 40.0, 260.0, 110.0);
+    let share_top = top + h + 70.0;
+    let height = share_top + share_h + 60.0;
+    let group_w = names.len() as f64 * bar_w + gap;
+    let width = left + problems.len() as f64 * group_w + 180.0;
+    let all: Vec<f64> = runs.iter().map(|r| r.stats.time_s.total.max(1e-3)).collect();
+    let (lo, hi) =
+        (1e-2f64.min(all.iter().copied().fold(f64::INFINITY, f64::min)), all.iter().copied().fold(1.0, f64::max) * 1.5);
+    let y = |t: f64| top + h * (1.0 - (t.max(lo).ln() - lo.ln()) / (hi.ln() - lo.ln()));
+    let ys = |f: f64| share_top + share_h * (1.0 - f);
+    let label = |s: String, x: f64, y: f64, size: f64| {
+        Text::new(s).set("x", x).set("y", y).set("font-size", size).set("font-family", "sans-serif")
+    };
+    let mut doc = Document::new().set("viewBox", (0, 0, width, height)).set("width", width).set("height", height);
+    doc = doc.add(Rectangle::new().set("width", width).set("height", height).set("fill", "white"));
+    doc = doc.add(label(
+        "mean total planning time (s, log scale); whiskers: min and max over seeds".into(),
+        10.0,
+        20.0,
+        13.0,
+    ));
+    doc = doc.add(label("share of the mean time per phase (linear, 0-100%)".into(), 10.0, share_top - 12.0, 13.0));
+    let mut t = lo;
+    while t <= hi {
+        doc = doc.add(
+            Line::new().set("x1", left).set("x2", width - 170.0).set("y1", y(t)).set("y2", y(t)).set("stroke", "#ddd"),
+        );
+        doc = doc.add(label(format!("{t}"), 5.0, y(t) + 4.0, 10.0));
+        t *= 10.0;
+    }
+    for f in [0.0, 0.5, 1.0] {
+        doc = doc.add(
+            Line::new()
+                .set("x1", left)
+                .set("x2", width - 170.0)
+                .set("y1", ys(f))
+                .set("y2", ys(f))
+                .set("stroke", "#ddd"),
+        );
+        doc = doc.add(label(format!("{:.0}%", 100.0 * f), 5.0, ys(f) + 4.0, 10.0));
+    }
+    for (pi, pr) in problems.iter().enumerate() {
+        let x0 = left + pi as f64 * group_w;
+        doc = doc.add(label(pr.clone(), x0, top + h + 18.0, 12.0));
+        for (ni, n) in names.iter().enumerate() {
+            let g: Vec<&Run> = runs.iter().filter(|r| &r.planner == n && &r.problem == pr).collect();
+            if g.is_empty() {
+                continue;
+            }
+            let k = g.len() as f64;
+            let phases = [
+                g.iter().map(|r| r.stats.time_s.sampling).sum::<f64>() / k,
+                g.iter().map(|r| r.stats.time_s.classifier).sum::<f64>() / k,
+                g.iter().map(|r| r.stats.time_s.planning).sum::<f64>() / k,
+                g.iter().map(|r| r.stats.time_s.other).sum::<f64>() / k,
+            ];
+            let total: f64 = phases.iter().sum();
+            let x = x0 + ni as f64 * bar_w;
+            doc = doc.add(
+                Rectangle::new()
+                    .set("x", x)
+                    .set("y", y(total.max(lo)))
+                    .set("width", bar_w - 3.0)
+                    .set("height", (y(lo) - y(total.max(lo))).max(0.5))
+                    .set("fill", "#6b8fb5"),
+            );
+            // Phase shares on their own linear axis.
+            let mut acc = 0.0;
+            for (c, v) in phases.iter().enumerate() {
+                let f = if total > 0.0 { v / total } else { 0.0 };
+                doc = doc.add(
+                    Rectangle::new()
+                        .set("x", x)
+                        .set("y", ys(acc + f))
+                        .set("width", bar_w - 3.0)
+                        .set("height", (ys(acc) - ys(acc + f)).max(0.0))
+                        .set("fill", colours[c]),
+                );
+                acc += f;
+            }
+            let (mn, mx) = (
+                g.iter().map(|r| r.stats.time_s.total).fold(f64::INFINITY, f64::min),
+                g.iter().map(|r| r.stats.time_s.total).fold(0.0, f64::max),
+            );
+            let cx = x + (bar_w - 3.0) / 2.0;
+            doc = doc
+                .add(Line::new().set("x1", cx).set("x2", cx).set("y1", y(mn)).set("y2", y(mx)).set("stroke", "black"));
+            doc = doc.add(label(format!("{}", ni + 1), cx - 3.0, top + h + 32.0, 9.0));
+            doc = doc.add(label(format!("{}", ni + 1), cx - 3.0, share_top + share_h + 14.0, 9.0));
+        }
+    }
+    for (ni, n) in names.iter().enumerate() {
+        doc = doc.add(label(format!("{}: {n}", ni + 1), width - 165.0, top + 14.0 * ni as f64, 10.0));
+    }
+    for (c, name) in ["sampling", "classifier", "planning", "other"].iter().enumerate() {
+        let yy = share_top + 14.0 * c as f64;
+        doc = doc.add(
+            Rectangle::new()
+                .set("x", width - 165.0)
+                .set("y", yy - 9.0)
+                .set("width", 10)
+                .set("height", 10)
+                .set("fill", colours[c]),
+        );
+        doc = doc.add(label(name.to_string(), width - 150.0, yy, 10.0));
+    }
+    doc.to_string()
+}

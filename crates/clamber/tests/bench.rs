@@ -1,0 +1,66 @@
+//! The experiment harness: a small experiment's report has every run, verified, in a fixed order whatever the
+//! number of jobs, and its renderings hold what they claim.
+
+use clamber::bench::{BenchError, Experiment, contenders, fixture};
+use clamber::search::TransitionClassifier;
+
+fn setup() -> (Vec<clamber::model::Problem>, Vec<TransitionClassifier>) {
+    let demo = clamber::load_problem(fixture("problems/demo.ron")).unwrap();
+    let nn = TransitionClassifier::from_file(&clamber::shipped::load("nn").unwrap(), &demo.robot).unwrap();
+    (vec![demo], vec![nn])
+}
+
+#[test]
+fn a_small_experiment_reports_every_run_in_order_at_any_job_count() {
+    let (problems, classifiers) = setup();
+    let specs = ["basic", "pruned", "fuzzy", "fuzzy-calibrated:nn"];
+    let c = contenders(&specs, &classifiers).unwrap();
+    let labels: Vec<&str> = c.iter().map(|c| c.label.as_str()).collect();
+    assert_eq!(labels, ["basic-msp", "pruned-msp/nn", "fuzzy-msp/nn", "fuzzy-msp/nn-calibrated"]);
+    let experiment = Experiment { contenders: c, ..Experiment::new(problems, 2) };
+    assert_eq!(experiment.len(), 8);
+    let seen = std::sync::atomic::AtomicUsize::new(0);
+    let one = experiment.run(&|_| _ = seen.fetch_add(1, std::sync::atomic::Ordering::Relaxed)).unwrap();
+    assert_eq!(seen.into_inner(), 8, "on_run sees every run");
+    let order: Vec<(&str, u64)> = one.runs.iter().map(|r| (r.planner.as_str(), r.seed)).collect();
+    assert_eq!(order[..3], [("basic-msp", 1), ("basic-msp", 2), ("pruned-msp/nn", 1)]);
+    assert!(one.runs.iter().all(|r| r.found && r.verified), "the demo is solved and every plan verifies");
+    let two = Experiment { jobs: 2, ..experiment }.run(&|_| ()).unwrap();
+    for (a, b) in one.runs.iter().zip(&two.runs) {
+        let counts = |r: &clamber::bench::Run| {
+            let mut s = r.stats;
+            s.time_s = Default::default();
+            (r.planner.clone(), r.seed, r.found, s)
+        };
+        assert_eq!(counts(a), counts(b), "the same counts with two jobs");
+    }
+    // Renderings.
+    let csv = one.to_csv();
+    assert_eq!(csv.lines().count(), 9, "a header and a line per run");
+    assert!(csv.lines().nth(1).unwrap().starts_with("basic-msp,demo,1,true,true,"));
+    let tables = one.tables();
+    assert!(tables.contains("| demo | fuzzy-msp/nn | 2/2 | 2/2 |"), "{tables}");
+    assert!(tables.contains("## Table I: Basic-MSP on demo") && tables.contains("## Table II: fuzzy-msp/nn on demo"));
+    let svg = one.fig2_svg();
+    assert!(svg.starts_with("<svg") && svg.contains("fuzzy-msp/nn-calibrated"));
+    let json: serde_json::Value = serde_json::from_str(&one.to_json()).unwrap();
+    assert_eq!(json["runs"].as_array().unwrap().len(), 8);
+    let dir = std::env::temp_dir().join(format!("clamber-bench-test-{}", std::process::id()));
+    one.write_to(&dir).unwrap();
+    for f in ["runs.json", "runs.csv", "tables.md", "fig2.svg"] {
+        assert!(dir.join(f).is_file(), "{f} written");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn contender_specs_are_checked() {
+    let (problems, classifiers) = setup();
+    assert!(matches!(contenders(&["astar"], &classifiers), Err(BenchError::UnknownPlanner(s)) if s == "astar"));
+    assert!(matches!(contenders(&["fuzzy:svm"], &classifiers), Err(BenchError::NoClassifier(s)) if s == "fuzzy:svm"));
+    assert!(matches!(contenders(&["pruned"], &[]), Err(BenchError::NoClassifier(_))));
+    let empty = Experiment { seeds: 0, ..Experiment::new(problems.clone(), 1) };
+    assert!(matches!(empty.run(&|_| ()), Err(BenchError::Empty)));
+    let no_jobs = Experiment { jobs: 0, ..Experiment::new(problems, 1) };
+    assert!(matches!(no_jobs.run(&|_| ()), Err(BenchError::Empty)));
+}
