@@ -24,17 +24,27 @@ pub struct Args {
     json: bool,
 }
 
-fn report(a: &Args, valid: bool, violation: Option<String>, counts: (usize, usize), warnings: &[String]) -> ExitCode {
+/// A broken rule as `report` prints it: the sentence, the rule's one-word kind, and the motion, if one.
+struct Broken {
+    text: String,
+    kind: &'static str,
+    motion: Option<usize>,
+}
+
+fn report(a: &Args, valid: bool, violation: Option<Broken>, counts: (usize, usize), warnings: &[String]) -> ExitCode {
     if a.json {
         let out = serde_json::json!({
-            "plan": a.plan, "valid": valid, "violation": violation,
+            "plan": a.plan, "valid": valid,
+            "violation": violation.as_ref().map(|v| &v.text),
+            "rule": violation.as_ref().map(|v| v.kind),
+            "motion": violation.as_ref().and_then(|v| v.motion),
             "motions": counts.0, "waypoints": counts.1, "warnings": warnings,
         });
         crate::say!("{out}");
     } else if valid {
         crate::say!("{}: valid ({} motions, {} waypoints checked)", a.plan.display(), counts.0, counts.1);
     } else {
-        crate::say!("{}: INVALID: {}", a.plan.display(), violation.as_deref().unwrap_or(""));
+        crate::say!("{}: INVALID: {}", a.plan.display(), violation.map(|v| v.text).unwrap_or_default());
     }
     if valid { ExitCode::SUCCESS } else { ExitCode::from(1) }
 }
@@ -50,8 +60,8 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     let file = match PlanFile::load_strict(&a.plan) {
         Ok(f) => f,
         Err(PlanFileError::UnknownFields { fields, .. }) => {
-            let v = format!("fields the clamber-plan/1 format does not define: {}", fields.join(", "));
-            return Ok(report(&a, false, Some(v), (0, 0), &[]));
+            let text = format!("fields the clamber-plan/1 format does not define: {}", fields.join(", "));
+            return Ok(report(&a, false, Some(Broken { text, kind: "unknown_fields", motion: None }), (0, 0), &[]));
         }
         Err(e) => return Err(CliError::Usage(format!("not a plan file: {e}"))),
     };
@@ -74,6 +84,9 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     };
     Ok(match result {
         Ok(r) => report(&a, true, None, (r.motions, r.waypoints), &warnings),
-        Err(v) => report(&a, false, Some(v.to_string()), (file.motions.len(), 0), &warnings),
+        Err(v) => {
+            let broken = Broken { text: v.to_string(), kind: v.kind(), motion: v.motion() };
+            report(&a, false, Some(broken), (file.motions.len(), 0), &warnings)
+        }
     })
 }

@@ -318,6 +318,21 @@ fn plan_verify_and_check_speak_json() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["valid"], true);
     assert!(v["waypoints"].as_u64().unwrap() > 100);
+    assert_eq!((&v["rule"], &v["motion"]), (&serde_json::Value::Null, &serde_json::Value::Null));
+    // A waypoint pushed off its hold: the rule and the motion, in words for people and a word for scripts.
+    let mut file: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&plan).unwrap()).unwrap();
+    let x = &mut file["motions"][2]["waypoints"][1][0];
+    *x = serde_json::json!(x.as_f64().unwrap() + 0.01);
+    let bad = d.join("bad.json");
+    std::fs::write(&bad, file.to_string()).unwrap();
+    let (code, out, _) = clamber(&["verify", bad.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 1, "{out}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(
+        (v["valid"].as_bool(), v["rule"].as_str(), v["motion"].as_u64()),
+        (Some(false), Some("infeasible"), Some(2))
+    );
+    assert!(v["violation"].as_str().unwrap().starts_with("motion 2, waypoint 1: infeasible"), "{v}");
     let (code, out, _) =
         clamber(&["check", "fixtures/problems/demo.ron", "--json", "--config", "0,0,0,0,0,0,0,0,0,0,0"]);
     assert_eq!(code, 1);

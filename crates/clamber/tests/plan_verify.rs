@@ -4,7 +4,7 @@ use clamber::learn::ModelFile;
 use clamber::model::{HoldId, HoldSpec, Problem, Terrain};
 use clamber::search::{MspSettings, PlanFile, PlanStatus, Planner, PlannerInfo, Posterior, TransitionClassifier, plan};
 use clamber::statics::EquilibriumSolver;
-use clamber::verify::verify;
+use clamber::verify::{StepViolation, Violation, verify};
 
 fn fixture(rel: &str) -> String {
     format!("{}/../../fixtures/{rel}", env!("CARGO_MANIFEST_DIR"))
@@ -78,17 +78,25 @@ fn the_verifier_catches_broken_plans() {
     // A waypoint moved off its hold.
     let mut bad = good.clone();
     bad.motions[1].waypoints[3].0[0] += 0.005;
-    assert!(verify(&bad, EquilibriumSolver::Fast).unwrap_err().rule.contains("motion 1"));
+    let e = verify(&bad, EquilibriumSolver::Fast).unwrap_err();
+    assert_eq!((e.kind(), e.motion()), ("infeasible", Some(1)), "{e}");
+    assert!(e.to_string().contains("motion 1"), "{e}");
     // A step too long: drop waypoints from a motion.
     let mut bad = good.clone();
     let w = &mut bad.motions[2].waypoints;
     let keep = vec![w[0], *w.last().unwrap()];
     *w = keep;
-    assert!(verify(&bad, EquilibriumSolver::Fast).is_err());
+    let e = verify(&bad, EquilibriumSolver::Fast).unwrap_err();
+    assert!(
+        matches!(e, Violation::Step { motion: 2, waypoint: 1, step: StepViolation::Chassis { metres } } if metres > 0.01),
+        "{e}"
+    );
     // A junction that does not match.
     let mut bad = good.clone();
     bad.motions[1].waypoints.remove(0);
-    assert!(verify(&bad, EquilibriumSolver::Fast).unwrap_err().rule.contains("does not start exactly where"));
+    let e = verify(&bad, EquilibriumSolver::Fast).unwrap_err();
+    assert!(matches!(e, Violation::Gap(1)), "{e}");
+    assert!(e.to_string().contains("motion 1 does not start exactly where motion 0 ends"), "{e}");
     // A wrong goal stance.
     let mut bad = good.clone();
     bad.goal_stance = Some(p.start_stance);
@@ -96,7 +104,9 @@ fn the_verifier_catches_broken_plans() {
     // A plan that is not found, but has motions.
     let mut bad = good.clone();
     bad.status = clamber::search::PlanFileStatus::NotFound;
-    assert!(verify(&bad, EquilibriumSolver::Fast).unwrap_err().rule.contains("but the file has motions"));
+    let e = verify(&bad, EquilibriumSolver::Fast).unwrap_err();
+    assert!(matches!(e, Violation::MotionsWithoutPlan(clamber::search::PlanFileStatus::NotFound)), "{e}");
+    assert!(e.to_string().contains("but the file has motions"));
     // The plan's record: planner name, classifier, status, path length.
     type Break = fn(&mut clamber::search::PlanFile);
     let record_breaks: [(&str, Break); 4] = [
@@ -108,7 +118,7 @@ fn the_verifier_catches_broken_plans() {
     for (want, breaks) in record_breaks {
         let mut bad = good.clone();
         breaks(&mut bad);
-        let e = verify(&bad, EquilibriumSolver::Fast).unwrap_err().rule;
+        let e = verify(&bad, EquilibriumSolver::Fast).unwrap_err().to_string();
         assert!(e.contains(want), "`{e}` lacks `{want}`");
     }
     // Everything shifted by 10 m is a consistent plan of another problem: only the original catches it.
@@ -124,7 +134,8 @@ fn the_verifier_catches_broken_plans() {
     }
     verify(&shifted, EquilibriumSolver::Fast).unwrap();
     let e = clamber::verify::verify_against(&shifted, &p, EquilibriumSolver::Fast).unwrap_err();
-    assert!(e.rule.contains("motion 0"), "{e}");
+    assert!(e.to_string().contains("motion 0"), "{e}");
+    assert_eq!(e.motion(), Some(0));
     clamber::verify::verify_against(&good, &p, EquilibriumSolver::Fast).unwrap();
 }
 
