@@ -1,6 +1,6 @@
 //! Random terrains and problems, and exhaustive step counts.
 
-use crate::transition::grasp_candidates;
+use crate::transition::{NodeKey, successors};
 use clamber_model::{
     Branch, Config, HoldId, HoldSpec, NUM_LIMBS, Problem, Robot, Stance, Terrain, TerrainSpec, Vector2,
 };
@@ -227,15 +227,16 @@ pub fn min_steps_until(
         })
     };
     let mut best: HashMap<HoldId, u32> = HashMap::new();
-    // BFS over 4-hold stances reached by grasping (limb that just grasped), counting motions.
-    let mut seen: HashSet<(Stance, Option<usize>)> = HashSet::new();
+    // BFS over the 4-hold stances reached by grasping, as the planners' nodes: the start, then Grasp nodes
+    // (the limb that just grasped), counting motions. The successor rules are the planners' own.
+    let mut seen: HashSet<NodeKey> = HashSet::new();
     let mut queue = VecDeque::new();
-    queue.push_back((problem.start_stance, None::<usize>, 0u32));
-    seen.insert((problem.start_stance, None));
-    let (robot, terrain) = (&problem.robot, &problem.terrain);
+    queue.push_back((NodeKey::Start, 0u32));
+    seen.insert(NodeKey::Start);
     let mut sampled = 0;
     let mut finished = true;
-    while let Some((s, last, steps)) = queue.pop_front() {
+    let (mut releases, mut grasps) = (Vec::new(), Vec::new());
+    while let Some((key, steps)) = queue.pop_front() {
         if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
             finished = false;
             break;
@@ -243,24 +244,31 @@ pub fn min_steps_until(
         if steps + 2 > max_steps {
             continue;
         }
-        for limb in (0..NUM_LIMBS).filter(|&l| Some(l) != last) {
+        releases.clear();
+        successors(problem, key, &mut releases);
+        for &release in &releases {
+            let Some(t) = release.transition() else { continue };
             sampled += 1;
             if sampled > max_transitions {
                 finished = false;
                 continue;
             }
-            if !test(s, limb, &mut rng) {
+            if !test(t.stance, t.free_limb, &mut rng) {
                 continue;
             }
-            for h in grasp_candidates(robot, terrain, s, limb).collect::<Vec<_>>() {
-                let s2 = s.grasp(limb, h);
-                if !test(s2, limb, &mut rng) {
+            grasps.clear();
+            successors(problem, release, &mut grasps);
+            for &grasp in &grasps {
+                // Re-grasping the hold just released is no step.
+                let Some(g) = grasp.transition().filter(|g| g.stance != t.stance) else { continue };
+                if !test(g.stance, g.free_limb, &mut rng) {
                     continue;
                 }
+                let h = g.stance.hold(g.free_limb).expect("a grasp");
                 let e = best.entry(h).or_insert(steps + 2);
                 *e = (*e).min(steps + 2);
-                if seen.insert((s2, Some(limb))) {
-                    queue.push_back((s2, Some(limb), steps + 2));
+                if seen.insert(grasp) {
+                    queue.push_back((grasp, steps + 2));
                 }
             }
         }
