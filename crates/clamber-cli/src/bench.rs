@@ -19,7 +19,7 @@ pub struct Args {
     /// Seeds per planner and problem (1..=N).
     #[arg(long, default_value_t = 10)]
     seeds: u64,
-    /// Planners: basic, pruned, fuzzy, fuzzy-calibrated; `planner:classifier` restricts one to a classifier.
+    /// Planners: basic, pruned, fuzzy, fuzzy-calibrated, route; `planner:classifier` restricts one to a classifier.
     #[arg(long, value_delimiter = ',', default_value = "basic,pruned:nn,fuzzy,fuzzy-calibrated:nn")]
     planners: Vec<String>,
     /// Classifiers for the classifier planners: shipped names or model files.
@@ -35,6 +35,14 @@ pub struct Args {
     /// (overrides --seeds, --planners and --classifiers).
     #[arg(long)]
     quick: bool,
+    /// The scaling suite instead: generated walls of the --heights (1.2 m wide, 20 holds per m^2, a two-column
+    /// route), --seeds walls per height, with --planners (default here: route, fuzzy) and the first classifier;
+    /// writes scaling.json, scaling.md and scaling.svg.
+    #[arg(long)]
+    scaling: bool,
+    /// Wall heights of the scaling suite (m).
+    #[arg(long, value_delimiter = ',', default_value = "1.5,3,6,12,24")]
+    heights: Vec<f64>,
 }
 
 /// Runs `clamber bench`.
@@ -46,6 +54,9 @@ pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
     }
     if a.seeds == 0 || a.jobs == 0 {
         return Err(CliError::Usage("--seeds and --jobs must be positive".into()));
+    }
+    if a.scaling {
+        return scaling(a);
     }
     let paths = a.problems.clone().unwrap_or_else(paper_problem_paths);
     let problems: Vec<Problem> = paths.iter().map(clamber::load_problem).collect::<Result<_, _>>()?;
@@ -68,5 +79,40 @@ pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
     report.write_to(&a.out_dir).map_err(|e| CliError::Usage(e.to_string()))?;
     print!("{}", report.tables());
     crate::say!("\nwritten: {}/runs.json, runs.csv, tables.md, fig2.svg", a.out_dir.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `clamber bench --scaling`.
+fn scaling(mut a: Args) -> Result<ExitCode, CliError> {
+    if a.heights.iter().any(|h| !(*h > 0.0 && *h <= 1000.0)) {
+        return Err(CliError::Usage("--heights must be in (0, 1000] m".into()));
+    }
+    if a.planners == ["basic", "pruned:nn", "fuzzy", "fuzzy-calibrated:nn"] {
+        a.planners = vec!["route".into(), "fuzzy".into()];
+    }
+    a.classifiers.truncate(1);
+    let robot = clamber::model::Robot::load(clamber::bench::fixture("robots/lemur2b.ron"))?;
+    let classifiers: Vec<TransitionClassifier> = a
+        .classifiers
+        .iter()
+        .map(|c| {
+            TransitionClassifier::from_file(&load_classifier(c)?, &robot).map_err(|e| CliError::Usage(e.to_string()))
+        })
+        .collect::<Result<_, _>>()?;
+    let contenders = contenders(&a.planners, &classifiers).map_err(|e| CliError::Usage(format!("--planners: {e}")))?;
+    std::fs::create_dir_all(&a.out_dir).map_err(|e| CliError::Usage(format!("{}: {e}", a.out_dir.display())))?;
+    let suite = clamber::bench::Scaling {
+        heights: a.heights.clone(),
+        seeds: a.seeds,
+        contenders,
+        settings: MspSettings::default(),
+    };
+    let bar =
+        crate::progress::bar(suite.heights.len() as u64 * suite.seeds * suite.contenders.len() as u64, "scaling runs");
+    let report = suite.run(&robot, &|_| bar.inc(1)).map_err(|e| CliError::Usage(e.to_string()))?;
+    bar.finish_and_clear();
+    report.write_to(&a.out_dir).map_err(|e| CliError::Usage(e.to_string()))?;
+    print!("{}", report.tables());
+    crate::say!("\nwritten: {}/scaling.json, scaling.md, scaling.svg", a.out_dir.display());
     Ok(ExitCode::SUCCESS)
 }

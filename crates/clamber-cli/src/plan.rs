@@ -18,6 +18,8 @@ pub enum Which {
     PrunedMsp,
     /// Fuzzy-MSP.
     FuzzyMsp,
+    /// Route-MSP: long climbs as a relay of short Fuzzy-MSP searches along a route over the holds.
+    RouteMsp,
 }
 
 impl From<Which> for clamber::search::PlannerKind {
@@ -26,6 +28,7 @@ impl From<Which> for clamber::search::PlannerKind {
             Which::BasicMsp => clamber::search::PlannerKind::Basic,
             Which::PrunedMsp => clamber::search::PlannerKind::Pruned,
             Which::FuzzyMsp => clamber::search::PlannerKind::Fuzzy,
+            Which::RouteMsp => clamber::search::PlannerKind::Route,
         }
     }
 }
@@ -46,7 +49,7 @@ pub struct Args {
     /// Problem file (.ron or .json).
     problem: PathBuf,
     /// Planner.
-    #[arg(long, value_enum, default_value_t = Which::FuzzyMsp)]
+    #[arg(long, value_enum, default_value_t = Which::RouteMsp)]
     planner: Which,
     /// Classifier: a shipped one (`nn`, `nn-large`, `svm`) or a model file path. Default: `nn` for LEMUR IIb,
     /// else the classifier registered for the problem's robot (`clamber learn`), else none: Basic-MSP.
@@ -93,6 +96,12 @@ pub struct Args {
     /// Milestone attempts per one-step query through a stance whose kept roadmap already has --prm-milestones.
     #[arg(long, default_value_t = MspSettings::default().prm_requery_milestones)]
     prm_requery_milestones: u64,
+    /// Route-MSP: how far along the route (m) each segment advances the stance's mean hold.
+    #[arg(long, default_value_t = MspSettings::default().route.segment_length)]
+    segment_length: f64,
+    /// Route-MSP: node expansions per segment.
+    #[arg(long, default_value_t = MspSettings::default().route.segment_expansions)]
+    segment_expansions: u64,
     /// Wall-clock cap in seconds (makes the run depend on machine speed).
     #[arg(long)]
     time_limit: Option<f64>,
@@ -175,15 +184,23 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         prm_requery_milestones: a.prm_requery_milestones,
         max_graph: a.max_graph,
         wall_clock_s: a.time_limit,
+        route: clamber::search::RouteSettings {
+            segment_length: a.segment_length,
+            segment_expansions: a.segment_expansions,
+            ..Default::default()
+        },
         ..MspSettings::default()
     };
     settings.validate().map_err(|e| CliError::Usage(e.to_string()))?;
     // Options the chosen planner does not read: say so rather than ignore them silently.
     let d = MspSettings::default();
+    let fuzzy = matches!(a.planner, Which::FuzzyMsp | Which::RouteMsp);
     let unused: Vec<&str> = [
-        (a.planner != Which::FuzzyMsp && a.posterior != PosteriorArg::Binary, "--posterior"),
-        (a.planner != Which::FuzzyMsp && a.prior != d.prior, "--prior"),
-        (a.planner != Which::FuzzyMsp && a.heuristic_weight != d.heuristic_weight, "--heuristic-weight"),
+        (!fuzzy && a.posterior != PosteriorArg::Binary, "--posterior"),
+        (!fuzzy && a.prior != d.prior, "--prior"),
+        (!fuzzy && a.heuristic_weight != d.heuristic_weight, "--heuristic-weight"),
+        (a.planner != Which::RouteMsp && a.segment_length != d.route.segment_length, "--segment-length"),
+        (a.planner != Which::RouteMsp && a.segment_expansions != d.route.segment_expansions, "--segment-expansions"),
         (a.planner != Which::BasicMsp && a.explore_budget != d.explore_budget, "--explore-budget"),
         (a.planner == Which::BasicMsp && a.path_budget != d.path_budget, "--path-budget"),
     ]
@@ -222,6 +239,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         (Which::BasicMsp, _) => Planner::Basic,
         (Which::PrunedMsp, Some(c)) => Planner::Pruned(c),
         (Which::FuzzyMsp, Some(c)) => Planner::Fuzzy(c, posterior),
+        (Which::RouteMsp, Some(c)) => Planner::Route(c, posterior),
         _ => unreachable!("classifier loaded for classifier planners"),
     };
     let spin = crate::progress::spinner(&format!("{} on {}", planner.name(), problem.name));

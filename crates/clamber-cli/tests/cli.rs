@@ -73,7 +73,7 @@ fn plan_verify_render_round_trip() {
     let plan = dir.join("p.json");
     let (code, out, err) = clamber(&["plan", "fixtures/problems/paper-4.ron", "--out", plan.to_str().unwrap()]);
     assert_eq!(code, 0, "{out}{err}");
-    assert!(out.contains("fuzzy-msp on paper-4: found"), "{out}");
+    assert!(out.contains("route-msp on paper-4: found"), "the default planner: {out}");
     let (code, out, _) = clamber(&["verify", plan.to_str().unwrap()]);
     assert_eq!(code, 0, "{out}");
     assert!(out.contains("valid"));
@@ -203,7 +203,7 @@ fn plans_go_to_standard_output_and_are_byte_identical_without_times() {
     let v: serde_json::Value = serde_json::from_str(&out).expect("stdout holds exactly the plan");
     assert_eq!(v["status"], "found");
     assert!(v["stats"].get("time_s").is_none(), "--no-times leaves the times out");
-    assert!(err.contains("fuzzy-msp on paper-2: found"), "{err}");
+    assert!(err.contains("route-msp on paper-2: found"), "{err}");
     // The same seed at another thread count: the same bytes.
     let one = std::ffi::OsStr::new("1");
     let (_, again, _) = clamber_with(
@@ -311,7 +311,7 @@ fn plan_verify_and_check_speak_json() {
     let (code, out, err) = clamber(&["plan", "fixtures/problems/demo.ron", "--json", "--out", plan.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).expect("stdout is one JSON object");
-    assert_eq!((v["status"].as_str(), v["planner"].as_str()), (Some("found"), Some("fuzzy-msp")));
+    assert_eq!((v["status"].as_str(), v["planner"].as_str()), (Some("found"), Some("route-msp")));
     assert_eq!(v["path_length"], v["stats"]["path_length"]);
     let (code, out, _) = clamber(&["verify", plan.to_str().unwrap(), "--json"]);
     assert_eq!(code, 0);
@@ -481,7 +481,7 @@ fn another_robot_plans_without_a_classifier_then_with_the_one_learn_registers() 
     let (code, out, err) = run(&["plan", p.to_str().unwrap()]);
     assert_eq!(code, 0, "{out}{err}");
     assert!(err.contains("using the classifier registered for robot `Long-arm`"), "{err}");
-    assert!(out.contains("fuzzy-msp on"), "{out}");
+    assert!(out.contains("route-msp on"), "{out}");
     // A second learn reuses the labels.
     let (code, out, _) = run(&["learn", robot.to_str().unwrap(), "--count", "600", "--budget", "3000", "--folds", "2"]);
     assert_eq!(code, 0);

@@ -13,7 +13,7 @@ use crate::planner::{Motion, MspSettings};
 use crate::policy::Policy;
 use crate::queries::{HashMap, MotionOutcome, Queries, Sample};
 use crate::transition::{NodeKey, Role, TransitionKey, successors};
-use clamber_model::{Config, Problem, Stance};
+use clamber_model::{Config, HoldId, Problem, Stance};
 use clamber_prm::Exhausted;
 
 /// No node for a role yet.
@@ -39,9 +39,55 @@ fn role_index(role: Role) -> usize {
     }
 }
 
+/// What ends a search: a Grasp node that takes the problem's goal hold, or (Route-MSP's segments) one whose
+/// 4-hold stance has come far enough along the route.
+#[derive(Clone, Copy)]
+pub(crate) enum Goal<'a> {
+    /// Grasping this hold.
+    Hold(HoldId),
+    /// A stance whose holds' mean route distance (`dist`, holds absent: infinitely far) is at most `target`, or
+    /// grasping the problem's goal hold `goal` on the way (a plan ends when a hand takes the goal).
+    Progress {
+        /// Each hold's distance to the goal along the route.
+        dist: &'a HashMap<HoldId, f64>,
+        /// The mean distance to reach.
+        target: f64,
+        /// The problem's goal hold.
+        goal: HoldId,
+    },
+}
+
+impl Goal<'_> {
+    /// Whether reaching `key` ends the search.
+    pub(crate) fn accepts(&self, key: NodeKey) -> bool {
+        match *self {
+            Goal::Hold(h) => key.grasps(h),
+            Goal::Progress { dist, target, goal } => match key {
+                NodeKey::At(t, Role::Grasp) => key.grasps(goal) || mean_route_distance(&t.stance, dist) <= target,
+                _ => false,
+            },
+        }
+    }
+}
+
+/// The mean route distance of a stance's holds (infinite when one is off the route).
+pub(crate) fn mean_route_distance(stance: &Stance, dist: &HashMap<HoldId, f64>) -> f64 {
+    let mut sum = 0.0;
+    let mut n = 0;
+    for h in (0..clamber_model::NUM_LIMBS).filter_map(|i| stance.hold(i)) {
+        match dist.get(&h) {
+            Some(d) => sum += d,
+            None => return f64::INFINITY,
+        }
+        n += 1;
+    }
+    if n == 0 { f64::INFINITY } else { sum / n as f64 }
+}
+
 /// One multi-step search with policy `P`.
 pub(crate) struct Engine<'a, P: Policy> {
     problem: &'a Problem,
+    goal: Goal<'a>,
     policy: P,
     settings: &'a MspSettings,
     pub(crate) queries: Queries<'a>,
@@ -69,6 +115,7 @@ impl<'a, P: Policy> Engine<'a, P> {
     /// An engine whose graph holds just the start, at `start_config`.
     pub(crate) fn new(
         problem: &'a Problem,
+        goal: Goal<'a>,
         policy: P,
         settings: &'a MspSettings,
         queries: Queries<'a>,
@@ -76,6 +123,7 @@ impl<'a, P: Policy> Engine<'a, P> {
     ) -> Self {
         let mut e = Engine {
             problem,
+            goal,
             policy,
             settings,
             queries,
@@ -149,7 +197,7 @@ impl<'a, P: Policy> Engine<'a, P> {
             if let Some(reason) = self.queries.stop_reason() {
                 return Err(reason);
             }
-            if self.key(n).grasps(self.problem.goal_hold) {
+            if self.goal.accepts(self.key(n)) {
                 let path = self.graph.path_to(n);
                 if self.validate(&path)? {
                     return Ok(path);
@@ -282,7 +330,11 @@ impl<'a, P: Policy> Engine<'a, P> {
                         break;
                     }
                     MotionOutcome::Stopped(reason) => return Err(reason),
-                    MotionOutcome::Failed => {}
+                    MotionOutcome::Failed => {
+                        if self.settings.max_prm_failures.is_some_and(|m| self.queries.stats.prm_failures >= m) {
+                            return Err(Exhausted::Count);
+                        }
+                    }
                 }
                 // The witness of b may lie in another component of its transition (or on other elbow
                 // branches) than the one reachable from a: draw another witness, as the paper's several

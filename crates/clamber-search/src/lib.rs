@@ -10,6 +10,8 @@
 //!   (high budget) only along candidate paths (Pruned-MSP).
 //! - [`Planner::Fuzzy`]: uniform-cost search on `-sum ln P(T)` with `P` from the predictor, sampling along
 //!   candidate paths, lowest-cost predecessors repaired incrementally when nodes and edges fail (Fuzzy-MSP).
+//! - [`Planner::Route`]: beyond the paper, for long climbs: a relay of short Fuzzy-MSP searches along a coarse
+//!   route over the holds, with backtracking ([`route`]).
 //!
 //! [`plan`] runs any of them and returns a [`PlanResult`] with the motions, status and the counters of
 //! docs/formats.md's plan file; [`plan_until`] also takes a [`Termination`](clamber_prm::Termination)
@@ -26,6 +28,7 @@
 //! | `queries.rs` | the sampler, predictor and PRM calls, cached, timed and bounded by the termination |
 //! | `engine.rs` | the search loop and the validation of candidate paths |
 //! | `search.rs` | [`plan`] and [`plan_until`] |
+//! | [`route`] | Route-MSP: the relay of Fuzzy-MSP segments along a route over the holds |
 //! | [`planner`] | [`Planner`], settings, statistics, results, errors |
 //! | [`planfile`] | the plan file |
 //! | [`generate`] | problem generators |
@@ -38,6 +41,7 @@ pub mod planner;
 mod policy;
 pub mod predictor;
 mod queries;
+pub mod route;
 mod search;
 pub mod transition;
 
@@ -45,5 +49,6 @@ pub use graph::{NodeId, StanceGraph};
 pub use planfile::{PLAN_FORMAT, PlanFile, PlanFileError, PlanFileStatus, PlannerInfo, PosteriorName};
 pub use planner::{Motion, MspSettings, MspStats, PhaseTimes, PlanError, PlanResult, PlanStatus, Planner, PlannerKind};
 pub use predictor::{ClassifierError, Posterior, TransitionClassifier, TransitionPredictor};
+pub use route::RouteSettings;
 pub use search::{plan, plan_until};
 pub use transition::{NodeKey, Role, TransitionKey};

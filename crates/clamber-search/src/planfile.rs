@@ -71,8 +71,10 @@ impl PlannerInfo {
     /// Fuzzy-MSP, its posterior.
     pub fn new(planner: &Planner<'_>, seed: u64, settings: &MspSettings) -> PlannerInfo {
         let posterior = match planner {
-            Planner::Fuzzy(_, Posterior::Binary) => Some(PosteriorName::Binary),
-            Planner::Fuzzy(_, Posterior::Calibrated) => Some(PosteriorName::Calibrated),
+            Planner::Fuzzy(_, Posterior::Binary) | Planner::Route(_, Posterior::Binary) => Some(PosteriorName::Binary),
+            Planner::Fuzzy(_, Posterior::Calibrated) | Planner::Route(_, Posterior::Calibrated) => {
+                Some(PosteriorName::Calibrated)
+            }
             _ => None,
         };
         PlannerInfo {

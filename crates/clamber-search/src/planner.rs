@@ -1,6 +1,7 @@
 //! The multi-step planners' public face: which planner, its settings, statistics, results and errors.
 
 use crate::predictor::{ClassifierError, Posterior, TransitionPredictor};
+use crate::route::RouteSettings;
 use clamber_model::{Config, Stance};
 use clamber_prm::{Exhausted, PrmSettings};
 use serde::{Deserialize, Serialize};
@@ -15,6 +16,9 @@ pub enum Planner<'a> {
     Pruned(&'a dyn TransitionPredictor),
     /// Fuzzy-MSP: uniform-cost search on `-sum ln P(T)`.
     Fuzzy(&'a dyn TransitionPredictor, Posterior),
+    /// Route-MSP: long climbs as a relay of short Fuzzy-MSP searches along a coarse route over the holds
+    /// ([`crate::route`]); a goal near the start is planned by Fuzzy-MSP directly.
+    Route(&'a dyn TransitionPredictor, Posterior),
 }
 
 /// The three multi-step planners by name, without their predictors: what plan files record and command
@@ -27,17 +31,20 @@ pub enum PlannerKind {
     Pruned,
     /// Fuzzy-MSP.
     Fuzzy,
+    /// Route-MSP.
+    Route,
 }
 
 impl PlannerKind {
-    /// All three, in the paper's order.
-    pub const ALL: [PlannerKind; 3] = [PlannerKind::Basic, PlannerKind::Pruned, PlannerKind::Fuzzy];
+    /// All of them: the paper's three in its order, then Route-MSP.
+    pub const ALL: [PlannerKind; 4] = [PlannerKind::Basic, PlannerKind::Pruned, PlannerKind::Fuzzy, PlannerKind::Route];
     /// The name plan files use.
     pub fn name(self) -> &'static str {
         match self {
             PlannerKind::Basic => "basic-msp",
             PlannerKind::Pruned => "pruned-msp",
             PlannerKind::Fuzzy => "fuzzy-msp",
+            PlannerKind::Route => "route-msp",
         }
     }
     /// Whether the planner consults a predictor.
@@ -59,9 +66,10 @@ impl std::str::FromStr for PlannerKind {
             "basic-msp" | "basic" => Ok(PlannerKind::Basic),
             "pruned-msp" | "pruned" => Ok(PlannerKind::Pruned),
             "fuzzy-msp" | "fuzzy" => Ok(PlannerKind::Fuzzy),
-            other => {
-                Err(PlanError::Settings(format!("`{other}` is not a planner (basic-msp, pruned-msp or fuzzy-msp)")))
-            }
+            "route-msp" | "route" => Ok(PlannerKind::Route),
+            other => Err(PlanError::Settings(format!(
+                "`{other}` is not a planner (basic-msp, pruned-msp, fuzzy-msp or route-msp)"
+            ))),
         }
     }
 }
@@ -78,6 +86,7 @@ impl std::fmt::Debug for Planner<'_> {
             Planner::Basic => write!(f, "Basic"),
             Planner::Pruned(c) => write!(f, "Pruned({})", c.name()),
             Planner::Fuzzy(c, p) => write!(f, "Fuzzy({}, {p:?})", c.name()),
+            Planner::Route(c, p) => write!(f, "Route({}, {p:?})", c.name()),
         }
     }
 }
@@ -93,13 +102,14 @@ impl Planner<'_> {
             Planner::Basic => PlannerKind::Basic,
             Planner::Pruned(_) => PlannerKind::Pruned,
             Planner::Fuzzy(..) => PlannerKind::Fuzzy,
+            Planner::Route(..) => PlannerKind::Route,
         }
     }
     /// The classifier's name, if any.
     pub fn classifier(&self) -> Option<&str> {
         match self {
             Planner::Basic => None,
-            Planner::Pruned(c) | Planner::Fuzzy(c, _) => Some(c.name()),
+            Planner::Pruned(c) | Planner::Fuzzy(c, _) | Planner::Route(c, _) => Some(c.name()),
         }
     }
 }
@@ -133,6 +143,13 @@ pub struct MspSettings {
     pub wall_clock_s: Option<f64>,
     /// Prior `P+` of a feasible transition among those the planner meets (Fuzzy-MSP).
     pub prior: f64,
+    /// Failed one-step PRM queries before giving up ("not found within budget", [`Exhausted::Count`]); none by
+    /// default. Route-MSP's segments use [`RouteSettings::segment_prm_failures`].
+    #[serde(default)]
+    pub max_prm_failures: Option<u64>,
+    /// Route-MSP's parameters.
+    #[serde(default)]
+    pub route: RouteSettings,
     /// Fuzzy-MSP only: weight of the goal-distance term that orders the frontier by
     /// `g + w * c * ceil(D / B)` (`D` the nearest current hold's distance to the goal, `B` the largest hand
     /// spacing, `c` the cost of a predicted-feasible transition). 0 is the paper's uniform-cost search.
@@ -161,6 +178,8 @@ impl Default for MspSettings {
             wall_clock_s: None,
             prior: 0.1,
             heuristic_weight: 0.0,
+            max_prm_failures: None,
+            route: RouteSettings::default(),
         }
     }
 }
@@ -177,8 +196,9 @@ impl MspSettings {
             || self.prm_samples_per_milestone == 0
             || self.max_expansions == 0
             || self.max_graph == 0
+            || self.max_prm_failures == Some(0)
         {
-            return bad("PRM budgets, max_expansions and max_graph must be positive");
+            return bad("PRM budgets, max_expansions, max_graph and max_prm_failures must be positive");
         }
         if !(self.prior > 0.0 && self.prior < 1.0) {
             return bad("prior must be in (0, 1)");
@@ -189,7 +209,7 @@ impl MspSettings {
         if self.wall_clock_s.is_some_and(|t| !(t > 0.0 && t <= MAX_WALL_CLOCK_S)) {
             return bad("the time limit (wall_clock_s) must be positive and at most 10^7 s (about 115 days)");
         }
-        Ok(())
+        self.route.validate()
     }
 
     pub(crate) fn prm(&self) -> PrmSettings {

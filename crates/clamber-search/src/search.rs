@@ -1,7 +1,7 @@
 //! The multi-step planners' entry points: [`plan`] and [`plan_until`] check the problem, find the start
 //! configuration, and run the engine (`engine.rs`) with the policy (`policy.rs`) of the planner asked for.
 
-use crate::engine::Engine;
+use crate::engine::{Engine, Goal};
 use crate::planner::{MspSettings, MspStats, PlanError, PlanResult, PlanStatus, Planner};
 use crate::policy::{Basic, Fuzzy, Policy, Pruned};
 use crate::queries::Queries;
@@ -35,6 +35,21 @@ pub fn plan_until(
     stop: &Termination,
 ) -> Result<PlanResult, PlanError> {
     settings.validate()?;
+    if let Planner::Route(predictor, posterior) = planner {
+        return crate::route::plan_route(problem, predictor, posterior, settings, seed, stop);
+    }
+    plan_to(problem, Goal::Hold(problem.goal_hold), planner, settings, seed, stop)
+}
+
+/// [`plan_until`] to `goal` (settings validated by the caller).
+pub(crate) fn plan_to(
+    problem: &Problem,
+    goal: Goal<'_>,
+    planner: Planner<'_>,
+    settings: &MspSettings,
+    seed: u64,
+    stop: &Termination,
+) -> Result<PlanResult, PlanError> {
     let t_total = Instant::now();
     if problem.start_stance.num_holds() != NUM_LIMBS {
         return Err(PlanError::StartStance);
@@ -67,7 +82,7 @@ pub fn plan_until(
             }
         }
     };
-    if problem.start_stance.uses(problem.goal_hold) {
+    if matches!(goal, Goal::Hold(h) if problem.start_stance.uses(h)) {
         // A hand is already on the goal hold: the empty plan.
         stats.time_s.total = t_total.elapsed().as_secs_f64();
         return Ok(PlanResult {
@@ -79,11 +94,12 @@ pub fn plan_until(
     }
     let queries = Queries::new(problem, statics, settings, rng, stop, stats);
     let mut result = match planner {
-        Planner::Basic => run(problem, Basic { settings }, settings, queries, start_config),
-        Planner::Pruned(predictor) => run(problem, Pruned { predictor }, settings, queries, start_config),
+        Planner::Basic => run(problem, goal, Basic { settings }, settings, queries, start_config),
+        Planner::Pruned(predictor) => run(problem, goal, Pruned { predictor }, settings, queries, start_config),
         Planner::Fuzzy(predictor, posterior) => {
-            run(problem, Fuzzy::new(predictor, posterior, problem, settings), settings, queries, start_config)
+            run(problem, goal, Fuzzy::new(predictor, posterior, problem, settings), settings, queries, start_config)
         }
+        Planner::Route(..) => unreachable!("Route-MSP runs Fuzzy-MSP segments"),
     };
     let t = &mut result.stats.time_s;
     t.total = t_total.elapsed().as_secs_f64();
@@ -94,12 +110,13 @@ pub fn plan_until(
 /// One search with `policy`, from `start_config`.
 fn run<P: Policy>(
     problem: &Problem,
+    goal: Goal<'_>,
     policy: P,
     settings: &MspSettings,
     queries: Queries<'_>,
     start_config: Config,
 ) -> PlanResult {
-    let mut e = Engine::new(problem, policy, settings, queries, start_config);
+    let mut e = Engine::new(problem, goal, policy, settings, queries, start_config);
     let outcome = e.search();
     match outcome {
         Ok(path) => {

@@ -59,6 +59,7 @@ fn every_planner_plans_the_demo_and_is_deterministic() {
         Planner::Pruned(&c),
         Planner::Fuzzy(&c, Posterior::Binary),
         Planner::Fuzzy(&c, Posterior::Calibrated),
+        Planner::Route(&c, Posterior::Binary),
     ];
     for (i, planner) in planners.into_iter().enumerate() {
         let name = format!("{} (#{i})", planner.name());
@@ -77,7 +78,12 @@ fn every_planner_plans_the_demo_and_is_deterministic() {
 fn each_budget_ends_a_run_with_its_own_reason() {
     let p = demo();
     let c = classifier(&p);
-    for planner in [Planner::Basic, Planner::Pruned(&c), Planner::Fuzzy(&c, Posterior::Binary)] {
+    for planner in [
+        Planner::Basic,
+        Planner::Pruned(&c),
+        Planner::Fuzzy(&c, Posterior::Binary),
+        Planner::Route(&c, Posterior::Binary),
+    ] {
         let name = planner.name();
         let r = plan(&p, planner, &MspSettings { max_expansions: 2, ..MspSettings::default() }, 1).unwrap();
         assert_eq!(r.status, PlanStatus::NotFound(Exhausted::Count), "{name}");
@@ -105,10 +111,11 @@ fn a_run_cancelled_from_another_thread_stops_promptly() {
         Arc,
         atomic::{AtomicBool, Ordering},
     };
-    // A 3 m wall that today's planner does not solve: it would search for seconds, up to its node cap.
+    // A 3 m wall that Fuzzy-MSP does not solve: it would search for seconds, up to its node cap.
     let p = Problem::load(fixture("problems/wall-3m.ron")).unwrap();
     let c = classifier(&p);
-    for planner in [Planner::Basic, Planner::Fuzzy(&c, Posterior::Binary)] {
+    // Route-MSP plans this wall in about 2 s: cancelled at 0.15 s, it stops well before.
+    for planner in [Planner::Basic, Planner::Fuzzy(&c, Posterior::Binary), Planner::Route(&c, Posterior::Binary)] {
         let flag = Arc::new(AtomicBool::new(false));
         let stop = clamber_prm::Termination::never().or_cancel(flag.clone());
         let raiser = {
@@ -131,4 +138,22 @@ fn a_run_cancelled_from_another_thread_stops_promptly() {
     let stop = clamber_prm::Termination::after(std::time::Duration::from_millis(100));
     let r = clamber_search::plan_until(&p, Planner::Basic, &MspSettings::default(), 1, &stop).unwrap();
     assert_eq!(r.status, PlanStatus::NotFound(Exhausted::WallClock));
+}
+
+#[test]
+fn route_msp_is_fuzzy_msp_near_the_start_and_climbs_a_tall_wall() {
+    let p = demo();
+    let c = classifier(&p);
+    let settings = MspSettings::default();
+    // The demo's goal is within the direct distance: Route-MSP's plan is Fuzzy-MSP's.
+    let fuzzy = plan(&p, Planner::Fuzzy(&c, Posterior::Binary), &settings, 2).unwrap();
+    let route = plan(&p, Planner::Route(&c, Posterior::Binary), &settings, 2).unwrap();
+    assert_eq!(route.motions, fuzzy.motions);
+    // A 3 m wall of 120 holds, which Fuzzy-MSP does not solve within its budgets: a relay of segments.
+    let wall = Problem::load(fixture("problems/wall-3m.ron")).unwrap();
+    let r = plan(&wall, Planner::Route(&c, Posterior::Binary), &settings, 1).unwrap();
+    assert_is_a_plan(&wall, &r, "route-msp on wall-3m");
+    assert!(r.motions.len() > 20, "a 3 m climb takes more than 20 motions, got {}", r.motions.len());
+    let again = plan(&wall, Planner::Route(&c, Posterior::Binary), &settings, 1).unwrap();
+    assert_eq!(again.motions, r.motions, "the same seed gives the same plan");
 }

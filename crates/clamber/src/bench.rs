@@ -39,7 +39,7 @@ use svg::node::element::{Line, Rectangle, Text};
 #[derive(Debug, thiserror::Error)]
 pub enum BenchError {
     /// A contender spec names no planner clamber knows.
-    #[error("unknown planner `{0}` (basic, pruned, fuzzy or fuzzy-calibrated, optionally `:classifier`)")]
+    #[error("unknown planner `{0}` (basic, pruned, fuzzy, fuzzy-calibrated or route, optionally `:classifier`)")]
     UnknownPlanner(String),
     /// A contender spec needs a classifier, and none of those given matches.
     #[error("`{0}`: no such classifier among those given")]
@@ -81,8 +81,8 @@ pub struct Contender<'a> {
     pub planner: Planner<'a>,
 }
 
-/// The contenders a list of specs names: `basic`; `pruned`, `fuzzy` and `fuzzy-calibrated` (Fuzzy-MSP with the
-/// calibrated posterior) once per classifier of `classifiers`, or `name:classifier` with that one only.
+/// The contenders a list of specs names: `basic`; `pruned`, `fuzzy`, `fuzzy-calibrated` (Fuzzy-MSP with the
+/// calibrated posterior) and `route` (Route-MSP) once per classifier of `classifiers`, or `name:classifier` with that one only.
 pub fn contenders<'a, S: AsRef<str>>(
     specs: &[S],
     classifiers: &'a [TransitionClassifier],
@@ -106,6 +106,7 @@ pub fn contenders<'a, S: AsRef<str>>(
             "fuzzy-calibrated" => {
                 |c| (format!("fuzzy-msp/{}-calibrated", c.name), Planner::Fuzzy(c, Posterior::Calibrated))
             }
+            "route" => |c| (format!("route-msp/{}", c.name), Planner::Route(c, Posterior::Binary)),
             _ => return Err(BenchError::UnknownPlanner(spec.to_owned())),
         };
         if chosen.is_empty() {
@@ -519,4 +520,280 @@ fn chart(problems: &[String], names: &[String], runs: &[Run]) -> String {
         doc = doc.add(label(name.to_string(), width - 150.0, yy, 10.0));
     }
     doc.to_string()
+}
+
+/// The scaling suite: contenders on generated walls of increasing height (the recipe of
+/// `fixtures/problems/wall-*.ron`: 1.2 m wide, 20 random holds per square metre at least 0.15 m apart with
+/// normals within 45 degrees of up, and a guaranteed two-column route with rungs every 0.2 m), one wall per
+/// height and seed. Each run records its time, the process's peak resident memory during the run (Linux), its
+/// expansions and its path length; every plan is verified.
+#[derive(Debug, Clone)]
+pub struct Scaling<'a> {
+    /// Wall heights above the start (m).
+    pub heights: Vec<f64>,
+    /// Walls (and planner seeds) per height: `1..=seeds`.
+    pub seeds: u64,
+    /// The contenders.
+    pub contenders: Vec<Contender<'a>>,
+    /// The planners' settings.
+    pub settings: MspSettings,
+}
+
+/// One run of the scaling suite.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScalingRun {
+    /// The contender's label.
+    pub planner: String,
+    /// The wall's height (m).
+    pub height: f64,
+    /// The wall's seed (and the planner's).
+    pub seed: u64,
+    /// Holds on the wall.
+    pub holds: usize,
+    /// Whether a plan was found.
+    pub found: bool,
+    /// Whether it passed the independent verifier.
+    pub verified: bool,
+    /// Peak resident memory of the process during the run (MB), where the system tells it (Linux).
+    pub peak_mb: Option<f64>,
+    /// The run's counters and times.
+    pub stats: MspStats,
+}
+
+/// What the scaling suite measured.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScalingReport {
+    /// The heights, in order.
+    pub heights: Vec<f64>,
+    /// Contender labels, in order.
+    pub planners: Vec<String>,
+    /// The settings.
+    pub settings: MspSettings,
+    /// Every run.
+    pub runs: Vec<ScalingRun>,
+}
+
+/// Resets the process's peak-RSS mark (Linux: `/proc/self/clear_refs`); whether it could.
+fn reset_peak_rss() -> bool {
+    std::fs::write("/proc/self/clear_refs", "5").is_ok()
+}
+
+/// The process's peak RSS since the last reset (MB), from `/proc/self/status`.
+fn peak_rss_mb() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
+/// A wall of the scaling suite: `height` m above the start, seed `seed`.
+pub fn scaling_wall(robot: &crate::model::Robot, height: f64, seed: u64) -> Option<Problem> {
+    let params =
+        crate::search::generate::WallParams { height, min_spacing: 0.15, route_rung: Some(0.2), ..Default::default() };
+    crate::search::generate::wall_problem(robot, &params, seed, &format!("wall-{height}m-{seed}"))
+}
+
+impl Scaling<'_> {
+    /// Runs the suite one run at a time (so that each run's peak memory is its own), calling `on_run` after
+    /// each.
+    pub fn run(&self, robot: &crate::model::Robot, on_run: &dyn Fn(&ScalingRun)) -> Result<ScalingReport, BenchError> {
+        if self.heights.is_empty() || self.seeds == 0 || self.contenders.is_empty() {
+            return Err(BenchError::Empty);
+        }
+        self.settings.validate()?;
+        let mut runs = Vec::new();
+        for &height in &self.heights {
+            for seed in 1..=self.seeds {
+                let Some(problem) = scaling_wall(robot, height, seed) else { continue };
+                for c in &self.contenders {
+                    let measured = reset_peak_rss();
+                    let r = plan(&problem, c.planner, &self.settings, seed);
+                    let peak_mb = if measured { peak_rss_mb() } else { None };
+                    let (found, verified, stats) = match r {
+                        Ok(r) => {
+                            let found = r.status == PlanStatus::Found;
+                            let verified = found && {
+                                let info = PlannerInfo::new(&c.planner, seed, &self.settings);
+                                let file = PlanFile::new(problem.spec(), info, &r);
+                                crate::verify::verify(&file, EquilibriumSolver::Fast).is_ok()
+                            };
+                            (found, verified, r.stats)
+                        }
+                        Err(_) => (false, false, MspStats::default()),
+                    };
+                    let run = ScalingRun {
+                        planner: c.label.clone(),
+                        height,
+                        seed,
+                        holds: problem.terrain.holds().len(),
+                        found,
+                        verified,
+                        peak_mb,
+                        stats,
+                    };
+                    on_run(&run);
+                    runs.push(run);
+                }
+            }
+        }
+        Ok(ScalingReport {
+            heights: self.heights.clone(),
+            planners: self.contenders.iter().map(|c| c.label.clone()).collect(),
+            settings: self.settings,
+            runs,
+        })
+    }
+}
+
+impl ScalingReport {
+    fn group(&self, planner: &str, height: f64) -> Vec<&ScalingRun> {
+        self.runs.iter().filter(|r| r.planner == planner && r.height == height).collect()
+    }
+
+    /// `scaling.json`.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a report serialises")
+    }
+
+    /// `scaling.md`: per contender and height, successes, median / max time, median peak memory, median
+    /// expansions and path length.
+    pub fn tables(&self) -> String {
+        let mut md = String::from(
+            "# clamber bench --scaling\n\nWalls 1.2 m wide, 20 holds per m^2 and a two-column route (rungs 0.2 m), one per height and seed; one run at a time.\n\n| planner | height (m) | holds (median) | success | verified | median time (s) | max time (s) | median peak memory (MB) | max peak memory (MB) | median expansions | median path length |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+        );
+        for p in &self.planners {
+            for &h in &self.heights {
+                let g = self.group(p, h);
+                if g.is_empty() {
+                    continue;
+                }
+                let ok: Vec<&&ScalingRun> = g.iter().filter(|r| r.found).collect();
+                let mut t: Vec<f64> = g.iter().map(|r| r.stats.time_s.total).collect();
+                let mut mem: Vec<f64> = g.iter().filter_map(|r| r.peak_mb).collect();
+                let mut exp: Vec<f64> = g.iter().map(|r| r.stats.expansions as f64).collect();
+                let mut len: Vec<f64> = ok.iter().map(|r| r.stats.path_length as f64).collect();
+                let mut holds: Vec<f64> = g.iter().map(|r| r.holds as f64).collect();
+                let max = |v: &[f64]| v.iter().copied().fold(f64::NAN, f64::max);
+                let _ = writeln!(
+                    md,
+                    "| {p} | {h} | {:.0} | {}/{} | {}/{} | {:.2} | {:.2} | {:.0} | {:.0} | {:.0} | {:.0} |",
+                    median(&mut holds),
+                    ok.len(),
+                    g.len(),
+                    g.iter().filter(|r| r.verified).count(),
+                    ok.len(),
+                    median(&mut t),
+                    max(&t),
+                    median(&mut mem),
+                    max(&mem),
+                    median(&mut exp),
+                    median(&mut len)
+                );
+            }
+        }
+        md
+    }
+
+    /// `scaling.svg`: median time (log scale) and median peak memory against wall height, one line per
+    /// contender, min-max whiskers; a failed run counts at its time.
+    pub fn svg(&self) -> String {
+        let colours = ["#4e79a7", "#e15759", "#59a14f", "#f28e2b", "#76b7b2", "#af7aa1"];
+        let (left, top, w, h, gap) = (70.0, 40.0, 420.0, 240.0, 90.0);
+        let width = left + 2.0 * w + gap + 200.0;
+        let height = top + h + 70.0;
+        let hmax = self.heights.iter().copied().fold(1.0, f64::max) * 1.05;
+        let x = |panel: usize, v: f64| left + panel as f64 * (w + gap) + w * v / hmax;
+        let times: Vec<f64> = self.runs.iter().map(|r| r.stats.time_s.total.max(1e-3)).collect();
+        let (tlo, thi) = (
+            10f64.powf(times.iter().copied().fold(1.0, f64::min).log10().floor()),
+            10f64.powf(times.iter().copied().fold(1.0, f64::max).log10().ceil()),
+        );
+        let ty = |t: f64| top + h * (1.0 - (t.max(tlo).ln() - tlo.ln()) / (thi.ln() - tlo.ln()));
+        let mmax = self.runs.iter().filter_map(|r| r.peak_mb).fold(100.0, f64::max) * 1.1;
+        let my = |m: f64| top + h * (1.0 - m / mmax);
+        let label = |s: String, x: f64, y: f64, size: f64| {
+            Text::new(s).set("x", x).set("y", y).set("font-size", size).set("font-family", "sans-serif")
+        };
+        let line = |x1: f64, y1: f64, x2: f64, y2: f64, colour: &str| {
+            Line::new().set("x1", x1).set("y1", y1).set("x2", x2).set("y2", y2).set("stroke", colour.to_owned())
+        };
+        let mut doc = Document::new().set("viewBox", (0, 0, width, height)).set("width", width).set("height", height);
+        doc = doc.add(Rectangle::new().set("width", width).set("height", height).set("fill", "white"));
+        doc = doc.add(label("median time (s, log scale), min-max whiskers".into(), left, 20.0, 13.0));
+        doc = doc.add(label("median peak memory (MB)".into(), left + w + gap, 20.0, 13.0));
+        let mut t = tlo;
+        while t <= thi * 1.0001 {
+            doc = doc.add(line(left, ty(t), left + w, ty(t), "#ddd"));
+            doc = doc.add(label(format!("{t}"), 10.0, ty(t) + 4.0, 10.0));
+            t *= 10.0;
+        }
+        for k in 0..=4 {
+            let m = mmax * k as f64 / 4.0;
+            doc = doc.add(line(left + w + gap, my(m), left + 2.0 * w + gap, my(m), "#ddd"));
+            doc = doc.add(label(format!("{m:.0}"), left + w + gap - 40.0, my(m) + 4.0, 10.0));
+        }
+        for panel in 0..2 {
+            doc = doc.add(line(x(panel, 0.0), top + h, x(panel, hmax), top + h, "black"));
+            for &hh in &self.heights {
+                doc = doc.add(label(format!("{hh}"), x(panel, hh) - 8.0, top + h + 16.0, 10.0));
+            }
+            doc = doc.add(label("wall height (m)".into(), x(panel, hmax / 2.0) - 40.0, top + h + 34.0, 11.0));
+        }
+        for (pi, p) in self.planners.iter().enumerate() {
+            let colour = colours[pi % colours.len()];
+            let mut prev: [Option<(f64, f64)>; 2] = [None, None];
+            for &hh in &self.heights {
+                let g = self.group(p, hh);
+                if g.is_empty() {
+                    continue;
+                }
+                let mut t: Vec<f64> = g.iter().map(|r| r.stats.time_s.total.max(1e-3)).collect();
+                let (tmin, tmax) =
+                    (t.iter().copied().fold(f64::INFINITY, f64::min), t.iter().copied().fold(0.0, f64::max));
+                let tm = median(&mut t);
+                let mut m: Vec<f64> = g.iter().filter_map(|r| r.peak_mb).collect();
+                let mm = median(&mut m);
+                let ok = g.iter().filter(|r| r.found).count();
+                let points = [(x(0, hh), ty(tm)), (x(1, hh), if mm.is_nan() { f64::NAN } else { my(mm) })];
+                doc = doc.add(line(points[0].0, ty(tmin), points[0].0, ty(tmax), colour));
+                for (k, &(px, py)) in points.iter().enumerate() {
+                    if py.is_nan() {
+                        continue;
+                    }
+                    if let Some((qx, qy)) = prev[k] {
+                        doc = doc.add(line(qx, qy, px, py, colour).set("stroke-width", 2));
+                    }
+                    prev[k] = Some((px, py));
+                    // A filled dot: every run found a plan; a hollow one: some did not.
+                    let fill = if ok == g.len() { colour } else { "white" };
+                    doc = doc.add(
+                        svg::node::element::Circle::new()
+                            .set("cx", px)
+                            .set("cy", py)
+                            .set("r", 4)
+                            .set("fill", fill)
+                            .set("stroke", colour),
+                    );
+                }
+            }
+            let ly = top + 14.0 * pi as f64;
+            let lx = left + 2.0 * w + gap + 20.0;
+            doc = doc.add(line(lx, ly - 4.0, lx + 20.0, ly - 4.0, colour).set("stroke-width", 2));
+            doc = doc.add(label(p.clone(), lx + 26.0, ly, 11.0));
+        }
+        let ly = top + 14.0 * self.planners.len() as f64 + 10.0;
+        doc = doc.add(label("hollow dot: not every run found a plan".into(), left + 2.0 * w + gap + 20.0, ly, 10.0));
+        doc.to_string()
+    }
+
+    /// Writes `scaling.json`, `scaling.md` and `scaling.svg` into `dir`.
+    pub fn write_to(&self, dir: &Path) -> Result<(), BenchError> {
+        std::fs::create_dir_all(dir).map_err(|source| BenchError::OutDir { path: dir.to_path_buf(), source })?;
+        for (name, text) in
+            [("scaling.json", self.to_json()), ("scaling.md", self.tables()), ("scaling.svg", self.svg())]
+        {
+            crate::model::io::write_atomic(&dir.join(name), text.as_bytes())?;
+        }
+        Ok(())
+    }
 }

@@ -166,3 +166,21 @@ fn fuzzy_msp_with_an_uninformative_predictor_still_plans() {
     assert_eq!(file.planner.classifier.as_deref(), Some("coin"));
     verify(&file, EquilibriumSolver::Fast).unwrap();
 }
+
+#[test]
+fn route_msp_plans_of_generated_walls_verify() {
+    // Wall 1.5 m, seed 7 of `clamber bench --scaling`: a segment once grasped the goal on its way to a stance
+    // further along, and the plan went on past it; a plan ends where a hand takes the goal.
+    let robot = clamber::model::Robot::load(fixture("robots/lemur2b.ron")).unwrap();
+    let c = classifier(&clamber::bench::scaling_wall(&robot, 1.5, 7).unwrap());
+    for (height, seed) in [(1.5, 7), (3.0, 2)] {
+        let p = clamber::bench::scaling_wall(&robot, height, seed).unwrap();
+        let planner = Planner::Route(&c, Posterior::Binary);
+        let r = plan(&p, planner, &MspSettings::default(), seed).unwrap();
+        assert_eq!(r.status, PlanStatus::Found, "wall {height} m, seed {seed}");
+        let file = to_file(&p, &planner, seed, &r);
+        if let Err(e) = verify(&file, EquilibriumSolver::Fast) {
+            panic!("route-msp on the {height} m wall of seed {seed}: {e}");
+        }
+    }
+}

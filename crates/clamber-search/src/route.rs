@@ -1,0 +1,354 @@
+//! Route-MSP: long climbs as a relay of short Fuzzy-MSP searches along a coarse route over the holds.
+//!
+//! Uniform-cost search on `-sum ln P` expands every transition cheaper than the goal, and their number grows
+//! exponentially with the climb's length and the wall's hold density. Route-MSP keeps every search short:
+//!
+//! 1. **Direct.** A goal within [`RouteSettings::direct_distance`] of the start stance is planned by Fuzzy-MSP
+//!    itself, with at most [`RouteSettings::direct_expansions`] expansions. The paper's problems end here, with
+//!    Fuzzy-MSP's own plan.
+//! 2. **The route.** Each hold's distance to the goal along a graph of the holds (edges between holds at most
+//!    the robot's reach apart; Dijkstra from the goal) measures progress, so dead ends and gaps cost what they
+//!    cost and "up" needs no definition.
+//! 3. **The relay.** From the current stance, the next subgoal is a hold about
+//!    [`RouteSettings::segment_length`] further along the route (the goal itself once it is that close), and
+//!    Fuzzy-MSP plans to grasp it, with at most [`RouteSettings::segment_expansions`] expansions, starting
+//!    from the configuration where the previous segment ended. Its stance and last configuration start the next
+//!    segment. A segment that fails tries the next of [`RouteSettings::candidates`] subgoals; when all fail,
+//!    the relay backtracks to the previous segment's next subgoal.
+//! 4. **Fallback.** If the relay runs out of subgoals, Fuzzy-MSP plans the whole problem with the run's full
+//!    budgets, so that a subgoal choice never turns a problem Fuzzy-MSP solves into a failure.
+//!
+//! Every segment is Fuzzy-MSP, so a classifier mistake costs time, never success; a segment's "not found" is
+//! only ever "not found within its budget", and the run's [`Termination`] (deadline, cancel flag) reaches
+//! every sampler and PRM call of every segment. Memory is one segment's graph at a time. Seeds of the segments
+//! derive from the run's seed, so a run is a pure function of problem, settings and seed.
+
+use crate::engine::{Goal, mean_route_distance};
+use crate::planner::{MspSettings, MspStats, PlanError, PlanResult, PlanStatus, Planner};
+use crate::predictor::{Posterior, TransitionPredictor};
+use crate::queries::HashMap;
+use crate::search::{plan_to, plan_until};
+use clamber_model::{Config, HoldId, NUM_LIMBS, Problem, Stance, Terrain, Vector2};
+use clamber_prm::{Exhausted, Termination};
+use serde::{Deserialize, Serialize};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::time::Instant;
+
+/// Route-MSP's parameters (see the [module documentation](self)).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct RouteSettings {
+    /// A goal at most this far (m) from the start stance's nearest hold is first planned directly.
+    pub direct_distance: f64,
+    /// Expansions of the direct attempt.
+    pub direct_expansions: u64,
+    /// How far along the route (m) each segment's subgoal lies.
+    pub segment_length: f64,
+    /// Expansions per segment.
+    pub segment_expansions: u64,
+    /// Failed one-step queries per segment before the segment gives up.
+    pub segment_prm_failures: u64,
+    /// Legs tried per segment before backtracking (the goal, when near, then advances of one, a half and a
+    /// quarter segment length).
+    pub candidates: usize,
+    /// Expansions over the whole relay (all segments, failed ones included).
+    pub total_expansions: u64,
+}
+
+impl Default for RouteSettings {
+    fn default() -> Self {
+        RouteSettings {
+            direct_distance: 2.5,
+            direct_expansions: 250_000,
+            segment_length: 0.35,
+            segment_expansions: 50_000,
+            segment_prm_failures: 30,
+            candidates: 4,
+            total_expansions: 20_000_000,
+        }
+    }
+}
+
+impl RouteSettings {
+    /// Checks the settings.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        let bad = |m: &str| Err(PlanError::Settings(format!("route: {m}")));
+        if !(self.direct_distance >= 0.0 && self.direct_distance.is_finite()) {
+            return bad("direct_distance must be finite and non-negative");
+        }
+        if !(self.segment_length > 0.0 && self.segment_length.is_finite()) {
+            return bad("segment_length must be positive and finite");
+        }
+        if self.direct_expansions == 0
+            || self.segment_expansions == 0
+            || self.total_expansions == 0
+            || self.segment_prm_failures == 0
+        {
+            return bad("expansion and failure budgets must be positive");
+        }
+        if self.candidates == 0 || self.candidates > 64 {
+            return bad("candidates must be in 1..=64");
+        }
+        Ok(())
+    }
+}
+
+/// Each hold's distance to `goal` along the hold graph (edges between holds at most `reach` apart), over the
+/// holds in `region`; holds the graph does not connect to the goal are absent.
+fn route_distances(
+    terrain: &Terrain,
+    goal: HoldId,
+    reach: f64,
+    region: (Vector2<f64>, Vector2<f64>),
+) -> HashMap<HoldId, f64> {
+    let mut dist: HashMap<HoldId, f64> = HashMap::default();
+    if terrain.hold(goal).is_none() {
+        return dist;
+    }
+    let inside = |p: Vector2<f64>| p.x >= region.0.x && p.y >= region.0.y && p.x <= region.1.x && p.y <= region.1.y;
+    let mut heap = BinaryHeap::new();
+    dist.insert(goal, 0.0);
+    heap.push(Reverse((0u64, goal)));
+    while let Some(Reverse((bits, h))) = heap.pop() {
+        let d = f64::from_bits(bits);
+        if dist.get(&h).is_some_and(|&e| e < d) {
+            continue;
+        }
+        let p = terrain.hold(h).expect("a hold of the terrain").pos;
+        let r = Vector2::repeat(reach);
+        for n in terrain.holds_in_box(p - r, p + r) {
+            if n.id == h || !inside(n.pos) {
+                continue;
+            }
+            let step = (n.pos - p).norm();
+            if step > reach {
+                continue;
+            }
+            let nd = d + step;
+            if dist.get(&n.id).is_none_or(|&e| nd < e) {
+                dist.insert(n.id, nd);
+                heap.push(Reverse((nd.to_bits(), n.id)));
+            }
+        }
+    }
+    dist
+}
+
+/// How far along the route a stance's lead hand is: its nearest hold's route distance to the goal.
+fn lead_distance(stance: &Stance, dist: &HashMap<HoldId, f64>) -> f64 {
+    (0..NUM_LIMBS).filter_map(|i| stance.hold(i)).filter_map(|h| dist.get(&h)).copied().fold(f64::INFINITY, f64::min)
+}
+
+/// What one segment of the relay plans to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Leg {
+    /// Grasping the problem's goal hold.
+    Final,
+    /// A stance whose holds' mean route distance is this much shorter than the segment's start's.
+    Advance(f64),
+}
+
+/// One level of the relay: where a segment starts, and the legs it may try, in order.
+struct Level {
+    stance: Stance,
+    config: Option<Config>,
+    /// Motions of the plan before this level.
+    motions: usize,
+    legs: Vec<Leg>,
+    next: usize,
+}
+
+/// A seed per segment attempt, mixed from the run's seed (splitmix64), so attempts draw independent streams.
+fn segment_seed(seed: u64, level: usize, attempt: usize) -> u64 {
+    let mut z = seed
+        ^ (level as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        ^ (attempt as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+fn add_stats(total: &mut MspStats, s: &MspStats) {
+    total.transitions_sampled += s.transitions_sampled;
+    total.transitions_sampled_feasible += s.transitions_sampled_feasible;
+    total.transitions_classified += s.transitions_classified;
+    total.transitions_predicted_feasible += s.transitions_predicted_feasible;
+    total.sampling_failures += s.sampling_failures;
+    total.prm_queries += s.prm_queries;
+    total.prm_failures += s.prm_failures;
+    total.expansions += s.expansions;
+    total.time_s.sampling += s.time_s.sampling;
+    total.time_s.classifier += s.time_s.classifier;
+    total.time_s.planning += s.time_s.planning;
+}
+
+/// The legs a segment from `stance` tries: the goal itself once the lead hand is within two segment lengths of
+/// it, then advances of one, a half and a quarter segment length.
+fn legs(stance: &Stance, dist: &HashMap<HoldId, f64>, s: &RouteSettings) -> Vec<Leg> {
+    let d = s.segment_length;
+    let mut legs = Vec::with_capacity(4);
+    if lead_distance(stance, dist) <= 2.0 * d {
+        legs.push(Leg::Final);
+    }
+    legs.extend([Leg::Advance(d), Leg::Advance(d / 2.0), Leg::Advance(d / 4.0)]);
+    legs.truncate(s.candidates);
+    legs
+}
+
+/// Plans `problem` with Route-MSP and the predictor `c`; see the [module documentation](self).
+pub(crate) fn plan_route(
+    problem: &Problem,
+    c: &dyn TransitionPredictor,
+    posterior: Posterior,
+    settings: &MspSettings,
+    seed: u64,
+    stop: &Termination,
+) -> Result<PlanResult, PlanError> {
+    let t_total = Instant::now();
+    let rs = settings.route;
+    let fuzzy = Planner::Fuzzy(c, posterior);
+    let stop = match settings.wall_clock().and_then(|d| t_total.checked_add(d)) {
+        Some(deadline) => stop.clone().or_at(deadline),
+        None => stop.clone(),
+    };
+    // Segments run without their own wall clock: the run's deadline is in `stop`.
+    let base = MspSettings { wall_clock_s: None, ..*settings };
+    let mut stats = MspStats::default();
+    let finish = |mut r: PlanResult, stats: MspStats| {
+        r.stats = MspStats { path_length: r.motions.len() as u64, ..stats };
+        r.stats.time_s.total = t_total.elapsed().as_secs_f64();
+        let t = &mut r.stats.time_s;
+        t.other = (t.total - t.sampling - t.classifier - t.planning).max(0.0);
+        Ok(r)
+    };
+    let terrain = &problem.terrain;
+    let goal = terrain.hold(problem.goal_hold).map(|h| h.pos);
+    let near = |s: &Stance| {
+        (0..NUM_LIMBS)
+            .filter_map(|i| s.hold(i).and_then(|h| terrain.hold(h)))
+            .map(|h| goal.map_or(f64::INFINITY, |g| (h.pos - g).norm()))
+            .fold(f64::INFINITY, f64::min)
+    };
+    // Why no plan, if none: a budget that ran out in any search says so; the search space only if every
+    // search emptied its frontier.
+    let mut reason = Exhausted::SearchSpace;
+    // 1. Direct.
+    let mut tried_direct_fully = false;
+    if near(&problem.start_stance) <= rs.direct_distance {
+        let budget = rs.direct_expansions.min(settings.max_expansions);
+        tried_direct_fully = budget == settings.max_expansions;
+        let r = plan_until(problem, fuzzy, &MspSettings { max_expansions: budget, ..base }, seed, &stop)?;
+        add_stats(&mut stats, &r.stats);
+        match r.status {
+            PlanStatus::Found => return finish(r, stats),
+            PlanStatus::NotFound(reason @ (Exhausted::Cancelled | Exhausted::WallClock)) => {
+                return finish(PlanResult { status: PlanStatus::NotFound(reason), ..r }, stats);
+            }
+            PlanStatus::NotFound(r) => reason = r,
+        }
+    }
+    // 2. The route, over the holds in a box around the start and the goal (a wall of a million holds costs its
+    // neighbourhood).
+    let reach = problem.robot.max_reach();
+    let mut lo = goal.unwrap_or_default();
+    let mut hi = lo;
+    for h in (0..NUM_LIMBS).filter_map(|i| problem.start_stance.hold(i).and_then(|h| terrain.hold(h))) {
+        lo = lo.inf(&h.pos);
+        hi = hi.sup(&h.pos);
+    }
+    let margin = Vector2::repeat(2.0 * rs.segment_length + 4.0 * reach);
+    let dist = route_distances(terrain, problem.goal_hold, reach, (lo - margin, hi + margin));
+    // 3. The relay.
+    let mut motions = Vec::new();
+    let mut stack = vec![Level {
+        stance: problem.start_stance,
+        config: problem.start_config,
+        motions: 0,
+        legs: legs(&problem.start_stance, &dist, &rs),
+        next: 0,
+    }];
+    let mut relay_expansions = 0u64;
+    let not_found = |reason| PlanResult {
+        status: PlanStatus::NotFound(reason),
+        motions: Vec::new(),
+        goal_stance: None,
+        stats: MspStats::default(),
+    };
+    while let Some(depth) = stack.len().checked_sub(1) {
+        let level = &mut stack[depth];
+        if level.next >= level.legs.len() {
+            stack.pop();
+            if let Some(parent) = stack.last() {
+                motions.truncate(parent.motions);
+            }
+            continue;
+        }
+        if let Some(r) = stop.reason() {
+            return finish(not_found(r), stats);
+        }
+        if relay_expansions >= rs.total_expansions {
+            reason = Exhausted::Count;
+            break;
+        }
+        let (attempt, leg) = (level.next, level.legs[level.next]);
+        level.next += 1;
+        let here = mean_route_distance(&level.stance, &dist);
+        if leg != Leg::Final && !here.is_finite() {
+            // A hold of this stance is off the route (not joined to the goal by steps within reach): no
+            // advance can be measured from it.
+            continue;
+        }
+        let sub = Problem { start_stance: level.stance, start_config: level.config, ..problem.clone() };
+        let goal = match leg {
+            Leg::Final => Goal::Hold(problem.goal_hold),
+            Leg::Advance(by) => Goal::Progress { dist: &dist, target: here - by, goal: problem.goal_hold },
+        };
+        let budget = rs.segment_expansions.min(settings.max_expansions).min(rs.total_expansions - relay_expansions);
+        let sub_settings =
+            MspSettings { max_expansions: budget, max_prm_failures: Some(rs.segment_prm_failures), ..base };
+        let r = plan_to(&sub, goal, fuzzy, &sub_settings, segment_seed(seed, depth, attempt), &stop)?;
+        add_stats(&mut stats, &r.stats);
+        relay_expansions += r.stats.expansions;
+        match r.status {
+            PlanStatus::Found => {
+                let Some(goal_stance) = r.goal_stance else { continue };
+                let end = r.motions.last().and_then(|m| m.waypoints.last()).copied().or(level.config);
+                // The hold the last motion's free limb took: the goal ends the plan, whichever leg took it.
+                let took = r.motions.last().and_then(|m| m.stance.free_limb()).and_then(|l| goal_stance.hold(l));
+                motions.extend(r.motions);
+                if leg == Leg::Final || took == Some(problem.goal_hold) {
+                    let plan = PlanResult {
+                        status: PlanStatus::Found,
+                        motions,
+                        goal_stance: Some(goal_stance),
+                        stats: MspStats::default(),
+                    };
+                    return finish(plan, stats);
+                }
+                let legs = legs(&goal_stance, &dist, &rs);
+                stack.push(Level { stance: goal_stance, config: end, motions: motions.len(), legs, next: 0 });
+            }
+            PlanStatus::NotFound(r @ (Exhausted::Cancelled | Exhausted::WallClock)) => {
+                return finish(not_found(r), stats);
+            }
+            PlanStatus::NotFound(Exhausted::SearchSpace) => {}
+            PlanStatus::NotFound(r) => reason = r,
+        }
+    }
+    // 4. Fallback: the whole problem at full budgets (unless the direct attempt already had them).
+    if tried_direct_fully {
+        return finish(
+            PlanResult {
+                status: PlanStatus::NotFound(reason),
+                motions: Vec::new(),
+                goal_stance: None,
+                stats: MspStats::default(),
+            },
+            stats,
+        );
+    }
+    let r = plan_until(problem, fuzzy, &base, seed, &stop)?;
+    add_stats(&mut stats, &r.stats);
+    finish(r, stats)
+}
