@@ -105,6 +105,10 @@ pub struct Args {
     /// Wall-clock cap in seconds (makes the run depend on machine speed).
     #[arg(long)]
     time_limit: Option<f64>,
+    /// Anytime: after the first plan, plan again with other seeds (and segment lengths) for up to N more runs
+    /// or until --time-limit, keeping the shortest plan; each improvement is reported as it is found.
+    #[arg(long, value_name = "N")]
+    anytime: Option<usize>,
 }
 
 /// Wraps a model file for `problem`, warning when it was trained for other physics. An explicitly named
@@ -192,6 +196,9 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         ..MspSettings::default()
     };
     settings.validate().map_err(|e| CliError::Usage(e.to_string()))?;
+    if a.anytime.is_some_and(|n| n == 0 || n > 100_000) {
+        return Err(CliError::Usage("--anytime must be in 1..=100000 runs".into()));
+    }
     // Options the chosen planner does not read: say so rather than ignore them silently.
     let d = MspSettings::default();
     let fuzzy = matches!(a.planner, Which::FuzzyMsp | Which::RouteMsp);
@@ -245,8 +252,23 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     let spin = crate::progress::spinner(&format!("{} on {}", planner.name(), problem.name));
     // Ctrl-C (or SIGTERM) cancels the run: it ends promptly with status `cancelled`.
     let stop = clamber::prm::Termination::never().or_cancel(crate::interrupt::arm());
-    let result = clamber::search::plan_until(&problem, planner, &settings, a.seed, &stop)
-        .map_err(|e| CliError::Usage(e.to_string()));
+    let result = match a.anytime {
+        None => clamber::search::plan_until(&problem, planner, &settings, a.seed, &stop),
+        Some(rounds) => {
+            let t0 = std::time::Instant::now();
+            let mut report = |r: &clamber::search::PlanResult| {
+                spin.suspend(|| {
+                    eprintln!(
+                        "anytime: a plan of {} motions after {:.2} s",
+                        r.motions.len(),
+                        t0.elapsed().as_secs_f64()
+                    )
+                })
+            };
+            clamber::search::plan_anytime(&problem, planner, &settings, a.seed, &stop, rounds, &mut report)
+        }
+    }
+    .map_err(|e| CliError::Usage(e.to_string()));
     crate::interrupt::disarm();
     spin.finish_and_clear();
     let result = result?;

@@ -29,10 +29,12 @@
 //! | `engine.rs` | the search loop and the validation of candidate paths |
 //! | `search.rs` | [`plan`] and [`plan_until`] |
 //! | [`route`] | Route-MSP: the relay of Fuzzy-MSP segments along a route over the holds |
+//! | [`anytime`] | the first plan quickly, shorter ones with more time |
 //! | [`planner`] | [`Planner`], settings, statistics, results, errors |
 //! | [`planfile`] | the plan file |
 //! | [`generate`] | problem generators |
 
+pub mod anytime;
 mod engine;
 pub mod generate;
 pub mod graph;
@@ -45,6 +47,7 @@ pub mod route;
 mod search;
 pub mod transition;
 
+pub use anytime::plan_anytime;
 pub use graph::{NodeId, StanceGraph};
 pub use planfile::{PLAN_FORMAT, PlanFile, PlanFileError, PlanFileStatus, PlannerInfo, PosteriorName};
 pub use planner::{Motion, MspSettings, MspStats, PhaseTimes, PlanError, PlanResult, PlanStatus, Planner, PlannerKind};

@@ -270,6 +270,24 @@ pub struct MspStats {
     pub expansions: u64,
 }
 
+impl MspStats {
+    /// Adds `other`'s counters and phase times to these (not the total time, which is wall-clock, nor the path
+    /// length): how a run made of several searches (Route-MSP's segments, anytime rounds) counts its work.
+    pub fn accumulate(&mut self, other: &MspStats) {
+        self.transitions_sampled += other.transitions_sampled;
+        self.transitions_sampled_feasible += other.transitions_sampled_feasible;
+        self.transitions_classified += other.transitions_classified;
+        self.transitions_predicted_feasible += other.transitions_predicted_feasible;
+        self.sampling_failures += other.sampling_failures;
+        self.prm_queries += other.prm_queries;
+        self.prm_failures += other.prm_failures;
+        self.expansions += other.expansions;
+        self.time_s.sampling += other.time_s.sampling;
+        self.time_s.classifier += other.time_s.classifier;
+        self.time_s.planning += other.time_s.planning;
+    }
+}
+
 /// One one-step motion of a plan.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Motion {

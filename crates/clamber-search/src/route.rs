@@ -9,14 +9,16 @@
 //! 2. **The route.** Each hold's distance to the goal along a graph of the holds (edges between holds at most
 //!    the robot's reach apart; Dijkstra from the goal) measures progress, so dead ends and gaps cost what they
 //!    cost and "up" needs no definition.
-//! 3. **The relay.** From the current stance, the next subgoal is a hold about
-//!    [`RouteSettings::segment_length`] further along the route (the goal itself once it is that close), and
-//!    Fuzzy-MSP plans to grasp it, with at most [`RouteSettings::segment_expansions`] expansions, starting
-//!    from the configuration where the previous segment ended. Its stance and last configuration start the next
-//!    segment. A segment that fails tries the next of [`RouteSettings::candidates`] subgoals; when all fail,
-//!    the relay backtracks to the previous segment's next subgoal.
-//! 4. **Fallback.** If the relay runs out of subgoals, Fuzzy-MSP plans the whole problem with the run's full
-//!    budgets, so that a subgoal choice never turns a problem Fuzzy-MSP solves into a failure.
+//! 3. **The relay.** From the current stance, Fuzzy-MSP plans until a grasp brings the stance's holds, on
+//!    average, [`RouteSettings::segment_length`] further along the route (the mean keeps the lagging hands
+//!    coming: a lead hand far ahead is no progress), or grasps the goal, which ends the plan; once the lead hand
+//!    is within two segment lengths of the goal, grasping the goal is tried first. Each segment has at most
+//!    [`RouteSettings::segment_expansions`] expansions and [`RouteSettings::segment_prm_failures`] failed
+//!    one-step queries and starts from the configuration where the previous one ended. A segment that fails
+//!    tries half and a quarter of the advance; when all of its [`RouteSettings::candidates`] legs fail, the relay
+//!    backtracks to the previous segment's next leg.
+//! 4. **Fallback.** If the relay runs out of legs, Fuzzy-MSP plans the whole problem with the run's full
+//!    budgets, so that the relay never turns a problem Fuzzy-MSP solves into a failure.
 //!
 //! Every segment is Fuzzy-MSP, so a classifier mistake costs time, never success; a segment's "not found" is
 //! only ever "not found within its budget", and the run's [`Termination`] (deadline, cancel flag) reaches
@@ -43,7 +45,7 @@ pub struct RouteSettings {
     pub direct_distance: f64,
     /// Expansions of the direct attempt.
     pub direct_expansions: u64,
-    /// How far along the route (m) each segment's subgoal lies.
+    /// How far along the route (m) each segment advances the mean of the stance's holds.
     pub segment_length: f64,
     /// Expansions per segment.
     pub segment_expansions: u64,
@@ -169,20 +171,6 @@ fn segment_seed(seed: u64, level: usize, attempt: usize) -> u64 {
     z ^ (z >> 31)
 }
 
-fn add_stats(total: &mut MspStats, s: &MspStats) {
-    total.transitions_sampled += s.transitions_sampled;
-    total.transitions_sampled_feasible += s.transitions_sampled_feasible;
-    total.transitions_classified += s.transitions_classified;
-    total.transitions_predicted_feasible += s.transitions_predicted_feasible;
-    total.sampling_failures += s.sampling_failures;
-    total.prm_queries += s.prm_queries;
-    total.prm_failures += s.prm_failures;
-    total.expansions += s.expansions;
-    total.time_s.sampling += s.time_s.sampling;
-    total.time_s.classifier += s.time_s.classifier;
-    total.time_s.planning += s.time_s.planning;
-}
-
 /// The legs a segment from `stance` tries: the goal itself once the lead hand is within two segment lengths of
 /// it, then advances of one, a half and a quarter segment length.
 fn legs(stance: &Stance, dist: &HashMap<HoldId, f64>, s: &RouteSettings) -> Vec<Leg> {
@@ -239,7 +227,7 @@ pub(crate) fn plan_route(
         let budget = rs.direct_expansions.min(settings.max_expansions);
         tried_direct_fully = budget == settings.max_expansions;
         let r = plan_until(problem, fuzzy, &MspSettings { max_expansions: budget, ..base }, seed, &stop)?;
-        add_stats(&mut stats, &r.stats);
+        stats.accumulate(&r.stats);
         match r.status {
             PlanStatus::Found => return finish(r, stats),
             PlanStatus::NotFound(reason @ (Exhausted::Cancelled | Exhausted::WallClock)) => {
@@ -308,7 +296,7 @@ pub(crate) fn plan_route(
         let sub_settings =
             MspSettings { max_expansions: budget, max_prm_failures: Some(rs.segment_prm_failures), ..base };
         let r = plan_to(&sub, goal, fuzzy, &sub_settings, segment_seed(seed, depth, attempt), &stop)?;
-        add_stats(&mut stats, &r.stats);
+        stats.accumulate(&r.stats);
         relay_expansions += r.stats.expansions;
         match r.status {
             PlanStatus::Found => {
@@ -349,6 +337,6 @@ pub(crate) fn plan_route(
         );
     }
     let r = plan_until(problem, fuzzy, &base, seed, &stop)?;
-    add_stats(&mut stats, &r.stats);
+    stats.accumulate(&r.stats);
     finish(r, stats)
 }

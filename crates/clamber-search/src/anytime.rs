@@ -1,0 +1,63 @@
+//! Anytime planning: the first plan as soon as a planner finds one, then shorter ones while time is left.
+//!
+//! [`plan_anytime`] runs the planner once; if it finds a plan, it keeps planning the same problem with other
+//! seeds (and, for Route-MSP, other segment lengths) until the [`Termination`] fires or `rounds` more runs are
+//! done, and reports every plan shorter than the best so far. The result is the shortest plan found, with the
+//! counters of every run summed and the wall-clock time of the whole.
+
+use crate::planner::{MspSettings, PlanError, PlanResult, PlanStatus, Planner};
+use crate::search::plan_until;
+use clamber_model::Problem;
+use clamber_prm::Termination;
+use std::time::Instant;
+
+/// Route-MSP segment lengths tried by later rounds, around the default (m).
+const SEGMENT_LENGTHS: [f64; 6] = [0.35, 0.5, 0.25, 0.45, 0.3, 0.6];
+
+/// Plans `problem` with `planner`, then looks for shorter plans for up to `rounds` more runs or until `stop`
+/// fires, calling `on_plan` with every improvement (the first plan included). A run cut short by `stop` only
+/// ends the search; the best plan found so far is the result, `Found`. Without any plan, the first run's
+/// result is returned as it is.
+pub fn plan_anytime(
+    problem: &Problem,
+    planner: Planner<'_>,
+    settings: &MspSettings,
+    seed: u64,
+    stop: &Termination,
+    rounds: usize,
+    on_plan: &mut dyn FnMut(&PlanResult),
+) -> Result<PlanResult, PlanError> {
+    let t0 = Instant::now();
+    let stop = match settings.wall_clock().and_then(|d| t0.checked_add(d)) {
+        Some(deadline) => stop.clone().or_at(deadline),
+        None => stop.clone(),
+    };
+    let once = MspSettings { wall_clock_s: None, ..*settings };
+    let mut best = plan_until(problem, planner, &once, seed, &stop)?;
+    if best.status != PlanStatus::Found {
+        return Ok(best);
+    }
+    on_plan(&best);
+    let mut total = best.stats;
+    for round in 1..=rounds {
+        if stop.reason().is_some() {
+            break;
+        }
+        let mut s = once;
+        if matches!(planner, Planner::Route(..)) {
+            s.route.segment_length = SEGMENT_LENGTHS[round % SEGMENT_LENGTHS.len()];
+        }
+        let r = plan_until(problem, planner, &s, seed.wrapping_add(round as u64), &stop)?;
+        total.accumulate(&r.stats);
+        if r.status == PlanStatus::Found && r.motions.len() < best.motions.len() {
+            best = r;
+            on_plan(&best);
+        }
+    }
+    total.path_length = best.motions.len() as u64;
+    total.time_s.total = t0.elapsed().as_secs_f64();
+    let t = &mut total.time_s;
+    t.other = (t.total - t.sampling - t.classifier - t.planning).max(0.0);
+    best.stats = total;
+    Ok(best)
+}
