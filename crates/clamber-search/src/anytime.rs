@@ -28,10 +28,7 @@ pub fn plan_anytime(
     on_plan: &mut dyn FnMut(&PlanResult),
 ) -> Result<PlanResult, PlanError> {
     let t0 = Instant::now();
-    let stop = match settings.wall_clock().and_then(|d| t0.checked_add(d)) {
-        Some(deadline) => stop.clone().or_at(deadline),
-        None => stop.clone(),
-    };
+    let stop = settings.termination(stop, t0);
     let once = MspSettings { wall_clock_s: None, ..*settings };
     let mut best = plan_until(problem, planner, &once, seed, &stop)?;
     if best.status != PlanStatus::Found {
@@ -55,9 +52,7 @@ pub fn plan_anytime(
         }
     }
     total.path_length = best.motions.len() as u64;
-    total.time_s.total = t0.elapsed().as_secs_f64();
-    let t = &mut total.time_s;
-    t.other = (t.total - t.sampling - t.classifier - t.planning).max(0.0);
+    total.time_s.close(t0);
     best.stats = total;
     Ok(best)
 }

@@ -5,7 +5,7 @@ use crate::route::RouteSettings;
 use clamber_model::{Config, Stance};
 use clamber_prm::{Exhausted, PrmSettings};
 use serde::{Deserialize, Serialize};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// Which multi-step planner, with the predictor it consults.
 #[derive(Clone, Copy)]
@@ -220,6 +220,15 @@ impl MspSettings {
         }
     }
 
+    /// `stop`, and also this run's wall clock counted from `start`, if the settings have one: the one
+    /// termination a run hands down to its searches, samplers and PRM queries.
+    pub(crate) fn termination(&self, stop: &clamber_prm::Termination, start: Instant) -> clamber_prm::Termination {
+        match self.wall_clock().and_then(|d| start.checked_add(d)) {
+            Some(deadline) => stop.clone().or_at(deadline),
+            None => stop.clone(),
+        }
+    }
+
     pub(crate) fn wall_clock(&self) -> Option<Duration> {
         // `validate` bounds the value; `try_from` keeps an unvalidated one from panicking.
         self.wall_clock_s.and_then(|s| Duration::try_from_secs_f64(s).ok())
@@ -242,6 +251,14 @@ pub struct PhaseTimes {
     pub other: f64,
     /// Wall-clock total.
     pub total: f64,
+}
+
+impl PhaseTimes {
+    /// Sets the total to the time since `start` and `other` to what the phases do not account for.
+    pub(crate) fn close(&mut self, start: Instant) {
+        self.total = start.elapsed().as_secs_f64();
+        self.other = (self.total - self.sampling - self.classifier - self.planning).max(0.0);
+    }
 }
 
 /// Counters of a run (docs/formats.md `stats`).

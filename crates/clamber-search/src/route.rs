@@ -196,18 +196,13 @@ pub(crate) fn plan_route(
     let t_total = Instant::now();
     let rs = settings.route;
     let fuzzy = Planner::Fuzzy(c, posterior);
-    let stop = match settings.wall_clock().and_then(|d| t_total.checked_add(d)) {
-        Some(deadline) => stop.clone().or_at(deadline),
-        None => stop.clone(),
-    };
+    let stop = settings.termination(stop, t_total);
     // Segments run without their own wall clock: the run's deadline is in `stop`.
     let base = MspSettings { wall_clock_s: None, ..*settings };
     let mut stats = MspStats::default();
     let finish = |mut r: PlanResult, stats: MspStats| {
         r.stats = MspStats { path_length: r.motions.len() as u64, ..stats };
-        r.stats.time_s.total = t_total.elapsed().as_secs_f64();
-        let t = &mut r.stats.time_s;
-        t.other = (t.total - t.sampling - t.classifier - t.planning).max(0.0);
+        r.stats.time_s.close(t_total);
         Ok(r)
     };
     let terrain = &problem.terrain;

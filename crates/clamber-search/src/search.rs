@@ -57,10 +57,7 @@ pub(crate) fn plan_to(
     let statics = Statics::new(problem.robot.clone(), problem.terrain.clone());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut stats = MspStats::default();
-    let stop = match settings.wall_clock().and_then(|d| t_total.checked_add(d)) {
-        Some(deadline) => stop.clone().or_at(deadline),
-        None => stop.clone(),
-    };
+    let stop = settings.termination(stop, t_total);
     let empty = |status, stats| Ok(PlanResult { status, motions: Vec::new(), goal_stance: None, stats });
     // The start configuration: given, or sampled in F_start.
     let start_config = match problem.start_config {
@@ -101,9 +98,7 @@ pub(crate) fn plan_to(
         }
         Planner::Route(..) => unreachable!("Route-MSP runs Fuzzy-MSP segments"),
     };
-    let t = &mut result.stats.time_s;
-    t.total = t_total.elapsed().as_secs_f64();
-    t.other = (t.total - t.sampling - t.classifier - t.planning).max(0.0);
+    result.stats.time_s.close(t_total);
     Ok(result)
 }
 
