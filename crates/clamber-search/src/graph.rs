@@ -5,13 +5,14 @@
 //! reach), so they grow it: a node's out-edges are made when the node is *expanded*, all at once. Each node
 //! carries its own cost (the price of entering it; an edge costs what its head costs) and a heuristic term that
 //! orders the frontier by `g + h`. Shortest-path values `g` and predecessors are maintained incrementally, as the
-//! planners learn that a transition has a witness (its cost drops), has none (its nodes go), or that a one-step
-//! motion cannot be planned (its edge goes):
+//! planners learn that a transition has a witness (its cost drops), has none (its nodes go), that a one-step
+//! motion is unlikely to be planned (its edge gets a surcharge) or cannot be (its edge goes):
 //!
 //! - a **decrease** propagates forward from the changed nodes, Dijkstra-like, through expanded nodes; every
 //!   unexpanded node it lowers re-enters the frontier;
 //! - a **removal** invalidates only the shortest-path subtree below the removed node or edge, re-seeds each
-//!   invalidated node from its best surviving predecessor, and propagates from there.
+//!   invalidated node from its best surviving predecessor, and propagates from there; an edge's **surcharge**
+//!   (an increase of one edge's cost above its head's) is repaired the same way.
 //!
 //! After every operation, each alive node's `g` is its exact distance from the source over the alive nodes and
 //! edges made so far (infinite when unreachable), and its predecessor lies on such a shortest path. The tests
@@ -88,6 +89,9 @@ struct Edge {
     /// The next (older) in-edge of `to`, or [`NONE`].
     next_in: u32,
     alive: bool,
+    /// Whether the edge has a surcharge (in [`StanceGraph::surcharges`]); few edges do, so the common edge
+    /// costs no lookup and no memory.
+    surcharged: bool,
 }
 
 /// A heap key: a non-negative cost in the high 64 bits (the bits of a non-negative f64 order as the f64 does),
@@ -112,6 +116,15 @@ pub struct StanceGraph {
     /// changes carry outdated keys and are skipped by [`pop`](Self::pop).
     frontier: BinaryHeap<Reverse<u128>>,
     seq: u64,
+    /// Surcharges by edge index, for the edges flagged `surcharged`.
+    surcharges: std::collections::HashMap<u32, f64, foldhash::fast::FixedState>,
+    /// Per node, the repair that last marked it (see [`StanceGraph::repair_subtrees`]): a mark costs no
+    /// clearing between repairs.
+    marks: Vec<u32>,
+    repairs: u32,
+    /// Tests compare against a frontier that keeps every entry.
+    #[cfg(test)]
+    no_compaction: bool,
 }
 
 impl StanceGraph {
@@ -238,7 +251,13 @@ impl StanceGraph {
                 continue;
             }
             let e = self.edges.len() as u32;
-            self.edges.push(Edge { from: n.0, to: m.0, next_in: self.nodes[v].first_in, alive: true });
+            self.edges.push(Edge {
+                from: n.0,
+                to: m.0,
+                next_in: self.nodes[v].first_in,
+                alive: true,
+                surcharged: false,
+            });
             self.nodes[v].first_in = e;
             self.nodes[u].out.1 += 1;
             let cand = self.nodes[u].g + self.nodes[v].cost;
@@ -280,9 +299,20 @@ impl StanceGraph {
 
     /// Removes node `n` (and so every edge into or out of it) and repairs the distances that went through it.
     pub fn remove_node(&mut self, n: NodeId) {
-        if self.nodes[n.index()].alive {
-            self.nodes[n.index()].alive = false;
-            self.repair_subtree(n.index());
+        self.remove_nodes(&[n]);
+    }
+
+    /// [`remove_node`](Self::remove_node) for several nodes, with one repair for all of them.
+    pub fn remove_nodes(&mut self, ns: &[NodeId]) {
+        let mut roots = Vec::new();
+        for &n in ns {
+            if self.nodes[n.index()].alive {
+                self.nodes[n.index()].alive = false;
+                roots.push(n.index());
+            }
+        }
+        if !roots.is_empty() {
+            self.repair_subtrees(&roots);
         }
     }
 
@@ -294,8 +324,57 @@ impl StanceGraph {
             }
         }
         if self.nodes[b.index()].pred == a.0 {
-            self.repair_subtree(b.index());
+            self.repair_subtrees(&[b.index()]);
         }
+    }
+
+    /// Raises the cost of the edge from `a` to `b` to its head's cost plus `extra` (finite, non-negative), if
+    /// there is such an edge and its surcharge is below `extra`, and repairs the distances that went through
+    /// it. The planners use it for a motion predicted hard to plan: a path through the edge costs more, but
+    /// the edge stays, so the search comes back to it if nothing cheaper turns up.
+    ///
+    /// # Panics
+    /// When `extra` is negative or not finite.
+    pub fn surcharge_edge(&mut self, a: NodeId, b: NodeId, extra: f64) {
+        self.surcharge_edges(&[(a, b, extra)]);
+    }
+
+    /// [`surcharge_edge`](Self::surcharge_edge) for several edges, with one repair for all of them (the
+    /// edges of one path share most of the graph below them).
+    ///
+    /// # Panics
+    /// When a surcharge is negative or not finite.
+    pub fn surcharge_edges(&mut self, edges: &[(NodeId, NodeId, f64)]) {
+        let mut roots = Vec::new();
+        for &(a, b, extra) in edges {
+            assert!(extra >= 0.0 && extra.is_finite(), "surcharges are finite and non-negative");
+            let mut raised = false;
+            for e in self.out_edges(a.index()) {
+                if self.edges[e].to == b.0 && self.edges[e].alive && self.surcharge(e) < extra {
+                    self.edges[e].surcharged = true;
+                    self.surcharges.insert(e as u32, extra);
+                    raised = true;
+                }
+            }
+            if raised && self.nodes[b.index()].pred == a.0 {
+                roots.push(b.index());
+            }
+        }
+        if !roots.is_empty() {
+            self.repair_subtrees(&roots);
+        }
+    }
+
+    /// The surcharge of the edge from `a` to `b` (0 when it has none; infinite when there is no alive edge).
+    pub fn edge_surcharge(&self, a: NodeId, b: NodeId) -> f64 {
+        self.out_edges(a.index())
+            .find(|&e| self.edges[e].to == b.0 && self.edges[e].alive)
+            .map_or(f64::INFINITY, |e| self.surcharge(e))
+    }
+
+    /// The surcharge of edge `e`.
+    fn surcharge(&self, e: usize) -> f64 {
+        if self.edges[e].surcharged { self.surcharges[&(e as u32)] } else { 0.0 }
     }
 
     /// The shortest path from the source to `n`, following predecessors (just `[n]` when `n` has none).
@@ -314,14 +393,15 @@ impl StanceGraph {
         start as usize..(start + len) as usize
     }
 
-    /// The alive predecessor of `u` with the lowest finite `g`, with that `g`. Ties go to the oldest edge.
+    /// The alive predecessor of `u` with the lowest finite `g` plus its edge's surcharge, with that sum. Ties
+    /// go to the oldest edge.
     fn best_pred(&self, u: usize) -> Option<(f64, usize)> {
         let mut best: Option<(f64, usize)> = None;
         let mut e = self.nodes[u].first_in;
         while e != NONE {
             let edge = self.edges[e as usize];
             let p = edge.from as usize;
-            let g = self.nodes[p].g;
+            let g = self.nodes[p].g + self.surcharge(e as usize);
             if edge.alive && self.nodes[p].alive && g.is_finite() && best.is_none_or(|(b, _)| g <= b) {
                 best = Some((g, p));
             }
@@ -347,7 +427,7 @@ impl StanceGraph {
             for e in self.out_edges(u) {
                 let edge = self.edges[e];
                 let v = edge.to as usize;
-                let cand = g + self.nodes[v].cost;
+                let cand = g + self.nodes[v].cost + self.surcharge(e);
                 if edge.alive && self.nodes[v].alive && cand < self.nodes[v].g {
                     self.nodes[v].g = cand;
                     self.nodes[v].pred = u as u32;
@@ -357,18 +437,30 @@ impl StanceGraph {
         }
     }
 
-    /// Invalidates the shortest-path subtree rooted at `root` and re-seeds it from surviving predecessors.
-    fn repair_subtree(&mut self, root: usize) {
-        let mut subtree = vec![root];
-        let mut marked = vec![false; self.nodes.len()];
-        marked[root] = true;
+    /// Invalidates the shortest-path subtrees rooted at `roots` and re-seeds them from surviving predecessors.
+    fn repair_subtrees(&mut self, roots: &[usize]) {
+        self.marks.resize(self.nodes.len(), 0);
+        self.repairs = self.repairs.wrapping_add(1);
+        if self.repairs == 0 {
+            // After 2^32 repairs: clear the marks once and start again.
+            self.marks.fill(0);
+            self.repairs = 1;
+        }
+        let stamp = self.repairs;
+        let mut subtree = Vec::with_capacity(roots.len());
+        for &r in roots {
+            if self.marks[r] != stamp {
+                self.marks[r] = stamp;
+                subtree.push(r);
+            }
+        }
         let mut k = 0;
         while k < subtree.len() {
             let u = subtree[k];
             for e in self.out_edges(u) {
                 let v = self.edges[e].to as usize;
-                if self.edges[e].alive && self.nodes[v].pred == u as u32 && !marked[v] {
-                    marked[v] = true;
+                if self.edges[e].alive && self.nodes[v].pred == u as u32 && self.marks[v] != stamp {
+                    self.marks[v] = stamp;
                     subtree.push(v);
                 }
             }
@@ -390,5 +482,62 @@ impl StanceGraph {
             }
         }
         self.propagate(seeds);
+        self.compact_frontier();
+    }
+
+    /// Drops the frontier's outdated entries (left by repairs, which push every node they touch again) when
+    /// the frontier holds more than four entries per node: bounds its memory.
+    fn compact_frontier(&mut self) {
+        #[cfg(test)]
+        if self.no_compaction {
+            return;
+        }
+        if self.frontier.len() <= 4 * self.nodes.len() + 1024 {
+            return;
+        }
+        let mut entries = std::mem::take(&mut self.frontier).into_vec();
+        entries.retain(|&Reverse(key)| {
+            let (f, n) = (heap_cost(key), key as u32 as usize);
+            let node = &self.nodes[n];
+            node.alive && !node.expanded && node.g.is_finite() && f == node.g + node.h
+        });
+        // Only entries `pop` would skip are dropped, so the pop order is unchanged.
+        self.frontier = BinaryHeap::from(entries);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Many repairs of a wide graph leave outdated frontier entries behind; compaction bounds them and pops the
+    /// same nodes in the same order as a frontier that kept them all.
+    #[test]
+    fn compaction_bounds_the_frontier_and_keeps_its_order() {
+        let mut g = StanceGraph::new();
+        let s = g.add_node(0.0, 0.0);
+        let hubs: Vec<NodeId> = (0..3).map(|_| g.add_node(1.0, 0.0)).collect();
+        let leaves: Vec<NodeId> = (0..400).map(|i| g.add_node(1.0 + (i % 7) as f64, 0.0)).collect();
+        g.set_source(s);
+        assert_eq!(g.pop(), Some(s));
+        g.expand(s, hubs.iter().copied());
+        for &h in &hubs {
+            assert_eq!(g.pop(), Some(h));
+            g.expand(h, leaves.iter().copied());
+        }
+        // Each surcharge of the edge into the hub that leaves hang from re-pushes every leaf.
+        let mut reference = g.clone();
+        reference.no_compaction = true;
+        for round in 0..40 {
+            let extra = 0.25 * f64::from(round + 1);
+            let h = g.pred(leaves[0]).expect("reachable");
+            g.surcharge_edge(s, h, extra);
+            reference.surcharge_edges(&[(s, h, extra)]);
+        }
+        assert!(g.frontier.len() <= 4 * g.num_nodes() + 1024, "{} entries", g.frontier.len());
+        assert!(reference.frontier.len() > 2 * g.frontier.len(), "compaction ran");
+        let order =
+            |mut x: StanceGraph| std::iter::from_fn(move || x.pop().inspect(|&n| x.expand(n, []))).collect::<Vec<_>>();
+        assert_eq!(order(g), order(reference));
     }
 }

@@ -1,5 +1,5 @@
 //! The stance graph's incremental shortest paths against a from-scratch Dijkstra, on random graphs under random
-//! edits: growth (nodes, expansions), cost decreases, node and edge removals. After every operation each alive
+//! edits: growth (nodes, expansions), cost decreases, edge surcharges, node and edge removals. After every operation each alive
 //! node's distance must equal Dijkstra's over the alive nodes and edges, its predecessor must lie on a shortest
 //! path, and the frontier must hold exactly the reachable unexpanded nodes, in `g + h` order.
 //!
@@ -19,6 +19,8 @@ struct Reference {
     expanded: Vec<bool>,
     /// (from, to, alive)
     edges: Vec<(usize, usize, bool)>,
+    /// Each edge's surcharge.
+    extra: Vec<f64>,
     source: Option<usize>,
 }
 
@@ -33,9 +35,9 @@ impl Reference {
             let u = (0..n).filter(|&u| !done[u] && d[u].is_finite()).min_by(|&a, &b| d[a].total_cmp(&d[b]));
             let Some(u) = u else { break };
             done[u] = true;
-            for &(a, b, alive) in &self.edges {
-                if a == u && alive && self.alive[b] && d[u] + self.cost[b] < d[b] {
-                    d[b] = d[u] + self.cost[b];
+            for (&(a, b, alive), &x) in self.edges.iter().zip(&self.extra) {
+                if a == u && alive && self.alive[b] && d[u] + self.cost[b] + x < d[b] {
+                    d[b] = d[u] + self.cost[b] + x;
                 }
             }
         }
@@ -56,12 +58,11 @@ fn check(g: &StanceGraph, r: &Reference, ids: &[NodeId], context: &str) {
             Some(p) => {
                 let p = p.index();
                 assert!(r.alive[p], "{context}: node {i}'s predecessor {p} is removed");
-                assert!(
-                    r.edges.iter().any(|&(a, b, alive)| a == p && b == i && alive),
-                    "{context}: node {i}'s predecessor {p} has no alive edge to it"
-                );
+                let e = r.edges.iter().position(|&(a, b, alive)| a == p && b == i && alive);
+                let Some(e) = e else { panic!("{context}: node {i}'s predecessor {p} has no alive edge to it") };
+                assert_eq!(g.edge_surcharge(ids[p], n), r.extra[e], "{context}: surcharge of {p} -> {i}");
                 assert_eq!(
-                    g.g(ids[p]) + r.cost[i],
+                    g.g(ids[p]) + r.cost[i] + r.extra[e],
                     d[i],
                     "{context}: node {i}'s predecessor {p} is on a shortest path"
                 );
@@ -142,6 +143,7 @@ fn random_run(seed: u64, ops: usize) {
             for &v in &targets {
                 if r.alive[v] {
                     r.edges.push((u, v, true));
+                    r.extra.push(0.0);
                 }
             }
             context = format!("seed {seed}, op {op}: expand {u} -> {targets:?}");
@@ -155,11 +157,31 @@ fn random_run(seed: u64, ops: usize) {
                 }
             }
             context = format!("seed {seed}, op {op}: lower {picked:?} to {cost}");
-        } else if what < 85 {
-            let v = rng.random_range(0..n);
-            g.remove_node(ids[v]);
-            r.alive[v] = false;
-            context = format!("seed {seed}, op {op}: remove node {v}");
+        } else if what < 82 {
+            let alive: Vec<usize> = (0..r.edges.len()).filter(|&e| r.edges[e].2).collect();
+            if alive.is_empty() {
+                continue;
+            }
+            // One edge, or several at once (a repeated edge keeps its largest surcharge).
+            let mut batch = Vec::new();
+            for _ in 0..rng.random_range(1..4) {
+                let e = alive[rng.random_range(0..alive.len())];
+                let (a, b, _) = r.edges[e];
+                let extra = rng.random_range(0..5) as f64;
+                batch.push((ids[a], ids[b], extra));
+                // Surcharges only rise.
+                r.extra[e] = r.extra[e].max(extra);
+            }
+            g.surcharge_edges(&batch);
+            context = format!("seed {seed}, op {op}: surcharge edges {batch:?}");
+        } else if what < 90 {
+            // One node, or several at once.
+            let vs: Vec<usize> = (0..rng.random_range(1..4)).map(|_| rng.random_range(0..n)).collect();
+            g.remove_nodes(&vs.iter().map(|&v| ids[v]).collect::<Vec<_>>());
+            for &v in &vs {
+                r.alive[v] = false;
+            }
+            context = format!("seed {seed}, op {op}: remove nodes {vs:?}");
         } else {
             let alive: Vec<usize> = (0..r.edges.len()).filter(|&e| r.edges[e].2).collect();
             if alive.is_empty() {
