@@ -1,18 +1,21 @@
 //! The one-step PRM planner: a path inside one stance's feasible space between two configurations.
 //!
-//! A query-driven PRM: the roadmap starts from the two query configurations, milestones are sampled
-//! uniformly in `F_s` by [`StanceSampler`], and each new milestone is connected to its nearest neighbours
-//! (k-d tree, same branch combination) in other roadmap components by the discretised straight-line local
-//! planner. Plain (eager) edge checking was chosen over lazy PRM because a 3-to-5-D stance space gives short
-//! edges and the checks are cheap (about a microsecond each); a lazy roadmap would mostly re-check the same
-//! edges. Once start and goal share a component, the shortest roadmap path (Dijkstra) is shortcut and
-//! discretised into waypoints that each pass the feasibility check and each step of which meets docs/model.md
-//! section 6's bounds.
+//! A query-driven lazy PRM: the roadmap starts from the two query configurations, milestones are sampled
+//! uniformly in `F_s` by [`StanceSampler`] on the elbow branches start and goal share (plus stretch points
+//! where a limb must switch branch), and each new milestone gets unchecked edges to its nearest neighbours
+//! on compatible branches (k-d tree). Whenever the roadmap joins start and goal, the edges of the shortest
+//! roadmap path between them (Dijkstra) are checked by the discretised straight-line local planner; an
+//! invalid one is dropped and the next shortest path is tried. The path found is shortcut and discretised
+//! into waypoints that each pass the feasibility check and each step of which meets docs/model.md section
+//! 6's bounds.
+//!
+//! Edges used to be checked as they were made. Measured on a Fuzzy-MSP run of paper-2 (callgrind), checking
+//! edges was 63% of all instructions and 76% went to local paths; most of them were never on a path.
 
 use crate::budget::{Budget, Exhausted};
 use crate::sampler::{SampleOutcome, StanceSampler};
 use crate::space::{Point, StanceSpace};
-use clamber_model::{Config, Stance};
+use clamber_model::{Config, LimbSet, Stance};
 use clamber_statics::{Failure, FailureCounts, Statics, StaticsError};
 use kiddo::MutableKdTree;
 use kiddo::dist::SquaredEuclidean;
@@ -20,6 +23,10 @@ use rand::{Rng, RngExt};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::num::NonZeroUsize;
+
+/// The share of milestone attempts that sample stretch points when start and goal lie on different elbow
+/// branches of some contact limb.
+const STRETCH_SHARE: f64 = 0.4;
 
 /// PRM settings. Build with `PrmSettings::default()` and adjust; [`PrmSettings::validate`] checks them.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -158,17 +165,45 @@ impl Index {
     }
 }
 
-/// The roadmap of one stance: milestones (each feasible at the stance with all its holds as support), the
-/// validated local paths between them, and their connected components.
+/// What is known of a roadmap edge's local path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum EdgeState {
+    /// Not checked yet (lazy).
+    Unknown,
+    /// Every waypoint feasible.
+    Valid,
+    /// Some waypoint infeasible (or the step bounds could not be met).
+    Invalid,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Edge {
+    ends: [u32; 2],
+    /// Length in the embedding (the roadmap's distance).
+    length: f64,
+    state: EdgeState,
+}
+
+/// The roadmap of one stance: milestones (each feasible at the stance with all its holds as support) and the
+/// straight-line edges between near neighbours on compatible elbow branches.
+///
+/// Edges are **lazy** (Bohlin and Kavraki's Lazy PRM): an edge is made unchecked, and its local path is
+/// checked only when it lies on the shortest roadmap path between the query's endpoints. An edge found
+/// invalid is dropped and the next shortest path is tried. Most edges of a roadmap are never on such a path,
+/// and a query whose endpoints the roadmap cannot join (other elbow branches, another component) checks no
+/// edge at all, where checking every edge as it was made cost about two thirds of a query's time.
 ///
 /// [`plan`] builds a fresh one per query. A caller that plans several motions through the same stance (a
 /// multi-step planner trying other witnesses of a transition) can keep one per stance and pass it to
-/// [`plan_on`]: every milestone stays valid for any query at that stance, so a later query starts from
-/// everything earlier ones built, and often connects at once.
+/// [`plan_on`]: every milestone and every edge checked stays valid for any query at that stance, so a later
+/// query starts from everything earlier ones built, and often connects at once.
 pub struct Roadmap {
     stance: Stance,
     points: Vec<Point>,
-    adj: Vec<Vec<(usize, f64)>>,
+    /// Edge ids per milestone.
+    adj: Vec<Vec<u32>>,
+    edges: Vec<Edge>,
+    /// Union-find over the edges not known invalid; rebuilt when an edge is found invalid.
     parent: Vec<usize>,
     tree: Index,
     overflow: Vec<u32>,
@@ -194,6 +229,7 @@ impl Roadmap {
             stance,
             points: Vec::new(),
             adj: Vec::new(),
+            edges: Vec::new(),
             parent: Vec::new(),
             tree,
             overflow: Vec::new(),
@@ -216,18 +252,23 @@ impl Roadmap {
         self.points.is_empty()
     }
 
-    /// The milestone of query endpoint `q`, added (and connected) if it is new.
-    fn endpoint(&mut self, space: &StanceSpace, q: &Config, neighbours: usize, stats: &mut PrmStats) -> usize {
+    /// Edges made so far, checked or not (those found invalid included).
+    pub fn num_edges(&self) -> usize {
+        self.edges.len()
+    }
+
+    /// The milestone of query endpoint `q`, added if it is new.
+    fn endpoint(&mut self, space: &StanceSpace, q: &Config, neighbours: usize) -> usize {
         if let Some(&(_, i)) = self.endpoints.iter().find(|(c, _)| c == q) {
             return i;
         }
-        let i = self.add(space, space.point(q), neighbours, stats);
+        let i = self.add(space, space.point(q), neighbours);
         self.endpoints.push((*q, i));
         i
     }
 
-    /// Adds milestone `p` and connects it to its nearest compatible neighbours in other components.
-    fn add(&mut self, space: &StanceSpace, p: Point, neighbours: usize, stats: &mut PrmStats) -> usize {
+    /// Adds milestone `p` with unchecked edges to its `neighbours` nearest milestones on compatible branches.
+    fn add(&mut self, space: &StanceSpace, p: Point, neighbours: usize) -> usize {
         // Neighbours on incompatible branches are skipped, so ask for more than needed.
         let k = NonZeroUsize::new(3 * neighbours + 1).expect("non-zero");
         let i = self.points.len();
@@ -245,27 +286,22 @@ impl Roadmap {
             });
             near.dedup();
         }
-        let mut tried = 0;
+        let mut made = 0;
         for n in near {
             let j = n as usize;
             if j == i || StanceSpace::segment_key(&self.points[j], &p).is_none() {
                 continue;
             }
-            tried += 1;
-            if tried > neighbours {
+            made += 1;
+            if made > neighbours {
                 break;
             }
-            if self.find(i) == self.find(j) {
-                continue;
-            }
-            stats.edges_tested += 1;
-            if space.local_path(&self.points[j], &self.points[i], &mut stats.checks).is_some() {
-                stats.edges_valid += 1;
-                let w = dist(&e, &space.embed(&self.points[j]));
-                self.adj[i].push((j, w));
-                self.adj[j].push((i, w));
-                self.union(i, j);
-            }
+            let id = self.edges.len() as u32;
+            let length = dist(&e, &space.embed(&self.points[j]));
+            self.edges.push(Edge { ends: [i as u32, j as u32], length, state: EdgeState::Unknown });
+            self.adj[i].push(id);
+            self.adj[j].push(id);
+            self.union(i, j);
         }
         i
     }
@@ -277,11 +313,69 @@ impl Roadmap {
         }
         i
     }
+
     fn union(&mut self, a: usize, b: usize) {
         let (ra, rb) = (self.find(a), self.find(b));
         if ra != rb {
             self.parent[ra.max(rb)] = ra.min(rb);
         }
+    }
+
+    /// Rebuilds the union-find from the edges not known invalid.
+    fn rebuild_components(&mut self) {
+        for (i, p) in self.parent.iter_mut().enumerate() {
+            *p = i;
+        }
+        for k in 0..self.edges.len() {
+            let e = self.edges[k];
+            if e.state != EdgeState::Invalid {
+                self.union(e.ends[0] as usize, e.ends[1] as usize);
+            }
+        }
+    }
+
+    /// The shortest path from `s` to `g` over the edges not known invalid, as (milestone, edge into it) pairs
+    /// after `s`; `None` when there is none.
+    fn shortest_path(&self, s: usize, g: usize) -> Option<Vec<(usize, u32)>> {
+        let n = self.points.len();
+        let mut best = vec![f64::INFINITY; n];
+        let mut prev = vec![(usize::MAX, u32::MAX); n];
+        let mut heap = BinaryHeap::new();
+        best[s] = 0.0;
+        heap.push(Reverse((OrdF64(0.0), s)));
+        while let Some(Reverse((OrdF64(d), u))) = heap.pop() {
+            if u == g {
+                break;
+            }
+            if d > best[u] {
+                continue;
+            }
+            for &id in &self.adj[u] {
+                let e = self.edges[id as usize];
+                if e.state == EdgeState::Invalid {
+                    continue;
+                }
+                let v = (e.ends[0] as usize) ^ (e.ends[1] as usize) ^ u;
+                let nd = d + e.length;
+                if nd < best[v] {
+                    best[v] = nd;
+                    prev[v] = (u, id);
+                    heap.push(Reverse((OrdF64(nd), v)));
+                }
+            }
+        }
+        if !best[g].is_finite() {
+            return None;
+        }
+        let mut path = Vec::new();
+        let mut v = g;
+        while v != s {
+            let (u, id) = prev[v];
+            path.push((v, id));
+            v = u;
+        }
+        path.reverse();
+        Some(path)
     }
 }
 
@@ -327,20 +421,36 @@ pub fn plan_on<R: Rng + ?Sized>(
         checker.check(q).map_err(|failure| PrmError::Endpoint { which, failure })?;
     }
     let space = StanceSpace::new(checker.clone());
-    let mut sampler = StanceSampler::new(checker);
     let mut stats = PrmStats::default();
     let deadline = settings.budget.deadline();
-    let s = rm.endpoint(&space, start, settings.neighbours, &mut stats);
-    let g = rm.endpoint(&space, goal, settings.neighbours, &mut stats);
+    let s = rm.endpoint(&space, start, settings.neighbours);
+    let g = rm.endpoint(&space, goal, settings.neighbours);
     if s == g {
         return Ok(PrmResult { status: PrmStatus::Found, path: vec![*start, *goal], stats });
     }
+    // A path keeps each contact limb on its elbow branch except through a stretch point, so the milestones
+    // this query can use lie on the branches start and goal share: the sampler draws only those (a milestone
+    // on other branches could never join them), and stretch points only for the limbs that must switch.
+    let switching = StanceSpace::switching_limbs(&rm.points[s], &rm.points[g]);
+    let keep = LimbSet(stance.limbs().0 & !switching);
+    let mut sampler = StanceSampler::new(checker).fix_branches_of(start, keep);
+    let switch_limbs: Vec<usize> = stance.limbs().iter().filter(|l| switching & (1 << l) != 0).collect();
     let milestone_budget = Budget::count(settings.samples_per_milestone);
     loop {
-        if rm.find(s) == rm.find(g) {
-            let path = extract(&space, rm, s, g, settings, rng, &mut stats);
-            stats.checks.merge(&sampler.counts);
-            return Ok(PrmResult { status: PrmStatus::Found, path, stats });
+        // Lazy evaluation: while the roadmap joins s and g, check the edges of its shortest path between them.
+        while rm.find(s) == rm.find(g) {
+            let Some(path) = rm.shortest_path(s, g) else {
+                rm.rebuild_components();
+                break;
+            };
+            match check_path(&space, rm, s, &path, &mut stats) {
+                Some(segments) => {
+                    let path = extract(&space, rm, s, &path, segments, settings, rng, &mut stats);
+                    stats.checks.merge(&sampler.counts);
+                    return Ok(PrmResult { status: PrmStatus::Found, path, stats });
+                }
+                None => rm.rebuild_components(),
+            }
         }
         let exhausted = if stats.attempts >= settings.budget.count {
             Some(Exhausted::Count)
@@ -354,13 +464,10 @@ pub fn plan_on<R: Rng + ?Sized>(
             return Ok(PrmResult { status: PrmStatus::NotFound(reason), path: Vec::new(), stats });
         }
         stats.attempts += 1;
-        // Some attempts sample stretch points, where a contact limb can switch elbow branch; more of them
-        // when start and goal are on different branches.
-        let cross = rm.points[s].key != rm.points[g].key;
-        let stretch_share = if cross { 0.4 } else { 0.1 };
-        let milestone = if rng.random::<f64>() < stretch_share {
-            let limbs = sampler.contact_limbs();
-            let limb = limbs[rng.random_range(0..limbs.len())];
+        // When a limb must switch elbow branch, some attempts sample stretch points of such a limb, the only
+        // places where it can.
+        let milestone = if !switch_limbs.is_empty() && rng.random::<f64>() < STRETCH_SHARE {
+            let limb = switch_limbs[rng.random_range(0..switch_limbs.len())];
             let mut found = None;
             for _ in 0..settings.samples_per_milestone {
                 stats.samples += 1;
@@ -380,7 +487,7 @@ pub fn plan_on<R: Rng + ?Sized>(
         };
         if let Some(config) = milestone {
             stats.milestones += 1;
-            rm.add(&space, space.point(&config), settings.neighbours, &mut stats);
+            rm.add(&space, space.point(&config), settings.neighbours);
         }
         if let Some(cb) = progress.as_mut() {
             let p = Progress { attempts: stats.attempts, budget: settings.budget.count, milestones: stats.milestones };
@@ -392,44 +499,56 @@ pub fn plan_on<R: Rng + ?Sized>(
     }
 }
 
-/// Dijkstra on the roadmap, random shortcuts, then discretisation into waypoints.
-fn extract<R: Rng + ?Sized>(
+/// Checks the unchecked edges of `path` (from `s`), marking each valid or invalid. Returns the waypoints of
+/// every edge, in path order, when all are valid; `None` at the first invalid one.
+fn check_path(
     space: &StanceSpace,
     rm: &mut Roadmap,
     s: usize,
-    g: usize,
+    path: &[(usize, u32)],
+    stats: &mut PrmStats,
+) -> Option<Vec<Vec<Config>>> {
+    let mut segments = Vec::with_capacity(path.len());
+    let mut u = s;
+    for &(v, id) in path {
+        let seg = space.local_path(&rm.points[u], &rm.points[v], &mut stats.checks);
+        let edge = &mut rm.edges[id as usize];
+        if edge.state == EdgeState::Unknown {
+            stats.edges_tested += 1;
+        }
+        match seg {
+            Some(seg) => {
+                if edge.state == EdgeState::Unknown {
+                    stats.edges_valid += 1;
+                }
+                edge.state = EdgeState::Valid;
+                segments.push(seg);
+            }
+            None => {
+                edge.state = EdgeState::Invalid;
+                return None;
+            }
+        }
+        u = v;
+    }
+    Some(segments)
+}
+
+/// Random shortcuts of the checked path, then its waypoints (the checked segments are reused).
+#[allow(clippy::too_many_arguments)]
+fn extract<R: Rng + ?Sized>(
+    space: &StanceSpace,
+    rm: &Roadmap,
+    s: usize,
+    path: &[(usize, u32)],
+    segments: Vec<Vec<Config>>,
     settings: &PrmSettings,
     rng: &mut R,
     stats: &mut PrmStats,
 ) -> Vec<Config> {
-    let n = rm.points.len();
-    let mut best = vec![f64::INFINITY; n];
-    let mut prev = vec![usize::MAX; n];
-    let mut heap = BinaryHeap::new();
-    best[s] = 0.0;
-    heap.push(Reverse((OrdF64(0.0), s)));
-    while let Some(Reverse((OrdF64(d), u))) = heap.pop() {
-        if u == g {
-            break;
-        }
-        if d > best[u] {
-            continue;
-        }
-        for &(v, w) in &rm.adj[u] {
-            let nd = d + w;
-            if nd < best[v] {
-                best[v] = nd;
-                prev[v] = u;
-                heap.push(Reverse((OrdF64(nd), v)));
-            }
-        }
-    }
-    let mut nodes = vec![g];
-    while *nodes.last().expect("non-empty") != s {
-        nodes.push(prev[*nodes.last().expect("non-empty")]);
-    }
-    nodes.reverse();
-    let mut pts: Vec<Point> = nodes.iter().map(|&i| rm.points[i]).collect();
+    // Milestones of the path and the waypoints after each (the segment from the previous one).
+    let mut pts: Vec<Point> = std::iter::once(rm.points[s]).chain(path.iter().map(|&(v, _)| rm.points[v])).collect();
+    let mut segs: Vec<Vec<Config>> = std::iter::once(Vec::new()).chain(segments).collect();
     for _ in 0..settings.shortcut_attempts {
         if pts.len() < 3 {
             break;
@@ -437,17 +556,18 @@ fn extract<R: Rng + ?Sized>(
         let i = rng.random_range(0..pts.len() - 2);
         let j = rng.random_range(i + 2..pts.len());
         stats.edges_tested += 1;
-        if space.local_path(&pts[i], &pts[j], &mut stats.checks).is_some() {
+        if let Some(seg) = space.local_path(&pts[i], &pts[j], &mut stats.checks) {
             stats.edges_valid += 1;
             pts.drain(i + 1..j);
+            segs.drain(i + 1..j);
+            segs[i + 1] = seg;
         }
     }
-    let mut path = vec![pts[0].config];
-    for w in pts.windows(2) {
-        let seg = space.local_path(&w[0], &w[1], &mut stats.checks).expect("roadmap edges were validated");
-        path.extend(seg);
+    let mut out = vec![pts[0].config];
+    for seg in segs.into_iter().skip(1) {
+        out.extend(seg);
     }
-    path
+    out
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]

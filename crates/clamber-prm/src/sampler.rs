@@ -74,6 +74,8 @@ pub struct StanceSampler<'a> {
     preferred: Option<[Branch; NUM_LIMBS]>,
     /// Limbs held to their preferred branch (empty: preferences only order the combinations).
     strict: LimbSet,
+    /// Limbs whose preferred branch is tried first; the others start from a random branch.
+    prefer: LimbSet,
 }
 
 impl<'a> StanceSampler<'a> {
@@ -97,6 +99,7 @@ impl<'a> StanceSampler<'a> {
             counts: FailureCounts::default(),
             preferred: None,
             strict: LimbSet(0),
+            prefer: LimbSet::ALL,
         }
     }
 
@@ -123,6 +126,17 @@ impl<'a> StanceSampler<'a> {
         let mut s = self.prefer_branches_of(q);
         s.strict = limbs;
         s
+    }
+
+    /// Holds the limbs in `limbs` to `q`'s elbow branches and leaves the others' branches random, as
+    /// [`StanceSampler::new`] does. The one-step PRM samples its milestones so: a path between two
+    /// configurations keeps every limb on which they agree on its branch, and the limbs they disagree on must
+    /// be sampled on both branches for a path to switch them.
+    pub fn fix_branches_of(mut self, q: &Config, limbs: LimbSet) -> Self {
+        self.preferred = Some(std::array::from_fn(|l| Branch::of(q.elbow(l))));
+        self.strict = limbs;
+        self.prefer = limbs;
+        self
     }
 
     /// Drops the branch requirement of [`StanceSampler::require_branches_of`] (the preference stays).
@@ -271,15 +285,22 @@ impl<'a> StanceSampler<'a> {
         let start = match self.preferred {
             // The combination whose branches match the preferred ones where available.
             Some(pref) => {
+                // Keep the generator's stream identical to the random case; limbs without a preference take
+                // their digit of the random start.
+                let mut random = rng.random_range(0..total);
                 let (mut code, mut radix) = (0, 1);
                 for k in 0..n {
-                    let want = pref[limbs[k]];
-                    let idx = (0..n_opt[k]).find(|&o| Branch::of(options[k][o].1) == want).unwrap_or(0);
+                    let digit = random % n_opt[k];
+                    random /= n_opt[k];
+                    let idx = if self.prefer.contains(limbs[k]) {
+                        let want = pref[limbs[k]];
+                        (0..n_opt[k]).find(|&o| Branch::of(options[k][o].1) == want).unwrap_or(0)
+                    } else {
+                        digit
+                    };
                     code += idx * radix;
                     radix *= n_opt[k];
                 }
-                // Keep the generator's stream identical to the random case.
-                let _ = rng.random_range(0..total);
                 code
             }
             None => rng.random_range(0..total),

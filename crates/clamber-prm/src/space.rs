@@ -85,6 +85,25 @@ impl<'a> StanceSpace<'a> {
         Some((a.key & !a.stretched) | (b.key & a.stretched & !b.stretched))
     }
 
+    /// The contact limbs (bits, as in [`BranchKey`]) that are on different elbow branches at `a` and `b` and
+    /// stretched at neither: a path between them must pass a stretch point of each. Empty exactly when
+    /// [`Self::segment_key`] is `Some`.
+    pub fn switching_limbs(a: &Point, b: &Point) -> BranchKey {
+        (a.key ^ b.key) & !(a.stretched | b.stretched)
+    }
+
+    /// The contact limbs of `stance` that are on different elbow branches at `a` and `b` and stretched at
+    /// neither (the configurations' own [`Point::key`]s need no checker): a one-step motion between them
+    /// must pass a stretch point of each, which makes it far less likely to be found.
+    pub fn branch_switches(stance: clamber_model::Stance, a: &Config, b: &Config) -> clamber_model::LimbSet {
+        clamber_model::LimbSet::from_fn(|l| {
+            stance.limbs().contains(l)
+                && a.elbow(l) != 0.0
+                && b.elbow(l) != 0.0
+                && Branch::of(a.elbow(l)) != Branch::of(b.elbow(l))
+        })
+    }
+
     /// The configuration at `coords` on branches `key`, if every contact limb reaches its hold within its
     /// joint limits.
     pub fn config_at(&self, coords: &[f64; 5], key: BranchKey) -> Option<Config> {

@@ -297,7 +297,9 @@ fn a_kept_roadmap_answers_later_queries_at_its_stance() {
         assert_eq!(r.status, PrmStatus::NotFound(Exhausted::Count));
         assert_eq!(r.stats.attempts, 60, "each query has its own budget");
     }
-    assert!(rm.len() > 2);
+    // The endpoints stay in the roadmap (milestones are rare here: the sampler keeps limbs 1-3, on which the
+    // endpoints agree, on their branches, and the chassis can move only millimetres).
+    assert_eq!(rm.len(), 2, "the endpoints are kept once each");
 }
 
 /// `require_branches_of` only returns witnesses on the required branches of the chosen limbs; `relax` keeps the
