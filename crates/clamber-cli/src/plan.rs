@@ -109,6 +109,15 @@ pub struct Args {
     /// or until --time-limit, keeping the shortest plan; each improvement is reported as it is found.
     #[arg(long, value_name = "N")]
     anytime: Option<usize>,
+    /// Fuzzy- and Route-MSP: plan every motion of a candidate path as it comes, as the paper does, instead of
+    /// first weighing motions predicted hard (elbow-branch switches, long chassis moves) against other paths
+    /// and giving them the short re-query budget.
+    #[arg(long)]
+    no_connectability: bool,
+    /// Write every one-step query of the run to this file, one JSON object per line: its evidence (branch
+    /// switches, chassis distance), the predicted probability, whether it found a motion, attempts and time.
+    #[arg(long, value_name = "FILE")]
+    log_queries: Option<PathBuf>,
 }
 
 /// Wraps a model file for `problem`, warning when it was trained for other physics. An explicitly named
@@ -173,9 +182,18 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     if a.json && a.out.as_deref().is_some_and(crate::output::is_stdout) {
         return Err(CliError::Usage("--json and --out - both want standard output; give --out a file".into()));
     }
+    let classifier_file = Path::new(a.classifier.as_deref().unwrap_or(""));
     if let Some(out) = &a.out {
-        let classifier_file = Path::new(a.classifier.as_deref().unwrap_or(""));
         crate::output::prepare("--out", out, &[a.problem.as_path(), classifier_file], &["json"])?;
+    }
+    if let Some(log) = &a.log_queries {
+        if crate::output::is_stdout(log) && (a.json || a.out.as_deref().is_some_and(crate::output::is_stdout)) {
+            return Err(CliError::Usage("--log-queries - and --json or --out - all want standard output".into()));
+        }
+        if a.out.as_deref() == Some(log.as_path()) && !crate::output::is_stdout(log) {
+            return Err(CliError::Usage(format!("--log-queries {}: the same file as --out", log.display())));
+        }
+        crate::output::prepare("--log-queries", log, &[a.problem.as_path(), classifier_file], &["jsonl"])?;
     }
     let problem: Problem = clamber::load_problem(&a.problem)?;
     let settings = MspSettings {
@@ -188,6 +206,8 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         prm_requery_milestones: a.prm_requery_milestones,
         max_graph: a.max_graph,
         wall_clock_s: a.time_limit,
+        predict_connectability: !a.no_connectability,
+        log_queries: a.log_queries.is_some(),
         route: clamber::search::RouteSettings {
             segment_length: a.segment_length,
             segment_expansions: a.segment_expansions,
@@ -210,6 +230,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         (a.planner != Which::RouteMsp && a.segment_expansions != d.route.segment_expansions, "--segment-expansions"),
         (a.planner != Which::BasicMsp && a.explore_budget != d.explore_budget, "--explore-budget"),
         (a.planner == Which::BasicMsp && a.path_budget != d.path_budget, "--path-budget"),
+        (!fuzzy && a.no_connectability, "--no-connectability"),
     ]
     .into_iter()
     .filter_map(|(unused, flag)| unused.then_some(flag))
@@ -312,6 +333,18 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         crate::output::note(
             if a.json { dash.as_path() } else { out },
             format_args!("  plan written to {}", out.display()),
+        );
+    }
+    if let Some(log) = &a.log_queries {
+        let mut text = String::new();
+        for q in &result.queries {
+            text.push_str(&serde_json::to_string(q).expect("a query record serialises"));
+            text.push('\n');
+        }
+        crate::output::write(log, text.as_bytes())?;
+        crate::output::note(
+            if a.json { dash.as_path() } else { log },
+            format_args!("  {} one-step queries logged to {}", result.queries.len(), log.display()),
         );
     }
     if a.json {

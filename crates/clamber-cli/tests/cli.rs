@@ -532,3 +532,38 @@ fn terrain_makes_tall_walls_at_a_density_with_the_goal_at_the_top() {
     assert_eq!(code, 2, "{err}");
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// `--log-queries` writes one JSON line per one-step query; a wrong extension, the plan's own file, and
+/// `--no-connectability` with a planner that has no prediction are usage errors (exit 2).
+#[test]
+fn plan_logs_its_one_step_queries() {
+    let dir = std::env::temp_dir().join(format!("clamber-cli-log-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let log = dir.join("queries.jsonl");
+    let args = ["plan", "fixtures/problems/paper-1.ron", "--planner", "fuzzy-msp", "--json", "--log-queries"];
+    let (code, out, err) = clamber(&[&args[..], &[log.to_str().unwrap()]].concat());
+    assert_eq!(code, 0, "{err}");
+    let summary: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let text = std::fs::read_to_string(&log).unwrap();
+    assert_eq!(text.lines().count() as u64, summary["stats"]["prm_queries"].as_u64().unwrap());
+    for line in text.lines() {
+        let q: serde_json::Value = serde_json::from_str(line).unwrap();
+        assert!(
+            q["evidence"]["branch_switches"].is_u64() && q["found"].is_boolean() && q["predicted"].is_f64(),
+            "{line}"
+        );
+    }
+    let bad = dir.join("queries.txt");
+    let (code, _, err) = clamber(&["plan", "fixtures/problems/paper-1.ron", "--log-queries", bad.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--log-queries") && err.contains(".jsonl"), "{err}");
+    let same = dir.join("same.json");
+    let s = same.to_str().unwrap();
+    let (code, _, err) = clamber(&["plan", "fixtures/problems/paper-1.ron", "--out", s, "--log-queries", s]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) =
+        clamber(&["plan", "fixtures/problems/paper-1.ron", "--planner", "basic-msp", "--no-connectability"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("--no-connectability"), "an unused flag is named: {err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

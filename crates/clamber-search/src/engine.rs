@@ -284,9 +284,7 @@ impl<'a, P: Policy> Engine<'a, P> {
     /// Removes every node of transition `t` (it has no witness).
     fn remove_transition(&mut self, t: TransitionKey) {
         let ids: Vec<NodeId> = self.nodes_of(t).collect();
-        for m in ids {
-            self.graph.remove_node(m);
-        }
+        self.graph.remove_nodes(&ids);
     }
 
     /// Validates a candidate path: witnesses for its transitions, then one-step motions. `Ok(true)` when the
@@ -316,6 +314,9 @@ impl<'a, P: Policy> Engine<'a, P> {
             }
         }
         self.witnessed(&found);
+        if self.surcharge_hard_motions(path) {
+            return Ok(false);
+        }
         for w in path.windows(2) {
             let (a, b) = (w[0], w[1]);
             while !self.motions.contains_key(&(a, b)) {
@@ -331,7 +332,7 @@ impl<'a, P: Policy> Engine<'a, P> {
                     }
                     MotionOutcome::Stopped(reason) => return Err(reason),
                     MotionOutcome::Failed => {
-                        if self.settings.max_prm_failures.is_some_and(|m| self.queries.stats.prm_failures >= m) {
+                        if self.settings.max_prm_failures.is_some_and(|m| self.queries.failed_budgets >= m as f64) {
                             return Err(Exhausted::Count);
                         }
                     }
@@ -357,13 +358,38 @@ impl<'a, P: Policy> Engine<'a, P> {
                 // Motions planned to or from the old witness no longer join up.
                 let ids: Vec<NodeId> = self.nodes_of(t).collect();
                 self.motions.retain(|(x, y), _| !ids.contains(x) && !ids.contains(y));
-                // The earlier motions of this path stay valid unless they touched the transition.
-                if path.iter().take_while(|&&n| n != b).any(|n| ids.contains(n) && *n != b) {
+                // The earlier motions of this path stay valid unless they touched the transition; a new witness
+                // whose motions look hard is first weighed against other paths.
+                if path.iter().take_while(|&&n| n != b).any(|n| ids.contains(n) && *n != b)
+                    || self.surcharge_hard_motions(path)
+                {
                     return Ok(false);
                 }
             }
         }
         Ok(true)
+    }
+
+    /// Surcharges the edges of `path`'s unplanned motions that the policy finds hard (`connect.rs`), unless
+    /// they carry that surcharge already. Returns whether one was raised: then the path's cost has risen and
+    /// the search should look again before any of its motions is planned.
+    fn surcharge_hard_motions(&mut self, path: &[NodeId]) -> bool {
+        let mut raised = Vec::new();
+        for w in path.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            if self.motions.contains_key(&(a, b)) {
+                continue;
+            }
+            let (Some(qa), Some(qb)) = (self.config_of(a), self.config_of(b)) else { continue };
+            let p = self.queries.connectability(self.motion_stance(b), &qa, &qb);
+            if let Some(extra) = self.policy.motion_surcharge(p)
+                && self.graph.edge_surcharge(a, b) < extra
+            {
+                raised.push((a, b, extra));
+            }
+        }
+        self.graph.surcharge_edges(&raised);
+        !raised.is_empty()
     }
 
     /// The motions along a validated path.

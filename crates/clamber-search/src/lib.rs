@@ -26,6 +26,7 @@
 //! | [`predictor`] | [`TransitionPredictor`], the plug-in point for classifiers; clamber's own; the posterior |
 //! | `policy.rs` | what Basic, Pruned and Fuzzy do differently (how a transition enters, what it costs) |
 //! | `queries.rs` | the sampler, predictor and PRM calls, cached, timed and bounded by the termination |
+//! | [`connect`] | how likely a one-step motion is to be planned, before it is tried; the query log |
 //! | `engine.rs` | the search loop and the validation of candidate paths |
 //! | `search.rs` | [`plan`] and [`plan_until`] |
 //! | [`route`] | Route-MSP: the relay of Fuzzy-MSP segments along a route over the holds |
@@ -35,6 +36,7 @@
 //! | [`generate`] | problem generators |
 
 pub mod anytime;
+pub mod connect;
 mod engine;
 pub mod generate;
 pub mod graph;
@@ -48,6 +50,7 @@ mod search;
 pub mod transition;
 
 pub use anytime::plan_anytime;
+pub use connect::{MotionEvidence, MotionQuery};
 pub use graph::{NodeId, StanceGraph};
 pub use planfile::{PLAN_FORMAT, PlanFile, PlanFileError, PlanFileStatus, PlannerInfo, PosteriorName};
 pub use planner::{Motion, MspSettings, MspStats, PhaseTimes, PlanError, PlanResult, PlanStatus, Planner, PlannerKind};

@@ -1,5 +1,6 @@
 //! The multi-step planners' public face: which planner, its settings, statistics, results and errors.
 
+use crate::connect::MotionQuery;
 use crate::predictor::{ClassifierError, Posterior, TransitionPredictor};
 use crate::route::RouteSettings;
 use clamber_model::{Config, Stance};
@@ -144,7 +145,9 @@ pub struct MspSettings {
     /// Prior `P+` of a feasible transition among those the planner meets (Fuzzy-MSP).
     pub prior: f64,
     /// Failed one-step PRM queries before giving up ("not found within budget", [`Exhausted::Count`]); none by
-    /// default. Route-MSP's segments use [`RouteSettings::segment_prm_failures`].
+    /// default. A failure counts its share of a full query's budget: one that had the short re-query budget
+    /// (`prm_requery_milestones`, given to roadmaps already built and to motions predicted hard) counts 50/300.
+    /// Route-MSP's segments use [`RouteSettings::segment_prm_failures`].
     #[serde(default)]
     pub max_prm_failures: Option<u64>,
     /// Route-MSP's parameters.
@@ -154,6 +157,19 @@ pub struct MspSettings {
     /// `g + w * c * ceil(D / B)` (`D` the nearest current hold's distance to the goal, `B` the largest hand
     /// spacing, `c` the cost of a predicted-feasible transition). 0 is the paper's uniform-cost search.
     pub heuristic_weight: f64,
+    /// Fuzzy-MSP (and Route-MSP's segments): before a candidate path's one-step motions are planned, a motion
+    /// whose predicted connectability `P` is below 1/2 (its ends put a contact limb on different elbow
+    /// branches; `connect.rs` of this crate) adds `-ln P` to its edge's cost, and the search looks for a
+    /// cheaper path first. `false` plans every motion of a candidate path as it comes, as the paper does.
+    #[serde(default = "default_true")]
+    pub predict_connectability: bool,
+    /// Record every one-step query in [`PlanResult::queries`]: what predicted it and how it went.
+    #[serde(default)]
+    pub log_queries: bool,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 fn default_prm_requery_milestones() -> u64 {
@@ -180,6 +196,8 @@ impl Default for MspSettings {
             heuristic_weight: 0.0,
             max_prm_failures: None,
             route: RouteSettings::default(),
+            predict_connectability: true,
+            log_queries: false,
         }
     }
 }
@@ -334,6 +352,9 @@ pub struct PlanResult {
     pub goal_stance: Option<Stance>,
     /// Counters.
     pub stats: MspStats,
+    /// Every one-step query the run made, in order, when [`MspSettings::log_queries`] asked for them (empty
+    /// otherwise).
+    pub queries: Vec<MotionQuery>,
 }
 
 /// Why a run could not start (never why a plan was not found: that is a [`PlanStatus`]).

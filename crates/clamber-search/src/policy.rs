@@ -14,8 +14,10 @@
 //! So Basic- and Pruned-MSP search breadth-first (Pruned in the transitions not yet sampled, as a sampled one
 //! costs nothing more), and Fuzzy-MSP searches uniform-cost on `-sum ln P(T)` over the unsampled ones. A
 //! transition already sampled when it is met enters with the policy's "sampled" cost (Pruned: 1, Fuzzy: 0); one
-//! known empty never enters (the engine checks that before it asks the policy).
+//! known empty never enters (the engine checks that before it asks the policy). Fuzzy-MSP also surcharges the
+//! edges of one-step motions predicted hard to plan (`connect.rs`) before it plans them.
 
+use crate::connect::HARD_MOTION;
 use crate::planner::MspSettings;
 use crate::predictor::{Posterior, TransitionPredictor};
 use crate::queries::{Queries, Sample};
@@ -42,6 +44,12 @@ pub(crate) trait Policy {
 
     /// Sampler budget for another witness of a transition after a one-step query into it failed.
     fn redraw_budget(&self, settings: &MspSettings) -> u64;
+
+    /// The surcharge on the edge of a one-step motion predicted to succeed with probability `p`, or `None` to
+    /// plan it without one (Basic and Pruned: the paper's breadth-first order stays as it is).
+    fn motion_surcharge(&self, _p: f64) -> Option<f64> {
+        None
+    }
 
     /// The frontier's heuristic term for a node (0: uniform-cost or breadth-first).
     fn heuristic(&self, _problem: &Problem, _key: NodeKey) -> f64 {
@@ -115,6 +123,8 @@ pub(crate) struct Fuzzy<'a> {
     prior: f64,
     /// The goal-distance term: weight, goal position, largest hand spacing, cost of a predicted-feasible step.
     heuristic: Option<(f64, clamber_model::Vector2<f64>, f64, f64)>,
+    /// Whether motions predicted hard are surcharged ([`MspSettings::predict_connectability`]).
+    connectability: bool,
 }
 
 impl<'a> Fuzzy<'a> {
@@ -130,7 +140,13 @@ impl<'a> Fuzzy<'a> {
             let step = -posterior.probability(1.0, predictor, settings.prior).ln();
             (settings.heuristic_weight, goal, b, step)
         });
-        Fuzzy { predictor, posterior, prior: settings.prior, heuristic }
+        Fuzzy {
+            predictor,
+            posterior,
+            prior: settings.prior,
+            heuristic,
+            connectability: settings.predict_connectability,
+        }
     }
 }
 
@@ -156,6 +172,11 @@ impl Policy for Fuzzy<'_> {
 
     fn redraw_budget(&self, settings: &MspSettings) -> u64 {
         settings.path_budget
+    }
+
+    /// `-ln p`, in the units of the transitions' `-ln P(T)`, for a motion less likely than 1/2 to be planned.
+    fn motion_surcharge(&self, p: f64) -> Option<f64> {
+        (self.connectability && p < HARD_MOTION).then(|| -p.max(1e-9).ln())
     }
 
     /// `w * c * ceil(D / B)`: at least `ceil(D / B)` more grasps (`D` the nearest current hold's distance to the

@@ -10,6 +10,7 @@
 //! A question cut short by the termination (deadline, cancel flag) records nothing and sets
 //! [`Queries::stopped`], so that an interrupted "not found" is never taken for infeasibility.
 
+use crate::connect::{Connectability, HARD_MOTION, MotionEvidence, MotionQuery};
 use crate::planner::{MspSettings, MspStats};
 use crate::predictor::{TransitionClassifier, TransitionPredictor};
 use crate::transition::TransitionKey;
@@ -58,6 +59,13 @@ pub(crate) struct Queries<'a> {
     witnesses: HashMap<TransitionKey, u32>,
     /// One-step roadmaps per stance, with the milestone attempts spent on them.
     roadmaps: HashMap<Stance, (Roadmap, u64)>,
+    /// How likely a one-step query is to succeed, learned from this run's queries.
+    connect: Connectability,
+    /// Every one-step query, when the settings ask for the log.
+    log: Vec<MotionQuery>,
+    /// Milestone attempts spent on failed one-step queries, in full query budgets (`prm_milestones`): what
+    /// [`MspSettings::max_prm_failures`] bounds.
+    pub(crate) failed_budgets: f64,
     /// The run's deadline and cancel flag; seen by the search loop, the sampler and the PRM.
     stop: Termination,
     /// Set once `stop` has fired inside a sampler call.
@@ -83,10 +91,18 @@ impl<'a> Queries<'a> {
             samples: HashMap::default(),
             witnesses: HashMap::default(),
             roadmaps: HashMap::default(),
+            connect: Connectability::new(),
+            log: Vec::new(),
+            failed_budgets: 0.0,
             stop,
             stopped: None,
             stats,
         }
+    }
+
+    /// The log of one-step queries (empty unless the settings ask for it), leaving it empty.
+    pub(crate) fn take_log(&mut self) -> Vec<MotionQuery> {
+        std::mem::take(&mut self.log)
     }
 
     /// Why the run must stop now (deadline or cancellation), if it must.
@@ -202,9 +218,15 @@ impl<'a> Queries<'a> {
         p
     }
 
+    /// The probability that a one-step query from `qa` to `qb` through `stance` succeeds (`connect.rs`).
+    pub(crate) fn connectability(&self, stance: Stance, qa: &Config, qb: &Config) -> f64 {
+        self.connect.probability(&MotionEvidence::of(stance, qa, qb))
+    }
+
     /// Plans a one-step motion from `qa` to `qb` through `stance`. One roadmap per stance is kept across
     /// queries: a query on a roadmap that has had its full budget only adds `prm_requery_milestones` attempts
-    /// (its milestones already cover the stance).
+    /// (its milestones already cover the stance), and so does a query predicted unlikely to succeed
+    /// (`connect.rs`), unless the settings turn the prediction off.
     pub(crate) fn plan_motion(&mut self, stance: Stance, qa: &Config, qb: &Config) -> MotionOutcome {
         let prm_settings = self.settings.prm();
         let requery_settings =
@@ -212,7 +234,10 @@ impl<'a> Queries<'a> {
         let t0 = Instant::now();
         self.stats.prm_queries += 1;
         let (rm, attempts) = self.roadmaps.entry(stance).or_insert_with(|| (Roadmap::new(stance), 0));
-        let settings = if *attempts >= prm_settings.budget.count { &requery_settings } else { &prm_settings };
+        let evidence = MotionEvidence::of(stance, qa, qb);
+        let predicted = self.connect.probability(&evidence);
+        let hard = self.settings.predict_connectability && predicted < HARD_MOTION;
+        let settings = if *attempts >= prm_settings.budget.count || hard { &requery_settings } else { &prm_settings };
         let stop = &self.stop;
         let mut watch = |_: &clamber_prm::Progress| stop.reason().is_none();
         let progress: Option<&mut dyn FnMut(&clamber_prm::Progress) -> bool> =
@@ -222,6 +247,19 @@ impl<'a> Queries<'a> {
             *attempts += r.stats.attempts;
         }
         self.stats.time_s.planning += t0.elapsed().as_secs_f64();
+        let found = matches!(&r, Ok(r) if r.status == PrmStatus::Found);
+        let stopped = matches!(&r, Ok(r) if matches!(r.status, PrmStatus::NotFound(Exhausted::Cancelled | Exhausted::WallClock)))
+            && self.stop_reason().is_some();
+        if !stopped {
+            self.connect.record(&evidence, found);
+            if self.settings.log_queries {
+                let attempts = r.as_ref().map_or(0, |r| r.stats.attempts);
+                let time_s = t0.elapsed().as_secs_f64();
+                self.log.push(MotionQuery { evidence, predicted, found, attempts, time_s });
+            }
+        }
+        // A query that could not run (an endpoint infeasible at the stance) counts as a full failure.
+        let mut spent = 1.0;
         match r {
             Ok(r) if r.status == PrmStatus::Found => return MotionOutcome::Found(r.path),
             Ok(r) => {
@@ -230,10 +268,12 @@ impl<'a> Queries<'a> {
                 {
                     return MotionOutcome::Stopped(reason);
                 }
+                spent = r.stats.attempts as f64 / self.settings.prm_milestones as f64;
             }
             Err(_) => {}
         }
         self.stats.prm_failures += 1;
+        self.failed_budgets += spent;
         MotionOutcome::Failed
     }
 }

@@ -49,7 +49,8 @@ pub struct RouteSettings {
     pub segment_length: f64,
     /// Expansions per segment.
     pub segment_expansions: u64,
-    /// Failed one-step queries per segment before the segment gives up.
+    /// Failed one-step queries per segment before the segment gives up, each counted as its share of a full
+    /// query budget ([`MspSettings::max_prm_failures`]).
     pub segment_prm_failures: u64,
     /// Legs tried per segment before backtracking (the goal, when near, then advances of one, a half and a
     /// quarter segment length).
@@ -200,9 +201,12 @@ pub(crate) fn plan_route(
     // Segments run without their own wall clock: the run's deadline is in `stop`.
     let base = MspSettings { wall_clock_s: None, ..*settings };
     let mut stats = MspStats::default();
-    let finish = |mut r: PlanResult, stats: MspStats| {
+    // The one-step queries of every search, in order (when the settings log them).
+    let mut log = Vec::new();
+    let finish = |mut r: PlanResult, stats: MspStats, log: Vec<_>| {
         r.stats = MspStats { path_length: r.motions.len() as u64, ..stats };
         r.stats.time_s.close(t_total);
+        r.queries = log;
         Ok(r)
     };
     let terrain = &problem.terrain;
@@ -221,12 +225,13 @@ pub(crate) fn plan_route(
     if near(&problem.start_stance) <= rs.direct_distance {
         let budget = rs.direct_expansions.min(settings.max_expansions);
         tried_direct_fully = budget == settings.max_expansions;
-        let r = plan_until(problem, fuzzy, &MspSettings { max_expansions: budget, ..base }, seed, &stop)?;
+        let mut r = plan_until(problem, fuzzy, &MspSettings { max_expansions: budget, ..base }, seed, &stop)?;
         stats.accumulate(&r.stats);
+        log.append(&mut r.queries);
         match r.status {
-            PlanStatus::Found => return finish(r, stats),
+            PlanStatus::Found => return finish(r, stats, log),
             PlanStatus::NotFound(reason @ (Exhausted::Cancelled | Exhausted::WallClock)) => {
-                return finish(PlanResult { status: PlanStatus::NotFound(reason), ..r }, stats);
+                return finish(PlanResult { status: PlanStatus::NotFound(reason), ..r }, stats, log);
             }
             PlanStatus::NotFound(r) => reason = r,
         }
@@ -257,6 +262,7 @@ pub(crate) fn plan_route(
         motions: Vec::new(),
         goal_stance: None,
         stats: MspStats::default(),
+        queries: Vec::new(),
     };
     while let Some(depth) = stack.len().checked_sub(1) {
         let level = &mut stack[depth];
@@ -268,7 +274,7 @@ pub(crate) fn plan_route(
             continue;
         }
         if let Some(r) = stop.reason() {
-            return finish(not_found(r), stats);
+            return finish(not_found(r), stats, log);
         }
         if relay_expansions >= rs.total_expansions {
             reason = Exhausted::Count;
@@ -290,8 +296,9 @@ pub(crate) fn plan_route(
         let budget = rs.segment_expansions.min(settings.max_expansions).min(rs.total_expansions - relay_expansions);
         let sub_settings =
             MspSettings { max_expansions: budget, max_prm_failures: Some(rs.segment_prm_failures), ..base };
-        let r = plan_to(&sub, goal, fuzzy, &sub_settings, segment_seed(seed, depth, attempt), &stop)?;
+        let mut r = plan_to(&sub, goal, fuzzy, &sub_settings, segment_seed(seed, depth, attempt), &stop)?;
         stats.accumulate(&r.stats);
+        log.append(&mut r.queries);
         relay_expansions += r.stats.expansions;
         match r.status {
             PlanStatus::Found => {
@@ -306,14 +313,15 @@ pub(crate) fn plan_route(
                         motions,
                         goal_stance: Some(goal_stance),
                         stats: MspStats::default(),
+                        queries: Vec::new(),
                     };
-                    return finish(plan, stats);
+                    return finish(plan, stats, log);
                 }
                 let legs = legs(&goal_stance, &dist, &rs);
                 stack.push(Level { stance: goal_stance, config: end, motions: motions.len(), legs, next: 0 });
             }
             PlanStatus::NotFound(r @ (Exhausted::Cancelled | Exhausted::WallClock)) => {
-                return finish(not_found(r), stats);
+                return finish(not_found(r), stats, log);
             }
             PlanStatus::NotFound(Exhausted::SearchSpace) => {}
             PlanStatus::NotFound(r) => reason = r,
@@ -327,11 +335,14 @@ pub(crate) fn plan_route(
                 motions: Vec::new(),
                 goal_stance: None,
                 stats: MspStats::default(),
+                queries: Vec::new(),
             },
             stats,
+            log,
         );
     }
-    let r = plan_until(problem, fuzzy, &base, seed, &stop)?;
+    let mut r = plan_until(problem, fuzzy, &base, seed, &stop)?;
     stats.accumulate(&r.stats);
-    finish(r, stats)
+    log.append(&mut r.queries);
+    finish(r, stats, log)
 }

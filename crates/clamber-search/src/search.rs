@@ -58,7 +58,8 @@ pub(crate) fn plan_to(
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut stats = MspStats::default();
     let stop = settings.termination(stop, t_total);
-    let empty = |status, stats| Ok(PlanResult { status, motions: Vec::new(), goal_stance: None, stats });
+    let empty =
+        |status, stats| Ok(PlanResult { status, motions: Vec::new(), goal_stance: None, stats, queries: Vec::new() });
     // The start configuration: given, or sampled in F_start.
     let start_config = match problem.start_config {
         Some(q) => {
@@ -87,6 +88,7 @@ pub(crate) fn plan_to(
             motions: Vec::new(),
             goal_stance: Some(problem.start_stance),
             stats,
+            queries: Vec::new(),
         });
     }
     let queries = Queries::new(problem, statics, settings, rng, stop, stats);
@@ -119,13 +121,14 @@ fn run<P: Policy>(
             let goal_stance = e.goal_stance(&path);
             let mut stats = e.queries.stats;
             stats.path_length = motions.len() as u64;
-            PlanResult { status: PlanStatus::Found, motions, goal_stance, stats }
+            PlanResult { status: PlanStatus::Found, motions, goal_stance, stats, queries: e.queries.take_log() }
         }
         Err(reason) => PlanResult {
             status: PlanStatus::NotFound(reason),
             motions: Vec::new(),
             goal_stance: None,
             stats: e.queries.stats,
+            queries: e.queries.take_log(),
         },
     }
 }

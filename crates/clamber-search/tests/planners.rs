@@ -187,3 +187,30 @@ fn anytime_reports_ever_shorter_plans_and_returns_the_shortest() {
             .unwrap();
     assert_eq!(r.status, PlanStatus::NotFound(Exhausted::Cancelled));
 }
+
+/// The query log holds every one-step query of a run, Route-MSP's segments included, with its evidence and a
+/// prediction in (0, 1); turning the prediction off still plans, and the log's outcomes add up to the counters.
+#[test]
+fn the_query_log_records_every_one_step_query_and_the_prediction_can_be_turned_off() {
+    let p = demo();
+    let c = classifier(&p);
+    for planner in [Planner::Fuzzy(&c, Posterior::Binary), Planner::Route(&c, Posterior::Binary), Planner::Basic] {
+        for predict in [true, false] {
+            let settings = MspSettings { log_queries: true, predict_connectability: predict, ..Default::default() };
+            let r = plan(&p, planner, &settings, 3).unwrap();
+            assert_is_a_plan(&p, &r, planner.name());
+            assert_eq!(r.queries.len() as u64, r.stats.prm_queries, "{}: one record per query", planner.name());
+            let failed = r.queries.iter().filter(|q| !q.found).count() as u64;
+            assert_eq!(failed, r.stats.prm_failures, "{}", planner.name());
+            for q in &r.queries {
+                assert!(q.predicted > 0.0 && q.predicted < 1.0 && q.time_s >= 0.0, "{q:?}");
+                assert!(q.evidence.chassis_distance_m >= 0.0 && q.evidence.branch_switches <= 4, "{q:?}");
+            }
+            // The log is off by default and costs nothing then.
+            let quiet = plan(&p, planner, &MspSettings { predict_connectability: predict, ..Default::default() }, 3);
+            let quiet = quiet.unwrap();
+            assert!(quiet.queries.is_empty());
+            assert_eq!(quiet.motions, r.motions, "{}: logging does not change the plan", planner.name());
+        }
+    }
+}

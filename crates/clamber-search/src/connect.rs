@@ -1,0 +1,166 @@
+//! Connectability: how likely a one-step query between two witnesses is to succeed, told before any PRM time
+//! is spent on it.
+//!
+//! The classifier says whether a transition is non-empty, not whether its witness can be joined to the
+//! previous one by a one-step motion, and a failed query is the most expensive thing a Fuzzy-MSP run does: it
+//! spends the PRM's whole budget (300 milestone attempts, 10-40 ms on the paper's problems) to learn nothing.
+//! Most failures can be read off the two configurations. A contact limb keeps its elbow branch along a motion
+//! except through an exact stretch, so a motion whose ends put a contact limb on different branches must pass
+//! a stretch point of that limb, a thin set that the PRM rarely finds a way through. Long motions fail more
+//! often too: the chassis must cross more of a stance's feasible space, which is not always connected. On
+//! Fuzzy-MSP's one-step queries over paper-1..4 (seeds 1-6, `nn` and `nn-large`; docs/results.md says how
+//! they were logged):
+//!
+//! | class | ends | queries | succeeded |
+//! |---|---|---|---|
+//! | 0 | same branches, chassis moves under 0.4 m | 1033 | 98% |
+//! | 1 | same branches, 0.4 m or more | 52 | 38% |
+//! | 2 | a limb switches branch, under 0.2 m | 44 | 50% |
+//! | 3 | a limb switches branch, 0.2 m or more | 105 | 11% |
+//!
+//! [`Connectability`] turns this into a probability: a Beta estimate per class whose prior is those rates
+//! and which is updated by every query the run makes, so that a robot or wall where switches are easy (or
+//! where even short motions fail) is learned while planning. Fuzzy-MSP adds `-ln P` of a motion predicted
+//! below 1/2 to its edge's cost, in the same units as its transitions' `-ln P(T)`: the search then prefers
+//! paths whose motions keep their branches, and comes back to a hard motion only when nothing cheaper is
+//! left. Such a query then gets the PRM's short re-query budget instead of its full one: of the queries of
+//! classes 2 and 3 that succeeded, 95% did so within 50 milestone attempts. The prediction orders the search
+//! and sizes the budget; it never removes an edge.
+
+use clamber_model::{Config, Stance};
+use clamber_prm::StanceSpace;
+use serde::{Deserialize, Serialize};
+
+/// What the two ends of a one-step motion tell before it is planned.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MotionEvidence {
+    /// Contact limbs on different elbow branches at the two ends (stretched at neither).
+    pub branch_switches: u32,
+    /// Chassis displacement between the two ends (m).
+    pub chassis_distance_m: f64,
+}
+
+impl MotionEvidence {
+    /// The evidence of a motion through `stance` from `a` to `b`.
+    pub fn of(stance: Stance, a: &Config, b: &Config) -> MotionEvidence {
+        MotionEvidence {
+            branch_switches: StanceSpace::branch_switches(stance, a, b).len() as u32,
+            chassis_distance_m: ((a.x() - b.x()).powi(2) + (a.y() - b.y()).powi(2)).sqrt(),
+        }
+    }
+
+    /// The evidence class of the [module documentation](self)'s table: 0 no switch and under 0.4 m, 1 no
+    /// switch and 0.4 m or more, 2 a switch and under 0.2 m, 3 a switch and 0.2 m or more.
+    pub fn class(&self) -> usize {
+        match (self.branch_switches, self.chassis_distance_m) {
+            (0, d) if d < 0.4 => 0,
+            (0, _) => 1,
+            (_, d) if d < 0.2 => 2,
+            _ => 3,
+        }
+    }
+}
+
+/// One one-step query of a run, as [`MspSettings::log_queries`](crate::MspSettings::log_queries) records
+/// it: what predicted it and how it went, for checking the prediction or fitting one's own.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MotionQuery {
+    /// What the ends told.
+    pub evidence: MotionEvidence,
+    /// The probability the run's estimate gave it before it ran.
+    pub predicted: f64,
+    /// Whether a motion was found.
+    pub found: bool,
+    /// Milestone attempts it made.
+    pub attempts: u64,
+    /// Its time (s).
+    pub time_s: f64,
+}
+
+/// Motions predicted less likely than this to be planned are surcharged (Fuzzy-MSP) and get the short
+/// re-query budget.
+pub(crate) const HARD_MOTION: f64 = 0.5;
+
+/// Evidence classes ([`MotionEvidence::class`]).
+const CLASSES: usize = 4;
+
+/// Prior successes and queries per class, from the module documentation's table (1016 of 1033, 20 of 52,
+/// 22 of 44 and 12 of 105 succeeded), each worth ten queries of evidence.
+const PRIOR: [(f64, f64); CLASSES] = [(9.8, 10.0), (3.8, 10.0), (5.0, 10.0), (1.1, 10.0)];
+
+/// The run's estimate of one-step connectability; see the [module documentation](self).
+#[derive(Debug, Clone)]
+pub(crate) struct Connectability {
+    /// Successes and queries seen in this run, per class.
+    seen: [(f64, f64); CLASSES],
+}
+
+impl Connectability {
+    pub(crate) fn new() -> Connectability {
+        Connectability { seen: [(0.0, 0.0); CLASSES] }
+    }
+
+    /// The probability that a one-step query with evidence `e` succeeds.
+    pub(crate) fn probability(&self, e: &MotionEvidence) -> f64 {
+        let c = e.class();
+        let (ok, n) = self.seen[c];
+        let (prior_ok, prior_n) = PRIOR[c];
+        (ok + prior_ok) / (n + prior_n)
+    }
+
+    /// Records the outcome of a query with evidence `e`.
+    pub(crate) fn record(&mut self, e: &MotionEvidence, found: bool) {
+        let s = &mut self.seen[e.class()];
+        s.1 += 1.0;
+        if found {
+            s.0 += 1.0;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn evidence(branch_switches: u32, chassis_distance_m: f64) -> MotionEvidence {
+        MotionEvidence { branch_switches, chassis_distance_m }
+    }
+
+    #[test]
+    fn the_estimate_starts_at_the_prior_and_follows_the_run() {
+        let mut c = Connectability::new();
+        let (short, long, switch, far_switch) =
+            (evidence(0, 0.1), evidence(0, 0.5), evidence(1, 0.1), evidence(2, 0.3));
+        assert_eq!([short, long, switch, far_switch].map(|e| e.class()), [0, 1, 2, 3]);
+        assert!((c.probability(&short) - 0.98).abs() < 1e-12);
+        assert!(c.probability(&far_switch) < 0.2 && c.probability(&long) < 0.5);
+        // A wall where far branch switches are easy: after 40 successes in 40 tries, they look likely.
+        for _ in 0..40 {
+            c.record(&far_switch, true);
+        }
+        assert!(c.probability(&far_switch) > 0.8, "{}", c.probability(&far_switch));
+        for _ in 0..40 {
+            c.record(&short, false);
+        }
+        assert!(c.probability(&short) < 0.3, "{}", c.probability(&short));
+        // Other classes keep their own estimates.
+        assert!((c.probability(&switch) - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn evidence_counts_contact_limbs_on_other_branches_and_the_chassis_displacement() {
+        let a = Config::new(0.0, 0.0, 0.0, [[0.3, -0.6], [-0.3, 0.6], [0.3, -0.6], [-0.3, 0.6]]);
+        let mut b = a;
+        b.set_limb(0, 0.3, 0.6);
+        b.set_limb(1, -0.3, 0.0);
+        b.set_limb(3, -0.3, -0.6);
+        let three = Stance::new([Some(0), Some(1), Some(2), None]);
+        // Limb 0 switches; limb 1 is stretched at b; limb 3 is free.
+        assert_eq!(MotionEvidence::of(three, &a, &b).branch_switches, 1);
+        let four = Stance::new([Some(0), Some(1), Some(2), Some(3)]);
+        assert_eq!(MotionEvidence::of(four, &a, &b).branch_switches, 2);
+        assert_eq!(MotionEvidence::of(four, &a, &a), evidence(0, 0.0));
+        let far = Config::new(0.3, -0.4, 0.0, [[0.3, -0.6], [-0.3, 0.6], [0.3, -0.6], [-0.3, 0.6]]);
+        assert!((MotionEvidence::of(four, &a, &far).chassis_distance_m - 0.5).abs() < 1e-12);
+    }
+}
