@@ -172,6 +172,99 @@ pub struct Run {
     pub verified: bool,
     /// The run's counters and times.
     pub stats: MspStats,
+    /// The run's lower-bound reference ([`oracle`]): the time to sample just its plan's transitions and plan
+    /// just its motions (s); `None` without a plan.
+    #[serde(default)]
+    pub oracle_s: Option<f64>,
+}
+
+/// The time a planner that knew its plan in advance would still need, measured by re-running just that
+/// plan's work: sampling a witness of each of its transitions (with the planner's path budget, preferring
+/// the branches of the previous configuration as the planners do) and planning each of its motions, between
+/// the plan's own configurations, on a fresh roadmap. A planner's time divided by it says how much of the
+/// time went into the search rather than into the plan itself.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Oracle {
+    /// Sampling the plan's transitions (s).
+    pub sampling_s: f64,
+    /// Planning the plan's motions (s).
+    pub planning_s: f64,
+    /// Transitions sampled.
+    pub transitions: u64,
+    /// Of them, those that found no witness within the budget (a witness exists: the plan has one).
+    pub sampling_failures: u64,
+    /// Motions planned.
+    pub motions: u64,
+    /// Of them, those that found no motion within the budget.
+    pub planning_failures: u64,
+}
+
+impl Oracle {
+    /// The oracle's total time (s).
+    pub fn total_s(&self) -> f64 {
+        self.sampling_s + self.planning_s
+    }
+}
+
+/// Measures the [`Oracle`] of the plan `motions` (ending in 4-hold `goal_stance`) for `problem`, with the
+/// sampler and PRM budgets of `settings` and a generator seeded by `seed`.
+pub fn oracle(
+    problem: &Problem,
+    motions: &[crate::search::Motion],
+    goal_stance: crate::model::Stance,
+    settings: &MspSettings,
+    seed: u64,
+) -> Result<Oracle, crate::statics::StaticsError> {
+    use crate::prm::{Budget, PrmSettings, PrmStatus, StanceSampler, prm};
+    use rand::SeedableRng;
+    let statics = crate::statics::Statics::new(problem.robot.clone(), problem.terrain.clone());
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut o = Oracle {
+        sampling_s: 0.0,
+        planning_s: 0.0,
+        transitions: 0,
+        sampling_failures: 0,
+        motions: 0,
+        planning_failures: 0,
+    };
+    // Each motion ends on a witness of the transition between its stance and the next one's.
+    let stances: Vec<_> = motions.iter().map(|m| m.stance).chain(std::iter::once(goal_stance)).collect();
+    let mut previous = problem.start_config;
+    for (w, m) in stances.windows(2).zip(motions) {
+        let (four, three) = if w[0].num_holds() == 4 { (w[0], w[1]) } else { (w[1], w[0]) };
+        let Some(free) = (0..crate::model::NUM_LIMBS).find(|&l| four.hold(l).is_some() && three.hold(l).is_none())
+        else {
+            continue;
+        };
+        let t0 = std::time::Instant::now();
+        let sampler = StanceSampler::transition(&statics, four, free)?;
+        let mut sampler = match previous {
+            Some(q) => sampler.prefer_branches_of(&q),
+            None => sampler,
+        };
+        let found = sampler.sample(&mut rng, &Budget::count(settings.path_budget)).config().is_some();
+        o.sampling_s += t0.elapsed().as_secs_f64();
+        o.transitions += 1;
+        o.sampling_failures += u64::from(!found);
+        previous = m.waypoints.last().copied();
+    }
+    let prm_settings = PrmSettings {
+        budget: Budget::count(settings.prm_milestones),
+        samples_per_milestone: settings.prm_samples_per_milestone,
+        ..PrmSettings::default()
+    };
+    for m in motions {
+        let (Some(a), Some(b)) = (m.waypoints.first(), m.waypoints.last()) else { continue };
+        let t0 = std::time::Instant::now();
+        let found = match prm::plan(&statics, m.stance, a, b, &prm_settings, &mut rng, None) {
+            Ok(r) => r.status == PrmStatus::Found,
+            Err(_) => false,
+        };
+        o.planning_s += t0.elapsed().as_secs_f64();
+        o.motions += 1;
+        o.planning_failures += u64::from(!found);
+    }
+    Ok(o)
 }
 
 impl<'a> Experiment<'a> {
@@ -211,20 +304,32 @@ impl<'a> Experiment<'a> {
             let contender = &self.contenders[p];
             let problem = &self.problems[q];
             let settings = &self.settings;
-            let (found, verified, stats) = match plan(problem, contender.planner, settings, seed) {
+            let (found, verified, stats, oracle_s) = match plan(problem, contender.planner, settings, seed) {
                 Ok(r) => {
                     let found = r.status == PlanStatus::Found;
                     let verified = found && {
                         let info = PlannerInfo::new(&contender.planner, seed, settings);
                         crate::verify::verify(&PlanFile::new(problem.spec(), info, &r), EquilibriumSolver::Fast).is_ok()
                     };
-                    (found, verified, r.stats)
+                    let oracle_s = r
+                        .goal_stance
+                        .filter(|_| found)
+                        .and_then(|g| oracle(problem, &r.motions, g, settings, seed).ok())
+                        .map(|o| o.total_s());
+                    (found, verified, r.stats, oracle_s)
                 }
                 // A problem the planner cannot start on (a start stance of three holds, say): a failed run.
-                Err(_) => (false, false, MspStats::default()),
+                Err(_) => (false, false, MspStats::default(), None),
             };
-            let run =
-                Run { planner: contender.label.clone(), problem: problem.name.clone(), seed, found, verified, stats };
+            let run = Run {
+                planner: contender.label.clone(),
+                problem: problem.name.clone(),
+                seed,
+                found,
+                verified,
+                stats,
+                oracle_s,
+            };
             on_run(&run);
             run
         };
@@ -292,13 +397,13 @@ impl Report {
     /// `runs.csv`: one line per run.
     pub fn to_csv(&self) -> String {
         let mut csv = String::from(
-            "planner,problem,seed,found,verified,time_total,time_sampling,time_classifier,time_planning,time_other,transitions_sampled,transitions_sampled_feasible,transitions_classified,transitions_predicted_feasible,sampling_failures,prm_queries,prm_failures,path_length,expansions\n",
+            "planner,problem,seed,found,verified,time_total,time_sampling,time_classifier,time_planning,time_other,transitions_sampled,transitions_sampled_feasible,transitions_classified,transitions_predicted_feasible,sampling_failures,prm_queries,prm_failures,path_length,expansions,oracle_s\n",
         );
         for r in &self.runs {
             let s = &r.stats;
             let _ = writeln!(
                 csv,
-                "{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},{},{},{},{},{},{},{}",
                 r.planner,
                 r.problem,
                 r.seed,
@@ -317,7 +422,8 @@ impl Report {
                 s.prm_queries,
                 s.prm_failures,
                 s.path_length,
-                s.expansions
+                s.expansions,
+                r.oracle_s.map_or(String::new(), |o| format!("{o:.4}"))
             );
         }
         csv
@@ -330,7 +436,7 @@ impl Report {
             "# clamber bench\n\n{} seeds per planner and problem, {} run(s) at a time, default settings.\n\n",
             self.seeds, self.jobs
         );
-        md.push_str("| problem | planner | success | verified | median time (s) | min | max | mean sampling / classifier / planning / other (s) | median transitions sampled | median path length |\n|---|---|---|---|---|---|---|---|---|---|\n");
+        md.push_str("| problem | planner | success | verified | median time (s) | min | max | mean sampling / classifier / planning / other (s) | median transitions sampled | median path length | mean failed one-step queries | median time / oracle |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
         for pr in &self.problems {
             for n in &self.planners {
                 let g = self.group(n, pr);
@@ -340,9 +446,14 @@ impl Report {
                 let mut sampled: Vec<f64> = g.iter().map(|r| r.stats.transitions_sampled as f64).collect();
                 let mut len: Vec<f64> = ok.iter().map(|r| r.stats.path_length as f64).collect();
                 let (mn, mx) = (t.iter().copied().fold(f64::INFINITY, f64::min), t.iter().copied().fold(0.0, f64::max));
+                let mut ratio: Vec<f64> = ok
+                    .iter()
+                    .filter_map(|r| r.oracle_s.filter(|&o| o > 0.0).map(|o| r.stats.time_s.total / o))
+                    .collect();
+                let ratio = if ratio.is_empty() { "-".to_string() } else { format!("{:.2}", median(&mut ratio)) };
                 let _ = writeln!(
                     md,
-                    "| {pr} | {n} | {}/{} | {}/{} | {:.3} | {mn:.3} | {mx:.3} | {:.3} / {:.3} / {:.3} / {:.3} | {:.0} | {:.1} |",
+                    "| {pr} | {n} | {}/{} | {}/{} | {:.3} | {mn:.3} | {mx:.3} | {:.3} / {:.3} / {:.3} / {:.3} | {:.0} | {:.1} | {:.1} | {ratio} |",
                     ok.len(),
                     g.len(),
                     g.iter().filter(|r| r.verified).count(),
@@ -353,7 +464,8 @@ impl Report {
                     mean(|s| s.time_s.planning),
                     mean(|s| s.time_s.other),
                     median(&mut sampled),
-                    median(&mut len)
+                    median(&mut len),
+                    mean(|s| s.prm_failures as f64)
                 );
             }
         }

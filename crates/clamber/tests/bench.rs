@@ -64,3 +64,33 @@ fn contender_specs_are_checked() {
     let no_jobs = Experiment { jobs: 0, ..Experiment::new(problems, 1) };
     assert!(matches!(no_jobs.run(&|_| ()), Err(BenchError::Empty)));
 }
+
+/// The oracle re-runs just a plan's work: one sampling per transition and one PRM query per motion, all of
+/// which exist (the plan has them), so at most a rare budget miss; the bench reports each run's time against it.
+#[test]
+fn the_oracle_reruns_a_plans_transitions_and_motions() {
+    let (problems, classifiers) = setup();
+    let p = &problems[0];
+    let settings = clamber::search::MspSettings::default();
+    let r = clamber::search::plan(
+        p,
+        clamber::search::Planner::Fuzzy(&classifiers[0], clamber::search::Posterior::Binary),
+        &settings,
+        2,
+    )
+    .unwrap();
+    let o = clamber::bench::oracle(p, &r.motions, r.goal_stance.unwrap(), &settings, 2).unwrap();
+    assert_eq!(o.motions, r.motions.len() as u64);
+    assert_eq!(o.transitions, r.motions.len() as u64, "each motion ends on a transition's witness");
+    assert!(o.sampling_failures + o.planning_failures <= 1, "{o:?}");
+    assert!(o.total_s() > 0.0 && o.total_s() == o.sampling_s + o.planning_s);
+    let experiment =
+        Experiment { contenders: contenders(&["fuzzy"], &classifiers).unwrap(), ..Experiment::new(problems, 1) };
+    let report = experiment.run(&|_| ()).unwrap();
+    assert!(report.runs.iter().all(|r| r.oracle_s.is_some_and(|o| o > 0.0)), "every found run has an oracle");
+    let csv = report.to_csv();
+    let header = csv.lines().next().unwrap();
+    assert!(header.ends_with(",oracle_s"));
+    assert_eq!(header.split(',').count(), csv.lines().nth(1).unwrap().split(',').count());
+    assert!(report.tables().contains("median time / oracle"));
+}
