@@ -109,9 +109,9 @@ pub struct Args {
     /// or until --time-limit, keeping the shortest plan; each improvement is reported as it is found.
     #[arg(long, value_name = "N")]
     anytime: Option<usize>,
-    /// Fuzzy- and Route-MSP: plan every motion of a candidate path as it comes, as the paper does, instead of
-    /// first weighing motions predicted hard (elbow-branch switches, long chassis moves) against other paths
-    /// and giving them the short re-query budget.
+    /// Fuzzy- and Route-MSP: plan every motion of a candidate path as it comes, with the full budget, as the
+    /// paper does, instead of first weighing motions predicted hard (elbow-branch switches, long chassis moves)
+    /// against other paths (Fuzzy-MSP) and giving them the short re-query budget (both).
     #[arg(long)]
     no_connectability: bool,
     /// Write every one-step query of the run to this file, one JSON object per line: its evidence (branch

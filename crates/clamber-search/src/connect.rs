@@ -8,24 +8,31 @@
 //! except through an exact stretch, so a motion whose ends put a contact limb on different branches must pass
 //! a stretch point of that limb, a thin set that the PRM rarely finds a way through. Long motions fail more
 //! often too: the chassis must cross more of a stance's feasible space, which is not always connected. On
-//! Fuzzy-MSP's one-step queries over paper-1..4 (seeds 1-6, `nn` and `nn-large`; docs/results.md says how
-//! they were logged):
+//! Fuzzy-MSP's one-step queries over paper-1..4 (seeds 1-6, `nn` and `nn-large`), logged by `clamber plan
+//! --log-queries` (docs/results.md has the commands):
 //!
-//! | class | ends | queries | succeeded |
-//! |---|---|---|---|
-//! | 0 | same branches, chassis moves under 0.4 m | 1033 | 98% |
-//! | 1 | same branches, 0.4 m or more | 52 | 38% |
-//! | 2 | a limb switches branch, under 0.2 m | 44 | 50% |
-//! | 3 | a limb switches branch, 0.2 m or more | 105 | 11% |
+//! | class | ends | queries | succeeded | prior |
+//! |---|---|---|---|---|
+//! | 0 | same branches, chassis moves under 0.4 m | 1104 | 94% | 98% |
+//! | 1 | same branches, 0.4 m or more | 32 | 56% | 38% |
+//! | 2 | a limb switches branch, under 0.2 m | 104 | 34% | 50% |
+//! | 3 | a limb switches branch, 0.2 m or more | 113 | 11% | 11% |
 //!
-//! [`Connectability`] turns this into a probability: a Beta estimate per class whose prior is those rates
+//! The priors are the rates of the same runs' queries under an earlier build of this prediction (classes by
+//! branch switches alone, PRM edges checked as they were made), counted with temporary instrumentation. Any
+//! such log is biased by the prediction in use: it decides which hard motions are tried at all. Setting the
+//! priors to the logged rates made Fuzzy-MSP with `nn-large` on paper-3 fail 30.9 one-step queries per run
+//! instead of 20.3 (docs/results.md), so they stay.
+//!
+//! The run's estimate turns this into a probability: a Beta estimate per class whose prior is those rates
 //! and which is updated by every query the run makes, so that a robot or wall where switches are easy (or
 //! where even short motions fail) is learned while planning. Fuzzy-MSP adds `-ln P` of a motion predicted
 //! below 1/2 to its edge's cost, in the same units as its transitions' `-ln P(T)`: the search then prefers
 //! paths whose motions keep their branches, and comes back to a hard motion only when nothing cheaper is
-//! left. Such a query then gets the PRM's short re-query budget instead of its full one: of the queries of
-//! classes 2 and 3 that succeeded, 95% did so within 50 milestone attempts. The prediction orders the search
-//! and sizes the budget; it never removes an edge.
+//! left (Route-MSP's segments skip this part). Such a query then gets the PRM's short re-query budget
+//! instead of its full one: of the queries of classes 2 and 3 that succeeded in the log, 45 of 47 did so
+//! within 50 milestone attempts. The prediction orders the search and sizes the budget; it never removes an
+//! edge.
 
 use clamber_model::{Config, Stance};
 use clamber_prm::StanceSpace;
@@ -84,8 +91,8 @@ pub(crate) const HARD_MOTION: f64 = 0.5;
 /// Evidence classes ([`MotionEvidence::class`]).
 const CLASSES: usize = 4;
 
-/// Prior successes and queries per class, from the module documentation's table (1016 of 1033, 20 of 52,
-/// 22 of 44 and 12 of 105 succeeded), each worth ten queries of evidence.
+/// Prior successes and queries per class: the module documentation's priors (1016 of 1033, 20 of 52, 22 of
+/// 44 and 12 of 105 queries succeeded), each worth ten queries of evidence.
 const PRIOR: [(f64, f64); CLASSES] = [(9.8, 10.0), (3.8, 10.0), (5.0, 10.0), (1.1, 10.0)];
 
 /// The run's estimate of one-step connectability; see the [module documentation](self).

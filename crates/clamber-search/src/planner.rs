@@ -157,10 +157,12 @@ pub struct MspSettings {
     /// `g + w * c * ceil(D / B)` (`D` the nearest current hold's distance to the goal, `B` the largest hand
     /// spacing, `c` the cost of a predicted-feasible transition). 0 is the paper's uniform-cost search.
     pub heuristic_weight: f64,
-    /// Fuzzy-MSP (and Route-MSP's segments): before a candidate path's one-step motions are planned, a motion
-    /// whose predicted connectability `P` is below 1/2 (its ends put a contact limb on different elbow
-    /// branches; `connect.rs` of this crate) adds `-ln P` to its edge's cost, and the search looks for a
-    /// cheaper path first. `false` plans every motion of a candidate path as it comes, as the paper does.
+    /// Fuzzy-MSP: before a candidate path's one-step motions are planned, a motion whose predicted
+    /// connectability `P` is below 1/2 (its ends put a contact limb on different elbow branches, or the chassis
+    /// moves far; `connect.rs` of this crate) adds `-ln P` to its edge's cost, so that the search looks for a
+    /// cheaper path first, and gets the short re-query budget (`prm_requery_milestones`) when it is tried.
+    /// Route-MSP's segments use only the budget part. `false` plans every motion of a candidate path as it
+    /// comes, with the full budget, as the paper does.
     #[serde(default = "default_true")]
     pub predict_connectability: bool,
     /// Record every one-step query in [`PlanResult::queries`]: what predicted it and how it went.

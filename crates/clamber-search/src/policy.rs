@@ -133,6 +133,7 @@ impl<'a> Fuzzy<'a> {
         posterior: Posterior,
         problem: &Problem,
         settings: &MspSettings,
+        surcharges: bool,
     ) -> Fuzzy<'a> {
         let goal = problem.terrain.hold(problem.goal_hold).map(|h| h.pos);
         let heuristic = goal.filter(|_| settings.heuristic_weight != 0.0).map(|goal| {
@@ -145,7 +146,7 @@ impl<'a> Fuzzy<'a> {
             posterior,
             prior: settings.prior,
             heuristic,
-            connectability: settings.predict_connectability,
+            connectability: settings.predict_connectability && surcharges,
         }
     }
 }

@@ -38,10 +38,11 @@ pub fn plan_until(
     if let Planner::Route(predictor, posterior) = planner {
         return crate::route::plan_route(problem, predictor, posterior, settings, seed, stop);
     }
-    plan_to(problem, Goal::Hold(problem.goal_hold), planner, settings, seed, stop)
+    plan_to(problem, Goal::Hold(problem.goal_hold), planner, settings, seed, stop, true)
 }
 
-/// [`plan_until`] to `goal` (settings validated by the caller).
+/// [`plan_until`] to `goal` (settings validated by the caller). `surcharges`: whether Fuzzy-MSP surcharges
+/// motions predicted hard (with [`MspSettings::predict_connectability`]); Route-MSP's segments do not.
 pub(crate) fn plan_to(
     problem: &Problem,
     goal: Goal<'_>,
@@ -49,6 +50,7 @@ pub(crate) fn plan_to(
     settings: &MspSettings,
     seed: u64,
     stop: &Termination,
+    surcharges: bool,
 ) -> Result<PlanResult, PlanError> {
     let t_total = Instant::now();
     if problem.start_stance.num_holds() != NUM_LIMBS {
@@ -96,7 +98,8 @@ pub(crate) fn plan_to(
         Planner::Basic => run(problem, goal, Basic { settings }, settings, queries, start_config),
         Planner::Pruned(predictor) => run(problem, goal, Pruned { predictor }, settings, queries, start_config),
         Planner::Fuzzy(predictor, posterior) => {
-            run(problem, goal, Fuzzy::new(predictor, posterior, problem, settings), settings, queries, start_config)
+            let policy = Fuzzy::new(predictor, posterior, problem, settings, surcharges);
+            run(problem, goal, policy, settings, queries, start_config)
         }
         Planner::Route(..) => unreachable!("Route-MSP runs Fuzzy-MSP segments"),
     };
