@@ -297,8 +297,8 @@ pub(crate) fn plan_route(
         let sub_settings =
             MspSettings { max_expansions: budget, max_prm_failures: Some(rs.segment_prm_failures), ..base };
         // Segments do not surcharge motions predicted hard (the prediction still sizes their PRM budgets): on
-        // the 12 m walls the surcharges made segments try several times as many candidate paths, and the
-        // runs 2.5-4 times slower (docs/results.md).
+        // the 12 m walls of seeds 2, 9 and 10 the surcharges made segments try several times as many candidate
+        // paths, and the runs 3-5 times slower (docs/results.md).
         let mut r = plan_to(&sub, goal, fuzzy, &sub_settings, segment_seed(seed, depth, attempt), &stop, false)?;
         stats.accumulate(&r.stats);
         log.append(&mut r.queries);
