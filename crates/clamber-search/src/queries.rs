@@ -247,33 +247,33 @@ impl<'a> Queries<'a> {
             *attempts += r.stats.attempts;
         }
         self.stats.time_s.planning += t0.elapsed().as_secs_f64();
-        let found = matches!(&r, Ok(r) if r.status == PrmStatus::Found);
-        let stopped = matches!(&r, Ok(r) if matches!(r.status, PrmStatus::NotFound(Exhausted::Cancelled | Exhausted::WallClock)))
-            && self.stop_reason().is_some();
-        if !stopped {
+        // A failure's share of a full query budget; a query that could not run (an endpoint infeasible at the
+        // stance) counts as a full one.
+        let spent = r.as_ref().map_or(1.0, |r| r.stats.attempts as f64 / self.settings.prm_milestones as f64);
+        let attempts = r.as_ref().map_or(0, |r| r.stats.attempts);
+        let outcome = match r {
+            Ok(r) if r.status == PrmStatus::Found => MotionOutcome::Found(r.path),
+            Ok(r) if matches!(r.status, PrmStatus::NotFound(Exhausted::Cancelled | Exhausted::WallClock)) => {
+                match self.stop_reason() {
+                    Some(reason) => MotionOutcome::Stopped(reason),
+                    None => MotionOutcome::Failed,
+                }
+            }
+            _ => MotionOutcome::Failed,
+        };
+        // An interrupted query says nothing about connectability: it is neither learned from nor logged.
+        if !matches!(outcome, MotionOutcome::Stopped(_)) {
+            let found = matches!(outcome, MotionOutcome::Found(_));
             self.connect.record(&evidence, found);
             if self.settings.log_queries {
-                let attempts = r.as_ref().map_or(0, |r| r.stats.attempts);
                 let time_s = t0.elapsed().as_secs_f64();
                 self.log.push(MotionQuery { evidence, predicted, found, attempts, time_s });
             }
         }
-        // A query that could not run (an endpoint infeasible at the stance) counts as a full failure.
-        let mut spent = 1.0;
-        match r {
-            Ok(r) if r.status == PrmStatus::Found => return MotionOutcome::Found(r.path),
-            Ok(r) => {
-                if let PrmStatus::NotFound(Exhausted::Cancelled | Exhausted::WallClock) = r.status
-                    && let Some(reason) = self.stop_reason()
-                {
-                    return MotionOutcome::Stopped(reason);
-                }
-                spent = r.stats.attempts as f64 / self.settings.prm_milestones as f64;
-            }
-            Err(_) => {}
+        if matches!(outcome, MotionOutcome::Failed) {
+            self.stats.prm_failures += 1;
+            self.failed_budgets += spent;
         }
-        self.stats.prm_failures += 1;
-        self.failed_budgets += spent;
-        MotionOutcome::Failed
+        outcome
     }
 }

@@ -232,10 +232,7 @@ pub fn oracle(
     let mut previous = problem.start_config;
     for (w, m) in stances.windows(2).zip(motions) {
         let (four, three) = if w[0].num_holds() == 4 { (w[0], w[1]) } else { (w[1], w[0]) };
-        let Some(free) = (0..crate::model::NUM_LIMBS).find(|&l| four.hold(l).is_some() && three.hold(l).is_none())
-        else {
-            continue;
-        };
+        let Some(free) = three.free_limb() else { continue };
         let t0 = std::time::Instant::now();
         let sampler = StanceSampler::transition(&statics, four, free)?;
         let mut sampler = match previous {
