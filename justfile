@@ -30,6 +30,38 @@ data:
     cargo run --release -- data --count 300000 --seed 3 --out data/lemur-300k-s3.jsonl
     cat data/lemur-100k.jsonl data/lemur-200k-s2.jsonl data/lemur-300k-s3.jsonl > data/lemur-600k.jsonl
 
+# The labels behind the wall-conditioned default `nn-wall`: 64 walls of 8,000 labels over inclines 30-90 degrees
+# and frictions 0.3-1.0 (about 45 min on 2 cores), and 60,000 labels at 60 degrees / 0.5; then the fresh test
+# sets of docs/learning.md. Not committed: data/ is ignored.
+data-walls:
+    mkdir -p data
+    cargo run --release -- data --walls 64 --count 8000 --seed 100 --block-size 1000 --out data/walls --resume
+    cargo run --release -- data --count 60000 --seed 31 --out data/lemur-60k-s31.jsonl
+    just data-walls-test
+
+# Fresh labels for scoring `nn-wall` wall by wall (docs/learning.md, "A classifier for every wall").
+data-walls-test:
+    mkdir -p data/walls-test
+    cargo run --release -- data --count 10000 --seed 201 --incline 45 --friction 0.4 --block-size 1000 --out data/walls-test/t45-040.jsonl
+    cargo run --release -- data --count 10000 --seed 202 --incline 75 --friction 0.6 --block-size 1000 --out data/walls-test/t75-060.jsonl
+    cargo run --release -- data --count 10000 --seed 203 --incline 60 --friction 0.5 --block-size 1000 --out data/walls-test/t60-050.jsonl
+    cargo run --release -- data --count 5000 --seed 204 --incline 30 --friction 0.5 --block-size 1000 --out data/walls-test/t30-050.jsonl
+    cargo run --release -- data --count 5000 --seed 205 --incline 45 --friction 0.5 --block-size 1000 --out data/walls-test/t45-050.jsonl
+    cargo run --release -- data --count 5000 --seed 206 --incline 75 --friction 0.5 --block-size 1000 --out data/walls-test/t75-050.jsonl
+    cargo run --release -- data --count 5000 --seed 207 --incline 90 --friction 0.5 --block-size 1000 --out data/walls-test/t90-050.jsonl
+    cargo run --release -- data --count 5000 --seed 208 --incline 60 --friction 0.3 --block-size 1000 --out data/walls-test/t60-030.jsonl
+    cargo run --release -- data --count 5000 --seed 209 --incline 60 --friction 0.7 --block-size 1000 --out data/walls-test/t60-070.jsonl
+    cargo run --release -- data --count 5000 --seed 210 --incline 60 --friction 1.0 --block-size 1000 --out data/walls-test/t60-100.jsonl
+    cargo run --release -- data --count 5000 --seed 211 --incline 90 --friction 0.3 --block-size 1000 --out data/walls-test/t90-030.jsonl
+
+# The labels behind the robot-conditioned `nn-robot`: 40 robots within 20% of LEMUR IIb's dimensions, masses
+# and torque limits, each on its own wall, 8,000 labels each (about 30 min); and 4 robots it never sees, for
+# scoring it.
+data-robots:
+    mkdir -p data
+    cargo run --release -- data --robots 40 --count 8000 --seed 300 --block-size 1000 --out data/robots --resume
+    for k in 1000 1001 1002 1003; do cargo run --release -- data --robots 1004 --index $k --count 5000 --seed $((k - 500)) --block-size 1000 --out data/robots-test --resume; done
+
 # Rebuild the shipped classifiers from `just data`'s labels (cross-validated; nn-large takes about 22 min).
 models:
     cargo run --release -- train --labels data/lemur-100k.jsonl --model nn --out fixtures/models/nn.json --folds 5

@@ -2,7 +2,8 @@
 # End-to-end test of the Slurm path on one machine: installs Debian's slurm-wlm and munge if needed,
 # starts a single-node cluster (munged, slurmctld, slurmd) with a throwaway configuration, submits
 # deploy/slurm/label.sbatch as a 4-task job array, waits for it, merges the shards with `clamber merge`,
-# and checks that the result is byte-identical to the same run made without Slurm. Run as root:
+# and checks that the result is byte-identical to the same run made without Slurm; then a preempted and
+# resubmitted array, and deploy/slurm/sweep.sbatch for a wall and a robot sweep. Run as root:
 #
 #   deploy/slurm/test-local.sh [path/to/clamber]
 #
@@ -114,3 +115,18 @@ else
   echo "FAIL: after preemption the merged shards differ from the single-machine run"
   exit 1
 fi
+echo "== a wall sweep and a robot sweep (deploy/slurm/sweep.sbatch), one item per task, 3 tasks each"
+for kind in walls robots; do
+  job=$(KIND=$kind N=3 COUNT=300 SEED=9 BUDGET=5000 OUT_DIR="$work/$kind" CLAMBER="$bin" \
+    sbatch --parsable --array=0-2 --cpus-per-task=1 --mem=500M --chdir="$work" --export=ALL deploy/slurm/sweep.sbatch)
+  wait_job "$job"
+  ls "$work/$kind"
+  "$bin" data --"$kind" 3 --count 300 --seed 9 --budget 5000 --block-size 1000 --out "$work/$kind-single" > /dev/null
+  for f in "$work/$kind"/*.jsonl; do
+    if ! cmp -s "$f" "$work/$kind-single/$(basename "$f")"; then
+      echo "FAIL: $kind: $(basename "$f") from Slurm differs from the single-machine sweep"
+      exit 1
+    fi
+  done
+  echo "OK: $kind: the 3 Slurm tasks' files are byte-identical to the single-machine sweep's"
+done

@@ -23,7 +23,7 @@ pub struct Args {
     #[arg(long, value_delimiter = ',', default_value = "basic,pruned:nn,fuzzy,fuzzy-calibrated:nn")]
     planners: Vec<String>,
     /// Classifiers for the classifier planners: shipped names or model files.
-    #[arg(long, value_delimiter = ',', default_value = "nn,nn-large,svm")]
+    #[arg(long, value_delimiter = ',', default_value = "nn,nn-large,svm,nn-wall")]
     classifiers: Vec<String>,
     /// Runs at a time (1 keeps timings honest).
     #[arg(long, default_value_t = 1)]
@@ -50,7 +50,7 @@ pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
     if a.quick {
         a.seeds = 2;
         a.planners = vec!["basic".into(), "fuzzy".into()];
-        a.classifiers = vec!["nn".into()];
+        a.classifiers = vec![crate::plan::DEFAULT_CLASSIFIER.into()];
     }
     if a.seeds == 0 || a.jobs == 0 {
         return Err(CliError::Usage("--seeds and --jobs must be positive".into()));
@@ -60,12 +60,27 @@ pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
     }
     let paths = a.problems.clone().unwrap_or_else(paper_problem_paths);
     let problems: Vec<Problem> = paths.iter().map(clamber::load_problem).collect::<Result<_, _>>()?;
-    let robot = &problems[0].robot;
+    let (robot, terrain) = (&problems[0].robot, &problems[0].terrain);
     let classifiers: Vec<TransitionClassifier> = a
         .classifiers
         .iter()
         .map(|c| {
-            TransitionClassifier::from_file(&load_classifier(c)?, robot).map_err(|e| CliError::Usage(e.to_string()))
+            let file = load_classifier(c)?;
+            // A wall-conditioned model is specialised to one wall; the experiment shares it across problems.
+            let w0 = clamber::learn::Wall::of(terrain);
+            let same = |w: clamber::learn::Wall| {
+                (w.incline_deg - w0.incline_deg).abs() < 1e-9 && (w.friction - w0.friction).abs() < 1e-12
+            };
+            if let Some(other) =
+                problems.iter().find(|p| file.walls.is_some() && !same(clamber::learn::Wall::of(&p.terrain)))
+            {
+                return Err(CliError::Usage(format!(
+                    "--classifiers {c}: a wall-conditioned model is benchmarked on problems of one wall, and `{}` \
+                     has another wall than `{}`; bench them separately",
+                    other.name, problems[0].name
+                )));
+            }
+            TransitionClassifier::from_file(&file, robot, terrain).map_err(|e| CliError::Usage(e.to_string()))
         })
         .collect::<Result<_, _>>()?;
     let contenders = contenders(&a.planners, &classifiers).map_err(|e| CliError::Usage(format!("--planners: {e}")))?;
@@ -92,11 +107,15 @@ fn scaling(mut a: Args) -> Result<ExitCode, CliError> {
     }
     a.classifiers.truncate(1);
     let robot = clamber::model::Robot::load(clamber::bench::fixture("robots/lemur2b.ron"))?;
+    // Every wall of the suite has the generator's default physics; the first one stands for all.
+    let wall = clamber::bench::scaling_wall(&robot, a.heights.first().copied().unwrap_or(1.5), 1)
+        .ok_or_else(|| CliError::Usage("the scaling suite's wall generator found no wall".into()))?;
     let classifiers: Vec<TransitionClassifier> = a
         .classifiers
         .iter()
         .map(|c| {
-            TransitionClassifier::from_file(&load_classifier(c)?, &robot).map_err(|e| CliError::Usage(e.to_string()))
+            TransitionClassifier::from_file(&load_classifier(c)?, &robot, &wall.terrain)
+                .map_err(|e| CliError::Usage(e.to_string()))
         })
         .collect::<Result<_, _>>()?;
     let contenders = contenders(&a.planners, &classifiers).map_err(|e| CliError::Usage(format!("--planners: {e}")))?;

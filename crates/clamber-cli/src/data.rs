@@ -10,7 +10,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 /// Arguments of `clamber data`.
-#[derive(clap::Args)]
+#[derive(clap::Args, Clone)]
 #[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Number of labelled transitions (of the whole run; a shard writes its part).
@@ -62,6 +62,27 @@ pub struct Args {
     /// Afterwards, relabel this many negatives with a 10x budget and report how many flip.
     #[arg(long, default_value_t = 0)]
     noise_check: usize,
+    /// A wall sweep, for a wall-conditioned classifier: label `--count` transitions on each of N walls spread
+    /// over --incline-range x --friction-range (a Halton sequence, docs/learning.md), wall k with seed
+    /// `--seed + k`. `--out` is then a directory, which gets one file per wall, `wall-KK.jsonl`.
+    #[arg(long, value_name = "N", conflicts_with_all = ["incline", "friction"])]
+    walls: Option<u64>,
+    /// A robot sweep, for a robot-conditioned classifier: label `--count` transitions for each of N robots
+    /// like LEMUR IIb (dimensions, masses and torque limits within 20% of its own), each on its own wall
+    /// (docs/learning.md), robot k with seed `--seed + k`. `--out` is then a directory, which gets
+    /// `robot-KK.ron` and `robot-KK.jsonl` per robot.
+    #[arg(long, value_name = "N", conflicts_with_all = ["incline", "friction", "walls", "robot"])]
+    robots: Option<u64>,
+    /// With --walls or --robots: label only item K (0-based) of the sweep, e.g. as one task of a Slurm job
+    /// array or a Kubernetes Indexed Job.
+    #[arg(long, value_name = "K")]
+    index: Option<u64>,
+    /// With --walls: the inclines of the sweep, `LOW,HIGH` in degrees.
+    #[arg(long, value_delimiter = ',', default_values_t = clamber::learn::dataset::sweep::DEFAULT_INCLINES, requires = "walls")]
+    incline_range: Vec<f64>,
+    /// With --walls: the frictions of the sweep, `LOW,HIGH`.
+    #[arg(long, value_delimiter = ',', default_values_t = clamber::learn::dataset::sweep::DEFAULT_FRICTIONS, requires = "walls")]
+    friction_range: Vec<f64>,
 }
 
 impl Args {
@@ -92,7 +113,21 @@ impl Args {
             sigma_normal: d.sigma_normal,
             block_size: None,
             noise_check: 0,
+            walls: None,
+            robots: None,
+            index: None,
+            incline_range: clamber::learn::dataset::sweep::DEFAULT_INCLINES.to_vec(),
+            friction_range: clamber::learn::dataset::sweep::DEFAULT_FRICTIONS.to_vec(),
         }
+    }
+
+    /// A wall sweep of `walls` walls with `count` labels each (into the directory `out`).
+    pub fn sweep(mut self, walls: u64, count: u64, inclines: &[f64], frictions: &[f64]) -> Args {
+        self.walls = Some(walls);
+        self.count = count;
+        self.incline_range = inclines.to_vec();
+        self.friction_range = frictions.to_vec();
+        self
     }
 
     /// Continue from the partial file, and stop after `limit` seconds.
@@ -118,8 +153,137 @@ pub fn partial_path(out: &std::path::Path) -> PathBuf {
     PathBuf::from(name)
 }
 
+/// Checks `--incline-range` and `--friction-range`: two values each, `LOW <= HIGH`, within `[0, 90]` degrees
+/// and `[0, 10]`.
+pub fn wall_ranges(inclines: &[f64], frictions: &[f64]) -> Result<([f64; 2], [f64; 2]), CliError> {
+    let range = |flag: &str, v: &[f64], lo: f64, hi: f64| -> Result<[f64; 2], CliError> {
+        match v {
+            [a, b] if lo <= *a && a <= b && *b <= hi => Ok([*a, *b]),
+            _ => Err(CliError::Usage(format!("{flag}: expected LOW,HIGH with {lo} <= LOW <= HIGH <= {hi}, got {v:?}"))),
+        }
+    };
+    Ok((
+        range("--incline-range", inclines, 0.0, 90.0)?,
+        range("--friction-range", frictions, 0.0, clamber::model::terrain::MAX_FRICTION)?,
+    ))
+}
+
+/// The file of wall `k` in a sweep's directory.
+pub fn wall_file(dir: &std::path::Path, k: u64) -> PathBuf {
+    dir.join(format!("wall-{k:02}.jsonl"))
+}
+
+/// The labels file of robot `k` in a robot sweep's directory (its robot is the same name with `.ron`).
+pub fn robot_file(dir: &std::path::Path, k: u64) -> PathBuf {
+    dir.join(format!("robot-{k:02}.jsonl"))
+}
+
+/// What a sweep labels: walls for one robot, or robots (each on its own wall).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum SweepKind {
+    Walls,
+    Robots,
+}
+
+/// Runs a wall sweep (`--walls N`): one ordinary run per wall, each into its own file in the `--out`
+/// directory. Finished walls are kept: with `--resume`, a wall whose file exists is skipped, and the wall
+/// that was interrupted continues from its partial file.
+fn sweep(args: Args, n: u64, kind: SweepKind) -> Result<ExitCode, CliError> {
+    use clamber::learn::dataset::{robot_sweep, sweep};
+    let (inclines, frictions) = wall_ranges(&args.incline_range, &args.friction_range)?;
+    let flag = if kind == SweepKind::Walls { "--walls" } else { "--robots" };
+    if !(1..=10_000).contains(&n) {
+        return Err(CliError::Usage(format!("{flag} must be in 1..=10000, got {n}")));
+    }
+    if kind == SweepKind::Robots
+        && (args.incline_range != sweep::DEFAULT_INCLINES || args.friction_range != sweep::DEFAULT_FRICTIONS)
+    {
+        return Err(CliError::Usage(
+            "--incline-range and --friction-range shape a wall sweep (--walls); a robot sweep has its ranges \
+             fixed (docs/learning.md)"
+                .into(),
+        ));
+    }
+    if let Some(k) = args.index
+        && k >= n
+    {
+        return Err(CliError::Usage(format!("--index {k}: the sweep has items 0..{n}")));
+    }
+    if args.out.exists() && !args.out.is_dir() {
+        return Err(CliError::Usage(format!(
+            "--out {}: with --walls, the output is a directory (one file per wall), and this is a file",
+            args.out.display()
+        )));
+    }
+    std::fs::create_dir_all(&args.out).map_err(|e| CliError::Usage(format!("--out {}: {e}", args.out.display())))?;
+    let deadline = crate::time_limit(args.time_limit)?.map(|l| Instant::now() + l);
+    let ks: Vec<u64> = match args.index {
+        Some(k) => vec![k],
+        None => (0..n).collect(),
+    };
+    let what = if kind == SweepKind::Walls { "wall" } else { "robot" };
+    for k in ks {
+        let (wall, out, robot) = match kind {
+            SweepKind::Walls => (sweep::wall(k, inclines, frictions), wall_file(&args.out, k), args.robot.clone()),
+            SweepKind::Robots => {
+                let (wall, spec) = robot_sweep::robot(k);
+                let out = robot_file(&args.out, k);
+                let ron = out.with_extension("ron");
+                // The robot's file, beside its labels: written once (a resumed run finds it).
+                if !ron.is_file() {
+                    clamber::model::io::write_file(&ron, &spec).map_err(|e| CliError::Usage(e.to_string()))?;
+                }
+                (wall, out, Some(ron))
+            }
+        };
+        if args.resume && out.is_file() && !partial_path(&out).exists() {
+            crate::say!("{what} {k}/{n} ({wall}): {} is complete, kept", out.display());
+            continue;
+        }
+        let seed = args.seed.checked_add(k).ok_or_else(|| CliError::Usage("--seed + wall overflows".into()))?;
+        let left = match deadline {
+            Some(d) => match d.checked_duration_since(Instant::now()) {
+                Some(l) if !l.is_zero() => Some(l.as_secs_f64()),
+                _ => {
+                    crate::say!("time limit reached before wall {k}; run the same command with --resume to finish");
+                    return Ok(ExitCode::from(1));
+                }
+            },
+            None => None,
+        };
+        crate::say!("{what} {k}/{n}: {wall}, seed {seed} -> {}", out.display());
+        let one = Args {
+            walls: None,
+            robots: None,
+            index: None,
+            robot,
+            seed,
+            incline: wall.incline_deg,
+            friction: wall.friction,
+            out: out.clone(),
+            time_limit: left,
+            resume: args.resume && partial_path(&out).is_file(),
+            ..args.clone()
+        };
+        let code = run(one)?;
+        if code != ExitCode::SUCCESS {
+            return Ok(code);
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 /// Runs `clamber data`.
 pub fn run(args: Args) -> Result<ExitCode, CliError> {
+    if let Some(n) = args.walls {
+        return sweep(args, n, SweepKind::Walls);
+    }
+    if let Some(n) = args.robots {
+        return sweep(args, n, SweepKind::Robots);
+    }
+    if args.index.is_some() {
+        return Err(CliError::Usage("--index picks an item of a sweep: give --walls N or --robots N".into()));
+    }
     let robot = match &args.robot {
         Some(p) => Robot::load(p)?,
         None => Robot::lemur2b(),

@@ -5,8 +5,8 @@ use clamber::learn::dataset::{LabelRecord, LabelsHeader, read_labels};
 use clamber::learn::metrics::{Scores, roc};
 use clamber::learn::model::{MODEL_FORMAT, time_per_query};
 use clamber::learn::{
-    Classifier, Encoder, Evaluation, Features, MlpParams, ModelFile, ModelParams, SvmParams, cross_validate,
-    pattern_search,
+    Body, BodyRange, Classifier, Encoder, Evaluation, FeatureMap, Input, MlpParams, ModelFile, ModelParams, SvmParams,
+    Wall, WallRange, cross_validate, pattern_search,
 };
 use clamber::model::Robot;
 use rand::SeedableRng;
@@ -20,6 +20,12 @@ use std::time::Instant;
 pub enum Kind {
     /// clamber's network: 18 geometric inputs, two ReLU layers of 64.
     Nn,
+    /// clamber's network with the wall as input (18 geometric inputs, `sin(incline)`, friction), for labels
+    /// from many walls: one model serves every wall of their range.
+    NnWall,
+    /// clamber's network with the wall and the robot's body as inputs (29 inputs), for labels from many
+    /// robots (that share hip angles, link radius and joint limits) and walls.
+    NnRobot,
     /// The paper's network: 9 raw inputs, 100 tanh units.
     NnPaper,
     /// RBF SVM (SMO), Platt-scaled.
@@ -30,9 +36,11 @@ pub enum Kind {
 #[derive(clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct TrainArgs {
-    /// Labels file (JSON Lines, from `clamber data`).
-    #[arg(long)]
-    labels: PathBuf,
+    /// Labels files (JSON Lines, from `clamber data`), or directories of them (every `.jsonl` file inside):
+    /// `--labels A.jsonl B.jsonl` or `--labels DIR`. All must be for one robot; labels from more than one wall
+    /// need `--model nn-wall`.
+    #[arg(long, num_args = 1.., required = true)]
+    labels: Vec<PathBuf>,
     /// Model kind.
     #[arg(long, value_enum, default_value_t = Kind::Nn)]
     model: Kind,
@@ -75,12 +83,60 @@ pub struct TrainArgs {
     /// Name stored in the model file and shown in plan files and benchmarks (default: the model kind).
     #[arg(long)]
     name: Option<String>,
+    /// nn-wall: the inclines the model is declared for, `LOW,HIGH` in degrees (default: the smallest range
+    /// holding the labels' walls). Must hold every labels file's incline: a `clamber data --walls` sweep over
+    /// 30-90 degrees has walls from 30.5 to 89.1 degrees and is declared for 30-90.
+    #[arg(long, value_delimiter = ',', requires = "friction_range")]
+    incline_range: Option<Vec<f64>>,
+    /// nn-wall: the frictions the model is declared for, `LOW,HIGH` (as --incline-range).
+    #[arg(long, value_delimiter = ',', requires = "incline_range")]
+    friction_range: Option<Vec<f64>>,
+    /// nn-robot: declare the model for the whole ranges of a `clamber data --robots` sweep (bodies within 20%
+    /// of LEMUR IIb's, inclines 30-90 degrees, frictions 0.3-1.0) instead of the smallest ranges holding its
+    /// labels; refused if a label's robot or wall lies outside them.
+    #[arg(long)]
+    sweep_ranges: bool,
 }
 
-fn features_of(records: &[LabelRecord], robot: &Robot) -> Result<(Vec<Features>, Vec<bool>), CliError> {
+/// The walls a wall-conditioned model is declared for: `declared` (checked to hold every wall of the labels)
+/// or the smallest range holding them.
+fn declared_range(walls: &[Wall], declared: Option<(&[f64], &[f64])>) -> Result<Option<WallRange>, CliError> {
+    let covering = WallRange::covering(walls.iter().copied());
+    let Some((inc, fr)) = declared else { return Ok(covering) };
+    let (incline_deg, friction) = crate::data::wall_ranges(inc, fr)?;
+    let r = WallRange { incline_deg, friction };
+    let inside = |w: &Wall| {
+        (r.incline_deg[0]..=r.incline_deg[1]).contains(&w.incline_deg)
+            && (r.friction[0]..=r.friction[1]).contains(&w.friction)
+    };
+    if let Some(w) = walls.iter().find(|w| !inside(w)) {
+        return Err(CliError::Usage(format!(
+            "--incline-range / --friction-range: the labels have a wall outside the declared range ({w})"
+        )));
+    }
+    Ok(Some(r))
+}
+
+fn features_of(records: &[LabelRecord], robot: &Robot, wall: Wall) -> Result<(Vec<Input>, Vec<bool>), CliError> {
     let enc = Encoder::new(robot).map_err(|e| CliError::Usage(e.to_string()))?;
+    let body = Body::of(robot.spec());
     // Features are recomputed from the holds, so labels made elsewhere are scored on clamber's encoding.
-    Ok(records.iter().map(|r| (enc.encode(&r.transition()), r.label)).unzip())
+    Ok(records.iter().map(|r| (Input { features: enc.encode(&r.transition()), wall, body }, r.label)).unzip())
+}
+
+/// What differs between two robots in the parts a robot-conditioned model holds fixed, if anything.
+fn fixed_parts_differ(a: &clamber::model::RobotSpec, b: &clamber::model::RobotSpec) -> Option<&'static str> {
+    if a.hip_angles_deg != b.hip_angles_deg {
+        Some("hip angles")
+    } else if a.link_radius != b.link_radius {
+        Some("link radius")
+    } else if a.hip_limits_deg != b.hip_limits_deg || a.elbow_limits_deg != b.elbow_limits_deg {
+        Some("joint limits")
+    } else if a.torque_limits.is_none() || b.torque_limits.is_none() {
+        Some("torque limits (a robot-conditioned model needs them)")
+    } else {
+        None
+    }
 }
 
 fn load(path: &std::path::Path) -> Result<(LabelsHeader, Robot, Vec<LabelRecord>), CliError> {
@@ -90,6 +146,117 @@ fn load(path: &std::path::Path) -> Result<(LabelsHeader, Robot, Vec<LabelRecord>
         return Err(CliError::Usage(format!("{}: no labelled transitions", path.display())));
     }
     Ok((h, robot, r))
+}
+
+/// The labels files that `--labels` names: files as given, directories expanded to their `.jsonl` files
+/// (sorted by name, so the order, and with it a seeded subset, does not depend on the file system).
+fn expand_labels(paths: &[PathBuf]) -> Result<Vec<PathBuf>, CliError> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let rd = std::fs::read_dir(p).map_err(|e| CliError::Usage(format!("--labels {}: {e}", p.display())))?;
+            let mut files: Vec<PathBuf> = rd
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| f.is_file() && f.extension().is_some_and(|x| x == "jsonl"))
+                .collect();
+            if files.is_empty() {
+                return Err(CliError::Usage(format!("--labels {}: a directory with no .jsonl file", p.display())));
+            }
+            files.sort();
+            out.extend(files);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
+/// Labels from one or more files: each file's records with its wall.
+struct LabelSets {
+    /// The files, each with its header and its examples' range in `x`.
+    files: Vec<(PathBuf, LabelsHeader, std::ops::Range<usize>)>,
+    x: Vec<Input>,
+    y: Vec<bool>,
+}
+
+impl LabelSets {
+    /// Reads every file; all must be for one robot, or, with `many_robots`, for robots that share the parts a
+    /// robot-conditioned model holds fixed.
+    fn load(paths: &[PathBuf], many_robots: bool) -> Result<LabelSets, CliError> {
+        let paths = expand_labels(paths)?;
+        let (mut files, mut x, mut y) = (Vec::new(), Vec::new(), Vec::new());
+        let mut robot: Option<(Robot, PathBuf)> = None;
+        for p in &paths {
+            let (h, r, records) = load(p)?;
+            if let Some((first, at)) = &robot {
+                if !many_robots && first.spec() != r.spec() {
+                    return Err(CliError::Usage(format!(
+                        "--labels: {} is for robot `{}`, {} for `{}`; a classifier of one robot needs labels of \
+                         one robot (a robot-conditioned one is --model nn-robot)",
+                        p.display(),
+                        r.name(),
+                        at.display(),
+                        first.name()
+                    )));
+                }
+                if many_robots && let Some(what) = fixed_parts_differ(first.spec(), r.spec()) {
+                    return Err(CliError::Usage(format!(
+                        "--labels: robot `{}` ({}) differs from `{}` ({}) in its {what}, which a robot-conditioned \
+                         model holds fixed",
+                        r.name(),
+                        p.display(),
+                        first.name(),
+                        at.display()
+                    )));
+                }
+            }
+            let wall = Wall { incline_deg: h.incline_deg, friction: h.friction };
+            let (fx, fy) = features_of(&records, &r, wall)?;
+            let at = x.len();
+            x.extend(fx);
+            y.extend(fy);
+            files.push((p.clone(), h, at..x.len()));
+            if robot.is_none() {
+                robot = Some((r, p.clone()));
+            }
+        }
+        if robot.is_none() {
+            return Err(CliError::Usage("--labels: no labels files".into()));
+        }
+        Ok(LabelSets { files, x, y })
+    }
+
+    /// The walls of the files, each once, in file order.
+    fn walls(&self) -> Vec<Wall> {
+        let mut w: Vec<Wall> = Vec::new();
+        for (_, h, _) in &self.files {
+            let wall = Wall { incline_deg: h.incline_deg, friction: h.friction };
+            if !w.contains(&wall) {
+                w.push(wall);
+            }
+        }
+        w
+    }
+
+    /// The robots' bodies, each once, in file order.
+    fn bodies(&self) -> Vec<Body> {
+        let mut out: Vec<Body> = Vec::new();
+        for (_, h, _) in &self.files {
+            let b = Body::of(&h.robot);
+            if !out.contains(&b) {
+                out.push(b);
+            }
+        }
+        out
+    }
+
+    /// What to call the files in messages.
+    fn describe(&self) -> String {
+        match self.files.len() {
+            1 => self.files[0].0.display().to_string(),
+            n => format!("{n} labels files ({} walls, {} robots)", self.walls().len(), self.bodies().len()),
+        }
+    }
 }
 
 fn print_scores(label: &str, s: &Scores, ns: f64) {
@@ -105,9 +272,13 @@ fn print_scores(label: &str, s: &Scores, ns: f64) {
 
 /// Runs `clamber train`.
 pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
-    crate::output::prepare("--out", &a.out, &[a.labels.as_path()], &["json", "ron"])?;
+    let inputs = expand_labels(&a.labels)?;
+    let inputs: Vec<&std::path::Path> = inputs.iter().map(PathBuf::as_path).collect();
+    crate::output::prepare("--out", &a.out, &inputs, &["json", "ron"])?;
     if let Some(r) = &a.report {
-        crate::output::prepare("--report", r, &[a.labels.as_path(), a.out.as_path()], &["json"])?;
+        let mut not = inputs.clone();
+        not.push(a.out.as_path());
+        crate::output::prepare("--report", r, &not, &["json"])?;
     }
     if !(a.positive_weight > 0.0 && a.positive_weight <= 1e6) {
         return Err(CliError::Usage(format!("--positive-weight must be in (0, 1e6], got {}", a.positive_weight)));
@@ -119,24 +290,81 @@ pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
             return Err(CliError::Usage(format!("{flag} must be in (0, 1e6], got {v}")));
         }
     }
-    let (header, robot, mut records) = load(&a.labels)?;
-    if let Some(n) = a.max_examples {
-        records.shuffle(&mut rand_chacha::ChaCha8Rng::seed_from_u64(a.seed));
-        records.truncate(n);
+    if a.sweep_ranges && (a.model != Kind::NnRobot || a.incline_range.is_some()) {
+        return Err(CliError::Usage(
+            "--sweep-ranges declares the ranges of a robot sweep: use it with --model nn-robot and without \
+             --incline-range / --friction-range"
+                .into(),
+        ));
     }
-    let (x, y) = features_of(&records, &robot)?;
+    if a.incline_range.is_some() && !matches!(a.model, Kind::NnWall | Kind::NnRobot) {
+        return Err(CliError::Usage(
+            "--incline-range and --friction-range declare the walls of a wall-conditioned model: use them with \
+             --model nn-wall"
+                .into(),
+        ));
+    }
+    if let (Some(i), Some(f)) = (&a.incline_range, &a.friction_range) {
+        crate::data::wall_ranges(i, f)?;
+    }
+    let sets = LabelSets::load(&a.labels, a.model == Kind::NnRobot)?;
+    let walls = sets.walls();
+    // Checked before hours of training.
+    let sweep_walls =
+        (clamber::learn::dataset::sweep::DEFAULT_INCLINES, clamber::learn::dataset::sweep::DEFAULT_FRICTIONS);
+    let declared = match a.sweep_ranges {
+        true => declared_range(&walls, Some((&sweep_walls.0[..], &sweep_walls.1[..])))?,
+        false => declared_range(&walls, a.incline_range.as_deref().zip(a.friction_range.as_deref()))?,
+    };
+    let declared_bodies = if a.sweep_ranges {
+        let r = clamber::learn::dataset::robot_sweep::body_range();
+        if let Some((p, h, _)) = sets.files.iter().find(|(_, h, _)| !r.outside(&Body::of(&h.robot)).is_empty()) {
+            return Err(CliError::Usage(format!(
+                "--sweep-ranges: {}: robot `{}` lies outside the sweep's ranges ({})",
+                p.display(),
+                h.robot.name,
+                r.outside(&Body::of(&h.robot)).join(", ")
+            )));
+        }
+        Some(r)
+    } else {
+        None
+    };
+    if walls.len() > 1 && !matches!(a.model, Kind::NnWall | Kind::NnRobot) {
+        return Err(CliError::Usage(format!(
+            "--labels: {} come from {} walls (e.g. {} and {}); a model of one wall cannot use them: train a \
+             wall-conditioned model with --model nn-wall, or give labels of one wall",
+            sets.describe(),
+            walls.len(),
+            walls[0],
+            walls[1]
+        )));
+    }
+    let header = sets.files[0].1.clone();
+    let (mut x, mut y) = (sets.x.clone(), sets.y.clone());
+    if let Some(n) = a.max_examples {
+        let mut idx: Vec<usize> = (0..x.len()).collect();
+        idx.shuffle(&mut rand_chacha::ChaCha8Rng::seed_from_u64(a.seed));
+        idx.truncate(n);
+        (x, y) = idx.iter().map(|&i| (sets.x[i], sets.y[i])).unzip();
+    }
     let positives = y.iter().filter(|&&l| l).count();
     if positives == 0 || positives == y.len() {
         return Err(CliError::Usage(format!(
             "{}: all {} examples are {}; a classifier needs feasible and infeasible examples",
-            a.labels.display(),
+            sets.describe(),
             y.len(),
             if positives == 0 { "infeasible" } else { "feasible" }
         )));
     }
     let mut params = match a.model {
-        Kind::Nn | Kind::NnPaper => {
-            let mut p = if a.model == Kind::Nn { MlpParams::default() } else { MlpParams::paper() };
+        Kind::Nn | Kind::NnWall | Kind::NnRobot | Kind::NnPaper => {
+            let mut p = if a.model == Kind::NnPaper { MlpParams::paper() } else { MlpParams::default() };
+            match a.model {
+                Kind::NnWall => p.feature_map = FeatureMap::GeometricWall,
+                Kind::NnRobot => p.feature_map = FeatureMap::GeometricWallBody,
+                _ => {}
+            }
             p.seed = a.seed;
             p.positive_weight = a.positive_weight;
             if let Some(e) = a.epochs {
@@ -182,7 +410,7 @@ pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
         "{} examples ({:.1}% feasible) from {}",
         x.len(),
         100.0 * y.iter().filter(|&&l| l).count() as f64 / y.len() as f64,
-        a.labels.display()
+        sets.describe()
     );
     let evaluation: Option<Evaluation> = if a.folds > 0 {
         let t0 = Instant::now();
@@ -214,16 +442,45 @@ pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
     }
     let kind = match a.model {
         Kind::Nn => "nn",
+        Kind::NnWall => "nn-wall",
+        Kind::NnRobot => "nn-robot",
         Kind::NnPaper => "nn-paper",
         Kind::Svm => "svm",
     };
     let name = a.name.as_deref().unwrap_or(kind);
+    let range = match a.model {
+        Kind::NnWall | Kind::NnRobot => declared,
+        _ => None,
+    };
+    let middle =
+        range.map(|r| r.middle()).unwrap_or(Wall { incline_deg: header.incline_deg, friction: header.friction });
+    let (robot, robots) = match a.model {
+        Kind::NnRobot => {
+            let bodies = sets.bodies();
+            let r = declared_bodies.or_else(|| BodyRange::covering(bodies.iter().copied()));
+            // The robot template: the fixed parts every robot shares, and the middle of the body ranges.
+            let mut robot = header.robot.clone();
+            if let Some(r) = &r {
+                let m = r.middle();
+                robot.name = format!("{} robots", bodies.len());
+                robot.chassis_radius = m.chassis_radius;
+                robot.link_lengths = m.link_lengths;
+                robot.chassis_mass = m.chassis_mass;
+                robot.link_mass = m.link_mass;
+                robot.torque_limits = Some(m.torque_limits);
+            }
+            (robot, r)
+        }
+        _ => (header.robot.clone(), None),
+    };
     let file = ModelFile {
         format: MODEL_FORMAT.into(),
         name: name.into(),
-        robot: header.robot.clone(),
-        incline_deg: header.incline_deg,
-        friction: header.friction,
+        robot,
+        robots,
+        incline_deg: middle.incline_deg,
+        friction: middle.friction,
+        walls: range,
         evaluation,
         provenance: std::env::args().collect::<Vec<_>>().join(" "),
         model,
@@ -243,12 +500,13 @@ pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
 #[derive(clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct EvalArgs {
-    /// A shipped classifier (`nn`, `nn-large`, `svm`) or a model file (.json or .ron).
+    /// A shipped classifier (`nn-wall`, `nn`, `nn-large`, `svm`) or a model file (.json or .ron).
     #[arg(long)]
     model: PathBuf,
-    /// Labels file (JSON Lines); features are recomputed from the holds.
-    #[arg(long)]
-    labels: PathBuf,
+    /// Labels files or directories of them (JSON Lines); features are recomputed from the holds. With more
+    /// than one file, each file gets a row of its own (with its wall), then the pooled scores.
+    #[arg(long, num_args = 1.., required = true)]
+    labels: Vec<PathBuf>,
     /// Write the scores and ROC curve here (JSON).
     #[arg(long)]
     json: Option<PathBuf>,
@@ -257,33 +515,74 @@ pub struct EvalArgs {
 /// Runs `clamber eval`.
 pub fn eval(a: EvalArgs) -> Result<ExitCode, CliError> {
     if let Some(p) = &a.json {
-        crate::output::prepare("--json", p, &[a.model.as_path(), a.labels.as_path()], &["json"])?;
+        let inputs = expand_labels(&a.labels)?;
+        let mut not: Vec<&std::path::Path> = inputs.iter().map(PathBuf::as_path).collect();
+        not.push(a.model.as_path());
+        crate::output::prepare("--json", p, &not, &["json"])?;
     }
-    // A shipped name (`nn`, `nn-large`, `svm`) or a model file.
+    // A shipped name (`nn-wall`, `nn`, `nn-large`, `svm`) or a model file.
     let file = crate::plan::load_classifier(&a.model.to_string_lossy())?;
-    let (header, robot, records) = load(&a.labels)?;
-    if header.robot != file.robot || header.incline_deg != file.incline_deg || header.friction != file.friction {
-        eprintln!("warning: the labels were made for another robot, incline or friction than the model");
+    let sets = LabelSets::load(&a.labels, true)?;
+    for (p, h, _) in &sets.files {
+        if let Err(e) = file.serves(&h.robot) {
+            eprintln!("warning: {}: {e}", p.display());
+        } else if let Some(m) = file.robot_mismatch(&h.robot) {
+            eprintln!("warning: {}: {m}", p.display());
+        }
     }
-    let (x, y) = features_of(&records, &robot)?;
+    for (p, h, _) in &sets.files {
+        let wall = Wall { incline_deg: h.incline_deg, friction: h.friction };
+        let outside = match &file.walls {
+            Some(r) => !r.contains(&wall),
+            None => wall != Wall { incline_deg: file.incline_deg, friction: file.friction },
+        };
+        if outside {
+            eprintln!("warning: {}: its wall ({wall}) is not one the model was trained for", p.display());
+        }
+    }
+    let (x, y) = (&sets.x, &sets.y);
+    // A wall-conditioned model is timed as planners use it: specialised to a wall.
     let probs: Vec<f64> = x.iter().map(|f| file.model.probability(f)).collect();
-    let s = Scores::compute(&probs, &y, 0.5);
-    let sample: Vec<Features> = x.iter().take(5000).copied().collect();
-    let ns = time_per_query(&file.model, &sample);
+    let s = Scores::compute(&probs, y, 0.5);
+    let sample: Vec<Input> = x.iter().take(5000).copied().collect();
+    let ns = time_per_query(&file.model.specialise(&sample[0].wall, &sample[0].body), &sample);
     crate::say!(
         "model {} ({}) on {} ({} examples, {:.1}% feasible)",
         a.model.display(),
         file.name,
-        a.labels.display(),
+        sets.describe(),
         x.len(),
         100.0 * (s.positives as f64) / x.len() as f64
     );
+    let mut per_file = Vec::new();
+    if sets.files.len() > 1 {
+        crate::say!("| labels | robot | incline (deg) | friction | examples | eps+ | eps- | accuracy | AUC |");
+        crate::say!("|---|---|---|---|---|---|---|---|---|");
+        for (p, h, r) in &sets.files {
+            let fs = Scores::compute(&probs[r.clone()], &y[r.clone()], 0.5);
+            crate::say!(
+                "| {} | {} | {} | {} | {} | {:.2}% | {:.2}% | {:.2}% | {:.4} |",
+                p.file_name().map(|n| n.to_string_lossy()).unwrap_or_default(),
+                h.robot.name,
+                h.incline_deg,
+                h.friction,
+                r.len(),
+                100.0 * fs.eps_plus,
+                100.0 * fs.eps_minus,
+                100.0 * fs.accuracy,
+                fs.auc
+            );
+            per_file.push(serde_json::json!({ "labels": p, "incline_deg": h.incline_deg, "friction": h.friction,
+                "scores": fs }));
+        }
+        crate::say!("");
+    }
     crate::say!("| model | eps+ | eps- | accuracy | AUC | time per query |");
     crate::say!("|---|---|---|---|---|---|");
     print_scores(&file.name, &s, ns);
     if let Some(p) = &a.json {
         let out = serde_json::json!({ "model": file.name, "labels": a.labels, "scores": s, "eval_ns": ns,
-            "roc": roc(&probs, &y, 50) });
+            "per_file": per_file, "roc": roc(&probs, y, 50) });
         let text = serde_json::to_string_pretty(&out).map_err(|e| CliError::Usage(e.to_string()))?;
         crate::output::write(p, text.as_bytes())?;
     }
@@ -308,6 +607,17 @@ pub struct LearnArgs {
     /// Friction of the training transitions.
     #[arg(long, default_value_t = 0.5)]
     friction: f64,
+    /// A wall-conditioned classifier instead: label `--count` transitions spread over N walls of
+    /// --incline-range x --friction-range (`clamber data --walls`), and train one network that serves every
+    /// wall of that range.
+    #[arg(long, value_name = "N", conflicts_with_all = ["incline", "friction"])]
+    walls: Option<u64>,
+    /// With --walls: the inclines, `LOW,HIGH` in degrees.
+    #[arg(long, value_delimiter = ',', default_values_t = clamber::learn::dataset::sweep::DEFAULT_INCLINES, requires = "walls")]
+    incline_range: Vec<f64>,
+    /// With --walls: the frictions, `LOW,HIGH`.
+    #[arg(long, value_delimiter = ',', default_values_t = clamber::learn::dataset::sweep::DEFAULT_FRICTIONS, requires = "walls")]
+    friction_range: Vec<f64>,
     /// Samples the transition sampler may draw per label.
     #[arg(long, default_value_t = clamber::learn::dataset::DataSettings::default().label_budget)]
     budget: u64,
@@ -348,18 +658,36 @@ pub fn learn(a: LearnArgs) -> Result<ExitCode, CliError> {
     };
     std::fs::create_dir_all(&work).map_err(|e| CliError::Usage(format!("{}: {e}", work.display())))?;
     let key = clamber::learn::registry::robot_key(robot.spec());
-    let labels = work.join(format!(
-        "labels-{key}-n{}-s{}-{:.1}deg-mu{:.2}-b{}.jsonl",
-        a.count, a.seed, a.incline, a.friction, a.budget
-    ));
+    if let Some(n) = a.walls
+        && !(1..=10_000).contains(&n)
+    {
+        return Err(CliError::Usage(format!("--walls must be in 1..=10000, got {n}")));
+    }
+    crate::data::wall_ranges(&a.incline_range, &a.friction_range)?;
+    let labels = match a.walls {
+        None => work.join(format!(
+            "labels-{key}-n{}-s{}-{:.1}deg-mu{:.2}-b{}.jsonl",
+            a.count, a.seed, a.incline, a.friction, a.budget
+        )),
+        Some(n) => work.join(format!(
+            "labels-{key}-n{}-s{}-walls{n}-{}-{}deg-mu{}-{}-b{}",
+            a.count, a.seed, a.incline_range[0], a.incline_range[1], a.friction_range[0], a.friction_range[1], a.budget
+        )),
+    };
     // 1. Labels: made once, resumed when a run was interrupted, reused when complete.
     let t_label = Instant::now();
-    if labels.is_file() {
+    let complete = |labels: &std::path::Path| match a.walls {
+        None => labels.is_file(),
+        Some(n) => (0..n).all(|k| {
+            let f = crate::data::wall_file(labels, k);
+            f.is_file() && !crate::data::partial_path(&f).exists()
+        }),
+    };
+    if complete(&labels) {
         crate::say!("1/3 labels: reusing {}", labels.display());
     } else {
-        let partial = crate::data::partial_path(&labels);
         crate::say!("1/3 labels: {} transitions -> {}", a.count, labels.display());
-        let args = crate::data::Args::new(
+        let mut args = crate::data::Args::new(
             Some(a.robot.clone()),
             a.count,
             a.seed,
@@ -367,18 +695,26 @@ pub fn learn(a: LearnArgs) -> Result<ExitCode, CliError> {
             a.incline,
             a.friction,
             labels.clone(),
-        )
-        .resuming(partial.is_file(), a.time_limit);
-        let code = crate::data::run(args)?;
-        if !labels.is_file() {
+        );
+        let resume = match a.walls {
+            None => crate::data::partial_path(&labels).is_file(),
+            Some(n) => {
+                // `--count` is the whole budget: spread over the walls.
+                args = args.sweep(n, a.count.div_ceil(n), &a.incline_range, &a.friction_range);
+                labels.is_dir()
+            }
+        };
+        let code = crate::data::run(args.resuming(resume, a.time_limit))?;
+        if !complete(&labels) {
             crate::say!("labelling stopped before the end; run the same `clamber learn` command to resume it");
             return Ok(code);
         }
     }
     let label_s = t_label.elapsed().as_secs_f64();
     // 2. Train: clamber's network, cross-validated, then fitted on everything.
-    let (header, robot, records) = load(&labels)?;
-    let (x, y) = features_of(&records, &robot)?;
+    let sets = LabelSets::load(std::slice::from_ref(&labels), false)?;
+    let header = sets.files[0].1.clone();
+    let (x, y) = (&sets.x, &sets.y);
     let positives = y.iter().filter(|&&l| l).count();
     if positives == 0 || positives == y.len() {
         return Err(CliError::Usage(format!(
@@ -387,26 +723,38 @@ pub fn learn(a: LearnArgs) -> Result<ExitCode, CliError> {
             if positives == 0 { "infeasible" } else { "feasible" }
         )));
     }
-    let params = ModelParams::Mlp(MlpParams { seed: a.seed, ..MlpParams::default() });
+    let mut mlp = MlpParams { seed: a.seed, ..MlpParams::default() };
+    if a.walls.is_some() {
+        mlp.feature_map = FeatureMap::GeometricWall;
+    }
+    let params = ModelParams::Mlp(mlp);
     let t_train = Instant::now();
     crate::say!("2/3 training: {}-fold cross-validation, then the final fit, on {} examples", a.folds, x.len());
     let spin = crate::progress::spinner("cross-validation");
-    let ev = cross_validate(&params, &x, &y, a.folds, a.seed).map_err(|e| CliError::Usage(e.to_string()));
+    let ev = cross_validate(&params, x, y, a.folds, a.seed).map_err(|e| CliError::Usage(e.to_string()));
     spin.finish_and_clear();
     let ev = ev?;
     let spin = crate::progress::spinner("final fit");
-    let model = params.fit(&x, &y).map_err(|e| CliError::Usage(e.to_string()));
+    let model = params.fit(x, y).map_err(|e| CliError::Usage(e.to_string()));
     spin.finish_and_clear();
     let model = model?;
     let train_s = t_train.elapsed().as_secs_f64();
     let slug: String =
         robot.name().chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '-' }).collect();
+    let walls = match a.walls {
+        Some(_) => declared_range(&sets.walls(), Some((&a.incline_range, &a.friction_range)))?,
+        None => None,
+    };
+    let middle =
+        walls.map(|r| r.middle()).unwrap_or(Wall { incline_deg: header.incline_deg, friction: header.friction });
     let file = ModelFile {
         format: MODEL_FORMAT.into(),
-        name: format!("nn-{}", slug.trim_matches('-')),
+        name: format!("nn-{}{}", if walls.is_some() { "wall-" } else { "" }, slug.trim_matches('-')),
         robot: header.robot.clone(),
-        incline_deg: header.incline_deg,
-        friction: header.friction,
+        incline_deg: middle.incline_deg,
+        friction: middle.friction,
+        walls,
+        robots: None,
         evaluation: Some(ev.clone()),
         provenance: std::env::args().collect::<Vec<_>>().join(" "),
         model,

@@ -51,8 +51,11 @@ pub struct Args {
     /// Planner.
     #[arg(long, value_enum, default_value_t = Which::RouteMsp)]
     planner: Which,
-    /// Classifier: a shipped one (`nn`, `nn-large`, `svm`) or a model file path. Default: `nn` for LEMUR IIb,
-    /// else the classifier registered for the problem's robot (`clamber learn`), else none: Basic-MSP.
+    /// Classifier: a shipped one (`nn`, `nn-wall`, `nn-robot`, `nn-large`, `svm`) or a model file path.
+    /// Default for LEMUR IIb: `nn` on its training wall (60 degrees, friction 0.5), `nn-wall` on any other
+    /// (trained over inclines 30-90 degrees and frictions 0.3-1.0). For another robot: the classifier
+    /// registered for it (`clamber learn`), else `nn-robot` if the robot lies in its range, else none
+    /// (Basic-MSP).
     #[arg(long)]
     classifier: Option<String>,
     /// Fuzzy-MSP's posterior.
@@ -123,15 +126,22 @@ pub struct Args {
 /// Wraps a model file for `problem`, warning when it was trained for other physics. An explicitly named
 /// model for another robot is an error that says what to do.
 fn classifier_for(file: &ModelFile, problem: &Problem, named: bool) -> Result<TransitionClassifier, CliError> {
+    if let Some(m) = file.robot_mismatch(problem.robot.spec()) {
+        eprintln!(
+            "warning: {m}; its predictions describe other robots. Make a classifier for this robot with \
+             `clamber learn ROBOT.ron`"
+        );
+    }
     if let Some(m) = file.physics_mismatch(&problem.terrain) {
         eprintln!(
-            "warning: {m}; its predictions describe other physics. Label and train for this wall with \
-             `clamber data --incline {:.1} --friction {}` and `clamber train` (or `clamber learn`)",
+            "warning: {m}; its predictions describe other physics. Make a classifier for this wall with \
+             `clamber learn ROBOT.ron --incline {:.1} --friction {}` (the robot's file; LEMUR IIb's is \
+             fixtures/robots/lemur2b.ron)",
             problem.terrain.incline().to_degrees(),
             problem.terrain.friction()
         );
     }
-    TransitionClassifier::from_file(file, &problem.robot).map_err(|e| {
+    TransitionClassifier::from_file(file, &problem.robot, &problem.terrain).map_err(|e| {
         CliError::Usage(if named {
             format!(
                 "{e}; for robot `{}`, make a classifier with `clamber learn ROBOT.ron`, or plan without one \
@@ -144,21 +154,49 @@ fn classifier_for(file: &ModelFile, problem: &Problem, named: bool) -> Result<Tr
     })
 }
 
-/// The classifier used when none is named: the shipped `nn` for its robot, else the one registered for the
-/// problem's robot (closest physics), else none.
+/// The shipped classifier `clamber plan` uses when none is named for LEMUR IIb on the wall it was trained for
+/// (60 degrees, friction 0.5: the paper's problems).
+pub const DEFAULT_CLASSIFIER: &str = "nn";
+
+/// The shipped classifier `clamber plan` uses when none is named for LEMUR IIb on any other wall: the
+/// wall-conditioned `nn-wall` (inclines 30-90 degrees, frictions 0.3-1.0).
+pub const WALL_CLASSIFIER: &str = "nn-wall";
+
+/// The shipped robot-conditioned classifier, for robots like LEMUR IIb with other dimensions, masses and
+/// torque limits.
+pub const ROBOT_CLASSIFIER: &str = "nn-robot";
+
+/// The classifier used when none is named. For LEMUR IIb, the shipped model trained for the problem's exact
+/// wall (`nn` at 60 degrees and friction 0.5), else the wall-conditioned `nn-wall`. For another robot, the
+/// one registered for it (closest physics), else the shipped robot-conditioned `nn-robot` when the robot lies
+/// in its range, else none.
 fn default_classifier(problem: &Problem) -> Result<Option<TransitionClassifier>, CliError> {
-    let nn = load_classifier("nn")?;
-    if &nn.robot == problem.robot.spec() {
-        return classifier_for(&nn, problem, false).map(Some);
+    let exact = load_classifier(DEFAULT_CLASSIFIER)?;
+    if &exact.robot == problem.robot.spec() {
+        if exact.physics_mismatch(&problem.terrain).is_none() {
+            return classifier_for(&exact, problem, false).map(Some);
+        }
+        return classifier_for(&load_classifier(WALL_CLASSIFIER)?, problem, false).map(Some);
     }
     let incline = problem.terrain.incline().to_degrees();
-    match clamber::learn::registry::find(problem.robot.spec(), incline, problem.terrain.friction()) {
-        Some((path, file)) => {
-            eprintln!("using the classifier registered for robot `{}`: {}", problem.robot.name(), path.display());
-            classifier_for(&file, problem, false).map(Some)
-        }
-        None => Ok(None),
+    if let Some((path, file)) =
+        clamber::learn::registry::find(problem.robot.spec(), incline, problem.terrain.friction())
+    {
+        eprintln!("using the classifier registered for robot `{}`: {}", problem.robot.name(), path.display());
+        return classifier_for(&file, problem, false).map(Some);
     }
+    if let Some(file) = clamber::shipped::get(ROBOT_CLASSIFIER) {
+        let file = file.map_err(|e| CliError::Usage(e.to_string()))?;
+        if file.serves(problem.robot.spec()).is_ok() && file.robot_mismatch(problem.robot.spec()).is_none() {
+            eprintln!(
+                "using the shipped robot-conditioned classifier `{ROBOT_CLASSIFIER}` for robot `{}` (it lies in the \
+                 range of robots that classifier was trained on)",
+                problem.robot.name()
+            );
+            return classifier_for(&file, problem, false).map(Some);
+        }
+    }
+    Ok(None)
 }
 
 /// Loads a shipped classifier by name, or a model file.

@@ -132,7 +132,7 @@ fn an_unreachable_goal_exits_1_with_not_found() {
 fn every_shipped_network_plans_and_is_named_in_the_plan() {
     let dir = std::env::temp_dir().join(format!("clamber-cli-nets-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for name in ["nn", "nn-large"] {
+    for name in ["nn-wall", "nn", "nn-large"] {
         let plan = dir.join(format!("{name}.json"));
         let (code, out, err) =
             clamber(&["plan", "fixtures/problems/paper-4.ron", "--classifier", name, "--out", plan.to_str().unwrap()]);
@@ -235,9 +235,28 @@ fn a_classifier_for_other_physics_is_used_with_a_warning() {
     v["problem"]["terrain"]["incline_deg"] = serde_json::json!(75.0);
     let problem = d.join("steep.json");
     std::fs::write(&problem, v["problem"].to_string()).unwrap();
+    // The default, wall-conditioned classifier serves this wall: no warning.
     let (_, _, err) = clamber(&["plan", problem.to_str().unwrap(), "--max-expansions", "2000", "--time-limit", "30"]);
+    assert!(!err.contains("warning"), "{err}");
+    // A classifier of one wall warns and says what to run.
+    let (_, _, err) = clamber(&[
+        "plan",
+        problem.to_str().unwrap(),
+        "--classifier",
+        "nn",
+        "--max-expansions",
+        "2000",
+        "--time-limit",
+        "30",
+    ]);
     assert!(err.contains("warning: model `nn` was trained for incline 60"), "{err}");
-    assert!(err.contains("clamber data --incline 75.0"), "{err}");
+    assert!(err.contains("clamber learn ROBOT.ron --incline 75.0"), "{err}");
+    // So does the default outside the range it was trained on.
+    v["problem"]["terrain"]["incline_deg"] = serde_json::json!(20.0);
+    std::fs::write(&problem, v["problem"].to_string()).unwrap();
+    let (_, _, err) = clamber(&["plan", problem.to_str().unwrap(), "--max-expansions", "2000", "--time-limit", "30"]);
+    assert!(err.contains("warning: model `nn-wall` was trained on inclines 30-90 degrees"), "{err}");
+    assert!(err.contains("outside that range") && err.contains("--incline 20.0"), "{err}");
     let (_, _, err) = clamber(&[
         "plan",
         problem.to_str().unwrap(),
@@ -566,4 +585,116 @@ fn plan_logs_its_one_step_queries() {
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("--no-connectability"), "an unused flag is named: {err}");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_wall_sweep_trains_one_classifier_for_many_walls() {
+    let d = scratch("sweep");
+    let dir = d.join("walls");
+    let sweep = |extra: &[&str]| {
+        let mut args =
+            vec!["data", "--walls", "2", "--count", "60", "--budget", "2000", "--out", dir.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        clamber(&args)
+    };
+    let (code, out, err) = sweep(&[]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("wall 0/2: incline 60 degrees, friction 0.533, seed 1"), "{out}");
+    assert!(out.contains("wall 1/2: incline 45 degrees, friction 0.767, seed 2"), "{out}");
+    let first = std::fs::read_to_string(dir.join("wall-00.jsonl")).unwrap();
+    assert!(first.starts_with(r#"{"header":{"format":"clamber-labels/1""#) && first.contains(r#""incline_deg":60.0"#));
+    // Resuming keeps finished walls; a wall outside the sweep and a bad range are usage errors.
+    let (code, out, _) = sweep(&["--resume"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("is complete, kept"), "{out}");
+    assert_eq!(std::fs::read_to_string(dir.join("wall-00.jsonl")).unwrap(), first);
+    assert_eq!(sweep(&["--index", "2"]).0, 2);
+    let (code, _, err) = sweep(&["--incline-range", "80,40"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--incline-range"), "{err}");
+    let (code, _, err) = sweep(&["--incline", "50"]);
+    assert_eq!(code, 2, "{err}");
+    // Labels of two walls: a model of one wall refuses them, nn-wall learns from both.
+    let model = d.join("m.json");
+    let train = |extra: &[&str]| {
+        let mut args = vec![
+            "train",
+            "--labels",
+            dir.to_str().unwrap(),
+            "--folds",
+            "2",
+            "--out",
+            model.to_str().unwrap(),
+            "--force",
+        ];
+        args.extend_from_slice(extra);
+        clamber(&args)
+    };
+    let (code, _, err) = train(&["--model", "nn"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("from 2 walls") && err.contains("--model nn-wall"), "{err}");
+    let (code, _, err) = train(&["--model", "nn-wall", "--incline-range", "50,90", "--friction-range", "0.3,1.0"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("outside the declared range") && err.contains("incline 45"), "{err}");
+    let (code, out, err) = train(&["--model", "nn-wall", "--incline-range", "30,90", "--friction-range", "0.3,1.0"]);
+    assert_eq!(code, 0, "{out}{err}");
+    let m: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
+    assert_eq!(m["walls"], serde_json::json!({"incline_deg": [30.0, 90.0], "friction": [0.3, 1.0]}));
+    assert_eq!(m["model"]["Mlp"]["pre"]["map"], "GeometricWall");
+    // Scored file by file, each on its own wall.
+    let (code, out, err) = clamber(&["eval", "--model", model.to_str().unwrap(), "--labels", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(
+        out.contains("| wall-00.jsonl | LEMUR IIb | 60 | 0.533 | 60 |")
+            && out.contains("| wall-01.jsonl | LEMUR IIb | 45 | 0.767 | 60 |"),
+        "{out}"
+    );
+    assert!(!err.contains("warning"), "{err}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn a_robot_sweep_trains_one_classifier_for_robots_like_lemur() {
+    let d = scratch("robots");
+    let dir = d.join("robots");
+    let (code, out, err) =
+        clamber(&["data", "--robots", "2", "--count", "60", "--budget", "2000", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("robot 1/2: incline 55.8 degrees, friction 0.555, seed 2"), "{out}");
+    let robot1 = std::fs::read_to_string(dir.join("robot-01.ron")).unwrap();
+    assert!(robot1.contains("sweep robot 1") && robot1.contains("0.138"), "{robot1}");
+    let model = d.join("m.json");
+    let train = |extra: &[&str]| {
+        let mut args =
+            vec!["train", "--labels", dir.to_str().unwrap(), "--folds", "2", "--out", model.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        args.push("--force");
+        clamber(&args)
+    };
+    let (code, _, err) = train(&["--model", "nn-wall"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--model nn-robot"), "{err}");
+    let (code, out, err) = train(&["--model", "nn-robot", "--sweep-ranges"]);
+    assert_eq!(code, 0, "{out}{err}");
+    let m: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
+    assert_eq!(m["robots"]["link_lengths"], serde_json::json!([[0.16, 0.24], [0.16, 0.24]]));
+    assert_eq!(m["walls"]["incline_deg"], serde_json::json!([30.0, 90.0]));
+    assert_eq!(m["model"]["Mlp"]["pre"]["map"], "GeometricWallBody");
+    // It plans for a robot it never saw, in its range, and refuses one that differs in a fixed part.
+    let mut problem = demo_problem(&d);
+    problem["robot"]["name"] = serde_json::json!("Short-arm");
+    problem["robot"]["link_lengths"] = serde_json::json!([0.19, 0.19]);
+    problem["start"].as_object_mut().unwrap().remove("config");
+    let p = d.join("short-arm.json");
+    std::fs::write(&p, problem.to_string()).unwrap();
+    let (code, out, err) =
+        clamber(&["plan", p.to_str().unwrap(), "--classifier", model.to_str().unwrap(), "--max-expansions", "3000"]);
+    assert!(code == 0 || code == 1, "{out}{err}");
+    assert!(!err.contains("warning"), "{err}");
+    problem["robot"]["link_radius"] = serde_json::json!(0.025);
+    std::fs::write(&p, problem.to_string()).unwrap();
+    let (code, _, err) = clamber(&["plan", p.to_str().unwrap(), "--classifier", model.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("differs in link radius"), "{err}");
+    std::fs::remove_dir_all(&d).ok();
 }

@@ -21,8 +21,10 @@ pub mod registry;
 pub mod svm;
 
 pub use encoding::{Encoder, EncodingError, FEATURE_DIM, Features, Transition};
-pub use features::FeatureMap;
+pub use features::{Body, FeatureMap, Input, Wall};
 pub use metrics::Scores;
 pub use mlp::{Mlp, MlpParams, ParamError};
-pub use model::{Classifier, Evaluation, Model, ModelFile, ModelFileError, ModelParams, cross_validate};
+pub use model::{
+    BodyRange, Classifier, Evaluation, Model, ModelFile, ModelFileError, ModelParams, WallRange, cross_validate,
+};
 pub use svm::{Svm, SvmParams, pattern_search};

@@ -3,8 +3,7 @@
 //! Single-query inference runs plain loops over stack buffers (no allocation); training runs mini-batch
 //! Adam on the binary cross-entropy with a deterministic, seeded shuffle.
 
-use crate::encoding::Features;
-use crate::features::{FeatureMap, MAX_INPUTS, Preprocess};
+use crate::features::{Body, FeatureMap, Input, MAX_INPUTS, Preprocess, Wall};
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
@@ -295,7 +294,7 @@ impl Mlp {
 
     /// The network's output logit for `f` (single-precision inference, 8-lane SIMD).
     #[inline]
-    pub fn logit(&self, f: &Features) -> f64 {
+    pub fn logit(&self, f: &Input) -> f64 {
         const LANES: usize = MAX_WIDTH / 8;
         let fast = self.fast.get_or_init(|| self.layers.iter().map(LayerF32::from).collect());
         let mut inp = [0.0; MAX_INPUTS];
@@ -322,7 +321,7 @@ impl Mlp {
     }
 
     /// The logit in double precision (the reference for the single-precision path).
-    pub fn logit_f64(&self, f: &Features) -> f64 {
+    pub fn logit_f64(&self, f: &Input) -> f64 {
         let mut a = [0.0; MAX_WIDTH];
         let mut b = [0.0; MAX_WIDTH];
         let mut inp = [0.0; MAX_INPUTS];
@@ -341,13 +340,44 @@ impl Mlp {
         a[0]
     }
 
+    /// The same network for one wall and robot: a network whose feature map reads the wall (and the body)
+    /// becomes one on [`FeatureMap::Geometric`] whose first layer has those (constant) inputs folded into its
+    /// biases, so that a planner's query costs what a wall-free network's does. Any other network is
+    /// returned as it is. The two give the same logits on every input at `wall` and `body`, to rounding.
+    pub fn specialise(&self, wall: &Wall, body: &Body) -> Mlp {
+        if !self.pre.map.reads_wall() && !self.pre.map.reads_body() {
+            return self.clone();
+        }
+        let geo = FeatureMap::Geometric.dim();
+        let d = self.pre.dim();
+        let mut all = [0.0; MAX_INPUTS];
+        let probe = Input { features: [0.0; crate::encoding::FEATURE_DIM], wall: *wall, body: *body };
+        self.pre.apply(&probe, &mut all);
+        let first = &self.layers[0];
+        let mut w = Vec::with_capacity(first.n_out * geo);
+        let mut b = first.b.clone();
+        for j in 0..first.n_out {
+            let row = &first.w[j * d..(j + 1) * d];
+            w.extend_from_slice(&row[..geo]);
+            b[j] += (geo..d).map(|i| row[i] * all[i]).sum::<f64>();
+        }
+        let mut layers = self.layers.clone();
+        layers[0] = Layer { n_in: geo, n_out: first.n_out, w, b };
+        let pre = Preprocess {
+            map: FeatureMap::Geometric,
+            mean: self.pre.mean[..geo].to_vec(),
+            std: self.pre.std[..geo].to_vec(),
+        };
+        Mlp { pre, layers, activation: self.activation, fast: std::sync::OnceLock::new() }
+    }
+
     /// Probability of feasibility.
-    pub fn probability(&self, f: &Features) -> f64 {
+    pub fn probability(&self, f: &Input) -> f64 {
         sigmoid(self.logit(f))
     }
 
     /// Trains a network on `data` (features, labels).
-    pub fn fit(params: &MlpParams, data: &[Features], labels: &[bool]) -> Result<Mlp, ParamError> {
+    pub fn fit(params: &MlpParams, data: &[Input], labels: &[bool]) -> Result<Mlp, ParamError> {
         params.check()?;
         if data.is_empty() || data.len() != labels.len() {
             return Err(ParamError { name: "data", reason: "needs as many labels as examples, at least one".into() });

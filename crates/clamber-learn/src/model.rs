@@ -1,6 +1,7 @@
 //! Trained models behind one [`Classifier`] trait, their files, and cross-validation.
 
-use crate::encoding::{Encoder, Features, Transition};
+use crate::encoding::{Encoder, Transition};
+use crate::features::{Body, Input, Wall};
 use crate::metrics::Scores;
 use crate::mlp::{Mlp, MlpParams, ParamError};
 use crate::svm::{Svm, SvmParams};
@@ -15,10 +16,11 @@ use std::time::Instant;
 
 /// Predicts whether a transition is non-empty.
 pub trait Classifier {
-    /// Probability that the transition with canonical features `f` is non-empty.
-    fn probability(&self, f: &Features) -> f64;
-    /// The label: probability at least `threshold` (0.5 unless the model was trained with another).
-    fn predict(&self, f: &Features) -> bool {
+    /// Probability that the transition with canonical features `x.features`, on the wall `x.wall`, is
+    /// non-empty.
+    fn probability(&self, x: &Input) -> f64;
+    /// The label: probability at least 0.5.
+    fn predict(&self, f: &Input) -> bool {
         self.probability(f) >= 0.5
     }
 }
@@ -34,7 +36,7 @@ pub enum Model {
 
 impl Classifier for Model {
     #[inline]
-    fn probability(&self, f: &Features) -> f64 {
+    fn probability(&self, f: &Input) -> f64 {
         match self {
             Model::Mlp(m) => m.probability(f),
             Model::Svm(m) => m.probability(f),
@@ -51,9 +53,38 @@ pub enum ModelParams {
     Svm(SvmParams),
 }
 
+impl Model {
+    /// Whether the model reads the wall (trained over a range of walls, [`crate::FeatureMap::GeometricWall`]).
+    pub fn reads_wall(&self) -> bool {
+        match self {
+            Model::Mlp(m) => m.pre.map.reads_wall(),
+            Model::Svm(m) => m.pre.map.reads_wall(),
+        }
+    }
+
+    /// Whether the model reads the robot's body (trained over a range of robots,
+    /// [`crate::FeatureMap::GeometricWallBody`]).
+    pub fn reads_body(&self) -> bool {
+        match self {
+            Model::Mlp(m) => m.pre.map.reads_body(),
+            Model::Svm(m) => m.pre.map.reads_body(),
+        }
+    }
+
+    /// The model specialised to one wall and robot, for a planner: a conditioned network has them folded
+    /// into its first layer ([`Mlp::specialise`]), so it answers as fast as one of a single wall. Other models
+    /// are returned as they are.
+    pub fn specialise(&self, wall: &Wall, body: &Body) -> Model {
+        match self {
+            Model::Mlp(m) => Model::Mlp(m.specialise(wall, body)),
+            Model::Svm(_) => self.clone(),
+        }
+    }
+}
+
 impl ModelParams {
     /// Trains a model on `data`.
-    pub fn fit(&self, data: &[Features], labels: &[bool]) -> Result<Model, ParamError> {
+    pub fn fit(&self, data: &[Input], labels: &[bool]) -> Result<Model, ParamError> {
         Ok(match self {
             ModelParams::Mlp(p) => Model::Mlp(Mlp::fit(p, data, labels)?),
             ModelParams::Svm(p) => Model::Svm(Svm::fit(p, data, labels)?),
@@ -77,12 +108,154 @@ pub struct ModelFile {
     pub incline_deg: f64,
     /// Friction of the training labels.
     pub friction: f64,
+    /// For a wall-conditioned model (trained on labels from many walls, with the wall as an input): the range
+    /// of walls its labels covered. `incline_deg` and `friction` are then the middle of the range. Absent
+    /// for a model of one wall.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub walls: Option<WallRange>,
+    /// For a robot-conditioned model (trained on labels of many robots, with the body as an input): the
+    /// range of bodies its labels covered. `robot` then gives the parts every robot it serves shares (hip
+    /// angles, link radius, joint limits) and the middle of the ranges. Absent for a model of one robot.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robots: Option<BodyRange>,
     /// Cross-validated figures, when measured.
     pub evaluation: Option<Evaluation>,
     /// How it was made (the command line), for rebuilding it.
     pub provenance: String,
     /// The model.
     pub model: Model,
+}
+
+/// The walls a wall-conditioned model was trained on: closed ranges of incline and friction.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WallRange {
+    /// Lowest and highest incline (degrees).
+    pub incline_deg: [f64; 2],
+    /// Lowest and highest friction coefficient.
+    pub friction: [f64; 2],
+}
+
+impl WallRange {
+    /// The smallest range holding every wall of `walls` (`None` when there are none).
+    pub fn covering(walls: impl IntoIterator<Item = Wall>) -> Option<WallRange> {
+        walls.into_iter().fold(None, |r: Option<WallRange>, w| {
+            Some(match r {
+                None => WallRange { incline_deg: [w.incline_deg; 2], friction: [w.friction; 2] },
+                Some(r) => WallRange {
+                    incline_deg: [r.incline_deg[0].min(w.incline_deg), r.incline_deg[1].max(w.incline_deg)],
+                    friction: [r.friction[0].min(w.friction), r.friction[1].max(w.friction)],
+                },
+            })
+        })
+    }
+
+    /// Whether `wall` lies in the range, with a margin of 0.5 degrees and 0.01.
+    pub fn contains(&self, wall: &Wall) -> bool {
+        (self.incline_deg[0] - 0.5..=self.incline_deg[1] + 0.5).contains(&wall.incline_deg)
+            && (self.friction[0] - 0.01..=self.friction[1] + 0.01).contains(&wall.friction)
+    }
+
+    /// The middle of the range.
+    pub fn middle(&self) -> Wall {
+        Wall {
+            incline_deg: 0.5 * (self.incline_deg[0] + self.incline_deg[1]),
+            friction: 0.5 * (self.friction[0] + self.friction[1]),
+        }
+    }
+}
+
+/// The robots a robot-conditioned model was trained on: closed ranges of each body parameter.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BodyRange {
+    /// Chassis radius (m).
+    pub chassis_radius: [f64; 2],
+    /// `L1` and `L2` (m).
+    pub link_lengths: [[f64; 2]; 2],
+    /// Chassis mass (kg).
+    pub chassis_mass: [f64; 2],
+    /// Mass of each link (kg).
+    pub link_mass: [f64; 2],
+    /// Hip and elbow torque limits (N m).
+    pub torque_limits: [[f64; 2]; 2],
+}
+
+impl BodyRange {
+    fn ranges(&self) -> [(&'static str, [f64; 2]); 7] {
+        [
+            ("chassis_radius", self.chassis_radius),
+            ("link_lengths[0]", self.link_lengths[0]),
+            ("link_lengths[1]", self.link_lengths[1]),
+            ("chassis_mass", self.chassis_mass),
+            ("link_mass", self.link_mass),
+            ("torque_limits[0]", self.torque_limits[0]),
+            ("torque_limits[1]", self.torque_limits[1]),
+        ]
+    }
+
+    fn values(b: &Body) -> [f64; 7] {
+        [
+            b.chassis_radius,
+            b.link_lengths[0],
+            b.link_lengths[1],
+            b.chassis_mass,
+            b.link_mass,
+            b.torque_limits[0],
+            b.torque_limits[1],
+        ]
+    }
+
+    /// The smallest range holding every body of `bodies` (`None` when there are none).
+    pub fn covering(bodies: impl IntoIterator<Item = Body>) -> Option<BodyRange> {
+        let mut lo = [f64::INFINITY; 7];
+        let mut hi = [f64::NEG_INFINITY; 7];
+        let mut any = false;
+        for b in bodies {
+            any = true;
+            for (i, v) in Self::values(&b).into_iter().enumerate() {
+                lo[i] = lo[i].min(v);
+                hi[i] = hi[i].max(v);
+            }
+        }
+        any.then(|| BodyRange {
+            chassis_radius: [lo[0], hi[0]],
+            link_lengths: [[lo[1], hi[1]], [lo[2], hi[2]]],
+            chassis_mass: [lo[3], hi[3]],
+            link_mass: [lo[4], hi[4]],
+            torque_limits: [[lo[5], hi[5]], [lo[6], hi[6]]],
+        })
+    }
+
+    /// The body parameters of `body` outside the range (by more than 1% of the range's upper end), each as
+    /// `name value (range lo-hi)`.
+    pub fn outside(&self, body: &Body) -> Vec<String> {
+        self.ranges()
+            .into_iter()
+            .zip(Self::values(body))
+            .filter(|((_, r), v)| *v < r[0] - 0.01 * r[1].abs() || *v > r[1] + 0.01 * r[1].abs())
+            .map(|((name, r), v)| format!("{name} {v} (range {}-{})", r[0], r[1]))
+            .collect()
+    }
+
+    /// The middle of every range.
+    pub fn middle(&self) -> Body {
+        let m = |r: [f64; 2]| 0.5 * (r[0] + r[1]);
+        Body {
+            chassis_radius: m(self.chassis_radius),
+            link_lengths: [m(self.link_lengths[0]), m(self.link_lengths[1])],
+            chassis_mass: m(self.chassis_mass),
+            link_mass: m(self.link_mass),
+            torque_limits: [m(self.torque_limits[0]), m(self.torque_limits[1])],
+        }
+    }
+
+    fn validate(&self) -> Result<(), String> {
+        for (name, r) in self.ranges() {
+            if !(r[0].is_finite() && r[1].is_finite() && 0.0 < r[0] && r[0] <= r[1]) {
+                return Err(format!("robots.{name}: must be [low, high] with 0 < low <= high, got {r:?}"));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Errors of reading and writing model files.
@@ -140,6 +313,36 @@ impl ModelFile {
         if !(0.0..=clamber_model::terrain::MAX_FRICTION).contains(&self.friction) {
             return Err(format!("friction: must be in [0, 10], got {}", self.friction));
         }
+        if let Some(r) = &self.walls {
+            let ok = |v: [f64; 2], hi: f64| v[0] <= v[1] && v[0] >= 0.0 && v[1] <= hi;
+            if !ok(r.incline_deg, 90.0) {
+                return Err(format!("walls.incline_deg: must be [low, high] within [0, 90], got {:?}", r.incline_deg));
+            }
+            if !ok(r.friction, clamber_model::terrain::MAX_FRICTION) {
+                return Err(format!("walls.friction: must be [low, high] within [0, 10], got {:?}", r.friction));
+            }
+        }
+        if let Some(r) = &self.robots {
+            r.validate()?;
+        }
+        if self.model.reads_body() != self.robots.is_some() {
+            return Err(if self.robots.is_some() {
+                "robots: given, but the model does not read the robot (its feature map is not GeometricWallBody)".into()
+            } else {
+                "robots: missing, but the model reads the robot (feature map GeometricWallBody): give the range of \
+                 robots it was trained on"
+                    .into()
+            });
+        }
+        if self.model.reads_wall() != self.walls.is_some() {
+            return Err(if self.walls.is_some() {
+                "walls: given, but the model does not read the wall (its feature map is not GeometricWall)".into()
+            } else {
+                "walls: missing, but the model reads the wall (feature map GeometricWall): give the range of \
+                 walls it was trained on"
+                    .into()
+            });
+        }
         match &self.model {
             Model::Mlp(m) => m.validate("model.Mlp")?,
             Model::Svm(m) => m.validate("model.Svm")?,
@@ -168,9 +371,25 @@ impl ModelFile {
 
     /// How the physics the model was trained for differs from `terrain`'s, if it does: a sentence naming
     /// both inclines or frictions, for a warning. `None` when incline and friction agree to 0.5 degrees and
-    /// 0.01.
+    /// 0.01, or, for a wall-conditioned model, when the terrain's wall lies in its range ([`WallRange::contains`]).
     pub fn physics_mismatch(&self, terrain: &clamber_model::Terrain) -> Option<String> {
         let incline = terrain.incline().to_degrees();
+        if let Some(r) = &self.walls {
+            let wall = Wall::of(terrain);
+            if r.contains(&wall) {
+                return None;
+            }
+            return Some(format!(
+                "model `{}` was trained on inclines {}-{} degrees and frictions {}-{}, and the problem's wall \
+                 (incline {incline:.1} degrees, friction {}) is outside that range",
+                self.name,
+                r.incline_deg[0],
+                r.incline_deg[1],
+                r.friction[0],
+                r.friction[1],
+                terrain.friction()
+            ));
+        }
         let mut parts = Vec::new();
         if (incline - self.incline_deg).abs() > 0.5 {
             parts.push(format!("incline {} degrees (the problem's is {incline:.1})", self.incline_deg));
@@ -185,9 +404,58 @@ impl ModelFile {
         }
     }
 
-    /// Probability that transition `t` is non-empty (encoded with `encoder`).
-    pub fn probability(&self, encoder: &Encoder, t: &Transition) -> f64 {
-        self.model.probability(&encoder.encode(t))
+    /// Whether the model serves `robot`. A model of one robot serves that robot exactly. A robot-conditioned
+    /// model serves every robot that shares its robot's fixed parts (hip angles, link radius, joint limits)
+    /// and has torque limits; `Err` says what differs. A body outside the trained range is served, with
+    /// [`robot_mismatch`](Self::robot_mismatch) to warn about it.
+    pub fn serves(&self, robot: &clamber_model::RobotSpec) -> Result<(), String> {
+        if self.robots.is_none() {
+            return if &self.robot == robot {
+                Ok(())
+            } else {
+                Err(format!("model `{}` was trained for robot `{}`", self.name, self.robot.name))
+            };
+        }
+        let m = &self.robot;
+        let mut differs = Vec::new();
+        if m.hip_angles_deg != robot.hip_angles_deg {
+            differs.push("hip angles");
+        }
+        if m.link_radius != robot.link_radius {
+            differs.push("link radius");
+        }
+        if m.hip_limits_deg != robot.hip_limits_deg || m.elbow_limits_deg != robot.elbow_limits_deg {
+            differs.push("joint limits");
+        }
+        if robot.torque_limits.is_none() {
+            differs.push("torque limits (the robot has none)");
+        }
+        if differs.is_empty() {
+            Ok(())
+        } else {
+            Err(format!(
+                "model `{}` serves robots with the hip angles, link radius, joint limits and torque limits of its \
+                 training robots, and robot `{}` differs in {}",
+                self.name,
+                robot.name,
+                differs.join(", ")
+            ))
+        }
+    }
+
+    /// For a robot-conditioned model, how `robot`'s body lies outside the trained range, if it does: a
+    /// sentence for a warning.
+    pub fn robot_mismatch(&self, robot: &clamber_model::RobotSpec) -> Option<String> {
+        let out = self.robots.as_ref()?.outside(&Body::of(robot));
+        (!out.is_empty()).then(|| {
+            format!("model `{}` was trained on other robots than `{}`: {}", self.name, robot.name, out.join(", "))
+        })
+    }
+
+    /// Probability that transition `t` on `wall`, by a robot of body `body`, is non-empty (encoded with
+    /// `encoder`).
+    pub fn probability(&self, encoder: &Encoder, t: &Transition, wall: &Wall, body: &Body) -> f64 {
+        self.model.probability(&Input { features: encoder.encode(t), wall: *wall, body: *body })
     }
 }
 
@@ -213,7 +481,7 @@ pub struct Evaluation {
 /// Single-query evaluation time of `model` over `data` (ns), on the calling thread: the mean over at least
 /// 40,000 queries, taken in five rounds, of which the fastest counts (the others absorb interruptions from the
 /// rest of the machine, which only ever add time).
-pub fn time_per_query(model: &Model, data: &[Features]) -> f64 {
+pub fn time_per_query(model: &Model, data: &[Input]) -> f64 {
     if data.is_empty() {
         return 0.0;
     }
@@ -236,7 +504,7 @@ pub fn time_per_query(model: &Model, data: &[Features]) -> f64 {
 /// `k`-fold cross-validation of `params` on `data` (folds trained in parallel; the split is seeded).
 pub fn cross_validate(
     params: &ModelParams,
-    data: &[Features],
+    data: &[Input],
     labels: &[bool],
     k: usize,
     seed: u64,
@@ -254,7 +522,7 @@ pub fn cross_validate(
     let per: Vec<Result<FoldOut, ParamError>> = (0..k)
         .into_par_iter()
         .map(|fold| {
-            let (tx, ty): (Vec<Features>, Vec<bool>) =
+            let (tx, ty): (Vec<Input>, Vec<bool>) =
                 (0..data.len()).filter(|&i| fold_of[i] != fold).map(|i| (data[i], labels[i])).unzip();
             let t0 = Instant::now();
             let model = params.fit(&tx, &ty)?;
@@ -263,7 +531,7 @@ pub fn cross_validate(
             let probs: Vec<(usize, f64)> = test.iter().map(|&i| (i, model.probability(&data[i]))).collect();
             let p: Vec<f64> = probs.iter().map(|x| x.1).collect();
             let l: Vec<bool> = test.iter().map(|&i| labels[i]).collect();
-            let sample: Vec<Features> = test.iter().take(2000).map(|&i| data[i]).collect();
+            let sample: Vec<Input> = test.iter().take(2000).map(|&i| data[i]).collect();
             Ok((probs, Scores::compute(&p, &l, 0.5), train_s, time_per_query(&model, &sample)))
         })
         .collect();

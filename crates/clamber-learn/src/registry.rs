@@ -4,7 +4,8 @@
 //! The registry is a directory of model files: `$CLAMBER_MODELS` when set, else
 //! `$XDG_DATA_HOME/clamber/models`, else `~/.local/share/clamber/models`. [`register`] writes a model there
 //! under a name derived from its robot and physics; [`find`] returns the registered model for a robot whose
-//! physics (incline, friction) is closest to the wall's. `clamber learn` fills it; `clamber plan` reads it
+//! physics (incline, friction) is closest to the wall's, where a wall-conditioned model is at distance 0 from
+//! every wall of its range. `clamber learn` fills it; `clamber plan` reads it
 //! when no classifier is named.
 
 use crate::model::{ModelFile, ModelFileError};
@@ -33,7 +34,8 @@ pub fn robot_key(robot: &RobotSpec) -> String {
     format!("{h:016x}")
 }
 
-/// The file name a model is registered under: robot name, robot key, incline and friction.
+/// The file name a model is registered under: robot name, robot key, incline and friction (for a
+/// wall-conditioned model, their ranges).
 pub fn file_name(model: &ModelFile) -> String {
     let slug: String = model
         .robot
@@ -41,13 +43,25 @@ pub fn file_name(model: &ModelFile) -> String {
         .chars()
         .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '-' })
         .collect();
-    format!(
-        "{}-{}-{:.1}deg-mu{:.2}.json",
-        slug.trim_matches('-'),
-        robot_key(&model.robot),
-        model.incline_deg,
-        model.friction
-    )
+    let physics = match &model.walls {
+        Some(r) => {
+            format!("{:.1}-{:.1}deg-mu{:.2}-{:.2}", r.incline_deg[0], r.incline_deg[1], r.friction[0], r.friction[1])
+        }
+        None => format!("{:.1}deg-mu{:.2}", model.incline_deg, model.friction),
+    };
+    format!("{}-{}-{physics}.json", slug.trim_matches('-'), robot_key(&model.robot))
+}
+
+/// How far the physics `model` was trained for is from a wall (degrees / 10 plus friction difference): for a
+/// wall-conditioned model, the distance from its range, 0 inside it.
+pub fn physics_distance(model: &ModelFile, incline_deg: f64, friction: f64) -> f64 {
+    let gap = |v: f64, lo: f64, hi: f64| (lo - v).max(v - hi).max(0.0);
+    match &model.walls {
+        Some(r) => {
+            gap(incline_deg, r.incline_deg[0], r.incline_deg[1]) / 10.0 + gap(friction, r.friction[0], r.friction[1])
+        }
+        None => (model.incline_deg - incline_deg).abs() / 10.0 + (model.friction - friction).abs(),
+    }
 }
 
 /// Writes `model` into the registry directory `dir` (created if needed); returns its path.
@@ -68,13 +82,14 @@ pub fn register(model: &ModelFile) -> Result<PathBuf, ModelFileError> {
 }
 
 /// The registered model in `dir` for `robot` whose incline and friction are closest to the given ones
-/// (distance: degrees / 10 plus friction difference), if any. Files that do not load are skipped.
+/// ([`physics_distance`]), if any; of equally close ones, the first by file name. Files that do not load
+/// are skipped.
 pub fn find_in(dir: &Path, robot: &RobotSpec, incline_deg: f64, friction: f64) -> Option<(PathBuf, ModelFile)> {
     let key = robot_key(robot);
-    let entries = std::fs::read_dir(dir).ok()?;
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir).ok()?.flatten().map(|e| e.path()).collect();
+    paths.sort();
     let mut best: Option<(f64, PathBuf, ModelFile)> = None;
-    for e in entries.flatten() {
-        let path = e.path();
+    for path in paths {
         let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         if !name.contains(&key) || !name.ends_with(".json") {
             continue;
@@ -83,7 +98,7 @@ pub fn find_in(dir: &Path, robot: &RobotSpec, incline_deg: f64, friction: f64) -
         if &m.robot != robot || m.evaluation.is_none() {
             continue;
         }
-        let d = (m.incline_deg - incline_deg).abs() / 10.0 + (m.friction - friction).abs();
+        let d = physics_distance(&m, incline_deg, friction);
         if best.as_ref().is_none_or(|b| d < b.0) {
             best = Some((d, path, m));
         }

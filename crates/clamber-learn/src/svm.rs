@@ -5,7 +5,7 @@
 //! Written here rather than taken from linfa-svm, which keeps a dense `n x n` kernel matrix (20,000^2 f64
 //! values, 3.2 GB, at the paper's 20,000 training points) and panics with shrinking enabled.
 
-use crate::encoding::Features;
+use crate::features::Input;
 use crate::features::{FeatureMap, MAX_INPUTS, Preprocess};
 use crate::metrics::Scores;
 use crate::mlp::ParamError;
@@ -135,7 +135,7 @@ impl Svm {
     }
 
     /// The decision value `f(x)`; positive means feasible.
-    pub fn decision(&self, f: &Features) -> f64 {
+    pub fn decision(&self, f: &Input) -> f64 {
         let d = self.pre.dim();
         let mut x = [0.0; MAX_INPUTS];
         self.pre.apply(f, &mut x);
@@ -153,13 +153,13 @@ impl Svm {
     }
 
     /// Platt-scaled probability of feasibility.
-    pub fn probability(&self, f: &Features) -> f64 {
+    pub fn probability(&self, f: &Input) -> f64 {
         let v = self.platt[0] * self.decision(f) + self.platt[1];
         1.0 / (1.0 + v.exp())
     }
 
     /// Trains on `data`: SMO on all but a `platt_holdout` fraction, then the Platt sigmoid on the rest.
-    pub fn fit(params: &SvmParams, data: &[Features], labels: &[bool]) -> Result<Svm, ParamError> {
+    pub fn fit(params: &SvmParams, data: &[Input], labels: &[bool]) -> Result<Svm, ParamError> {
         params.check()?;
         if data.len() < 10 || data.len() != labels.len() || labels.iter().all(|&l| l) || labels.iter().all(|&l| !l) {
             return Err(ParamError { name: "data", reason: "needs at least 10 examples of both classes".into() });
@@ -168,7 +168,7 @@ impl Svm {
         idx.shuffle(&mut ChaCha8Rng::seed_from_u64(params.seed));
         let n_hold = (params.platt_holdout * data.len() as f64) as usize;
         let (hold, train) = idx.split_at(n_hold);
-        let train_x: Vec<Features> = train.iter().map(|&i| data[i]).collect();
+        let train_x: Vec<Input> = train.iter().map(|&i| data[i]).collect();
         let train_y: Vec<bool> = train.iter().map(|&i| labels[i]).collect();
         let mut svm = smo(params, &train_x, &train_y);
         if !hold.is_empty() {
@@ -217,7 +217,7 @@ impl<'a> KernelRows<'a> {
 }
 
 /// SMO for `min 1/2 a'Qa - e'a`, `0 <= a_i <= C_i`, `y'a = 0`, `Q_ij = y_i y_j k(x_i, x_j)`.
-fn smo(params: &SvmParams, data: &[Features], labels: &[bool]) -> Svm {
+fn smo(params: &SvmParams, data: &[Input], labels: &[bool]) -> Svm {
     let pre = Preprocess::fit(params.feature_map, data);
     let d = pre.dim();
     let n = data.len();
@@ -438,7 +438,7 @@ pub struct SearchResult {
 /// halve the step when none improves; stop below a step of 0.25 or after `max_evals` evaluations.
 pub fn pattern_search(
     base: &SvmParams,
-    data: &[Features],
+    data: &[Input],
     labels: &[bool],
     folds: usize,
     max_evals: usize,
@@ -457,7 +457,7 @@ pub fn pattern_search(
         let scores: Vec<Scores> = (0..folds)
             .into_par_iter()
             .map(|k| {
-                let (tx, ty): (Vec<Features>, Vec<bool>) =
+                let (tx, ty): (Vec<Input>, Vec<bool>) =
                     (0..data.len()).filter(|&i| fold_of[i] != k).map(|i| (data[i], labels[i])).unzip();
                 let svm = smo(&p, &tx, &ty);
                 let (dec, lab): (Vec<f64>, Vec<bool>) =

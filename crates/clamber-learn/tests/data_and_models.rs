@@ -2,7 +2,8 @@
 
 use clamber_learn::dataset::{DataSettings, LABELS_FORMAT, LabelsHeader, Shard, generate, read_labels, write_labels};
 use clamber_learn::{
-    Classifier, Encoder, FeatureMap, Features, MlpParams, ModelFile, ModelParams, SvmParams, cross_validate,
+    Body, BodyRange, Classifier, Encoder, FeatureMap, Features, Input, MlpParams, ModelFile, ModelParams, SvmParams,
+    Wall, WallRange, cross_validate,
 };
 use clamber_model::Robot;
 use rand::{RngExt, SeedableRng};
@@ -157,7 +158,7 @@ fn an_interrupted_run_resumes_to_the_same_file() {
 
 /// A synthetic problem with a curved boundary: feasible when the first shared hold is within 0.6 m of the free
 /// hold (about 28% of examples).
-fn synthetic(n: usize, seed: u64) -> (Vec<Features>, Vec<bool>) {
+fn synthetic(n: usize, seed: u64) -> (Vec<Input>, Vec<bool>) {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     (0..n)
         .map(|_| {
@@ -166,12 +167,39 @@ fn synthetic(n: usize, seed: u64) -> (Vec<Features>, Vec<bool>) {
                     |i| if i % 3 == 2 { rng.random_range(-3.0..3.0) } else { rng.random_range(-1.0..1.0) },
                 );
             let label = f[0] * f[0] + f[1] * f[1] < 0.36;
-            (f, label)
+            (input(f), label)
         })
         .unzip()
 }
 
-fn accuracy(m: &impl Classifier, x: &[Features], y: &[bool]) -> f64 {
+/// Features on the shipped models' wall.
+fn input(features: Features) -> Input {
+    Input { features, wall: Wall { incline_deg: 60.0, friction: 0.5 }, body: lemur() }
+}
+
+fn lemur() -> Body {
+    Body::of(Robot::lemur2b().spec())
+}
+
+/// A synthetic problem whose boundary moves with the wall: feasible when the first shared hold is within
+/// `0.3 + 0.5 friction` of the free hold, less on steeper walls (`- 0.2 sin(incline)`).
+fn synthetic_walls(n: usize, seed: u64) -> (Vec<Input>, Vec<bool>) {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    (0..n)
+        .map(|_| {
+            let features: Features =
+                std::array::from_fn(
+                    |i| if i % 3 == 2 { rng.random_range(-3.0..3.0) } else { rng.random_range(-1.0..1.0) },
+                );
+            let wall = Wall { incline_deg: rng.random_range(30.0..90.0), friction: rng.random_range(0.3..1.0) };
+            let r = 0.3 + 0.5 * wall.friction - 0.2 * wall.incline_deg.to_radians().sin();
+            let label = features[0].hypot(features[1]) < r;
+            (Input { features, wall, body: lemur() }, label)
+        })
+        .unzip()
+}
+
+fn accuracy(m: &impl Classifier, x: &[Input], y: &[bool]) -> f64 {
     x.iter().zip(y).filter(|(f, l)| m.predict(f) == **l).count() as f64 / x.len() as f64
 }
 
@@ -191,6 +219,8 @@ fn both_classifiers_learn_a_curved_boundary_and_survive_a_file_round_trip() {
             robot: Robot::lemur2b().spec().clone(),
             incline_deg: 60.0,
             friction: 0.5,
+            walls: None,
+            robots: None,
             evaluation: None,
             provenance: "test".into(),
             model: m.clone(),
@@ -206,8 +236,8 @@ fn both_classifiers_learn_a_curved_boundary_and_survive_a_file_round_trip() {
         }
     }
     // Probabilities are calibrated-ish: confident far from the boundary.
-    let inside: Features = [0.05, 0.0, 0.0, 0.5, 0.5, 0.0, -0.5, 0.5, 0.0];
-    let outside: Features = [0.9, 0.9, 0.0, 0.5, 0.5, 0.0, -0.5, 0.5, 0.0];
+    let inside = input([0.05, 0.0, 0.0, 0.5, 0.5, 0.0, -0.5, 0.5, 0.0]);
+    let outside = input([0.9, 0.9, 0.0, 0.5, 0.5, 0.0, -0.5, 0.5, 0.0]);
     for m in [&mlp, &svm] {
         assert!(m.probability(&inside) > 0.8 && m.probability(&outside) < 0.2);
     }
@@ -243,5 +273,176 @@ fn single_precision_inference_matches_double_precision() {
             let (a, b) = (m.logit(f), m.logit_f64(f));
             assert!((a - b).abs() < 1e-4 * (1.0 + b.abs()), "{a} vs {b} for {:?}", params.hidden);
         }
+    }
+}
+
+/// A wall-conditioned network learns a boundary that moves with the wall, which a network of one wall cannot;
+/// specialised to a wall it gives the same answers; a model file says which walls it serves.
+#[test]
+fn a_wall_conditioned_network_follows_the_wall_and_folds_into_a_network_of_one_wall() {
+    let (x, y) = synthetic_walls(6000, 11);
+    let (tx, ty) = synthetic_walls(3000, 12);
+    let params = MlpParams { epochs: 40, feature_map: FeatureMap::GeometricWall, ..MlpParams::default() };
+    let walled = clamber_learn::Mlp::fit(&params, &x, &y).unwrap();
+    let blind =
+        clamber_learn::Mlp::fit(&MlpParams { feature_map: FeatureMap::Geometric, ..params.clone() }, &x, &y).unwrap();
+    let (aw, ab) = (
+        accuracy(&clamber_learn::Model::Mlp(walled.clone()), &tx, &ty),
+        accuracy(&clamber_learn::Model::Mlp(blind), &tx, &ty),
+    );
+    assert!(aw > 0.95 && aw > ab + 0.04, "wall-conditioned {aw}, wall-blind {ab}");
+    // Folding the wall into the first layer changes no answer.
+    for wall in [Wall { incline_deg: 35.0, friction: 0.9 }, Wall { incline_deg: 80.0, friction: 0.35 }] {
+        let one = walled.specialise(&wall, &lemur());
+        assert_eq!(one.pre.map, FeatureMap::Geometric);
+        for f in tx.iter().take(300) {
+            let q = Input { features: f.features, wall, body: lemur() };
+            let (a, b) = (one.logit_f64(&q), walled.logit_f64(&q));
+            assert!((a - b).abs() < 1e-9 * (1.0 + b.abs()), "{a} vs {b}");
+            assert!((one.logit(&q) - walled.logit(&q)).abs() < 1e-3 * (1.0 + b.abs()));
+        }
+    }
+    // The file names the range of walls, and the range must match the model.
+    let range = WallRange::covering(x.iter().map(|i| i.wall)).unwrap();
+    assert!(range.incline_deg[0] >= 30.0 && range.incline_deg[1] <= 90.0 && range.friction[0] >= 0.3);
+    let mut file = ModelFile {
+        format: clamber_learn::model::MODEL_FORMAT.into(),
+        name: "nn-wall".into(),
+        robot: Robot::lemur2b().spec().clone(),
+        incline_deg: range.middle().incline_deg,
+        friction: range.middle().friction,
+        walls: Some(range),
+        robots: None,
+        evaluation: None,
+        provenance: "test".into(),
+        model: clamber_learn::Model::Mlp(walled),
+    };
+    assert_eq!(file.validate(), Ok(()));
+    let terrain = |incline_deg: f64, friction: f64| {
+        clamber_model::Terrain::from_spec(&clamber_model::TerrainSpec { incline_deg, friction, holds: vec![] }).unwrap()
+    };
+    assert_eq!(file.physics_mismatch(&terrain(45.0, 0.4)), None);
+    let far = file.physics_mismatch(&terrain(20.0, 0.4)).expect("outside the range");
+    assert!(far.contains("outside that range"), "{far}");
+    file.walls = None;
+    assert!(file.validate().unwrap_err().contains("walls: missing"));
+    file.walls = Some(WallRange { incline_deg: [50.0, 40.0], friction: [0.3, 1.0] });
+    assert!(file.validate().unwrap_err().contains("walls.incline_deg"));
+}
+
+/// The wall sweep is the Halton sequence in bases 2 and 3, rounded: the walls below were computed
+/// independently (a short Python script, ties to even).
+#[test]
+fn the_wall_sweep_spreads_over_the_rectangle_as_documented() {
+    use clamber_learn::dataset::sweep::{DEFAULT_FRICTIONS, DEFAULT_INCLINES, wall};
+    let expected = [
+        (0, 60.0, 0.533),
+        (1, 45.0, 0.767),
+        (2, 75.0, 0.378),
+        (11, 41.2, 0.404),
+        (31, 30.9, 0.853),
+        (47, 32.8, 0.438),
+        (52, 70.3, 0.983),
+        (63, 30.5, 0.577),
+    ];
+    for (k, inc, fr) in expected {
+        let w = wall(k, DEFAULT_INCLINES, DEFAULT_FRICTIONS);
+        assert_eq!((w.incline_deg, w.friction), (inc, fr), "wall {k}");
+    }
+}
+
+/// A robot-conditioned network learns a boundary that moves with the robot's reach; specialised to one robot
+/// it answers the same; a model file says which robots it serves and which parts they must share.
+#[test]
+fn a_robot_conditioned_network_follows_the_body_and_says_which_robots_it_serves() {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
+    let mut draw = |n: usize| -> (Vec<Input>, Vec<bool>) {
+        (0..n)
+            .map(|_| {
+                let features: Features = std::array::from_fn(|i| {
+                    if i % 3 == 2 { rng.random_range(-3.0..3.0) } else { rng.random_range(-1.0..1.0) }
+                });
+                let l = [rng.random_range(0.16..0.24), rng.random_range(0.16..0.24)];
+                let body = Body { link_lengths: l, ..lemur() };
+                let label = features[0].hypot(features[1]) < 3.0 * (l[0] + l[1]) - 0.6;
+                (Input { features, wall: Wall { incline_deg: 60.0, friction: 0.5 }, body }, label)
+            })
+            .unzip()
+    };
+    let (x, y) = draw(6000);
+    let (tx, ty) = draw(3000);
+    let params = MlpParams { epochs: 40, feature_map: FeatureMap::GeometricWallBody, ..MlpParams::default() };
+    let m = clamber_learn::Mlp::fit(&params, &x, &y).unwrap();
+    let blind =
+        clamber_learn::Mlp::fit(&MlpParams { feature_map: FeatureMap::GeometricWall, ..params.clone() }, &x, &y)
+            .unwrap();
+    let (a, b) = (
+        accuracy(&clamber_learn::Model::Mlp(m.clone()), &tx, &ty),
+        accuracy(&clamber_learn::Model::Mlp(blind), &tx, &ty),
+    );
+    assert!(a > 0.93 && a > b + 0.04, "robot-conditioned {a}, robot-blind {b}");
+    let body = Body { link_lengths: [0.17, 0.23], ..lemur() };
+    let one = m.specialise(&Wall { incline_deg: 60.0, friction: 0.5 }, &body);
+    for f in tx.iter().take(300) {
+        let q = Input { body, ..*f };
+        assert!((one.logit_f64(&q) - m.logit_f64(&q)).abs() < 1e-9 * (1.0 + m.logit_f64(&q).abs()));
+    }
+    let range = BodyRange::covering(x.iter().map(|i| i.body)).unwrap();
+    let mut file = ModelFile {
+        format: clamber_learn::model::MODEL_FORMAT.into(),
+        name: "nn-robot".into(),
+        robot: Robot::lemur2b().spec().clone(),
+        incline_deg: 60.0,
+        friction: 0.5,
+        walls: Some(WallRange { incline_deg: [60.0, 60.0], friction: [0.5, 0.5] }),
+        robots: Some(range),
+        evaluation: None,
+        provenance: "test".into(),
+        model: clamber_learn::Model::Mlp(m),
+    };
+    assert_eq!(file.validate(), Ok(()));
+    let mut other = Robot::lemur2b().spec().clone();
+    other.name = "Long-arm".into();
+    other.link_lengths = [0.18, 0.22];
+    assert_eq!(file.serves(&other), Ok(()));
+    assert_eq!(file.robot_mismatch(&other), None);
+    other.link_lengths = [0.30, 0.22];
+    assert!(file.robot_mismatch(&other).unwrap().contains("link_lengths[0] 0.3"));
+    other.link_radius = 0.03;
+    assert!(file.serves(&other).unwrap_err().contains("link radius"));
+    file.robots = None;
+    assert!(file.validate().unwrap_err().contains("robots: missing"));
+}
+
+/// The robot sweep: the points below were computed independently (a short Python script with the same
+/// recurrence and rounding).
+#[test]
+fn the_robot_sweep_is_the_documented_recurrence() {
+    use clamber_learn::dataset::robot_sweep::robot;
+    let expected: [(u64, [f64; 9]); 6] = [
+        (0, [60.0, 0.65, 0.15, 0.2, 0.2, 4.6, 0.3, 8.0, 8.0]),
+        (1, [55.8, 0.555, 0.138, 0.18, 0.176, 3.96, 0.25, 6.58, 6.46]),
+        (37, [83.6, 0.63, 0.133, 0.17, 0.174, 4.37, 0.32, 6.81, 8.56]),
+        (63, [33.8, 0.957, 0.126, 0.203, 0.178, 3.97, 0.27, 8.4, 6.88]),
+        (1000, [34.2, 0.72, 0.165, 0.174, 0.207, 4.96, 0.27, 6.45, 8.8]),
+        (1003, [81.5, 0.435, 0.129, 0.193, 0.213, 4.84, 0.25, 8.6, 7.38]),
+    ];
+    for (k, v) in expected {
+        let (w, r) = robot(k);
+        let t = r.torque_limits.unwrap();
+        let got = [
+            w.incline_deg,
+            w.friction,
+            r.chassis_radius,
+            r.link_lengths[0],
+            r.link_lengths[1],
+            r.chassis_mass,
+            r.link_mass,
+            t[0],
+            t[1],
+        ];
+        assert_eq!(got, v, "robot {k}");
+        assert_eq!(r.name, format!("sweep robot {k}"));
+        Robot::from_spec(r).unwrap();
     }
 }

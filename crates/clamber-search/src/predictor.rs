@@ -2,7 +2,7 @@
 //! transition, clamber's own models behind it, and Fuzzy-MSP's posterior that turns an answer into `P(T)`.
 
 use crate::transition::TransitionKey;
-use clamber_learn::{Classifier, Encoder, Model, ModelFile, Transition};
+use clamber_learn::{Body, Classifier, Encoder, Input, Model, ModelFile, Transition, Wall};
 use clamber_model::{Robot, Terrain};
 use serde::{Deserialize, Serialize};
 
@@ -34,14 +34,17 @@ pub trait TransitionPredictor: Sync {
     }
 }
 
-/// A trained transition classifier, ready for the planners: the model, the encoder, and the accuracies and
-/// priors that turn its output into a probability of feasibility.
+/// A trained transition classifier, ready for the planners on one wall: the model (specialised to the wall
+/// when it is wall-conditioned), the encoder, and the accuracies and priors that turn its output into a
+/// probability of feasibility.
 #[derive(Debug, Clone)]
 pub struct TransitionClassifier {
     /// Name (e.g. `nn`, `svm`).
     pub name: String,
     model: Model,
     encoder: Encoder,
+    wall: Wall,
+    body: Body,
     /// Measured accuracy on feasible transitions.
     pub eps_plus: f64,
     /// Measured accuracy on infeasible transitions.
@@ -57,7 +60,7 @@ impl TransitionPredictor for TransitionClassifier {
         &self.name
     }
     fn probability(&self, t: &Transition) -> f64 {
-        self.model.probability(&self.encoder.encode(t))
+        self.model.probability(&Input { features: self.encoder.encode(t), wall: self.wall, body: self.body })
     }
     fn eps_plus(&self) -> f64 {
         self.eps_plus
@@ -74,20 +77,34 @@ impl TransitionPredictor for TransitionClassifier {
 }
 
 impl TransitionClassifier {
-    /// Wraps a model file, taking `eps+`, `eps-` and the training prior from its cross-validation figures.
-    pub fn from_file(file: &ModelFile, robot: &Robot) -> Result<TransitionClassifier, ClassifierError> {
+    /// Wraps a model file for planning on `terrain`'s wall with `robot`, taking `eps+`, `eps-` and the
+    /// training prior from its cross-validation figures. A wall- or robot-conditioned model
+    /// ([`ModelFile::walls`](clamber_learn::ModelFile::walls), [`ModelFile::robots`](clamber_learn::ModelFile::robots))
+    /// is specialised to the wall and robot here, so that each query costs what an unconditioned network's
+    /// does; a model of one wall ignores `terrain` (check
+    /// [`ModelFile::physics_mismatch`](clamber_learn::ModelFile::physics_mismatch) and
+    /// [`ModelFile::robot_mismatch`](clamber_learn::ModelFile::robot_mismatch) to warn about what differs).
+    pub fn from_file(
+        file: &ModelFile,
+        robot: &Robot,
+        terrain: &Terrain,
+    ) -> Result<TransitionClassifier, ClassifierError> {
         let ev = file.evaluation.as_ref().ok_or_else(|| ClassifierError::NoAccuracies { model: file.name.clone() })?;
-        if &file.robot != robot.spec() {
+        if file.robots.is_none() && &file.robot != robot.spec() {
             return Err(ClassifierError::WrongRobot {
                 model: file.name.clone(),
                 trained_for: file.robot.name.clone(),
                 robot: robot.name().to_owned(),
             });
         }
+        file.serves(robot.spec()).map_err(ClassifierError::RobotOutsideModel)?;
+        let (wall, body) = (Wall::of(terrain), Body::of(robot.spec()));
         Ok(TransitionClassifier {
             name: file.name.clone(),
-            model: file.model.clone(),
+            model: file.model.specialise(&wall, &body),
             encoder: Encoder::new(robot)?,
+            wall,
+            body,
             eps_plus: ev.pooled.eps_plus,
             eps_minus: ev.pooled.eps_minus,
             training_prior: ev.prior_positive,
@@ -177,6 +194,9 @@ pub enum ClassifierError {
         /// The problem's robot.
         robot: String,
     },
+    /// A robot-conditioned model does not serve the robot: it differs in a part the model holds fixed.
+    #[error("classifier: {0}")]
+    RobotOutsideModel(String),
     /// The robot has no canonical encoding (its hips are not evenly spaced).
     #[error("classifier: {0}")]
     Encoding(#[from] clamber_learn::EncodingError),

@@ -19,7 +19,7 @@ fn demo() -> Problem {
 
 fn classifier(p: &Problem) -> TransitionClassifier {
     let file = ModelFile::load(std::path::Path::new(&fixture("models/nn.json"))).unwrap();
-    TransitionClassifier::from_file(&file, &p.robot).unwrap()
+    TransitionClassifier::from_file(&file, &p.robot, &p.terrain).unwrap()
 }
 
 /// The structural rules of a plan (docs/model.md section 5), from the result alone.

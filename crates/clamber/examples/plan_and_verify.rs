@@ -12,7 +12,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let problem = clamber::load_problem(args.get(1).map(String::as_str).unwrap_or(default))?;
     // The shipped classifier is embedded in the library: no path to get wrong.
     let model = clamber::shipped::load("nn")?;
-    let classifier = TransitionClassifier::from_file(&model, &problem.robot)?;
+    let classifier = TransitionClassifier::from_file(&model, &problem.robot, &problem.terrain)?;
     let planner = Planner::Fuzzy(&classifier, Posterior::Binary);
     let settings = MspSettings::default();
     let result = plan(&problem, planner, &settings, 1)?;

@@ -8,7 +8,7 @@
 //! use clamber::search::TransitionClassifier;
 //!
 //! let problems = paper_problems().unwrap();
-//! let nn = TransitionClassifier::from_file(&clamber::shipped::load("nn").unwrap(), &problems[0].robot).unwrap();
+//! let nn = TransitionClassifier::from_file(&clamber::shipped::load("nn").unwrap(), &problems[0].robot, &problems[0].terrain).unwrap();
 //! let classifiers = [nn];
 //! let experiment = Experiment {
 //!     contenders: contenders(&["basic", "fuzzy"], &classifiers).unwrap(),

@@ -21,7 +21,7 @@
 //! let fixtures = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures");
 //! let problem = clamber::load_problem(format!("{fixtures}/problems/paper-4.ron")).unwrap();
 //! let model = clamber::learn::ModelFile::load(format!("{fixtures}/models/nn.json").as_ref()).unwrap();
-//! let classifier = TransitionClassifier::from_file(&model, &problem.robot).unwrap();
+//! let classifier = TransitionClassifier::from_file(&model, &problem.robot, &problem.terrain).unwrap();
 //! let planner = Planner::Fuzzy(&classifier, Posterior::Binary);
 //! let result = plan(&problem, planner, &MspSettings::default(), 1).unwrap();
 //! assert_eq!(result.status, PlanStatus::Found);

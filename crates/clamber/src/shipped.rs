@@ -1,19 +1,28 @@
-//! The classifiers shipped with clamber, embedded in the library: `nn` (the default, 18-64-64-1 on 100,000
-//! labels), `nn-large` (18-128-64-1 on 600,000 labels) and `svm`, all for LEMUR IIb on a 60-degree wall with
-//! friction 0.5. `docs/learning.md` gives their accuracies and the commands that rebuild them.
+//! The classifiers shipped with clamber, embedded in the library, all for LEMUR IIb:
+//!
+//! - `nn-wall`, the planner's default: wall-conditioned (incline and friction are inputs), trained on 64
+//!   walls spread over inclines of 30-90 degrees and frictions of 0.3-1.0, so it serves any wall of that
+//!   range;
+//! - `nn` (18-64-64-1 on 100,000 labels), `nn-large` (18-128-64-1 on 600,000 labels) and `svm`, each for a
+//!   60-degree wall with friction 0.5, as in the paper.
+//!
+//! `docs/learning.md` gives their accuracies and the commands that rebuild them.
 //!
 //! ```
 //! let nn = clamber::shipped::load("nn").unwrap();
 //! assert_eq!(nn.robot.name, "LEMUR IIb");
 //! assert!(clamber::shipped::NAMES.contains(&"nn-large"));
+//! let wall = clamber::shipped::load("nn-wall").unwrap();
+//! assert_eq!(wall.walls.unwrap().incline_deg, [30.0, 90.0]);
 //! ```
 
 use crate::learn::{ModelFile, ModelFileError};
 
 /// The shipped classifiers' names.
-pub const NAMES: [&str; 3] = ["nn", "nn-large", "svm"];
+pub const NAMES: [&str; 4] = ["nn-wall", "nn", "nn-large", "svm"];
 
-const FILES: [(&str, &str); 3] = [
+const FILES: [(&str, &str); 4] = [
+    ("nn-wall", include_str!("../shipped/models/nn-wall.json")),
     ("nn", include_str!("../shipped/models/nn.json")),
     ("nn-large", include_str!("../shipped/models/nn-large.json")),
     ("svm", include_str!("../shipped/models/svm.json")),
@@ -35,4 +44,16 @@ pub fn load(name: &str) -> Result<ModelFile, ModelFileError> {
             message: format!("not a shipped classifier (those are {})", NAMES.join(", ")),
         })
     })
+}
+
+#[cfg(test)]
+mod tests {
+    /// Every embedded model parses and passes validation, and is named as the list says.
+    #[test]
+    fn every_shipped_model_loads_under_its_name() {
+        for name in super::NAMES {
+            let m = super::load(name).expect("loads");
+            assert_eq!(m.name, name);
+        }
+    }
 }

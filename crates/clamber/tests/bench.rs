@@ -6,7 +6,8 @@ use clamber::search::TransitionClassifier;
 
 fn setup() -> (Vec<clamber::model::Problem>, Vec<TransitionClassifier>) {
     let demo = clamber::load_problem(fixture("problems/demo.ron")).unwrap();
-    let nn = TransitionClassifier::from_file(&clamber::shipped::load("nn").unwrap(), &demo.robot).unwrap();
+    let nn =
+        TransitionClassifier::from_file(&clamber::shipped::load("nn").unwrap(), &demo.robot, &demo.terrain).unwrap();
     (vec![demo], vec![nn])
 }
 

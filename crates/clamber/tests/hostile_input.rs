@@ -43,7 +43,10 @@ trait ProbabilityCheck {
 impl ProbabilityCheck for ModelFile {
     fn model_probability_check(&self) -> f64 {
         use clamber::learn::Classifier;
-        self.model.probability(&[0.1, -0.2, 1.0, 0.3, 0.4, -2.0, -0.3, 0.2, 0.5])
+        let features = [0.1, -0.2, 1.0, 0.3, 0.4, -2.0, -0.3, 0.2, 0.5];
+        let wall = clamber::learn::Wall { incline_deg: self.incline_deg, friction: self.friction };
+        let body = clamber::learn::Body::of(&self.robot);
+        self.model.probability(&clamber::learn::Input { features, wall, body })
     }
 }
 
@@ -122,7 +125,7 @@ fn mutated_fixtures_never_panic_a_reader() {
     // A real plan of paper-1, to tamper with.
     let p1 = clamber::load_problem(root().join("fixtures/problems/paper-1.ron")).unwrap();
     let file = ModelFile::load(&root().join("fixtures/models/nn.json")).unwrap();
-    let c = clamber::search::TransitionClassifier::from_file(&file, &p1.robot).unwrap();
+    let c = clamber::search::TransitionClassifier::from_file(&file, &p1.robot, &p1.terrain).unwrap();
     let planner = clamber::search::Planner::Fuzzy(&c, clamber::search::Posterior::Binary);
     let settings = clamber::search::MspSettings::default();
     let r = clamber::search::plan(&p1, planner, &settings, 1).unwrap();

@@ -12,7 +12,7 @@ fn fixture(rel: &str) -> String {
 
 fn classifier(p: &Problem) -> TransitionClassifier {
     let file = ModelFile::load(std::path::Path::new(&fixture("models/nn.json"))).unwrap();
-    TransitionClassifier::from_file(&file, &p.robot).unwrap()
+    TransitionClassifier::from_file(&file, &p.robot, &p.terrain).unwrap()
 }
 
 fn to_file(p: &Problem, planner: &Planner, seed: u64, r: &clamber::search::PlanResult) -> PlanFile {

@@ -11,7 +11,7 @@ let checker = statics.checker(problem.start_stance, problem.start_stance.limbs()
 assert_eq!(checker.check(&problem.start_config.unwrap()), Ok(()));
 
 let model = clamber::learn::ModelFile::load("fixtures/models/nn.json".as_ref())?;
-let classifier = TransitionClassifier::from_file(&model, &problem.robot)?;
+let classifier = TransitionClassifier::from_file(&model, &problem.robot, &problem.terrain)?;
 let planner = Planner::Fuzzy(&classifier, Posterior::Binary);
 let result = plan(&problem, planner, &MspSettings::default(), 1)?;
 assert_eq!(result.status, PlanStatus::Found);
@@ -24,7 +24,7 @@ fn example() -> Result<usize, Box<dyn std::error::Error>> {
     assert_eq!(checker.check(&problem.start_config.unwrap()), Ok(()));
 
     let model = clamber::learn::ModelFile::load("fixtures/models/nn.json".as_ref())?;
-    let classifier = TransitionClassifier::from_file(&model, &problem.robot)?;
+    let classifier = TransitionClassifier::from_file(&model, &problem.robot, &problem.terrain)?;
     let planner = Planner::Fuzzy(&classifier, Posterior::Binary);
     let result = plan(&problem, planner, &MspSettings::default(), 1)?;
     assert_eq!(result.status, PlanStatus::Found);
