@@ -20,7 +20,7 @@ fn learn(c: &mut Criterion) {
     let wall = Wall { incline_deg: 60.0, friction: 0.5 };
     let body = Body::of(robot.spec());
     let f = Input { features: enc.encode(&t), wall, body };
-    for name in ["nn", "nn-large", "svm"] {
+    for name in ["nn", "nn-large", "svm", "nn-wall", "nn-robot"] {
         let m = ModelFile::load(Path::new(&fixtures(&format!("models/{name}.json")))).unwrap();
         // As a planner queries it: specialised to the problem's wall (a no-op for models of one wall).
         let model = m.model.specialise(&wall, &body);

@@ -236,11 +236,34 @@ fn sweep(args: Args, n: u64, kind: SweepKind) -> Result<ExitCode, CliError> {
                 (wall, out, Some(ron))
             }
         };
+        let seed = args.seed.checked_add(k).ok_or_else(|| CliError::Usage("--seed + wall overflows".into()))?;
+        let one = Args {
+            walls: None,
+            robots: None,
+            index: None,
+            robot,
+            seed,
+            incline: wall.incline_deg,
+            friction: wall.friction,
+            out: out.clone(),
+            resume: args.resume && partial_path(&out).is_file(),
+            ..args.clone()
+        };
         if args.resume && out.is_file() && !partial_path(&out).exists() {
+            // Kept only if it is this item's run: the same robot, wall, seed, count and settings.
+            let (r, s) = robot_and_settings(&one)?;
+            let want = LabelsHeader::for_run(&r, &s, seed, one.count, one.shard);
+            let (have, _) = clamber::learn::dataset::read_labels(&out).map_err(|e| CliError::Usage(e.to_string()))?;
+            if have != want {
+                return Err(CliError::Usage(format!(
+                    "{}: this file belongs to another run (its header differs from this sweep's item {k}: seed, count, \
+                     shard, robot, wall or settings); remove it or run the command that made it",
+                    out.display()
+                )));
+            }
             crate::say!("{what} {k}/{n} ({wall}): {} is complete, kept", out.display());
             continue;
         }
-        let seed = args.seed.checked_add(k).ok_or_else(|| CliError::Usage("--seed + wall overflows".into()))?;
         let left = match deadline {
             Some(d) => match d.checked_duration_since(Instant::now()) {
                 Some(l) if !l.is_zero() => Some(l.as_secs_f64()),
@@ -252,20 +275,7 @@ fn sweep(args: Args, n: u64, kind: SweepKind) -> Result<ExitCode, CliError> {
             None => None,
         };
         crate::say!("{what} {k}/{n}: {wall}, seed {seed} -> {}", out.display());
-        let one = Args {
-            walls: None,
-            robots: None,
-            index: None,
-            robot,
-            seed,
-            incline: wall.incline_deg,
-            friction: wall.friction,
-            out: out.clone(),
-            time_limit: left,
-            resume: args.resume && partial_path(&out).is_file(),
-            ..args.clone()
-        };
-        let code = run(one)?;
+        let code = run(Args { time_limit: left, ..one })?;
         if code != ExitCode::SUCCESS {
             return Ok(code);
         }
@@ -273,17 +283,8 @@ fn sweep(args: Args, n: u64, kind: SweepKind) -> Result<ExitCode, CliError> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Runs `clamber data`.
-pub fn run(args: Args) -> Result<ExitCode, CliError> {
-    if let Some(n) = args.walls {
-        return sweep(args, n, SweepKind::Walls);
-    }
-    if let Some(n) = args.robots {
-        return sweep(args, n, SweepKind::Robots);
-    }
-    if args.index.is_some() {
-        return Err(CliError::Usage("--index picks an item of a sweep: give --walls N or --robots N".into()));
-    }
+/// The robot and generation settings a run's arguments give.
+fn robot_and_settings(args: &Args) -> Result<(Robot, DataSettings), CliError> {
     let robot = match &args.robot {
         Some(p) => Robot::load(p)?,
         None => Robot::lemur2b(),
@@ -298,6 +299,21 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         block_size: args.block_size.unwrap_or_else(|| default_block_size(args.count)),
         ..DataSettings::default()
     };
+    Ok((robot, settings))
+}
+
+/// Runs `clamber data`.
+pub fn run(args: Args) -> Result<ExitCode, CliError> {
+    if let Some(n) = args.walls {
+        return sweep(args, n, SweepKind::Walls);
+    }
+    if let Some(n) = args.robots {
+        return sweep(args, n, SweepKind::Robots);
+    }
+    if args.index.is_some() {
+        return Err(CliError::Usage("--index picks an item of a sweep: give --walls N or --robots N".into()));
+    }
+    let (robot, settings) = robot_and_settings(&args)?;
     settings.validate().map_err(|e| CliError::Usage(format!("--{e}")))?;
     if !(1..=clamber::learn::dataset::MAX_COUNT).contains(&args.count) {
         return Err(CliError::Usage(format!(

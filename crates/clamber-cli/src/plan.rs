@@ -289,8 +289,9 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
             Some(c) => (Some(c), which),
             None => {
                 eprintln!(
-                    "warning: no classifier for robot `{}` (the shipped ones are for LEMUR IIb): planning with \
-                     basic-msp; `clamber learn ROBOT.ron` makes and registers one",
+                    "warning: no classifier for robot `{}` (the shipped ones serve LEMUR IIb, and robots with its \
+                     hip angles, link radius and joint limits whose dimensions, masses and torque limits lie within \
+                     20% of its own): planning with basic-msp; `clamber learn ROBOT.ron` makes and registers one",
                     problem.robot.name()
                 );
                 (None, Which::BasicMsp)

@@ -608,6 +608,10 @@ fn a_wall_sweep_trains_one_classifier_for_many_walls() {
     assert_eq!(code, 0);
     assert!(out.contains("is complete, kept"), "{out}");
     assert_eq!(std::fs::read_to_string(dir.join("wall-00.jsonl")).unwrap(), first);
+    // A finished file of another run (here another seed) is never taken for this one.
+    let (code, _, err) = sweep(&["--resume", "--seed", "5"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("belongs to another run"), "{err}");
     assert_eq!(sweep(&["--index", "2"]).0, 2);
     let (code, _, err) = sweep(&["--incline-range", "80,40"]);
     assert_eq!(code, 2);
@@ -696,5 +700,38 @@ fn a_robot_sweep_trains_one_classifier_for_robots_like_lemur() {
     let (code, _, err) = clamber(&["plan", p.to_str().unwrap(), "--classifier", model.to_str().unwrap()]);
     assert_eq!(code, 2);
     assert!(err.contains("differs in link radius"), "{err}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn a_robot_like_lemur_gets_the_shipped_robot_conditioned_classifier_by_default() {
+    let d = scratch("midarm");
+    let mut problem = demo_problem(&d);
+    problem["robot"]["name"] = serde_json::json!("Mid-arm");
+    problem["robot"]["link_lengths"] = serde_json::json!([0.21, 0.19]);
+    problem["robot"]["chassis_mass"] = serde_json::json!(4.2);
+    problem["start"].as_object_mut().unwrap().remove("config");
+    let p = d.join("mid-arm.json");
+    std::fs::write(&p, problem.to_string()).unwrap();
+    let registry = d.join("empty-registry");
+    let run = |args: &[&str]| clamber_with(args, &[("CLAMBER_MODELS", registry.as_os_str())]);
+    let (code, out, err) = run(&["plan", p.to_str().unwrap(), "--max-expansions", "20000"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(err.contains("using the shipped robot-conditioned classifier `nn-robot` for robot `Mid-arm`"), "{err}");
+    assert!(!err.contains("warning"), "{err}");
+    let plan = d.join("plan.json");
+    let (code, _, err) = run(&["plan", p.to_str().unwrap(), "--out", plan.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::read_to_string(&plan).unwrap().contains("\"classifier\":\"nn-robot\""));
+    assert_eq!(run(&["verify", plan.to_str().unwrap()]).0, 0);
+    // Outside the range (torque limits 20% above its highest): no default classifier, Basic-MSP.
+    problem["robot"]["torque_limits"] = serde_json::json!([12.0, 12.0]);
+    std::fs::write(&p, problem.to_string()).unwrap();
+    let (code, out, err) = run(&["plan", p.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(err.contains("no classifier for robot `Mid-arm`") && out.contains("basic-msp on"), "{out}{err}");
+    // Named explicitly, it is used, with a warning that names what lies outside.
+    let (_, _, err) = run(&["plan", p.to_str().unwrap(), "--classifier", "nn-robot", "--max-expansions", "20000"]);
+    assert!(err.contains("torque_limits[0] 12"), "{err}");
     std::fs::remove_dir_all(&d).ok();
 }

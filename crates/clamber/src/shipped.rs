@@ -1,10 +1,11 @@
 //! The classifiers shipped with clamber, embedded in the library, all for LEMUR IIb:
 //!
-//! - `nn-wall`, the planner's default: wall-conditioned (incline and friction are inputs), trained on 64
-//!   walls spread over inclines of 30-90 degrees and frictions of 0.3-1.0, so it serves any wall of that
-//!   range;
 //! - `nn` (18-64-64-1 on 100,000 labels), `nn-large` (18-128-64-1 on 600,000 labels) and `svm`, each for a
-//!   60-degree wall with friction 0.5, as in the paper.
+//!   60-degree wall with friction 0.5, as in the paper; `nn` is the planner's default there;
+//! - `nn-wall`, the planner's default on every other wall: wall-conditioned (incline and friction are
+//!   inputs), trained on 64 walls spread over inclines of 30-90 degrees and frictions of 0.3-1.0;
+//! - `nn-robot`, robot-conditioned: trained on 40 robots whose dimensions, masses and torque limits lie
+//!   within 20% of LEMUR IIb's, each on its own wall, so it serves robots like LEMUR IIb that it never saw.
 //!
 //! `docs/learning.md` gives their accuracies and the commands that rebuild them.
 //!
@@ -14,15 +15,18 @@
 //! assert!(clamber::shipped::NAMES.contains(&"nn-large"));
 //! let wall = clamber::shipped::load("nn-wall").unwrap();
 //! assert_eq!(wall.walls.unwrap().incline_deg, [30.0, 90.0]);
+//! let robots = clamber::shipped::load("nn-robot").unwrap();
+//! assert_eq!(robots.robots.unwrap().link_lengths, [[0.16, 0.24], [0.16, 0.24]]);
 //! ```
 
 use crate::learn::{ModelFile, ModelFileError};
 
 /// The shipped classifiers' names.
-pub const NAMES: [&str; 4] = ["nn-wall", "nn", "nn-large", "svm"];
+pub const NAMES: [&str; 5] = ["nn", "nn-wall", "nn-robot", "nn-large", "svm"];
 
-const FILES: [(&str, &str); 4] = [
+const FILES: [(&str, &str); 5] = [
     ("nn-wall", include_str!("../shipped/models/nn-wall.json")),
+    ("nn-robot", include_str!("../shipped/models/nn-robot.json")),
     ("nn", include_str!("../shipped/models/nn.json")),
     ("nn-large", include_str!("../shipped/models/nn-large.json")),
     ("svm", include_str!("../shipped/models/svm.json")),
