@@ -68,6 +68,12 @@ models:
     cargo run --release -- train --labels data/lemur-600k.jsonl --model nn --hidden 128,64 --positive-weight 0.8 --folds 3 --name nn-large --out fixtures/models/nn-large.json
     cargo run --release -- train --labels data/lemur-100k.jsonl --model svm --max-examples 20000 --search 4000 --folds 5 --out fixtures/models/svm.json
 
+# Rebuild the wall- and robot-conditioned classifiers from `just data-walls` and `just data-robots` (about 25 and
+# 8 min on 2 cores).
+models-conditioned:
+    cargo run --release -- train --labels data/walls data/lemur-60k-s31.jsonl --model nn-wall --hidden 128,64 --folds 2 --incline-range 30,90 --friction-range 0.3,1.0 --out fixtures/models/nn-wall.json
+    cargo run --release -- train --labels data/robots --model nn-robot --hidden 128,64 --folds 2 --sweep-ranges --out fixtures/models/nn-robot.json
+
 # The HTML plan player in headless Chromium (apt-get install chromium); see tests/browser/viewer.sh.
 viewer-test:
     cargo build --release
