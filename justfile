@@ -30,12 +30,12 @@ data:
     cargo run --release -- data --count 300000 --seed 3 --out data/lemur-300k-s3.jsonl
     cat data/lemur-100k.jsonl data/lemur-200k-s2.jsonl data/lemur-300k-s3.jsonl > data/lemur-600k.jsonl
 
-# The labels behind the wall-conditioned default `nn-wall`: 64 walls of 8,000 labels over inclines 30-90 degrees
-# and frictions 0.3-1.0 (about 45 min on 2 cores), and 60,000 labels at 60 degrees / 0.5; then the fresh test
+# The labels behind the wall-conditioned `nn-wall`: 96 walls of 8,000 labels over inclines 30-90 degrees
+# and frictions 0.3-1.0 (about 65 min on 2 cores), and 60,000 labels at 60 degrees / 0.5; then the fresh test
 # sets of docs/learning.md. Not committed: data/ is ignored.
 data-walls:
     mkdir -p data
-    cargo run --release -- data --walls 64 --count 8000 --seed 100 --block-size 1000 --out data/walls --resume
+    cargo run --release -- data --walls 96 --count 8000 --seed 100 --block-size 1000 --out data/walls --resume
     cargo run --release -- data --count 60000 --seed 31 --out data/lemur-60k-s31.jsonl
     just data-walls-test
 
@@ -68,10 +68,10 @@ models:
     cargo run --release -- train --labels data/lemur-600k.jsonl --model nn --hidden 128,64 --positive-weight 0.8 --folds 3 --name nn-large --out fixtures/models/nn-large.json
     cargo run --release -- train --labels data/lemur-100k.jsonl --model svm --max-examples 20000 --search 4000 --folds 5 --out fixtures/models/svm.json
 
-# Rebuild the wall- and robot-conditioned classifiers from `just data-walls` and `just data-robots` (about 25 and
+# Rebuild the wall- and robot-conditioned classifiers from `just data-walls` and `just data-robots` (about 22 and
 # 8 min on 2 cores).
 models-conditioned:
-    cargo run --release -- train --labels data/walls data/lemur-60k-s31.jsonl --model nn-wall --hidden 128,64 --folds 2 --incline-range 30,90 --friction-range 0.3,1.0 --out fixtures/models/nn-wall.json
+    cargo run --release -- train --labels data/walls data/lemur-60k-s31.jsonl --model nn-wall --hidden 128,64 --folds 2 --positive-weight 0.9 --incline-range 30,90 --friction-range 0.3,1.0 --out fixtures/models/nn-wall.json
     cargo run --release -- train --labels data/robots --model nn-robot --hidden 128,64 --folds 2 --sweep-ranges --out fixtures/models/nn-robot.json
 
 # The HTML plan player in headless Chromium (apt-get install chromium); see tests/browser/viewer.sh.

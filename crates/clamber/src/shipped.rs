@@ -3,7 +3,7 @@
 //! - `nn` (18-64-64-1 on 100,000 labels), `nn-large` (18-128-64-1 on 600,000 labels) and `svm`, each for a
 //!   60-degree wall with friction 0.5, as in the paper; `nn` is the planner's default there;
 //! - `nn-wall`, the planner's default on every other wall: wall-conditioned (incline and friction are
-//!   inputs), trained on 64 walls spread over inclines of 30-90 degrees and frictions of 0.3-1.0;
+//!   inputs), trained on 96 walls spread over inclines of 30-90 degrees and frictions of 0.3-1.0;
 //! - `nn-robot`, robot-conditioned: trained on 40 robots whose dimensions, masses and torque limits lie
 //!   within 20% of LEMUR IIb's, each on its own wall, so it serves robots like LEMUR IIb that it never saw.
 //!
