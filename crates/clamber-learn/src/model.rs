@@ -325,24 +325,20 @@ impl ModelFile {
         if let Some(r) = &self.robots {
             r.validate()?;
         }
-        if self.model.reads_body() != self.robots.is_some() {
-            return Err(if self.robots.is_some() {
-                "robots: given, but the model does not read the robot (its feature map is not GeometricWallBody)".into()
-            } else {
-                "robots: missing, but the model reads the robot (feature map GeometricWallBody): give the range of \
-                 robots it was trained on"
-                    .into()
-            });
-        }
-        if self.model.reads_wall() != self.walls.is_some() {
-            return Err(if self.walls.is_some() {
-                "walls: given, but the model does not read the wall (its feature map is not GeometricWall)".into()
-            } else {
-                "walls: missing, but the model reads the wall (feature map GeometricWall): give the range of \
-                 walls it was trained on"
-                    .into()
-            });
-        }
+        // A range is given exactly when the model reads what it ranges over.
+        let consistent = |field: &str, what: &str, map: &str, reads: bool, given: bool| match (reads, given) {
+            (false, true) => {
+                Err(format!("{field}: given, but the model does not read the {what} (its feature map is not {map})"))
+            }
+            (true, false) => Err(format!(
+                "{field}: missing, but the model reads the {what} (feature map {map}): give the range of {field} it \
+                 was trained on"
+            )),
+            _ => Ok(()),
+        };
+        consistent("robots", "robot", "GeometricWallBody", self.model.reads_body(), self.robots.is_some())?;
+        let wall_map = if self.model.reads_body() { "GeometricWallBody" } else { "GeometricWall" };
+        consistent("walls", "wall", wall_map, self.model.reads_wall(), self.walls.is_some())?;
         match &self.model {
             Model::Mlp(m) => m.validate("model.Mlp")?,
             Model::Svm(m) => m.validate("model.Svm")?,

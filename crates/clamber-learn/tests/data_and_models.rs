@@ -162,14 +162,16 @@ fn synthetic(n: usize, seed: u64) -> (Vec<Input>, Vec<bool>) {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     (0..n)
         .map(|_| {
-            let f: Features =
-                std::array::from_fn(
-                    |i| if i % 3 == 2 { rng.random_range(-3.0..3.0) } else { rng.random_range(-1.0..1.0) },
-                );
+            let f = random_features(&mut rng);
             let label = f[0] * f[0] + f[1] * f[1] < 0.36;
             (input(f), label)
         })
         .unzip()
+}
+
+/// Offsets uniform in `[-1, 1]^2`, normal features uniform in `[-3, 3]`.
+fn random_features(rng: &mut rand_chacha::ChaCha8Rng) -> Features {
+    std::array::from_fn(|i| if i % 3 == 2 { rng.random_range(-3.0..3.0) } else { rng.random_range(-1.0..1.0) })
 }
 
 /// Features on the shipped models' wall.
@@ -187,10 +189,7 @@ fn synthetic_walls(n: usize, seed: u64) -> (Vec<Input>, Vec<bool>) {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     (0..n)
         .map(|_| {
-            let features: Features =
-                std::array::from_fn(
-                    |i| if i % 3 == 2 { rng.random_range(-3.0..3.0) } else { rng.random_range(-1.0..1.0) },
-                );
+            let features = random_features(&mut rng);
             let wall = Wall { incline_deg: rng.random_range(30.0..90.0), friction: rng.random_range(0.3..1.0) };
             let r = 0.3 + 0.5 * wall.friction - 0.2 * wall.incline_deg.to_radians().sin();
             let label = features[0].hypot(features[1]) < r;
@@ -359,9 +358,7 @@ fn a_robot_conditioned_network_follows_the_body_and_says_which_robots_it_serves(
     let mut draw = |n: usize| -> (Vec<Input>, Vec<bool>) {
         (0..n)
             .map(|_| {
-                let features: Features = std::array::from_fn(|i| {
-                    if i % 3 == 2 { rng.random_range(-3.0..3.0) } else { rng.random_range(-1.0..1.0) }
-                });
+                let features = random_features(&mut rng);
                 let l = [rng.random_range(0.16..0.24), rng.random_range(0.16..0.24)];
                 let body = Body { link_lengths: l, ..lemur() };
                 let label = features[0].hypot(features[1]) < 3.0 * (l[0] + l[1]) - 0.6;
