@@ -3,7 +3,7 @@
 use crate::CliError;
 use clamber::learn::dataset::{LabelRecord, LabelsHeader, read_labels};
 use clamber::learn::metrics::{Scores, roc};
-use clamber::learn::model::{MODEL_FORMAT, time_per_query};
+use clamber::learn::model::{MODEL_FORMAT, fixed_parts_differ, time_per_query};
 use clamber::learn::{
     Body, BodyRange, Classifier, Encoder, Evaluation, FeatureMap, Input, MlpParams, ModelFile, ModelParams, SvmParams,
     Wall, WallRange, cross_validate, pattern_search,
@@ -124,21 +124,6 @@ fn features_of(records: &[LabelRecord], robot: &Robot, wall: Wall) -> Result<(Ve
     Ok(records.iter().map(|r| (Input { features: enc.encode(&r.transition()), wall, body }, r.label)).unzip())
 }
 
-/// What differs between two robots in the parts a robot-conditioned model holds fixed, if anything.
-fn fixed_parts_differ(a: &clamber::model::RobotSpec, b: &clamber::model::RobotSpec) -> Option<&'static str> {
-    if a.hip_angles_deg != b.hip_angles_deg {
-        Some("hip angles")
-    } else if a.link_radius != b.link_radius {
-        Some("link radius")
-    } else if a.hip_limits_deg != b.hip_limits_deg || a.elbow_limits_deg != b.elbow_limits_deg {
-        Some("joint limits")
-    } else if a.torque_limits.is_none() || b.torque_limits.is_none() {
-        Some("torque limits (a robot-conditioned model needs them)")
-    } else {
-        None
-    }
-}
-
 fn load(path: &std::path::Path) -> Result<(LabelsHeader, Robot, Vec<LabelRecord>), CliError> {
     let (h, r) = read_labels(path).map_err(|e| CliError::Usage(e.to_string()))?;
     let robot = Robot::from_spec(h.robot.clone())?;
@@ -199,7 +184,7 @@ impl LabelSets {
                         first.name()
                     )));
                 }
-                if many_robots && let Some(what) = fixed_parts_differ(first.spec(), r.spec()) {
+                if many_robots && let Some(what) = fixed_parts_differ(first.spec(), r.spec()).first() {
                     return Err(CliError::Usage(format!(
                         "--labels: robot `{}` ({}) differs from `{}` ({}) in its {what}, which a robot-conditioned \
                          model holds fixed",

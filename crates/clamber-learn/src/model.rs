@@ -258,6 +258,26 @@ impl BodyRange {
     }
 }
 
+/// The parts a robot-conditioned model holds fixed in which robots `a` and `b` differ: hip angles, link
+/// radius, joint limits, and torque limits (which either lacking counts as). Empty when one model can serve
+/// both.
+pub fn fixed_parts_differ(a: &RobotSpec, b: &RobotSpec) -> Vec<&'static str> {
+    let mut differs = Vec::new();
+    if a.hip_angles_deg != b.hip_angles_deg {
+        differs.push("hip angles");
+    }
+    if a.link_radius != b.link_radius {
+        differs.push("link radius");
+    }
+    if a.hip_limits_deg != b.hip_limits_deg || a.elbow_limits_deg != b.elbow_limits_deg {
+        differs.push("joint limits");
+    }
+    if a.torque_limits.is_none() || b.torque_limits.is_none() {
+        differs.push("torque limits (a robot-conditioned model needs them)");
+    }
+    differs
+}
+
 /// Errors of reading and writing model files.
 #[derive(Debug, thiserror::Error)]
 pub enum ModelFileError {
@@ -412,20 +432,7 @@ impl ModelFile {
                 Err(format!("model `{}` was trained for robot `{}`", self.name, self.robot.name))
             };
         }
-        let m = &self.robot;
-        let mut differs = Vec::new();
-        if m.hip_angles_deg != robot.hip_angles_deg {
-            differs.push("hip angles");
-        }
-        if m.link_radius != robot.link_radius {
-            differs.push("link radius");
-        }
-        if m.hip_limits_deg != robot.hip_limits_deg || m.elbow_limits_deg != robot.elbow_limits_deg {
-            differs.push("joint limits");
-        }
-        if robot.torque_limits.is_none() {
-            differs.push("torque limits (the robot has none)");
-        }
+        let differs = fixed_parts_differ(&self.robot, robot);
         if differs.is_empty() {
             Ok(())
         } else {
