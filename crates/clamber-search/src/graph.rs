@@ -2,7 +2,8 @@
 //! kept exact under growth, cost decreases and removals.
 //!
 //! The multi-step planners search a graph too large to build (every transition of every stance the robot could
-//! reach), so they grow it: a node's out-edges are made when the node is *expanded*, all at once. Each node
+//! reach), so they grow it: a node's out-edges are made when the node is *expanded*, all at once (and a few
+//! later, by [`StanceGraph::add_edge`], when a transition gains a witness of its own for one predecessor). Each node
 //! carries its own cost (the price of entering it; an edge costs what its head costs) and a heuristic term that
 //! orders the frontier by `g + h`. Shortest-path values `g` and predecessors are maintained incrementally, as the
 //! planners learn that a transition has a witness (its cost drops), has none (its nodes go), that a one-step
@@ -74,8 +75,11 @@ struct Node {
     h: f64,
     g: f64,
     pred: u32,
-    /// Out-edges: `edges[out.0 .. out.0 + out.1]`.
+    /// Out-edges made at expansion: `edges[out.0 .. out.0 + out.1]`.
     out: (u32, u32),
+    /// Out-edges added after expansion ([`StanceGraph::add_edge`]): the head of a list through
+    /// [`StanceGraph::links`], or [`NONE`].
+    added_out: u32,
     /// The most recent in-edge; the others follow through [`Edge::next_in`].
     first_in: u32,
     expanded: bool,
@@ -92,6 +96,23 @@ struct Edge {
     /// Whether the edge has a surcharge (in [`StanceGraph::surcharges`]); few edges do, so the common edge
     /// costs no lookup and no memory.
     surcharged: bool,
+}
+
+/// A cursor over a node's out-edges: the range made at expansion, then the list of those added later.
+struct OutEdges {
+    made: std::ops::Range<usize>,
+    link: u32,
+}
+
+impl OutEdges {
+    fn next(&mut self, links: &[(u32, u32)]) -> Option<usize> {
+        if let Some(e) = self.made.next() {
+            return Some(e);
+        }
+        let &(e, next) = links.get(self.link as usize)?;
+        self.link = next;
+        Some(e as usize)
+    }
 }
 
 /// A heap key: a non-negative cost in the high 64 bits (the bits of a non-negative f64 order as the f64 does),
@@ -122,6 +143,9 @@ pub struct StanceGraph {
     /// clearing between repairs.
     marks: Vec<u32>,
     repairs: u32,
+    /// The lists of out-edges added after expansion: (edge, next link or [`NONE`]). Few nodes have any, so the
+    /// common node pays one field, not a vector.
+    links: Vec<(u32, u32)>,
     /// Tests compare against a frontier that keeps every entry.
     #[cfg(test)]
     no_compaction: bool,
@@ -149,6 +173,7 @@ impl StanceGraph {
             g: f64::INFINITY,
             pred: NONE,
             out: (0, 0),
+            added_out: NONE,
             first_in: NONE,
             expanded: false,
             alive: true,
@@ -210,7 +235,10 @@ impl StanceGraph {
 
     /// The heads of the alive out-edges of `n`, in the order they were made.
     pub fn successors(&self, n: NodeId) -> impl Iterator<Item = NodeId> + '_ {
-        self.out_edges(n.index()).filter(|&e| self.edges[e].alive).map(|e| NodeId(self.edges[e].to))
+        let mut out = self.out_edges(n.index());
+        std::iter::from_fn(move || out.next(&self.links))
+            .filter(|&e| self.edges[e].alive)
+            .map(|e| NodeId(self.edges[e].to))
     }
 
     /// Puts `n` on the frontier at its current `g + h` (the key is looked up again when it is popped).
@@ -270,6 +298,32 @@ impl StanceGraph {
         }
     }
 
+    /// Adds an edge from `a`, already expanded, to `b`, and relaxes `b`'s distance through it: an edge found
+    /// after `a`'s expansion (the planners add one when a transition gets another witness, reachable from `a`,
+    /// as a node of its own). Nothing happens when `b` is removed or an alive edge from `a` to `b` exists.
+    ///
+    /// # Panics
+    /// When `a` is not expanded (its out-edges are made by [`expand`](Self::expand)) or `a == b`.
+    pub fn add_edge(&mut self, a: NodeId, b: NodeId) {
+        let (u, v) = (a.index(), b.index());
+        assert!(self.nodes[u].expanded, "edges are added to expanded nodes");
+        assert_ne!(u, v, "no loops");
+        if !self.nodes[v].alive || self.edge_surcharge(a, b).is_finite() {
+            return;
+        }
+        let e = self.edges.len() as u32;
+        self.edges.push(Edge { from: a.0, to: b.0, next_in: self.nodes[v].first_in, alive: true, surcharged: false });
+        self.nodes[v].first_in = e;
+        self.links.push((e, self.nodes[u].added_out));
+        self.nodes[u].added_out = (self.links.len() - 1) as u32;
+        let cand = self.nodes[u].g + self.nodes[v].cost;
+        if cand < self.nodes[v].g {
+            self.nodes[v].g = cand;
+            self.nodes[v].pred = a.0;
+            if self.nodes[v].expanded { self.propagate(vec![v]) } else { self.push(b) }
+        }
+    }
+
     /// Lowers the cost of each alive node of `ns` whose cost is above `cost` to `cost` and propagates the
     /// decreases in one pass, so that a region downstream of several of them is updated once.
     pub fn lower_costs(&mut self, ns: &[NodeId], cost: f64) {
@@ -318,7 +372,8 @@ impl StanceGraph {
 
     /// Removes the edge from `a` to `b`, if there is one, and repairs the distances that went through it.
     pub fn remove_edge(&mut self, a: NodeId, b: NodeId) {
-        for e in self.out_edges(a.index()) {
+        let mut out = self.out_edges(a.index());
+        while let Some(e) = out.next(&self.links) {
             if self.edges[e].to == b.0 {
                 self.edges[e].alive = false;
             }
@@ -349,7 +404,8 @@ impl StanceGraph {
         for &(a, b, extra) in edges {
             assert!(extra >= 0.0 && extra.is_finite(), "surcharges are finite and non-negative");
             let mut raised = false;
-            for e in self.out_edges(a.index()) {
+            let mut out = self.out_edges(a.index());
+            while let Some(e) = out.next(&self.links) {
                 if self.edges[e].to == b.0 && self.edges[e].alive && self.surcharge(e) < extra {
                     self.edges[e].surcharged = true;
                     self.surcharges.insert(e as u32, extra);
@@ -367,7 +423,8 @@ impl StanceGraph {
 
     /// The surcharge of the edge from `a` to `b` (0 when it has none; infinite when there is no alive edge).
     pub fn edge_surcharge(&self, a: NodeId, b: NodeId) -> f64 {
-        self.out_edges(a.index())
+        let mut out = self.out_edges(a.index());
+        std::iter::from_fn(|| out.next(&self.links))
             .find(|&e| self.edges[e].to == b.0 && self.edges[e].alive)
             .map_or(f64::INFINITY, |e| self.surcharge(e))
     }
@@ -387,10 +444,11 @@ impl StanceGraph {
         path
     }
 
-    /// The out-edges of `n` (alive or not), as edge indices.
-    fn out_edges(&self, n: usize) -> std::ops::Range<usize> {
+    /// The out-edges of `n` (alive or not), as edge indices: a cursor that borrows nothing, so that loops over
+    /// it may change the graph.
+    fn out_edges(&self, n: usize) -> OutEdges {
         let (start, len) = self.nodes[n].out;
-        start as usize..(start + len) as usize
+        OutEdges { made: start as usize..(start + len) as usize, link: self.nodes[n].added_out }
     }
 
     /// The alive predecessor of `u` with the lowest finite `g` plus its edge's surcharge, with that sum. Ties
@@ -424,7 +482,8 @@ impl StanceGraph {
                 self.push(NodeId(u as u32));
                 continue;
             }
-            for e in self.out_edges(u) {
+            let mut out = self.out_edges(u);
+            while let Some(e) = out.next(&self.links) {
                 let edge = self.edges[e];
                 let v = edge.to as usize;
                 let cand = g + self.nodes[v].cost + self.surcharge(e);
@@ -457,7 +516,8 @@ impl StanceGraph {
         let mut k = 0;
         while k < subtree.len() {
             let u = subtree[k];
-            for e in self.out_edges(u) {
+            let mut out = self.out_edges(u);
+            while let Some(e) = out.next(&self.links) {
                 let v = self.edges[e].to as usize;
                 if self.edges[e].alive && self.nodes[v].pred == u as u32 && self.marks[v] != stamp {
                     self.marks[v] = stamp;

@@ -1,5 +1,5 @@
 //! The stance graph's incremental shortest paths against a from-scratch Dijkstra, on random graphs under random
-//! edits: growth (nodes, expansions), cost decreases, edge surcharges, node and edge removals. After every operation each alive
+//! edits: growth (nodes, expansions, edges added later), cost decreases, edge surcharges, node and edge removals. After every operation each alive
 //! node's distance must equal Dijkstra's over the alive nodes and edges, its predecessor must lie on a shortest
 //! path, and the frontier must hold exactly the reachable unexpanded nodes, in `g + h` order.
 //!
@@ -174,7 +174,23 @@ fn random_run(seed: u64, ops: usize) {
             }
             g.surcharge_edges(&batch);
             context = format!("seed {seed}, op {op}: surcharge edges {batch:?}");
-        } else if what < 90 {
+        } else if what < 86 {
+            // An edge added after its tail's expansion (a transition's new witness node, reachable from it).
+            let open: Vec<usize> = (0..n).filter(|&u| r.expanded[u] && r.alive[u]).collect();
+            if open.is_empty() {
+                continue;
+            }
+            let (a, b) = (open[rng.random_range(0..open.len())], rng.random_range(0..n));
+            if a == b {
+                continue;
+            }
+            g.add_edge(ids[a], ids[b]);
+            if r.alive[b] && !r.edges.iter().any(|&(x, y, alive)| x == a && y == b && alive) {
+                r.edges.push((a, b, true));
+                r.extra.push(0.0);
+            }
+            context = format!("seed {seed}, op {op}: add edge {a} -> {b}");
+        } else if what < 92 {
             // One node, or several at once.
             let vs: Vec<usize> = (0..rng.random_range(1..4)).map(|_| rng.random_range(0..n)).collect();
             g.remove_nodes(&vs.iter().map(|&v| ids[v]).collect::<Vec<_>>());
