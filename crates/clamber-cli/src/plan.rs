@@ -353,14 +353,15 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     crate::output::note(
         sink,
         format_args!(
-            "  transitions sampled {} ({} feasible), classified {} ({} predicted feasible); PRM queries {} ({} failed); {} expansions",
+            "  transitions sampled {} ({} feasible), classified {} ({} predicted feasible); PRM queries {} ({} failed); {} expansions; extra witnesses {}",
             s.transitions_sampled,
             s.transitions_sampled_feasible,
             s.transitions_classified,
             s.transitions_predicted_feasible,
             s.prm_queries,
             s.prm_failures,
-            s.expansions
+            s.expansions,
+            s.components
         ),
     );
     if let Some(out) = &a.out {

@@ -138,6 +138,10 @@ impl LimbSet {
     pub fn without(self, i: usize) -> LimbSet {
         LimbSet(self.0 & !(1 << i))
     }
+    /// The set with limb `i` added.
+    pub fn with(self, i: usize) -> LimbSet {
+        LimbSet(self.0 | (1 << i))
+    }
     /// Number of limbs in the set.
     pub fn len(self) -> usize {
         self.0.count_ones() as usize

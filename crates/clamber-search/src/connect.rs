@@ -34,6 +34,7 @@
 //! within 50 milestone attempts. The prediction orders the search and sizes the budget; it never removes an
 //! edge.
 
+use crate::queries::HashMap;
 use clamber_model::{Config, Stance};
 use clamber_prm::StanceSpace;
 use serde::{Deserialize, Serialize};
@@ -72,6 +73,8 @@ impl MotionEvidence {
 /// it: what predicted it and how it went, for checking the prediction or fitting one's own.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MotionQuery {
+    /// The stance the motion went through.
+    pub stance: Stance,
     /// What the ends told.
     pub evidence: MotionEvidence,
     /// The probability the run's estimate gave it before it ran.
@@ -100,23 +103,36 @@ const PRIOR: [(f64, f64); CLASSES] = [(9.8, 10.0), (3.8, 10.0), (5.0, 10.0), (1.
 pub(crate) struct Connectability {
     /// Successes and queries seen in this run, per class.
     seen: [(f64, f64); CLASSES],
+    /// Successes and failures seen in this run, per stance the motions went through.
+    stances: HashMap<Stance, (u32, u32)>,
 }
 
 impl Connectability {
     pub(crate) fn new() -> Connectability {
-        Connectability { seen: [(0.0, 0.0); CLASSES] }
+        Connectability { seen: [(0.0, 0.0); CLASSES], stances: HashMap::default() }
     }
 
-    /// The probability that a one-step query with evidence `e` succeeds.
-    pub(crate) fn probability(&self, e: &MotionEvidence) -> f64 {
+    /// The probability that a one-step query through `stance` with evidence `e` succeeds: its class's
+    /// estimate, times `(s + 1) / (s + f + 1)` for the `s` successes and `f` failures of the run's queries
+    /// through the same stance. A stance whose feasible space is split (by torque limits, collisions or
+    /// joint limits) fails query after query whatever the evidence; each failure there halves, then thirds,
+    /// the odds of the next, and the search turns to other stances.
+    pub(crate) fn probability(&self, stance: Stance, e: &MotionEvidence) -> f64 {
         let c = e.class();
         let (ok, n) = self.seen[c];
         let (prior_ok, prior_n) = PRIOR[c];
-        (ok + prior_ok) / (n + prior_n)
+        let (s, f) = self.stances.get(&stance).copied().unwrap_or((0, 0));
+        (ok + prior_ok) / (n + prior_n) * f64::from(s + 1) / f64::from(s + f + 1)
     }
 
-    /// Records the outcome of a query with evidence `e`.
-    pub(crate) fn record(&mut self, e: &MotionEvidence, found: bool) {
+    /// Records the outcome of a query through `stance` with evidence `e`.
+    pub(crate) fn record(&mut self, stance: Stance, e: &MotionEvidence, found: bool) {
+        let r = self.stances.entry(stance).or_default();
+        if found {
+            r.0 += 1;
+        } else {
+            r.1 += 1;
+        }
         let s = &mut self.seen[e.class()];
         s.1 += 1.0;
         if found {
@@ -136,22 +152,45 @@ mod tests {
     #[test]
     fn the_estimate_starts_at_the_prior_and_follows_the_run() {
         let mut c = Connectability::new();
+        // Queries through `here`; the class estimates are read at a stance without queries of its own.
+        let (here, elsewhere) =
+            (Stance::new([Some(0), Some(1), Some(2), Some(3)]), Stance::new([Some(4), Some(5), Some(6), Some(7)]));
         let (short, long, switch, far_switch) =
             (evidence(0, 0.1), evidence(0, 0.5), evidence(1, 0.1), evidence(2, 0.3));
         assert_eq!([short, long, switch, far_switch].map(|e| e.class()), [0, 1, 2, 3]);
-        assert!((c.probability(&short) - 0.98).abs() < 1e-12);
-        assert!(c.probability(&far_switch) < 0.2 && c.probability(&long) < 0.5);
+        assert!((c.probability(elsewhere, &short) - 0.98).abs() < 1e-12);
+        assert!(c.probability(elsewhere, &far_switch) < 0.2 && c.probability(elsewhere, &long) < 0.5);
         // A wall where far branch switches are easy: after 40 successes in 40 tries, they look likely.
         for _ in 0..40 {
-            c.record(&far_switch, true);
+            c.record(here, &far_switch, true);
         }
-        assert!(c.probability(&far_switch) > 0.8, "{}", c.probability(&far_switch));
+        assert!(c.probability(elsewhere, &far_switch) > 0.8, "{}", c.probability(elsewhere, &far_switch));
         for _ in 0..40 {
-            c.record(&short, false);
+            c.record(here, &short, false);
         }
-        assert!(c.probability(&short) < 0.3, "{}", c.probability(&short));
+        assert!(c.probability(elsewhere, &short) < 0.3, "{}", c.probability(elsewhere, &short));
         // Other classes keep their own estimates.
-        assert!((c.probability(&switch) - 0.5).abs() < 1e-12);
+        assert!((c.probability(elsewhere, &switch) - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn failures_through_a_stance_lower_the_odds_of_its_next_motions() {
+        let mut c = Connectability::new();
+        let (split, other) =
+            (Stance::new([Some(0), Some(1), Some(2), None]), Stance::new([Some(0), Some(1), Some(3), None]));
+        let short = evidence(0, 0.1);
+        let base = c.probability(split, &short);
+        c.record(split, &short, false);
+        // The class estimate moves a little for every stance; the stance's own factor halves.
+        let class = c.probability(other, &short);
+        assert!(class < base && class > 0.85, "{class}");
+        assert!((c.probability(split, &short) - class / 2.0).abs() < 1e-12);
+        assert!(c.probability(split, &short) < HARD_MOTION, "one failure there makes a short motion hard");
+        c.record(split, &short, false);
+        assert!((c.probability(split, &short) - c.probability(other, &short) / 3.0).abs() < 1e-12);
+        // A success there counts for it again.
+        c.record(split, &short, true);
+        assert!((c.probability(split, &short) - c.probability(other, &short) / 2.0).abs() < 1e-12);
     }
 
     #[test]

@@ -2,12 +2,21 @@
 //! [`Policy`] how each transition met enters it, and validates candidate paths.
 //!
 //! When the goal is popped, the transitions along its path that have no witness yet are sampled (high budget),
-//! then the PRM joins consecutive witnesses. A transition without a witness loses its nodes; a failed
-//! one-step query first draws another witness of the transition it leads into (a transition may have
-//! several components, or witnesses on other elbow branches, and only some connect), and after
-//! `MAX_WITNESSES` loses its edge. The graph repairs its shortest paths after each change, and the search goes
-//! on until the goal is popped with a path whose every motion is planned, or a budget or the termination ends it.
+//! then the PRM joins consecutive witnesses. A transition without a witness loses its nodes. The graph repairs
+//! its shortest paths after each change, and the search goes on until the goal is popped with a path whose
+//! every motion is planned, or a budget or the termination ends it.
+//!
+//! **Components.** A transition may have several components (elbow-branch combinations, connected regions),
+//! and a witness in one of them is often unreachable from a predecessor whose configuration lies in another:
+//! a contact limb changes elbow branch only through an exact stretch. So a transition keeps up to
+//! `MAX_COMPONENTS` witnesses beyond its first, each with nodes of its own, reached by edges from the
+//! predecessors they were found for. A one-step query that fails looks for the transition's witness that is
+//! most likely reachable from the motion's start (or draws one on that start's elbow branches) and links it
+//! as the edge's new target; the failed edge goes, the other witnesses and their planned motions stay. With
+//! connectability prediction on, a motion predicted hard (`connect.rs`) first gets the same look, at the low
+//! budget, before any PRM time is spent on it: a path can route through the component that connects.
 
+use crate::connect::HARD_MOTION;
 use crate::graph::{NodeId, StanceGraph};
 use crate::planner::{Motion, MspSettings};
 use crate::policy::Policy;
@@ -18,6 +27,16 @@ use clamber_prm::Exhausted;
 
 /// No node for a role yet.
 const NONE: u32 = u32::MAX;
+
+/// Witnesses kept per transition beyond its first (each a component with nodes of its own).
+const MAX_COMPONENTS: usize = 3;
+
+/// A witness of a transition beyond its first, with its nodes by role (or [`NONE`]).
+#[derive(Debug, Clone, Copy)]
+struct Component {
+    config: Config,
+    nodes: [u32; 2],
+}
 
 /// What the engine knows of a transition it has met.
 #[derive(Debug, Clone, Copy)]
@@ -108,6 +127,15 @@ pub(crate) struct Engine<'a, P: Policy> {
     succ_ids: Vec<NodeId>,
     /// Planned one-step motions per edge.
     motions: HashMap<(NodeId, NodeId), Vec<Config>>,
+    /// The witnesses of transitions beyond their first (`Queries` keeps that one); see the module docs.
+    components: HashMap<TransitionKey, Vec<Component>>,
+    /// The witness of each node of such a component, by node index.
+    component_witness: HashMap<u32, Config>,
+    /// Edges `(a, b)` made or looked at by [`link_component`](Self::link_component): a predecessor is linked
+    /// to a node at most once, and looks for another component for an edge at most once.
+    linked: HashMap<(u32, u32), ()>,
+    /// Edges for which [`link_switched_chain`](Self::link_switched_chain) has been tried.
+    flipped: HashMap<(u32, u32), ()>,
     start_config: Config,
 }
 
@@ -136,6 +164,10 @@ impl<'a, P: Policy> Engine<'a, P> {
             release_succs: HashMap::default(),
             succ_ids: Vec::new(),
             motions: HashMap::default(),
+            components: HashMap::default(),
+            component_witness: HashMap::default(),
+            linked: HashMap::default(),
+            flipped: HashMap::default(),
             start_config,
         };
         let start = e.new_node(NodeKey::Start, 0.0);
@@ -152,6 +184,14 @@ impl<'a, P: Policy> Engine<'a, P> {
             nodes[role_index(role)] = id.index() as u32;
             if role == Role::Grasp && nodes[0] != NONE {
                 self.twin[nodes[0] as usize] = id.index() as u32;
+            }
+            // The Release nodes of the transition's other components re-grasp through this node too.
+            if role == Role::Grasp && !self.components.is_empty() {
+                for c in self.components.get(&t).into_iter().flatten() {
+                    if c.nodes[0] != NONE {
+                        self.twin[c.nodes[0] as usize] = id.index() as u32;
+                    }
+                }
             }
             if role == Role::Release {
                 self.twin[id.index()] = nodes[1];
@@ -170,9 +210,46 @@ impl<'a, P: Policy> Engine<'a, P> {
         }
     }
 
-    /// The nodes of transition `t`, Release first.
+    /// The nodes of transition `t`'s first witness, Release first (those of its other components are made
+    /// witnessed, and outlive no witness).
     fn nodes_of(&self, t: TransitionKey) -> impl Iterator<Item = NodeId> + '_ {
         [Role::Release, Role::Grasp].into_iter().filter_map(move |r| self.node_of(NodeKey::At(t, r)))
+    }
+
+    /// Which of its transition's witnesses node `n` stands for: 0 for the first, `c + 1` for component `c`.
+    fn component_of(&self, n: NodeId, t: TransitionKey, role: Role) -> usize {
+        if self.component_witness.contains_key(&(n.index() as u32)) {
+            let r = role_index(role);
+            let cs = &self.components[&t];
+            1 + cs.iter().position(|c| c.nodes[r] == n.index() as u32).expect("a component node is listed")
+        } else {
+            0
+        }
+    }
+
+    /// The node of witness `c` of `t` (0 the first, `c + 1` component `c`) in `role`, made at `cost` if it is
+    /// not there yet.
+    fn witness_node(&mut self, t: TransitionKey, role: Role, c: usize, cost: f64) -> NodeId {
+        let key = NodeKey::At(t, role);
+        if c == 0 {
+            return self.node_of(key).unwrap_or_else(|| self.new_node(key, cost));
+        }
+        let r = role_index(role);
+        let comp = self.components[&t][c - 1];
+        if comp.nodes[r] != NONE {
+            return NodeId::new(comp.nodes[r]);
+        }
+        let id = self.graph.add_node(cost, self.policy.heuristic(self.problem, key));
+        self.keys.push(key);
+        // A Release node skips re-grasping its hold, whichever witness the Grasp node has.
+        let twin = match role {
+            Role::Release => self.trans.get(&t).map_or(NONE, |x| x.nodes[1]),
+            Role::Grasp => NONE,
+        };
+        self.twin.push(twin);
+        self.components.get_mut(&t).expect("listed")[c - 1].nodes[r] = id.index() as u32;
+        self.component_witness.insert(id.index() as u32, comp.config);
+        id
     }
 
     fn key(&self, n: NodeId) -> NodeKey {
@@ -182,7 +259,14 @@ impl<'a, P: Policy> Engine<'a, P> {
     fn config_of(&self, n: NodeId) -> Option<Config> {
         match self.key(n).transition() {
             None => Some(self.start_config),
-            Some(t) => self.queries.witness(&t),
+            Some(t) => {
+                if !self.component_witness.is_empty()
+                    && let Some(q) = self.component_witness.get(&(n.index() as u32))
+                {
+                    return Some(*q);
+                }
+                self.queries.witness(&t)
+            }
         }
     }
 
@@ -314,60 +398,205 @@ impl<'a, P: Policy> Engine<'a, P> {
             }
         }
         self.witnessed(&found);
-        if self.surcharge_hard_motions(path) {
+        if self.link_easier_components(path) || self.surcharge_hard_motions(path) {
             return Ok(false);
         }
         for w in path.windows(2) {
             let (a, b) = (w[0], w[1]);
-            while !self.motions.contains_key(&(a, b)) {
-                if let Some(reason) = self.queries.stop_reason() {
-                    return Err(reason);
+            if self.motions.contains_key(&(a, b)) {
+                continue;
+            }
+            if let Some(reason) = self.queries.stop_reason() {
+                return Err(reason);
+            }
+            let (qa, qb) = (self.config_of(a).expect("sampled"), self.config_of(b).expect("sampled"));
+            let stance = self.motion_stance(b);
+            match self.queries.plan_motion(stance, &qa, &qb) {
+                MotionOutcome::Found(waypoints) => {
+                    self.motions.insert((a, b), waypoints);
                 }
-                let (qa, qb) = (self.config_of(a).expect("sampled"), self.config_of(b).expect("sampled"));
-                let stance = self.motion_stance(b);
-                match self.queries.plan_motion(stance, &qa, &qb) {
-                    MotionOutcome::Found(waypoints) => {
-                        self.motions.insert((a, b), waypoints);
-                        break;
+                MotionOutcome::Stopped(reason) => return Err(reason),
+                MotionOutcome::Failed => {
+                    if self.settings.max_prm_failures.is_some_and(|m| self.queries.failed_budgets >= m as f64) {
+                        return Err(Exhausted::Count);
                     }
-                    MotionOutcome::Stopped(reason) => return Err(reason),
-                    MotionOutcome::Failed => {
-                        if self.settings.max_prm_failures.is_some_and(|m| self.queries.failed_budgets >= m as f64) {
-                            return Err(Exhausted::Count);
-                        }
-                    }
-                }
-                // The witness of b may lie in another component of its transition (or on other elbow
-                // branches) than the one reachable from a: draw another witness, as the paper's several
-                // nodes per transition, before giving up on the edge.
-                let t = self.key(b).transition().expect("a transition");
-                if !self.queries.redraw(t) {
-                    self.graph.remove_edge(a, b);
-                    return Ok(false);
-                }
-                let budget = self.policy.redraw_budget(self.settings);
-                if let Sample::Infeasible = self.queries.sample(t, budget, Some((qa, stance.limbs()))) {
+                    // The witness of b may lie in another component of its transition than the one reachable
+                    // from a: the edge gives way to the transition's witness most likely reachable from a
+                    // (drawn now if need be), the paper's several nodes per transition.
+                    let budget = self.policy.redraw_budget(self.settings);
+                    self.link_component(a, b, &qa, stance, budget, false);
                     if let Some(reason) = self.queries.stopped {
                         return Err(reason);
                     }
-                    // No other witness found: keep the transition (it has one), lose only this edge.
-                    self.queries.keep_witness(t, qb);
                     self.graph.remove_edge(a, b);
-                    return Ok(false);
-                }
-                // Motions planned to or from the old witness no longer join up.
-                let ids: Vec<NodeId> = self.nodes_of(t).collect();
-                self.motions.retain(|(x, y), _| !ids.contains(x) && !ids.contains(y));
-                // The earlier motions of this path stay valid unless they touched the transition; a new witness
-                // whose motions look hard is first weighed against other paths.
-                if path.iter().take_while(|&&n| n != b).any(|n| ids.contains(n) && *n != b)
-                    || self.surcharge_hard_motions(path)
-                {
                     return Ok(false);
                 }
             }
         }
         Ok(true)
+    }
+
+    /// Links `a` to a node of another witness of `b`'s transition, the one a motion from `a` (at `qa`,
+    /// through `stance`) is most likely to reach: one of the transition's witnesses, or one drawn now on
+    /// `qa`'s elbow branches with `budget` samples when none is left to try and the transition has fewer than
+    /// `MAX_COMPONENTS` components. With `easy`, only a witness whose motion is not predicted hard will do.
+    /// Each edge looks once; returns the node linked.
+    fn link_component(
+        &mut self,
+        a: NodeId,
+        b: NodeId,
+        qa: &Config,
+        stance: Stance,
+        budget: u64,
+        easy: bool,
+    ) -> Option<NodeId> {
+        let NodeKey::At(t, role) = self.key(b) else { return None };
+        let (ai, r) = (a.index() as u32, role_index(role));
+        if self.linked.insert((ai, b.index() as u32), ()).is_some() {
+            return None;
+        }
+        let own = self.component_of(b, t, role);
+        let node_of_witness = |e: &Self, c: usize| -> u32 {
+            if c == 0 { e.trans.get(&t).map_or(NONE, |x| x.nodes[r]) } else { e.components[&t][c - 1].nodes[r] }
+        };
+        let mut witnesses: Vec<(usize, Config)> = self.queries.witness(&t).map(|q| (0, q)).into_iter().collect();
+        witnesses.extend(self.components.get(&t).into_iter().flatten().enumerate().map(|(c, x)| (c + 1, x.config)));
+        let mut best: Option<(f64, usize)> = None;
+        for &(c, q) in &witnesses {
+            let m = node_of_witness(self, c);
+            if c == own || (m != NONE && self.linked.contains_key(&(ai, m))) {
+                continue;
+            }
+            let p = self.queries.connectability(stance, qa, &q);
+            if (!easy || p >= HARD_MOTION) && best.is_none_or(|(bp, _)| p > bp) {
+                best = Some((p, c));
+            }
+        }
+        let c = match best {
+            Some((_, c)) => c,
+            None => {
+                if self.components.get(&t).map_or(0, Vec::len) >= MAX_COMPONENTS {
+                    return None;
+                }
+                let q = self.queries.sample_component(t, budget, qa, stance.limbs())?;
+                let list = self.components.entry(t).or_default();
+                list.push(Component { config: q, nodes: [NONE; 2] });
+                let c = list.len();
+                // A witness that looks no easier stays listed, for other predecessors.
+                if easy && self.queries.connectability(stance, qa, &q) < HARD_MOTION {
+                    return None;
+                }
+                c
+            }
+        };
+        let m = self.witness_node(t, role, c, self.graph.cost(b));
+        self.linked.insert((ai, m.index() as u32), ());
+        self.graph.add_edge(a, m);
+        Some(m)
+    }
+
+    /// Before `path`'s motions are planned: the first unplanned one predicted hard whose head's transition has
+    /// (or yields, at the low budget) a witness that a motion from its tail is not predicted hard to reach
+    /// gets that witness as a node linked from its tail, and its own edge the hard motion's surcharge, so that
+    /// the search weighs the easy way first. Returns whether one was linked (the search should look again).
+    fn link_easier_components(&mut self, path: &[NodeId]) -> bool {
+        if !self.policy.links_components() {
+            return false;
+        }
+        for (k, w) in path.windows(2).enumerate() {
+            let (a, b) = (w[0], w[1]);
+            if self.motions.contains_key(&(a, b)) || self.linked.contains_key(&(a.index() as u32, b.index() as u32)) {
+                continue;
+            }
+            let (Some(qa), Some(qb)) = (self.config_of(a), self.config_of(b)) else { continue };
+            let stance = self.motion_stance(b);
+            let p = self.queries.connectability(stance, &qa, &qb);
+            if p >= HARD_MOTION {
+                continue;
+            }
+            let linked = self.link_component(a, b, &qa, stance, self.settings.explore_budget, true).is_some()
+                || (self.queries.stopped.is_none() && self.link_switched_chain(path, k, &qa, &qb, stance));
+            if linked {
+                if self.graph.edge_surcharge(a, b) < -p.max(1e-9).ln() {
+                    self.graph.surcharge_edge(a, b, -p.max(1e-9).ln());
+                }
+                return true;
+            }
+            if self.queries.stopped.is_some() {
+                return false;
+            }
+        }
+        false
+    }
+
+    /// For the motion `path[k] -> path[k + 1]` (from `qa` to `qb` through `stance`), whose ends put contact
+    /// limbs on different elbow branches and whose head has no witness on the tail's branches: a contact limb
+    /// changes branch only through an exact stretch, but a free limb changes it in the air. So the path's
+    /// nodes from where each such limb last grasped its hold up to `path[k]` get witnesses with that limb on
+    /// `qb`'s branch (the others on the branches before them), at the low budget, each as a node of its own
+    /// in a chain from the node before the first, ending in an edge to `path[k + 1]`. Returns whether the
+    /// chain was made (all its witnesses found, each transition with room for another component); each edge
+    /// tries once.
+    fn link_switched_chain(&mut self, path: &[NodeId], k: usize, qa: &Config, qb: &Config, stance: Stance) -> bool {
+        let (a, b) = (path[k], path[k + 1]);
+        if self.flipped.insert((a.index() as u32, b.index() as u32), ()).is_some() {
+            return false;
+        }
+        let switches = clamber_prm::StanceSpace::branch_switches(stance, qa, qb);
+        if switches.is_empty() {
+            return false;
+        }
+        // Where each switching limb last grasped: the Grasp node whose transition freed it, at or before k.
+        let mut grasped = [usize::MAX; clamber_model::NUM_LIMBS];
+        for l in switches.iter() {
+            let at =
+                (1..=k).rev().find(|&i| matches!(self.key(path[i]), NodeKey::At(t, Role::Grasp) if t.free_limb == l));
+            match at {
+                Some(i) => grasped[l] = i,
+                // Held since the start: no free moment to switch in.
+                None => return false,
+            }
+        }
+        let Some(first) = switches.iter().map(|l| grasped[l]).min() else { return false };
+        let mut prev = self.config_of(path[first - 1]).expect("sampled");
+        let mut chain = Vec::with_capacity(k + 1 - first);
+        for (i, &n) in path.iter().enumerate().take(k + 1).skip(first) {
+            let NodeKey::At(t, _) = self.key(n) else { return false };
+            if self.components.get(&t).map_or(0, Vec::len) + chain.iter().filter(|&&(u, _)| u == t).count()
+                >= MAX_COMPONENTS
+            {
+                return false;
+            }
+            let mut want = prev;
+            let mut limbs = self.motion_stance(n).limbs();
+            for l in switches.iter().filter(|&l| grasped[l] <= i) {
+                want.set_limb(l, qb.hip(l), qb.elbow(l));
+                if grasped[l] == i {
+                    limbs = limbs.with(l);
+                }
+            }
+            let Some(q) = self.queries.sample_component(t, self.settings.explore_budget, &want, limbs) else {
+                return false;
+            };
+            chain.push((t, q));
+            prev = q;
+        }
+        let mut tail = path[first - 1];
+        for (&n, (t, q)) in path[first..=k].iter().zip(chain) {
+            let NodeKey::At(_, role) = self.key(n) else { unreachable!("a transition") };
+            let list = self.components.entry(t).or_default();
+            list.push(Component { config: q, nodes: [NONE; 2] });
+            let c = list.len();
+            let m = self.witness_node(t, role, c, self.graph.cost(n));
+            self.linked.insert((tail.index() as u32, m.index() as u32), ());
+            self.graph.add_edge(tail, m);
+            // Its own out-edges first, so that the chain's next edge can be added.
+            self.expand(m);
+            tail = m;
+        }
+        self.linked.insert((tail.index() as u32, b.index() as u32), ());
+        self.graph.add_edge(tail, b);
+        true
     }
 
     /// Surcharges the edges of `path`'s unplanned motions that the policy finds hard (`connect.rs`), unless

@@ -305,6 +305,11 @@ pub struct MspStats {
     pub path_length: u64,
     /// Search nodes expanded.
     pub expansions: u64,
+    /// Witnesses found beyond a transition's first, each kept with nodes of its own: another component
+    /// (elbow-branch combination or connected region) of a transition, reachable from a predecessor that its
+    /// first witness is not (absent from plan files written before it existed).
+    #[serde(default)]
+    pub components: u64,
 }
 
 impl MspStats {
@@ -319,6 +324,7 @@ impl MspStats {
         self.prm_queries += other.prm_queries;
         self.prm_failures += other.prm_failures;
         self.expansions += other.expansions;
+        self.components += other.components;
         self.time_s.sampling += other.time_s.sampling;
         self.time_s.classifier += other.time_s.classifier;
         self.time_s.planning += other.time_s.planning;

@@ -51,6 +51,12 @@ pub(crate) trait Policy {
         None
     }
 
+    /// Whether a one-step motion predicted hard is first offered another witness of its head's transition,
+    /// one it is predicted to reach (`engine.rs`, components); Basic and Pruned keep the paper's order.
+    fn links_components(&self) -> bool {
+        false
+    }
+
     /// The frontier's heuristic term for a node (0: uniform-cost or breadth-first).
     fn heuristic(&self, _problem: &Problem, _key: NodeKey) -> f64 {
         0.0
@@ -125,6 +131,9 @@ pub(crate) struct Fuzzy<'a> {
     heuristic: Option<(f64, clamber_model::Vector2<f64>, f64, f64)>,
     /// Whether motions predicted hard are surcharged ([`MspSettings::predict_connectability`]).
     connectability: bool,
+    /// Whether motions predicted hard are first offered an easier component ([`MspSettings::predict_connectability`],
+    /// also in Route-MSP's segments).
+    components: bool,
 }
 
 impl<'a> Fuzzy<'a> {
@@ -147,6 +156,7 @@ impl<'a> Fuzzy<'a> {
             prior: settings.prior,
             heuristic,
             connectability: settings.predict_connectability && surcharges,
+            components: settings.predict_connectability && surcharges,
         }
     }
 }
@@ -173,6 +183,10 @@ impl Policy for Fuzzy<'_> {
 
     fn redraw_budget(&self, settings: &MspSettings) -> u64 {
         settings.path_budget
+    }
+
+    fn links_components(&self) -> bool {
+        self.components
     }
 
     /// `-ln p`, in the units of the transitions' `-ln P(T)`, for a motion less likely than 1/2 to be planned.

@@ -24,9 +24,6 @@ use std::time::Instant;
 /// was about 9% of a Fuzzy-MSP run on paper-3, and these keys are the planner's own.
 pub(crate) type HashMap<K, V> = std::collections::HashMap<K, V, foldhash::fast::FixedState>;
 
-/// Witnesses drawn per transition before an edge into it is given up.
-const MAX_WITNESSES: u32 = 3;
-
 /// What sampling a transition found.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Sample {
@@ -55,8 +52,6 @@ pub(crate) struct Queries<'a> {
     /// The run's one random stream: sampler and PRM draw from it in the order the search asks.
     rng: ChaCha8Rng,
     samples: HashMap<TransitionKey, Sample>,
-    /// Witnesses drawn per transition (a transition may have several components; see [`Queries::redraw`]).
-    witnesses: HashMap<TransitionKey, u32>,
     /// One-step roadmaps per stance, with the milestone attempts spent on them.
     roadmaps: HashMap<Stance, (Roadmap, u64)>,
     /// How likely a one-step query is to succeed, learned from this run's queries.
@@ -89,7 +84,6 @@ impl<'a> Queries<'a> {
             settings,
             rng,
             samples: HashMap::default(),
-            witnesses: HashMap::default(),
             roadmaps: HashMap::default(),
             connect: Connectability::new(),
             log: Vec::new(),
@@ -184,21 +178,47 @@ impl<'a> Queries<'a> {
         s
     }
 
-    /// Whether another witness of `t` may be drawn (at most `MAX_WITNESSES` per transition, the first
-    /// included); when it may, the current one is forgotten so that [`sample`](Self::sample) draws anew.
-    pub(crate) fn redraw(&mut self, t: TransitionKey) -> bool {
-        let drawn = self.witnesses.entry(t).or_insert(1);
-        if *drawn >= MAX_WITNESSES {
-            return false;
+    /// Looks for another witness of `t` (not cached: the transition's first witness stays) from which a
+    /// one-step motion through a stance keeping limbs `kept` could start or end at `near`: the kept limbs on
+    /// `near`'s elbow branches for the whole `budget`. `None` when there is none within the budget or the run
+    /// has been stopped (then [`stopped`](Self::stopped) says so).
+    pub(crate) fn sample_component(
+        &mut self,
+        t: TransitionKey,
+        budget: u64,
+        near: &Config,
+        kept: LimbSet,
+    ) -> Option<Config> {
+        if self.stopped.is_some() {
+            return None;
         }
-        *drawn += 1;
-        self.samples.remove(&t);
-        true
-    }
-
-    /// Records `q` as the witness of `t` (to keep an old witness when a redraw found none).
-    pub(crate) fn keep_witness(&mut self, t: TransitionKey, q: Config) {
-        self.samples.insert(t, Sample::Feasible(q));
+        let t0 = Instant::now();
+        let found = match StanceSampler::transition(&self.statics, t.stance, t.free_limb) {
+            Ok(s) => {
+                let mut s = s.require_branches_of(near, kept);
+                match s.sample_until(&mut self.rng, &Budget::count(budget), &self.stop) {
+                    SampleOutcome::Found { config, .. } => Some(config),
+                    SampleOutcome::NotFound { reason: Exhausted::Count, .. } => None,
+                    SampleOutcome::NotFound { reason, .. } => {
+                        self.stopped = Some(reason);
+                        None
+                    }
+                }
+            }
+            Err(_) => None,
+        };
+        self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
+        if self.stopped.is_none() {
+            self.stats.transitions_sampled += 1;
+            match found {
+                Some(_) => {
+                    self.stats.transitions_sampled_feasible += 1;
+                    self.stats.components += 1;
+                }
+                None => self.stats.sampling_failures += 1,
+            }
+        }
+        found
     }
 
     /// The predictor's probability for `t`: `known` if it was classified before (the caller keeps the answers).
@@ -220,7 +240,7 @@ impl<'a> Queries<'a> {
 
     /// The probability that a one-step query from `qa` to `qb` through `stance` succeeds (`connect.rs`).
     pub(crate) fn connectability(&self, stance: Stance, qa: &Config, qb: &Config) -> f64 {
-        self.connect.probability(&MotionEvidence::of(stance, qa, qb))
+        self.connect.probability(stance, &MotionEvidence::of(stance, qa, qb))
     }
 
     /// Plans a one-step motion from `qa` to `qb` through `stance`. One roadmap per stance is kept across
@@ -235,7 +255,7 @@ impl<'a> Queries<'a> {
         self.stats.prm_queries += 1;
         let (rm, attempts) = self.roadmaps.entry(stance).or_insert_with(|| (Roadmap::new(stance), 0));
         let evidence = MotionEvidence::of(stance, qa, qb);
-        let predicted = self.connect.probability(&evidence);
+        let predicted = self.connect.probability(stance, &evidence);
         let hard = self.settings.predict_connectability && predicted < HARD_MOTION;
         let settings = if *attempts >= prm_settings.budget.count || hard { &requery_settings } else { &prm_settings };
         let stop = &self.stop;
@@ -264,10 +284,10 @@ impl<'a> Queries<'a> {
         // An interrupted query says nothing about connectability: it is neither learned from nor logged.
         if !matches!(outcome, MotionOutcome::Stopped(_)) {
             let found = matches!(outcome, MotionOutcome::Found(_));
-            self.connect.record(&evidence, found);
+            self.connect.record(stance, &evidence, found);
             if self.settings.log_queries {
                 let time_s = t0.elapsed().as_secs_f64();
-                self.log.push(MotionQuery { evidence, predicted, found, attempts, time_s });
+                self.log.push(MotionQuery { stance, evidence, predicted, found, attempts, time_s });
             }
         }
         if matches!(outcome, MotionOutcome::Failed) {

@@ -44,6 +44,34 @@ fn fuzzy_and_basic_plans_of_paper_4_verify() {
     }
 }
 
+/// paper-2's ladder makes Fuzzy-MSP look for other witnesses of transitions (failed queries, motions predicted
+/// hard, elbow branches switched while a limb is free); plans routed through them verify like any other and
+/// repeat with their seed.
+#[test]
+fn plans_through_other_witnesses_of_a_transition_verify() {
+    let p = clamber::load_problem(fixture("problems/paper-2.ron")).unwrap();
+    let c = classifier(&p);
+    let planner = Planner::Fuzzy(&c, Posterior::Binary);
+    let mut components = 0;
+    for seed in [1, 2] {
+        let r = plan(&p, planner, &MspSettings::default(), seed).unwrap();
+        assert_eq!(r.status, PlanStatus::Found, "seed {seed}");
+        components += r.stats.components;
+        assert!(r.stats.transitions_sampled_feasible >= r.stats.components, "their samples are counted");
+        let report = verify(&to_file(&p, &planner, seed, &r), EquilibriumSolver::Fast)
+            .unwrap_or_else(|v| panic!("seed {seed}: {v}"));
+        assert_eq!(report.motions as u64, r.stats.path_length);
+        let again = plan(&p, planner, &MspSettings::default(), seed).unwrap();
+        assert_eq!((again.motions, again.stats.components), (r.motions, r.stats.components), "seed {seed}");
+    }
+    assert!(components > 0, "the runs found other witnesses");
+    // Without connectability prediction, only failed queries look for another witness.
+    let settings = MspSettings { predict_connectability: false, ..MspSettings::default() };
+    let r = plan(&p, planner, &settings, 2).unwrap();
+    assert_eq!(r.status, PlanStatus::Found);
+    verify(&to_file(&p, &planner, 2, &r), EquilibriumSolver::Fast).unwrap();
+}
+
 #[test]
 fn same_seed_same_plan() {
     let p = clamber::load_problem(fixture("problems/paper-4.ron")).unwrap();
