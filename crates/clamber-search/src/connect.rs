@@ -9,7 +9,8 @@
 //! a stretch point of that limb, a thin set that the PRM rarely finds a way through. Long motions fail more
 //! often too: the chassis must cross more of a stance's feasible space, which is not always connected. On
 //! Fuzzy-MSP's one-step queries over paper-1..4 (seeds 1-6, `nn` and `nn-large`), logged by `clamber plan
-//! --log-queries` (docs/results.md has the commands):
+//! --log-queries` (docs/results.md has the commands), before the transitions' components (`engine.rs`) made
+//! branch-switching queries rarer (docs/results.md has today's log):
 //!
 //! | class | ends | queries | succeeded | prior |
 //! |---|---|---|---|---|
@@ -26,13 +27,16 @@
 //!
 //! The run's estimate turns this into a probability: a Beta estimate per class whose prior is those rates
 //! and which is updated by every query the run makes, so that a robot or wall where switches are easy (or
-//! where even short motions fail) is learned while planning. Fuzzy-MSP adds `-ln P` of a motion predicted
+//! where even short motions fail) is learned while planning. Failures also cluster by stance: a stance whose
+//! feasible space is split (by torque limits, collisions or joint limits) fails query after query whatever
+//! the evidence, so the class's estimate is discounted by the run's record at the motion's stance
+//! (times `(s + 1) / (s + f + 1)` for its `s` successes and `f` failures). Fuzzy-MSP adds `-ln P` of a motion predicted
 //! below 1/2 to its edge's cost, in the same units as its transitions' `-ln P(T)`: the search then prefers
 //! paths whose motions keep their branches, and comes back to a hard motion only when nothing cheaper is
 //! left (Route-MSP's segments skip this part). Such a query then gets the PRM's short re-query budget
 //! instead of its full one: of the queries of classes 2 and 3 that succeeded in the log, 45 of 47 did so
-//! within 50 milestone attempts. The prediction orders the search and sizes the budget; it never removes an
-//! edge.
+//! within 50 milestone attempts (and all 39 in the same log under today's build, docs/results.md). The
+//! prediction orders the search and sizes the budget; it never removes an edge.
 
 use crate::queries::HashMap;
 use clamber_model::{Config, Stance};

@@ -394,13 +394,13 @@ impl Report {
     /// `runs.csv`: one line per run.
     pub fn to_csv(&self) -> String {
         let mut csv = String::from(
-            "planner,problem,seed,found,verified,time_total,time_sampling,time_classifier,time_planning,time_other,transitions_sampled,transitions_sampled_feasible,transitions_classified,transitions_predicted_feasible,sampling_failures,prm_queries,prm_failures,path_length,expansions,oracle_s\n",
+            "planner,problem,seed,found,verified,time_total,time_sampling,time_classifier,time_planning,time_other,transitions_sampled,transitions_sampled_feasible,transitions_classified,transitions_predicted_feasible,sampling_failures,prm_queries,prm_failures,path_length,expansions,components,oracle_s\n",
         );
         for r in &self.runs {
             let s = &r.stats;
             let _ = writeln!(
                 csv,
-                "{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},{},{},{},{},{},{},{},{}",
                 r.planner,
                 r.problem,
                 r.seed,
@@ -420,6 +420,7 @@ impl Report {
                 s.prm_failures,
                 s.path_length,
                 s.expansions,
+                s.components,
                 r.oracle_s.map_or(String::new(), |o| format!("{o:.4}"))
             );
         }
