@@ -105,6 +105,16 @@ pub struct Args {
     /// Route-MSP: node expansions per segment.
     #[arg(long, default_value_t = MspSettings::default().route.segment_expansions)]
     segment_expansions: u64,
+    /// Route-MSP: what each node of a segment's search costs beyond its -ln P(T), one motion's price (0: the
+    /// paper's Fuzzy-MSP cost).
+    #[arg(long, default_value_t = MspSettings::default().route.segment_motion_cost)]
+    segment_motion_cost: f64,
+    /// Route-MSP: shorten the relay's plan in windows of at most this many motions (0: do not shorten).
+    #[arg(long, default_value_t = MspSettings::default().route.shorten_window)]
+    shorten_window: usize,
+    /// Route-MSP: node expansions per shortening window.
+    #[arg(long, default_value_t = MspSettings::default().route.shorten_expansions)]
+    shorten_expansions: u64,
     /// Wall-clock cap in seconds (makes the run depend on machine speed).
     #[arg(long)]
     time_limit: Option<f64>,
@@ -249,6 +259,9 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         route: clamber::search::RouteSettings {
             segment_length: a.segment_length,
             segment_expansions: a.segment_expansions,
+            segment_motion_cost: a.segment_motion_cost,
+            shorten_window: a.shorten_window,
+            shorten_expansions: a.shorten_expansions,
             ..Default::default()
         },
         ..MspSettings::default()
@@ -266,6 +279,9 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         (!fuzzy && a.heuristic_weight != d.heuristic_weight, "--heuristic-weight"),
         (a.planner != Which::RouteMsp && a.segment_length != d.route.segment_length, "--segment-length"),
         (a.planner != Which::RouteMsp && a.segment_expansions != d.route.segment_expansions, "--segment-expansions"),
+        (a.planner != Which::RouteMsp && a.shorten_window != d.route.shorten_window, "--shorten-window"),
+        (a.planner != Which::RouteMsp && a.segment_motion_cost != d.route.segment_motion_cost, "--segment-motion-cost"),
+        (a.planner != Which::RouteMsp && a.shorten_expansions != d.route.shorten_expansions, "--shorten-expansions"),
         (a.planner != Which::BasicMsp && a.explore_budget != d.explore_budget, "--explore-budget"),
         (a.planner == Which::BasicMsp && a.path_budget != d.path_budget, "--path-budget"),
         (!fuzzy && a.no_connectability, "--no-connectability"),

@@ -95,6 +95,12 @@ pub struct MotionQuery {
 /// re-query budget.
 pub(crate) const HARD_MOTION: f64 = 0.5;
 
+/// The prior probability that a one-step query with evidence `e` succeeds, before any query of a run.
+pub(crate) fn prior_probability(e: &MotionEvidence) -> f64 {
+    let (ok, n) = PRIOR[e.class()];
+    ok / n
+}
+
 /// Evidence classes ([`MotionEvidence::class`]).
 const CLASSES: usize = 4;
 

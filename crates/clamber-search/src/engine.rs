@@ -74,6 +74,14 @@ pub(crate) enum Goal<'a> {
         /// The problem's goal hold.
         goal: HoldId,
     },
+    /// Grasping into exactly this 4-hold stance (a window of a plan being shortened, `shorten.rs`) along a
+    /// path cheaper than `cost_below`: the search ends once the frontier's best `g + h` reaches it.
+    Stance {
+        /// The stance to grasp into.
+        stance: Stance,
+        /// The cost a path must stay under.
+        cost_below: f64,
+    },
 }
 
 impl Goal<'_> {
@@ -85,6 +93,7 @@ impl Goal<'_> {
                 NodeKey::At(t, Role::Grasp) => key.grasps(goal) || mean_route_distance(&t.stance, dist) <= target,
                 _ => false,
             },
+            Goal::Stance { stance, .. } => matches!(key, NodeKey::At(t, Role::Grasp) if t.stance == stance),
         }
     }
 }
@@ -280,6 +289,12 @@ impl<'a, P: Policy> Engine<'a, P> {
         while let Some(n) = self.graph.pop() {
             if let Some(reason) = self.queries.stop_reason() {
                 return Err(reason);
+            }
+            if let Goal::Stance { cost_below, .. } = self.goal
+                && self.graph.g(n) + self.graph.h(n) >= cost_below
+            {
+                // Nothing left below the bound (the heuristic never overestimates).
+                return Err(Exhausted::SearchSpace);
             }
             if self.goal.accepts(self.key(n)) {
                 let path = self.graph.path_to(n);

@@ -207,6 +207,11 @@ impl StanceGraph {
         self.nodes.len() < MAX_NODES
     }
 
+    /// The frontier heuristic term of `n`, as given to [`add_node`](Self::add_node).
+    pub fn h(&self, n: NodeId) -> f64 {
+        self.nodes[n.index()].h
+    }
+
     /// The distance of `n` from the source (infinite when unreachable or removed).
     pub fn g(&self, n: NodeId) -> f64 {
         self.nodes[n.index()].g

@@ -30,6 +30,7 @@
 //! | `engine.rs` | the search loop and the validation of candidate paths |
 //! | `search.rs` | [`plan`] and [`plan_until`] |
 //! | [`route`] | Route-MSP: the relay of Fuzzy-MSP segments along a route over the holds |
+//! | `shorten.rs` | shortening a finished plan window by window (Route-MSP's last step) |
 //! | [`anytime`] | the first plan quickly, shorter ones with more time |
 //! | [`planner`] | [`Planner`], settings, statistics, results, errors |
 //! | [`planfile`] | the plan file |
@@ -47,6 +48,7 @@ pub mod predictor;
 mod queries;
 pub mod route;
 mod search;
+mod shorten;
 pub mod transition;
 
 pub use anytime::plan_anytime;

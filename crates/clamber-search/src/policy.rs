@@ -22,7 +22,7 @@ use crate::planner::MspSettings;
 use crate::predictor::{Posterior, TransitionPredictor};
 use crate::queries::{Queries, Sample};
 use crate::transition::{NodeKey, Role, TransitionKey, hand_distance_bound};
-use clamber_model::{Config, HoldId, LimbSet, NUM_LIMBS, Problem};
+use clamber_model::{Config, HoldId, LimbSet, NUM_LIMBS, Problem, Stance};
 
 /// How one multi-step planner treats transitions; see the [module documentation](self).
 pub(crate) trait Policy {
@@ -122,6 +122,29 @@ impl Policy for Pruned<'_> {
     }
 }
 
+impl Fuzzy<'_> {
+    /// What a node costs beyond `-ln P(T)` (0 in Fuzzy-MSP).
+    fn motion_cost(&self) -> f64 {
+        self.motion_cost
+    }
+}
+
+/// A lower bound on the motions from node `key` (`start`: the start's stance) to grasping into 4-hold stance
+/// `target`: each limb whose hold differs must be released and must grasp (two motions); a Release node has
+/// made the first of its limb's two, or, when that limb's hold is already the target's, must grasp elsewhere
+/// first and come back (its own grasp plus two).
+pub(crate) fn motions_to(target: Stance, start: Stance, key: NodeKey) -> u32 {
+    let differ = |s: Stance| (0..NUM_LIMBS).filter(|&l| s.hold(l) != target.hold(l)).count() as u32;
+    match key {
+        NodeKey::Start => 2 * differ(start),
+        NodeKey::At(t, Role::Grasp) => 2 * differ(t.stance),
+        NodeKey::At(t, Role::Release) => {
+            let d = differ(t.stance);
+            if t.stance.hold(t.free_limb) != target.hold(t.free_limb) { 2 * d - 1 } else { 2 * d + 3 }
+        }
+    }
+}
+
 /// Fuzzy-MSP: every transition enters, at the cost `-ln P(T)` of its posterior probability.
 pub(crate) struct Fuzzy<'a> {
     predictor: &'a dyn TransitionPredictor,
@@ -131,6 +154,12 @@ pub(crate) struct Fuzzy<'a> {
     heuristic: Option<(f64, clamber_model::Vector2<f64>, f64, f64)>,
     /// Whether motions predicted hard are surcharged ([`MspSettings::predict_connectability`]).
     connectability: bool,
+    /// What every node costs beyond `-ln P(T)`, one motion's price: 0 in Fuzzy-MSP, which minimises
+    /// `-sum ln P` alone; Route-MSP's segments and the shortening windows (`shorten.rs`) price motions too.
+    motion_cost: f64,
+    /// The shortening windows' 4-hold stance: the heuristic is `motion_cost` times a lower bound on the motions
+    /// left to it ([`motions_to`]).
+    target: Option<Stance>,
     /// Whether motions predicted hard are first offered an easier component ([`MspSettings::predict_connectability`],
     /// also in Route-MSP's segments).
     components: bool,
@@ -143,6 +172,8 @@ impl<'a> Fuzzy<'a> {
         problem: &Problem,
         settings: &MspSettings,
         surcharges: bool,
+        motion_cost: f64,
+        target: Option<Stance>,
     ) -> Fuzzy<'a> {
         let goal = problem.terrain.hold(problem.goal_hold).map(|h| h.pos);
         let heuristic = goal.filter(|_| settings.heuristic_weight != 0.0).map(|goal| {
@@ -155,6 +186,8 @@ impl<'a> Fuzzy<'a> {
             posterior,
             prior: settings.prior,
             heuristic,
+            motion_cost,
+            target,
             connectability: settings.predict_connectability && surcharges,
             components: settings.predict_connectability && surcharges,
         }
@@ -170,15 +203,16 @@ impl Policy for Fuzzy<'_> {
         known: f64,
         witnessed: bool,
     ) -> (Option<f64>, f64) {
+        let motion = self.motion_cost();
         if witnessed {
-            return (Some(0.0), known);
+            return (Some(motion), known);
         }
         let p = q.classify(self.predictor, t, known);
-        (Some(-self.posterior.probability(p, self.predictor, self.prior).ln()), p)
+        (Some(motion - self.posterior.probability(p, self.predictor, self.prior).ln()), p)
     }
 
     fn witnessed_cost(&self) -> Option<f64> {
-        Some(0.0)
+        Some(self.motion_cost())
     }
 
     fn redraw_budget(&self, settings: &MspSettings) -> u64 {
@@ -197,6 +231,9 @@ impl Policy for Fuzzy<'_> {
     /// `w * c * ceil(D / B)`: at least `ceil(D / B)` more grasps (`D` the nearest current hold's distance to the
     /// goal, `B` the largest hand spacing), each entering at least one unsampled transition of cost `c` or more.
     fn heuristic(&self, problem: &Problem, key: NodeKey) -> f64 {
+        if let Some(target) = self.target {
+            return self.motion_cost * f64::from(motions_to(target, problem.start_stance, key));
+        }
         let Some((w, goal, b, step)) = self.heuristic else { return 0.0 };
         let (stance, skip) = match key {
             NodeKey::Start => (problem.start_stance, None),
@@ -210,5 +247,66 @@ impl Policy for Fuzzy<'_> {
             .fold(f64::INFINITY, f64::min);
         let grasps = (d / b).ceil().max(0.0);
         w * step * grasps
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::transition::successors;
+
+    /// The successors the engine expands: the successor rules without a Release node's re-grasp of its hold.
+    fn expanded(p: &Problem, k: NodeKey, out: &mut Vec<NodeKey>) {
+        out.clear();
+        successors(p, k, out);
+        if let NodeKey::At(t, Role::Release) = k {
+            out.retain(|&m| m != NodeKey::At(t, Role::Grasp));
+        }
+    }
+
+    /// `motions_to` never overestimates: on a small wall, a breadth-first search over the successors the
+    /// engine expands (every transition taken as feasible) reaches each target in at least the bound's motions,
+    /// and the bound drops by at most one per motion (consistency).
+    #[test]
+    fn the_motion_bound_is_admissible_and_consistent() {
+        let p = Problem::load(format!("{}/../../fixtures/problems/demo.ron", env!("CARGO_MANIFEST_DIR"))).unwrap();
+        let mut seen: std::collections::HashMap<NodeKey, u32> = std::collections::HashMap::new();
+        let mut layer = vec![NodeKey::Start];
+        seen.insert(NodeKey::Start, 0);
+        let mut out = Vec::new();
+        for depth in 1..=6 {
+            let mut next = Vec::new();
+            for &k in &layer {
+                expanded(&p, k, &mut out);
+                for &m in &out {
+                    if let std::collections::hash_map::Entry::Vacant(e) = seen.entry(m) {
+                        e.insert(depth);
+                        next.push(m);
+                    }
+                }
+            }
+            layer = next;
+        }
+        let targets: Vec<Stance> = seen
+            .keys()
+            .filter_map(|k| match k {
+                NodeKey::At(t, Role::Grasp) => Some(t.stance),
+                _ => None,
+            })
+            .collect();
+        assert!(targets.len() > 10, "the demo's first six motions reach {} stances", targets.len());
+        for &target in &targets {
+            // Distance in motions from the start to the target, by the breadth-first layers.
+            let reached = seen.iter().filter(|(k, _)| matches!(k, NodeKey::At(t, Role::Grasp) if t.stance == target));
+            let exact = reached.map(|(_, &d)| d).min().unwrap();
+            assert!(motions_to(target, p.start_stance, NodeKey::Start) <= exact, "start to {target}");
+            for (&k, _) in seen.iter().take(300) {
+                let h = motions_to(target, p.start_stance, k);
+                expanded(&p, k, &mut out);
+                for &m in &out {
+                    assert!(h <= 1 + motions_to(target, p.start_stance, m), "{k:?} -> {m:?} towards {target}");
+                }
+            }
+        }
     }
 }

@@ -14,10 +14,15 @@
 //!    coming: a lead hand far ahead is no progress), or grasps the goal, which ends the plan; once the lead hand
 //!    is within two segment lengths of the goal, grasping the goal is tried first. Each segment has at most
 //!    [`RouteSettings::segment_expansions`] expansions and [`RouteSettings::segment_prm_failures`] failed
-//!    one-step queries and starts from the configuration where the previous one ended. A segment that fails
+//!    one-step queries and starts from the configuration where the previous one ended. A segment's nodes cost
+//!    [`RouteSettings::segment_motion_cost`] on top of their `-ln P(T)`: the paper's cost leaves transitions
+//!    already witnessed free, and segments used to wander through them (on the 3 m walls of seeds 1-10 the
+//!    median plan had 45 motions at cost 0 and 41 at 1, docs/results.md). A segment that fails
 //!    tries half and a quarter of the advance; when all of its [`RouteSettings::candidates`] legs fail, the relay
 //!    backtracks to the previous segment's next leg.
-//! 4. **Fallback.** If the relay runs out of legs, Fuzzy-MSP plans the whole problem with the run's full
+//! 4. **Shortening.** The relay's plan is shortened window by window (`shorten.rs`): each window of at most
+//!    [`RouteSettings::shorten_window`] motions between two grasps is planned again for fewer motions.
+//! 5. **Fallback.** If the relay runs out of legs, Fuzzy-MSP plans the whole problem with the run's full
 //!    budgets, so that the relay never turns a problem Fuzzy-MSP solves into a failure.
 //!
 //! Every segment is Fuzzy-MSP, so a classifier mistake costs time, never success; a segment's "not found" is
@@ -30,6 +35,7 @@ use crate::planner::{MspSettings, MspStats, PlanError, PlanResult, PlanStatus, P
 use crate::predictor::{Posterior, TransitionPredictor};
 use crate::queries::HashMap;
 use crate::search::{plan_to, plan_until};
+use crate::shorten::shorten;
 use clamber_model::{Config, HoldId, NUM_LIMBS, Problem, Stance, Terrain, Vector2};
 use clamber_prm::{Exhausted, Termination};
 use serde::{Deserialize, Serialize};
@@ -57,6 +63,15 @@ pub struct RouteSettings {
     pub candidates: usize,
     /// Expansions over the whole relay (all segments, failed ones included).
     pub total_expansions: u64,
+    /// What each node of a segment's search costs beyond its `-ln P(T)`: the price of one motion, so that
+    /// segments prefer fewer motions (0: the paper's Fuzzy-MSP cost, which leaves witnessed transitions free
+    /// and lets segments wander through them).
+    pub segment_motion_cost: f64,
+    /// The relay's plan is shortened window by window, each window at most this many motions (`shorten.rs`);
+    /// 0 turns shortening off.
+    pub shorten_window: usize,
+    /// Expansions per shortening window.
+    pub shorten_expansions: u64,
 }
 
 impl Default for RouteSettings {
@@ -69,6 +84,9 @@ impl Default for RouteSettings {
             segment_prm_failures: 30,
             candidates: 4,
             total_expansions: 20_000_000,
+            segment_motion_cost: 1.0,
+            shorten_window: 12,
+            shorten_expansions: 20_000,
         }
     }
 }
@@ -92,6 +110,15 @@ impl RouteSettings {
         }
         if self.candidates == 0 || self.candidates > 64 {
             return bad("candidates must be in 1..=64");
+        }
+        if !(self.segment_motion_cost >= 0.0 && self.segment_motion_cost <= 1000.0) {
+            return bad("segment_motion_cost must be in 0..=1000");
+        }
+        if self.shorten_window > 1000 {
+            return bad("shorten_window must be in 0..=1000");
+        }
+        if self.shorten_expansions == 0 {
+            return bad("shorten_expansions must be positive");
         }
         Ok(())
     }
@@ -299,7 +326,8 @@ pub(crate) fn plan_route(
         // Segments do not surcharge motions predicted hard (the prediction still sizes their PRM budgets): on
         // the 12 m walls of seeds 2, 9 and 10 the surcharges made segments try several times as many candidate
         // paths, and the runs 3-5 times slower (docs/results.md).
-        let mut r = plan_to(&sub, goal, fuzzy, &sub_settings, segment_seed(seed, depth, attempt), &stop, false)?;
+        let seed = segment_seed(seed, depth, attempt);
+        let mut r = plan_to(&sub, goal, fuzzy, &sub_settings, seed, &stop, false, rs.segment_motion_cost)?;
         stats.accumulate(&r.stats);
         log.append(&mut r.queries);
         relay_expansions += r.stats.expansions;
@@ -311,6 +339,10 @@ pub(crate) fn plan_route(
                 let took = r.motions.last().and_then(|m| m.stance.free_limb()).and_then(|l| goal_stance.hold(l));
                 motions.extend(r.motions);
                 if leg == Leg::Final || took == Some(problem.goal_hold) {
+                    let mut short = shorten(problem, motions, goal_stance, c, posterior, &base, seed, &stop);
+                    stats.accumulate(&short.stats);
+                    log.append(&mut short.log);
+                    let motions = short.motions;
                     let plan = PlanResult {
                         status: PlanStatus::Found,
                         motions,
@@ -330,7 +362,7 @@ pub(crate) fn plan_route(
             PlanStatus::NotFound(r) => reason = r,
         }
     }
-    // 4. Fallback: the whole problem at full budgets (unless the direct attempt already had them).
+    // 5. Fallback: the whole problem at full budgets (unless the direct attempt already had them).
     if tried_direct_fully {
         return finish(
             PlanResult {

@@ -38,11 +38,13 @@ pub fn plan_until(
     if let Planner::Route(predictor, posterior) = planner {
         return crate::route::plan_route(problem, predictor, posterior, settings, seed, stop);
     }
-    plan_to(problem, Goal::Hold(problem.goal_hold), planner, settings, seed, stop, true)
+    plan_to(problem, Goal::Hold(problem.goal_hold), planner, settings, seed, stop, true, 0.0)
 }
 
 /// [`plan_until`] to `goal` (settings validated by the caller). `surcharges`: whether Fuzzy-MSP surcharges
 /// motions predicted hard (with [`MspSettings::predict_connectability`]); Route-MSP's segments do not.
+/// `motion_cost`: what Fuzzy-MSP's nodes cost beyond `-ln P(T)` (0 for the paper's Fuzzy-MSP).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn plan_to(
     problem: &Problem,
     goal: Goal<'_>,
@@ -51,6 +53,7 @@ pub(crate) fn plan_to(
     seed: u64,
     stop: &Termination,
     surcharges: bool,
+    motion_cost: f64,
 ) -> Result<PlanResult, PlanError> {
     let t_total = Instant::now();
     if problem.start_stance.num_holds() != NUM_LIMBS {
@@ -98,7 +101,11 @@ pub(crate) fn plan_to(
         Planner::Basic => run(problem, goal, Basic { settings }, settings, queries, start_config),
         Planner::Pruned(predictor) => run(problem, goal, Pruned { predictor }, settings, queries, start_config),
         Planner::Fuzzy(predictor, posterior) => {
-            let policy = Fuzzy::new(predictor, posterior, problem, settings, surcharges);
+            let target = match goal {
+                Goal::Stance { stance, .. } => Some(stance),
+                _ => None,
+            };
+            let policy = Fuzzy::new(predictor, posterior, problem, settings, surcharges, motion_cost, target);
             run(problem, goal, policy, settings, queries, start_config)
         }
         Planner::Route(..) => unreachable!("Route-MSP runs Fuzzy-MSP segments"),

@@ -212,3 +212,29 @@ fn route_msp_plans_of_generated_walls_verify() {
         }
     }
 }
+
+#[test]
+fn shortening_a_relay_plan_never_lengthens_it_and_keeps_it_valid() {
+    // The 3 m walls of seeds 7 and 8 of `clamber bench --scaling`, where the windows find shorter ways.
+    let robot = clamber::model::Robot::load(fixture("robots/lemur2b.ron")).unwrap();
+    let mut shorter = 0;
+    for seed in [7, 8] {
+        let p = clamber::bench::scaling_wall(&robot, 3.0, seed).unwrap();
+        let c = classifier(&p);
+        let planner = Planner::Route(&c, Posterior::Binary);
+        let mut off = MspSettings::default();
+        off.route.shorten_window = 0;
+        let long = plan(&p, planner, &off, seed).unwrap();
+        let short = plan(&p, planner, &MspSettings::default(), seed).unwrap();
+        assert_eq!((long.status, short.status), (PlanStatus::Found, PlanStatus::Found), "seed {seed}");
+        assert!(short.motions.len() <= long.motions.len(), "seed {seed}");
+        shorter += usize::from(short.motions.len() < long.motions.len());
+        assert_eq!(short.stats.path_length, short.motions.len() as u64);
+        // The shortening's queries are counted (its searches and joints run after the relay's).
+        assert!(short.stats.prm_queries > long.stats.prm_queries, "seed {seed}");
+        if let Err(e) = verify(&to_file(&p, &planner, seed, &short), EquilibriumSolver::Fast) {
+            panic!("the shortened plan of seed {seed}: {e}");
+        }
+    }
+    assert!(shorter > 0, "a window was replaced by fewer motions");
+}

@@ -1,0 +1,188 @@
+//! Shortening a finished plan, window by window.
+//!
+//! Route-MSP's relay plans each segment for its own goal (advance the stance along the route), so the joined
+//! plan can take detours the climb does not need: a hand placed for one segment and moved again in the next.
+//! This pass slides a window of at most [`RouteSettings::shorten_window`](crate::RouteSettings::shorten_window)
+//! motions along the plan, from one grasp to a later one, and asks for fewer motions between the two stances:
+//!
+//! - a search from the window's first configuration to grasping into the window's last 4-hold stance, in which
+//!   every node costs one motion plus its `-ln P(T)` (so fewer motions come first, and a transition predicted
+//!   infeasible costs a few more), ordered by a lower bound on the motions left (each limb whose hold differs
+//!   from the last stance's takes two), with at most
+//!   [`RouteSettings::shorten_expansions`](crate::RouteSettings::shorten_expansions) expansions;
+//! - if it finds fewer motions than the window has, the plan's next motion (through the window's last stance)
+//!   is planned again from where the new motions end, and the window is replaced. A window whose last stance
+//!   ends the plan needs no such joint.
+//!
+//! Every replacement is made of witnesses and one-step motions planned as any other, so the plan stays
+//! checked; a window that finds nothing shorter, or whose joint fails, is left as it was. Seeds derive from the
+//! run's seed, and the run's termination reaches every search and query.
+
+use crate::engine::Goal;
+use crate::planner::{Motion, MspSettings, MspStats, PlanStatus, Planner};
+use crate::predictor::{Posterior, TransitionPredictor};
+use crate::search::plan_to;
+use crate::{MotionQuery, connect};
+use clamber_model::{Config, NUM_LIMBS, Problem, Stance};
+use clamber_prm::{PrmStatus, Termination, prm};
+use clamber_statics::Statics;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// A motion's price in a window's search, in units of `-ln P(T)`: fewer motions come first, and a path two
+/// motions shorter is taken unless its transitions are less likely than e^-10 together.
+const MOTION: f64 = 10.0;
+
+/// Failed one-step queries (in full query budgets) a window may spend: a window is an optional improvement,
+/// and one whose motions keep failing is left as it was. For the same reason its transitions are sampled
+/// with a tenth of the path budget.
+const WINDOW_PRM_FAILURES: u64 = 3;
+
+/// The motion indices after which the robot has just grasped (or stands at the start): where a window may
+/// begin or end. A plan alternates 4-hold and 3-hold motions and ends with a grasp, so these are 0, 2, 4, ...
+fn grasp_points(motions: &[Motion]) -> Vec<usize> {
+    (0..=motions.len()).filter(|&p| p == 0 || motions[p - 1].stance.num_holds() < NUM_LIMBS).collect()
+}
+
+/// The 4-hold stance and configuration at grasp point `p`.
+fn state_at(problem: &Problem, motions: &[Motion], goal_stance: Stance, p: usize) -> Option<(Stance, Config)> {
+    let config = match p {
+        0 => problem.start_config.or_else(|| motions.first().and_then(|m| m.waypoints.first().copied()))?,
+        _ => *motions[p - 1].waypoints.last()?,
+    };
+    let stance = if p < motions.len() { motions[p].stance } else { goal_stance };
+    Some((stance, config))
+}
+
+/// A seed per window search, mixed from the run's seed (splitmix64), apart from the relay's segment seeds.
+fn window_seed(seed: u64, attempt: usize) -> u64 {
+    let mut z = seed ^ 0x5348_4F52_5445_4E21 ^ (attempt as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// What the shortening pass did: the plan, and the work it took (counted into the run's statistics).
+pub(crate) struct Shortened {
+    pub(crate) motions: Vec<Motion>,
+    pub(crate) stats: MspStats,
+    pub(crate) log: Vec<MotionQuery>,
+    /// Windows replaced by fewer motions.
+    pub(crate) replaced: usize,
+}
+
+/// Shortens `motions` (a plan of `problem` ending at `goal_stance`) with predictor `c`; see the
+/// [module documentation](self). Returns the plan unchanged when the window setting is 0.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn shorten(
+    problem: &Problem,
+    mut motions: Vec<Motion>,
+    goal_stance: Stance,
+    c: &dyn TransitionPredictor,
+    posterior: Posterior,
+    settings: &MspSettings,
+    seed: u64,
+    stop: &Termination,
+) -> Shortened {
+    let rs = settings.route;
+    let mut out = Shortened { motions: Vec::new(), stats: MspStats::default(), log: Vec::new(), replaced: 0 };
+    let window = rs.shorten_window;
+    if window == 0 {
+        out.motions = motions;
+        return out;
+    }
+    let statics = Statics::new(problem.robot.clone(), problem.terrain.clone());
+    let sub_settings = MspSettings {
+        max_expansions: rs.shorten_expansions.min(settings.max_expansions),
+        max_prm_failures: Some(WINDOW_PRM_FAILURES),
+        path_budget: (settings.path_budget / 10).max(1),
+        wall_clock_s: None,
+        ..*settings
+    };
+    let mut from = 0;
+    let mut attempt = 0;
+    while stop.reason().is_none() {
+        let points = grasp_points(&motions);
+        let Some(&a) = points.iter().find(|&&p| p >= from) else { break };
+        let Some(&b) = points.iter().rev().find(|&&p| p > a && p - a <= window) else { break };
+        attempt += 1;
+        // The window's next start: half a window on, or right after a replacement.
+        from = a + (window / 2).max(2);
+        let (Some((sa, qa)), Some((sb, _))) =
+            (state_at(problem, &motions, goal_stance, a), state_at(problem, &motions, goal_stance, b))
+        else {
+            break;
+        };
+        // Each limb whose hold differs takes two motions: a window that short cannot shrink.
+        let bound = 2 * (0..NUM_LIMBS).filter(|&l| sa.hold(l) != sb.hold(l)).count();
+        if b - a <= bound {
+            continue;
+        }
+        let sub = Problem { start_stance: sa, start_config: Some(qa), ..problem.clone() };
+        let fuzzy = Planner::Fuzzy(c, posterior);
+        // At least two motions fewer (a grasp is two), with up to MOTION of `-ln P` to spare.
+        let goal = Goal::Stance { stance: sb, cost_below: MOTION * (b - a - 1) as f64 };
+        let Ok(mut r) = plan_to(&sub, goal, fuzzy, &sub_settings, window_seed(seed, attempt), stop, true, MOTION)
+        else {
+            continue;
+        };
+        out.stats.accumulate(&r.stats);
+        out.log.append(&mut r.queries);
+        if r.status != PlanStatus::Found || r.motions.len() >= b - a {
+            continue;
+        }
+        let mut replacement = r.motions;
+        if b < motions.len() {
+            // The plan's motion through sb now starts where the new motions end.
+            let (Some(&start), Some(&end)) =
+                (replacement.last().and_then(|m| m.waypoints.last()), motions[b].waypoints.last())
+            else {
+                continue;
+            };
+            let Some(joint) = join(&statics, sb, &start, &end, settings, window_seed(seed, attempt), stop, &mut out)
+            else {
+                continue;
+            };
+            replacement.push(Motion { stance: sb, waypoints: joint });
+            motions.splice(a..=b, replacement.iter().cloned());
+            from = a + replacement.len() - 1;
+        } else {
+            motions.splice(a..b, replacement.iter().cloned());
+            from = a + replacement.len();
+        }
+        out.replaced += 1;
+    }
+    out.motions = motions;
+    out
+}
+
+/// A one-step motion through `stance` from `start` to `end` on a fresh roadmap, within the run's termination.
+#[allow(clippy::too_many_arguments)]
+fn join(
+    statics: &Statics,
+    stance: Stance,
+    start: &Config,
+    end: &Config,
+    settings: &MspSettings,
+    seed: u64,
+    stop: &Termination,
+    out: &mut Shortened,
+) -> Option<Vec<Config>> {
+    let t0 = std::time::Instant::now();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x4A4F_494E);
+    let mut watch = |_: &clamber_prm::Progress| stop.reason().is_none();
+    let r = prm::plan(statics, stance, start, end, &settings.prm(), &mut rng, Some(&mut watch));
+    out.stats.time_s.planning += t0.elapsed().as_secs_f64();
+    out.stats.prm_queries += 1;
+    let found = matches!(&r, Ok(r) if r.status == PrmStatus::Found);
+    if !found {
+        out.stats.prm_failures += 1;
+    }
+    if settings.log_queries {
+        let (attempts, time_s) = (r.as_ref().map_or(0, |r| r.stats.attempts), t0.elapsed().as_secs_f64());
+        let evidence = connect::MotionEvidence::of(stance, start, end);
+        let predicted = connect::prior_probability(&evidence);
+        out.log.push(MotionQuery { stance, evidence, predicted, found, attempts, time_s });
+    }
+    r.ok().filter(|r| r.status == PrmStatus::Found).map(|r| r.path)
+}
