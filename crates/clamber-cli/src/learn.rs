@@ -510,9 +510,9 @@ pub fn eval(a: EvalArgs) -> Result<ExitCode, CliError> {
     let sets = LabelSets::load(&a.labels, true)?;
     for (p, h, _) in &sets.files {
         if let Err(e) = file.serves(&h.robot) {
-            eprintln!("warning: {}: {e}", p.display());
+            crate::tell!("warning: {}: {e}", p.display());
         } else if let Some(m) = file.robot_mismatch(&h.robot) {
-            eprintln!("warning: {}: {m}", p.display());
+            crate::tell!("warning: {}: {m}", p.display());
         }
     }
     for (p, h, _) in &sets.files {
@@ -522,7 +522,7 @@ pub fn eval(a: EvalArgs) -> Result<ExitCode, CliError> {
             None => wall != Wall { incline_deg: file.incline_deg, friction: file.friction },
         };
         if outside {
-            eprintln!("warning: {}: its wall ({wall}) is not one the model was trained for", p.display());
+            crate::tell!("warning: {}: its wall ({wall}) is not one the model was trained for", p.display());
         }
     }
     let (x, y) = (&sets.x, &sets.y);

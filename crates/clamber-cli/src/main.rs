@@ -44,6 +44,16 @@ macro_rules! say {
     }};
 }
 
+/// `eprintln!` that never panics: a message to standard error whose reader has gone (`clamber ... 2>&1 | head
+/// -1`, a closed terminal) is dropped, as diagnostics may be; std's `eprintln!` would panic on the failed write.
+#[macro_export]
+macro_rules! tell {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
 /// A `--time-limit` in seconds: positive, finite, at most 10^7 s.
 pub fn time_limit(seconds: Option<f64>) -> Result<Option<std::time::Duration>, CliError> {
     match seconds {
@@ -133,7 +143,7 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e}");
+            crate::tell!("error: {e}");
             ExitCode::from(2)
         }
     }

@@ -86,7 +86,7 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
 /// Messages about an output go to standard error when the output itself is standard output.
 pub fn note(path: &Path, message: std::fmt::Arguments) {
     if is_stdout(path) {
-        eprintln!("{message}");
+        crate::tell!("{message}");
     } else {
         crate::say!("{message}");
     }

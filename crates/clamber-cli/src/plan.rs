@@ -137,13 +137,13 @@ pub struct Args {
 /// model for another robot is an error that says what to do.
 fn classifier_for(file: &ModelFile, problem: &Problem, named: bool) -> Result<TransitionClassifier, CliError> {
     if let Some(m) = file.robot_mismatch(problem.robot.spec()) {
-        eprintln!(
+        crate::tell!(
             "warning: {m}; its predictions describe other robots. Make a classifier for this robot with \
              `clamber learn ROBOT.ron`"
         );
     }
     if let Some(m) = file.physics_mismatch(&problem.terrain) {
-        eprintln!(
+        crate::tell!(
             "warning: {m}; its predictions describe other physics. Make a classifier for this wall with \
              `clamber learn ROBOT.ron --incline {:.1} --friction {}` (the robot's file; LEMUR IIb's is \
              fixtures/robots/lemur2b.ron)",
@@ -192,13 +192,13 @@ fn default_classifier(problem: &Problem) -> Result<Option<TransitionClassifier>,
     if let Some((path, file)) =
         clamber::learn::registry::find(problem.robot.spec(), incline, problem.terrain.friction())
     {
-        eprintln!("using the classifier registered for robot `{}`: {}", problem.robot.name(), path.display());
+        crate::tell!("using the classifier registered for robot `{}`: {}", problem.robot.name(), path.display());
         return classifier_for(&file, problem, false).map(Some);
     }
     if let Some(file) = clamber::shipped::get(ROBOT_CLASSIFIER) {
         let file = file.map_err(|e| CliError::Usage(e.to_string()))?;
         if file.serves(problem.robot.spec()).is_ok() && file.robot_mismatch(problem.robot.spec()).is_none() {
-            eprintln!(
+            crate::tell!(
                 "using the shipped robot-conditioned classifier `{ROBOT_CLASSIFIER}` for robot `{}` (it lies in the \
                  range of robots that classifier was trained on)",
                 problem.robot.name()
@@ -291,12 +291,16 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     .collect();
     if !unused.is_empty() {
         let name = clamber::search::PlannerKind::from(a.planner);
-        eprintln!("warning: {} {} not used by {name}", unused.join(", "), if unused.len() == 1 { "is" } else { "are" });
+        crate::tell!(
+            "warning: {} {} not used by {name}",
+            unused.join(", "),
+            if unused.len() == 1 { "is" } else { "are" }
+        );
     }
     let (classifier, which) = match (a.planner, &a.classifier) {
         (Which::BasicMsp, given) => {
             if let Some(c) = given {
-                eprintln!("warning: --classifier {c} is ignored: basic-msp uses no classifier");
+                crate::tell!("warning: --classifier {c} is ignored: basic-msp uses no classifier");
             }
             (None, Which::BasicMsp)
         }
@@ -304,7 +308,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         (which, None) => match default_classifier(&problem)? {
             Some(c) => (Some(c), which),
             None => {
-                eprintln!(
+                crate::tell!(
                     "warning: no classifier for robot `{}` (the shipped ones serve LEMUR IIb, and robots with its \
                      hip angles, link radius and joint limits whose dimensions, masses and torque limits lie within \
                      20% of its own): planning with basic-msp; `clamber learn ROBOT.ron` makes and registers one",
@@ -334,7 +338,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
             let t0 = std::time::Instant::now();
             let mut report = |r: &clamber::search::PlanResult| {
                 spin.suspend(|| {
-                    eprintln!(
+                    crate::tell!(
                         "anytime: a plan of {} motions after {:.2} s",
                         r.motions.len(),
                         t0.elapsed().as_secs_f64()

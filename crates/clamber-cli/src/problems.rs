@@ -111,7 +111,7 @@ pub fn terrain(a: TerrainArgs) -> Result<ExitCode, CliError> {
             }
             let counts: Vec<String> = hist.iter().map(|(d, n)| format!("{n} after {d}")).collect();
             spin.suspend(|| {
-                eprintln!(
+                crate::tell!(
                     "seed {seed}: no hold is first graspable after exactly {} motions (holds first graspable: {})",
                     steps,
                     if counts.is_empty() { "none".to_string() } else { counts.join(", ") }

@@ -75,7 +75,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
                     "the problem embedded in {} differs from {shown}; checking against {shown}",
                     a.plan.display()
                 );
-                eprintln!("warning: {w}");
+                crate::tell!("warning: {w}");
                 warnings.push(w);
             }
             clamber::verify::verify_against(&file, problem, solver)

@@ -735,3 +735,32 @@ fn a_robot_like_lemur_gets_the_shipped_robot_conditioned_classifier_by_default()
     assert!(err.contains("torque_limits[0] 12"), "{err}");
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// A reader of standard error that has gone (`clamber ... 2>&1 | head -1`, a closed terminal) is no reason to
+/// panic: messages to it are dropped, and the command ends as it would have.
+#[test]
+fn a_closed_standard_error_is_no_reason_to_panic() {
+    use std::io::Read as _;
+    use std::process::Stdio;
+    let run = |args: &[&str]| {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_clamber"))
+            .args(args)
+            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("runs");
+        // Close the reading end of standard error before the program writes to it.
+        drop(child.stderr.take());
+        let mut out = String::new();
+        child.stdout.take().expect("piped").read_to_string(&mut out).expect("reads");
+        (child.wait().expect("ends").code(), out)
+    };
+    // The plan goes to standard output and the run's summary to the closed standard error.
+    let (code, out) = run(&["plan", "fixtures/problems/paper-1.ron", "--out", "-", "--no-times"]);
+    assert_eq!(code, Some(0));
+    assert!(out.starts_with("{\"format\":\"clamber-plan/1\""), "the plan on standard output");
+    // An error message to the closed standard error: still exit code 2.
+    let (code, _) = run(&["plan", "fixtures/problems/no-such-problem.ron"]);
+    assert_eq!(code, Some(2));
+}
