@@ -71,7 +71,7 @@ models:
 # Rebuild the wall- and robot-conditioned classifiers from `just data-walls` and `just data-robots` (about 22 and
 # 8 min on 2 cores).
 models-conditioned:
-    cargo run --release -- train --labels data/walls data/lemur-60k-s31.jsonl --model nn-wall --hidden 128,64 --folds 2 --positive-weight 0.9 --incline-range 30,90 --friction-range 0.3,1.0 --out fixtures/models/nn-wall.json
+    cargo run --release -- train --labels data/walls data/lemur-60k-s31.jsonl --model nn-wall --hidden 128,64 --folds 2 --positive-weight 0.8 --incline-range 30,90 --friction-range 0.3,1.0 --out fixtures/models/nn-wall.json
     cargo run --release -- train --labels data/robots --model nn-robot --hidden 128,64 --folds 2 --sweep-ranges --out fixtures/models/nn-robot.json
 
 # The HTML plan player in headless Chromium (apt-get install chromium); see tests/browser/viewer.sh.
