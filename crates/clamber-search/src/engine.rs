@@ -79,6 +79,9 @@ pub(crate) enum Goal<'a> {
     Stance {
         /// The stance to grasp into.
         stance: Stance,
+        /// The hold the last grasp must take, if any (the plan's goal hold, when the window ends the plan: a
+        /// plan ends where a hand takes the goal).
+        grasping: Option<HoldId>,
         /// The cost a path must stay under.
         cost_below: f64,
     },
@@ -93,7 +96,10 @@ impl Goal<'_> {
                 NodeKey::At(t, Role::Grasp) => key.grasps(goal) || mean_route_distance(&t.stance, dist) <= target,
                 _ => false,
             },
-            Goal::Stance { stance, .. } => matches!(key, NodeKey::At(t, Role::Grasp) if t.stance == stance),
+            Goal::Stance { stance, grasping, .. } => match key {
+                NodeKey::At(t, Role::Grasp) => t.stance == stance && grasping.is_none_or(|h| key.grasps(h)),
+                _ => false,
+            },
         }
     }
 }

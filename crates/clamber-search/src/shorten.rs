@@ -12,7 +12,7 @@
 //!   [`RouteSettings::shorten_expansions`](crate::RouteSettings::shorten_expansions) expansions;
 //! - if it finds fewer motions than the window has, the plan's next motion (through the window's last stance)
 //!   is planned again from where the new motions end, and the window is replaced. A window whose last stance
-//!   ends the plan needs no such joint.
+//!   ends the plan needs no such joint; its new motions must end, as the plan did, with a hand taking the goal.
 //!
 //! Every replacement is made of witnesses and one-step motions planned as any other, so the plan stays
 //! checked; a window that finds nothing shorter, or whose joint fails, is left as it was. Seeds derive from the
@@ -121,7 +121,8 @@ pub(crate) fn shorten(
         let sub = Problem { start_stance: sa, start_config: Some(qa), ..problem.clone() };
         let fuzzy = Planner::Fuzzy(c, posterior);
         // At least two motions fewer (a grasp is two), with up to MOTION of `-ln P` to spare.
-        let goal = Goal::Stance { stance: sb, cost_below: MOTION * (b - a - 1) as f64 };
+        let grasping = (b == motions.len()).then_some(problem.goal_hold);
+        let goal = Goal::Stance { stance: sb, grasping, cost_below: MOTION * (b - a - 1) as f64 };
         let Ok(mut r) = plan_to(&sub, goal, fuzzy, &sub_settings, window_seed(seed, attempt), stop, true, MOTION)
         else {
             continue;
