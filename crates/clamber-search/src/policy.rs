@@ -122,13 +122,6 @@ impl Policy for Pruned<'_> {
     }
 }
 
-impl Fuzzy<'_> {
-    /// What a node costs beyond `-ln P(T)` (0 in Fuzzy-MSP).
-    fn motion_cost(&self) -> f64 {
-        self.motion_cost
-    }
-}
-
 /// A lower bound on the motions from node `key` (`start`: the start's stance) to grasping into 4-hold stance
 /// `target`: each limb whose hold differs must be released and must grasp (two motions); a Release node has
 /// made the first of its limb's two, or, when that limb's hold is already the target's, must grasp elsewhere
@@ -203,7 +196,7 @@ impl Policy for Fuzzy<'_> {
         known: f64,
         witnessed: bool,
     ) -> (Option<f64>, f64) {
-        let motion = self.motion_cost();
+        let motion = self.motion_cost;
         if witnessed {
             return (Some(motion), known);
         }
@@ -212,7 +205,7 @@ impl Policy for Fuzzy<'_> {
     }
 
     fn witnessed_cost(&self) -> Option<f64> {
-        Some(self.motion_cost())
+        Some(self.motion_cost)
     }
 
     fn redraw_budget(&self, settings: &MspSettings) -> u64 {

@@ -191,9 +191,15 @@ struct Level {
 
 /// A seed per segment attempt, mixed from the run's seed (splitmix64), so attempts draw independent streams.
 fn segment_seed(seed: u64, level: usize, attempt: usize) -> u64 {
-    let mut z = seed
-        ^ (level as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
-        ^ (attempt as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
+    splitmix64(
+        seed ^ (level as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            ^ (attempt as u64).wrapping_mul(0xD1B5_4A32_D192_ED03),
+    )
+}
+
+/// splitmix64's output mix: turns nearby inputs into unrelated seeds (Route-MSP's segments, the shortening's
+/// windows).
+pub(crate) fn splitmix64(mut z: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)

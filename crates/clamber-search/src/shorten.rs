@@ -56,10 +56,7 @@ fn state_at(problem: &Problem, motions: &[Motion], goal_stance: Stance, p: usize
 
 /// A seed per window search, mixed from the run's seed (splitmix64), apart from the relay's segment seeds.
 fn window_seed(seed: u64, attempt: usize) -> u64 {
-    let mut z = seed ^ 0x5348_4F52_5445_4E21 ^ (attempt as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
+    crate::route::splitmix64(seed ^ 0x5348_4F52_5445_4E21 ^ (attempt as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15))
 }
 
 /// What the shortening pass did: the plan, and the work it took (counted into the run's statistics).
