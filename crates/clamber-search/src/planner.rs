@@ -153,9 +153,11 @@ pub struct MspSettings {
     /// Route-MSP's parameters.
     #[serde(default)]
     pub route: RouteSettings,
-    /// Fuzzy-MSP only: weight of the goal-distance term that orders the frontier by
-    /// `g + w * c * ceil(D / B)` (`D` the nearest current hold's distance to the goal, `B` the largest hand
-    /// spacing, `c` the cost of a predicted-feasible transition). 0 is the paper's uniform-cost search.
+    /// Fuzzy-MSP only: weight of the goal-distance term that orders the frontier by `g + w * c * m` (`m` a
+    /// lower bound on the motions left to grasping the goal from reach geometry, over all four limbs; `c` the
+    /// cost of a predicted-feasible transition). 0 is the paper's uniform-cost search; 1 is A* on a bound that
+    /// never overestimates while the transitions ahead are unsampled; above 1 the search is focused and no
+    /// longer least-cost.
     pub heuristic_weight: f64,
     /// Fuzzy-MSP: before a candidate path's one-step motions are planned, a motion whose predicted
     /// connectability `P` is below 1/2 (its ends put a contact limb on different elbow branches, or the chassis

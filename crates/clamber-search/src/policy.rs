@@ -18,11 +18,12 @@
 //! edges of one-step motions predicted hard to plan (`connect.rs`) before it plans them.
 
 use crate::connect::HARD_MOTION;
+use crate::goal_bound::GoalBound;
 use crate::planner::MspSettings;
 use crate::predictor::{Posterior, TransitionPredictor};
 use crate::queries::{Queries, Sample};
-use crate::transition::{NodeKey, Role, TransitionKey, hand_distance_bound};
-use clamber_model::{Config, HoldId, LimbSet, NUM_LIMBS, Problem, Stance};
+use crate::transition::{NodeKey, Role, TransitionKey};
+use clamber_model::{Config, LimbSet, NUM_LIMBS, Problem, Stance};
 
 /// How one multi-step planner treats transitions; see the [module documentation](self).
 pub(crate) trait Policy {
@@ -143,8 +144,8 @@ pub(crate) struct Fuzzy<'a> {
     predictor: &'a dyn TransitionPredictor,
     posterior: Posterior,
     prior: f64,
-    /// The goal-distance term: weight, goal position, largest hand spacing, cost of a predicted-feasible step.
-    heuristic: Option<(f64, clamber_model::Vector2<f64>, f64, f64)>,
+    /// The goal-distance term: weight, the motion bound, cost of a predicted-feasible step.
+    heuristic: Option<(f64, GoalBound, f64)>,
     /// Whether motions predicted hard are surcharged ([`MspSettings::predict_connectability`]).
     connectability: bool,
     /// What every node costs beyond `-ln P(T)`, one motion's price: 0 in Fuzzy-MSP, which minimises
@@ -168,12 +169,13 @@ impl<'a> Fuzzy<'a> {
         motion_cost: f64,
         target: Option<Stance>,
     ) -> Fuzzy<'a> {
-        let goal = problem.terrain.hold(problem.goal_hold).map(|h| h.pos);
-        let heuristic = goal.filter(|_| settings.heuristic_weight != 0.0).map(|goal| {
-            let b = (0..NUM_LIMBS).map(|k| hand_distance_bound(&problem.robot, 0, k)).fold(0.0, f64::max);
-            let step = -posterior.probability(1.0, predictor, settings.prior).ln();
-            (settings.heuristic_weight, goal, b, step)
-        });
+        let heuristic = (settings.heuristic_weight != 0.0 && target.is_none())
+            .then(|| GoalBound::new(problem, problem.goal_hold))
+            .flatten()
+            .map(|bound| {
+                let step = -posterior.probability(1.0, predictor, settings.prior).ln();
+                (settings.heuristic_weight, bound, step)
+            });
         Fuzzy {
             predictor,
             posterior,
@@ -221,25 +223,14 @@ impl Policy for Fuzzy<'_> {
         (self.connectability && p < HARD_MOTION).then(|| -p.max(1e-9).ln())
     }
 
-    /// `w * c * ceil(D / B)`: at least `ceil(D / B)` more grasps (`D` the nearest current hold's distance to the
-    /// goal, `B` the largest hand spacing), each entering at least one unsampled transition of cost `c` or more.
+    /// `w * c * m`: `m` a lower bound on the motions left to grasping the goal ([`GoalBound`]), each entering
+    /// an unsampled transition of cost `c` or more.
     fn heuristic(&self, problem: &Problem, key: NodeKey) -> f64 {
         if let Some(target) = self.target {
             return self.motion_cost * f64::from(motions_to(target, problem.start_stance, key));
         }
-        let Some((w, goal, b, step)) = self.heuristic else { return 0.0 };
-        let (stance, skip) = match key {
-            NodeKey::Start => (problem.start_stance, None),
-            NodeKey::At(t, Role::Release) => (t.stance, Some(t.free_limb)),
-            NodeKey::At(t, Role::Grasp) => (t.stance, None),
-        };
-        let d = (0..NUM_LIMBS)
-            .filter(|&i| Some(i) != skip)
-            .filter_map(|i| stance.hold(i).and_then(|h: HoldId| problem.terrain.hold(h)))
-            .map(|h| (h.pos - goal).norm())
-            .fold(f64::INFINITY, f64::min);
-        let grasps = (d / b).ceil().max(0.0);
-        w * step * grasps
+        let Some((w, bound, step)) = &self.heuristic else { return 0.0 };
+        w * step * f64::from(bound.motions(problem.start_stance, key))
     }
 }
 
