@@ -358,6 +358,23 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         PlanStatus::NotFound(clamber::prm::Exhausted::Cancelled) => "cancelled (Ctrl-C or SIGTERM)".to_string(),
         PlanStatus::NotFound(r) => format!("not found within budget: {r}"),
     };
+    // Files first: a summary line to a reader that has gone (`clamber plan ... | head -1`) ends the program,
+    // and must not cost the user the plan or the query log.
+    if let Some(out) = &a.out {
+        let info = PlannerInfo::new(&planner, a.seed, &settings);
+        let file = PlanFile::new(problem.spec(), info, &result);
+        let mut text = file.to_json(!a.no_times);
+        text.push('\n');
+        crate::output::write(out, text.as_bytes())?;
+    }
+    if let Some(log) = &a.log_queries {
+        let mut text = String::new();
+        for q in &result.queries {
+            text.push_str(&serde_json::to_string(q).expect("a query record serialises"));
+            text.push('\n');
+        }
+        crate::output::write(log, text.as_bytes())?;
+    }
     // With the plan (or --json) on standard output, the summary goes to standard error.
     let dash = PathBuf::from("-");
     let sink =
@@ -385,23 +402,12 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         ),
     );
     if let Some(out) = &a.out {
-        let info = PlannerInfo::new(&planner, a.seed, &settings);
-        let file = PlanFile::new(problem.spec(), info, &result);
-        let mut text = file.to_json(!a.no_times);
-        text.push('\n');
-        crate::output::write(out, text.as_bytes())?;
         crate::output::note(
             if a.json { dash.as_path() } else { out },
             format_args!("  plan written to {}", out.display()),
         );
     }
     if let Some(log) = &a.log_queries {
-        let mut text = String::new();
-        for q in &result.queries {
-            text.push_str(&serde_json::to_string(q).expect("a query record serialises"));
-            text.push('\n');
-        }
-        crate::output::write(log, text.as_bytes())?;
         crate::output::note(
             if a.json { dash.as_path() } else { log },
             format_args!("  {} one-step queries logged to {}", result.queries.len(), log.display()),

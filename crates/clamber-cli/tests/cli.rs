@@ -764,3 +764,29 @@ fn a_closed_standard_error_is_no_reason_to_panic() {
     let (code, _) = run(&["plan", "fixtures/problems/no-such-problem.ron"]);
     assert_eq!(code, Some(2));
 }
+
+/// A reader of standard output that has gone (`clamber plan ... | head -1`) ends the program at its first
+/// summary line, as SIGPIPE would; the plan file and the query log are written before it.
+#[test]
+fn a_closed_standard_output_costs_no_output_file() {
+    use std::process::Stdio;
+    let d = scratch("closed-stdout");
+    let (plan, log) = (d.join("p.json"), d.join("q.jsonl"));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_clamber"))
+        .args(["plan", "fixtures/problems/paper-1.ron", "--out"])
+        .arg(&plan)
+        .arg("--log-queries")
+        .arg(&log)
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("runs");
+    // Close the reading end of standard output before the program writes to it.
+    drop(child.stdout.take());
+    let code = child.wait().expect("ends").code();
+    assert_eq!(code, Some(141), "ended at its first summary line");
+    assert!(std::fs::read_to_string(&plan).unwrap().starts_with("{\"format\":\"clamber-plan/1\""));
+    assert_eq!(std::fs::read_to_string(&log).unwrap().lines().count(), 10, "paper-1's ten one-step queries");
+    std::fs::remove_dir_all(&d).ok();
+}
