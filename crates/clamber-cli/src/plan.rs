@@ -90,9 +90,10 @@ pub struct Args {
     /// Fuzzy-MSP's prior P+ of a feasible transition.
     #[arg(long, default_value_t = MspSettings::default().prior)]
     prior: f64,
-    /// Fuzzy-MSP: weight of the goal-distance term (0 = the paper's uniform-cost search).
-    #[arg(long, default_value_t = MspSettings::default().heuristic_weight)]
-    heuristic_weight: f64,
+    /// Weight of the goal-distance term in searches for the goal hold: Fuzzy-MSP's (default 0, the paper's
+    /// uniform-cost search) or Route-MSP's direct attempt and fallback (default 1, A* on a motion bound).
+    #[arg(long)]
+    heuristic_weight: Option<f64>,
     /// Milestone attempts per one-step PRM query.
     #[arg(long, default_value_t = MspSettings::default().prm_milestones)]
     prm_milestones: u64,
@@ -244,12 +245,20 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         crate::output::prepare("--log-queries", log, &[a.problem.as_path(), classifier_file], &["jsonl"])?;
     }
     let problem: Problem = clamber::load_problem(&a.problem)?;
+    let defaults = MspSettings::default();
+    // One flag, the weight of whichever goal search the chosen planner runs.
+    let (fuzzy_weight, route_weight) = match a.planner {
+        Which::RouteMsp => {
+            (defaults.heuristic_weight, a.heuristic_weight.unwrap_or(defaults.route.goal_heuristic_weight))
+        }
+        _ => (a.heuristic_weight.unwrap_or(defaults.heuristic_weight), defaults.route.goal_heuristic_weight),
+    };
     let settings = MspSettings {
         explore_budget: a.explore_budget,
         path_budget: a.path_budget,
         max_expansions: a.max_expansions,
         prior: a.prior,
-        heuristic_weight: a.heuristic_weight,
+        heuristic_weight: fuzzy_weight,
         prm_milestones: a.prm_milestones,
         prm_requery_milestones: a.prm_requery_milestones,
         max_graph: a.max_graph,
@@ -262,6 +271,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
             segment_motion_cost: a.segment_motion_cost,
             shorten_window: a.shorten_window,
             shorten_expansions: a.shorten_expansions,
+            goal_heuristic_weight: route_weight,
             ..Default::default()
         },
         ..MspSettings::default()
@@ -276,7 +286,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     let unused: Vec<&str> = [
         (!fuzzy && a.posterior != PosteriorArg::Binary, "--posterior"),
         (!fuzzy && a.prior != d.prior, "--prior"),
-        (!fuzzy && a.heuristic_weight != d.heuristic_weight, "--heuristic-weight"),
+        (!fuzzy && a.heuristic_weight.is_some(), "--heuristic-weight"),
         (a.planner != Which::RouteMsp && a.segment_length != d.route.segment_length, "--segment-length"),
         (a.planner != Which::RouteMsp && a.segment_expansions != d.route.segment_expansions, "--segment-expansions"),
         (a.planner != Which::RouteMsp && a.shorten_window != d.route.shorten_window, "--shorten-window"),

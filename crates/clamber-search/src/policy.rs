@@ -18,6 +18,7 @@
 //! edges of one-step motions predicted hard to plan (`connect.rs`) before it plans them.
 
 use crate::connect::HARD_MOTION;
+use crate::engine::Goal;
 use crate::goal_bound::GoalBound;
 use crate::planner::MspSettings;
 use crate::predictor::{Posterior, TransitionPredictor};
@@ -167,11 +168,18 @@ impl<'a> Fuzzy<'a> {
         settings: &MspSettings,
         surcharges: bool,
         motion_cost: f64,
-        target: Option<Stance>,
+        goal: &Goal<'_>,
     ) -> Fuzzy<'a> {
-        let heuristic = (settings.heuristic_weight != 0.0 && target.is_none())
-            .then(|| GoalBound::new(problem, problem.goal_hold))
-            .flatten()
+        // A shortening window's search is ordered by the motions to its stance; the goal-distance term orders
+        // searches for the goal hold (Fuzzy-MSP, Route-MSP's direct attempt), not Route-MSP's segments.
+        let (target, goal_hold) = match *goal {
+            Goal::Stance { stance, .. } => (Some(stance), None),
+            Goal::Hold(h) => (None, Some(h)),
+            Goal::Progress { .. } => (None, None),
+        };
+        let heuristic = goal_hold
+            .filter(|_| settings.heuristic_weight != 0.0)
+            .and_then(|h| GoalBound::new(problem, h))
             .map(|bound| {
                 let step = -posterior.probability(1.0, predictor, settings.prior).ln();
                 (settings.heuristic_weight, bound, step)

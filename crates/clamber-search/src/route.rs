@@ -4,8 +4,8 @@
 //! exponentially with the climb's length and the wall's hold density. Route-MSP keeps every search short:
 //!
 //! 1. **Direct.** A goal within [`RouteSettings::direct_distance`] of the start stance is planned by Fuzzy-MSP
-//!    itself, with at most [`RouteSettings::direct_expansions`] expansions. The paper's problems end here, with
-//!    Fuzzy-MSP's own plan.
+//!    itself, with at most [`RouteSettings::direct_expansions`] expansions, ordered by the goal-distance bound
+//!    ([`RouteSettings::goal_heuristic_weight`]). The paper's problems end here.
 //! 2. **The route.** Each hold's distance to the goal along a graph of the holds (edges between holds at most
 //!    the robot's reach apart; Dijkstra from the goal) measures progress, so dead ends and gaps cost what they
 //!    cost and "up" needs no definition.
@@ -51,6 +51,10 @@ pub struct RouteSettings {
     pub direct_distance: f64,
     /// Expansions of the direct attempt.
     pub direct_expansions: u64,
+    /// The goal-distance weight ([`MspSettings::heuristic_weight`]) of the searches for the goal hold itself:
+    /// the direct attempt and the fallback. 1 by default, A* on a motion bound that never overestimates
+    /// (`goal_bound.rs`); Fuzzy-MSP's own weight stays 0, the paper's uniform-cost search.
+    pub goal_heuristic_weight: f64,
     /// How far along the route (m) each segment advances the mean of the stance's holds.
     pub segment_length: f64,
     /// Expansions per segment.
@@ -79,6 +83,7 @@ impl Default for RouteSettings {
         RouteSettings {
             direct_distance: 2.5,
             direct_expansions: 250_000,
+            goal_heuristic_weight: 1.0,
             segment_length: 0.35,
             segment_expansions: 50_000,
             segment_prm_failures: 30,
@@ -97,6 +102,9 @@ impl RouteSettings {
         let bad = |m: &str| Err(PlanError::Settings(format!("route: {m}")));
         if !(self.direct_distance >= 0.0 && self.direct_distance.is_finite()) {
             return bad("direct_distance must be finite and non-negative");
+        }
+        if !(self.goal_heuristic_weight >= 0.0 && self.goal_heuristic_weight <= 1000.0) {
+            return bad("goal_heuristic_weight must be in 0..=1000");
         }
         if !(self.segment_length > 0.0 && self.segment_length.is_finite()) {
             return bad("segment_length must be positive and finite");
@@ -258,7 +266,8 @@ pub(crate) fn plan_route(
     if near(&problem.start_stance) <= rs.direct_distance {
         let budget = rs.direct_expansions.min(settings.max_expansions);
         tried_direct_fully = budget == settings.max_expansions;
-        let mut r = plan_until(problem, fuzzy, &MspSettings { max_expansions: budget, ..base }, seed, &stop)?;
+        let direct = MspSettings { max_expansions: budget, heuristic_weight: rs.goal_heuristic_weight, ..base };
+        let mut r = plan_until(problem, fuzzy, &direct, seed, &stop)?;
         stats.accumulate(&r.stats);
         log.append(&mut r.queries);
         match r.status {
@@ -382,7 +391,8 @@ pub(crate) fn plan_route(
             log,
         );
     }
-    let mut r = plan_until(problem, fuzzy, &base, seed, &stop)?;
+    let whole = MspSettings { heuristic_weight: rs.goal_heuristic_weight, ..base };
+    let mut r = plan_until(problem, fuzzy, &whole, seed, &stop)?;
     stats.accumulate(&r.stats);
     log.append(&mut r.queries);
     finish(r, stats, log)

@@ -101,11 +101,7 @@ pub(crate) fn plan_to(
         Planner::Basic => run(problem, goal, Basic { settings }, settings, queries, start_config),
         Planner::Pruned(predictor) => run(problem, goal, Pruned { predictor }, settings, queries, start_config),
         Planner::Fuzzy(predictor, posterior) => {
-            let target = match goal {
-                Goal::Stance { stance, .. } => Some(stance),
-                _ => None,
-            };
-            let policy = Fuzzy::new(predictor, posterior, problem, settings, surcharges, motion_cost, target);
+            let policy = Fuzzy::new(predictor, posterior, problem, settings, surcharges, motion_cost, &goal);
             run(problem, goal, policy, settings, queries, start_config)
         }
         Planner::Route(..) => unreachable!("Route-MSP runs Fuzzy-MSP segments"),

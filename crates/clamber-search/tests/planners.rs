@@ -7,7 +7,9 @@
 use clamber_learn::ModelFile;
 use clamber_model::{NUM_LIMBS, Problem};
 use clamber_prm::Exhausted;
-use clamber_search::{MspSettings, PlanResult, PlanStatus, Planner, Posterior, TransitionClassifier, plan};
+use clamber_search::{
+    MspSettings, PlanResult, PlanStatus, Planner, Posterior, RouteSettings, TransitionClassifier, plan,
+};
 
 fn fixture(p: &str) -> String {
     format!("{}/../../fixtures/{p}", env!("CARGO_MANIFEST_DIR"))
@@ -145,9 +147,15 @@ fn route_msp_is_fuzzy_msp_near_the_start_and_climbs_a_tall_wall() {
     let p = demo();
     let c = classifier(&p);
     let settings = MspSettings::default();
-    // The demo's goal is within the direct distance: Route-MSP's plan is Fuzzy-MSP's.
-    let fuzzy = plan(&p, Planner::Fuzzy(&c, Posterior::Binary), &settings, 2).unwrap();
+    // The demo's goal is within the direct distance: Route-MSP's plan is Fuzzy-MSP's with Route-MSP's
+    // goal-distance weight, and the paper's Fuzzy-MSP's with weight 0.
     let route = plan(&p, Planner::Route(&c, Posterior::Binary), &settings, 2).unwrap();
+    let weighted = MspSettings { heuristic_weight: settings.route.goal_heuristic_weight, ..settings };
+    let fuzzy = plan(&p, Planner::Fuzzy(&c, Posterior::Binary), &weighted, 2).unwrap();
+    assert_eq!(route.motions, fuzzy.motions);
+    let uniform = MspSettings { route: RouteSettings { goal_heuristic_weight: 0.0, ..settings.route }, ..settings };
+    let route = plan(&p, Planner::Route(&c, Posterior::Binary), &uniform, 2).unwrap();
+    let fuzzy = plan(&p, Planner::Fuzzy(&c, Posterior::Binary), &settings, 2).unwrap();
     assert_eq!(route.motions, fuzzy.motions);
     // A 3 m wall of 120 holds, which Fuzzy-MSP does not solve within its budgets: a relay of segments.
     let wall = Problem::load(fixture("problems/wall-3m.ron")).unwrap();
