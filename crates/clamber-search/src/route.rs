@@ -4,8 +4,8 @@
 //! exponentially with the climb's length and the wall's hold density. Route-MSP keeps every search short:
 //!
 //! 1. **Direct.** A goal within [`RouteSettings::direct_distance`] of the start stance is planned by Fuzzy-MSP
-//!    itself, with at most [`RouteSettings::direct_expansions`] expansions, ordered by the goal-distance bound
-//!    ([`RouteSettings::goal_heuristic_weight`]). The paper's problems end here.
+//!    itself, with at most [`RouteSettings::direct_expansions`] expansions (and the goal-distance weight
+//!    [`RouteSettings::goal_heuristic_weight`]). The paper's problems end here, with Fuzzy-MSP's own plan.
 //! 2. **The route.** Each hold's distance to the goal along a graph of the holds (edges between holds at most
 //!    the robot's reach apart; Dijkstra from the goal) measures progress, so dead ends and gaps cost what they
 //!    cost and "up" needs no definition.
@@ -52,8 +52,9 @@ pub struct RouteSettings {
     /// Expansions of the direct attempt.
     pub direct_expansions: u64,
     /// The goal-distance weight ([`MspSettings::heuristic_weight`]) of the searches for the goal hold itself:
-    /// the direct attempt and the fallback. 1 by default, A* on a motion bound that never overestimates
-    /// (`goal_bound.rs`); Fuzzy-MSP's own weight stays 0, the paper's uniform-cost search.
+    /// the direct attempt and the fallback. 0 by default, Fuzzy-MSP's uniform-cost search. At 1 (A* on a
+    /// motion bound, `goal_bound.rs`) the paper problems plan faster, but the direct attempts on dense walls
+    /// of 1.5 m slow down up to tenfold (docs/results.md, "A goal-distance bound").
     pub goal_heuristic_weight: f64,
     /// How far along the route (m) each segment advances the mean of the stance's holds.
     pub segment_length: f64,
@@ -83,7 +84,7 @@ impl Default for RouteSettings {
         RouteSettings {
             direct_distance: 2.5,
             direct_expansions: 250_000,
-            goal_heuristic_weight: 1.0,
+            goal_heuristic_weight: 0.0,
             segment_length: 0.35,
             segment_expansions: 50_000,
             segment_prm_failures: 30,
