@@ -43,6 +43,38 @@ pub struct Args {
     /// Wall heights of the scaling suite (m).
     #[arg(long, value_delimiter = ',', default_value = "1.5,3,6,12,24")]
     heights: Vec<f64>,
+    /// Wall-clock cap of each run (s); a run that reaches it counts as not found ("wall clock" in runs.json).
+    /// Without it every run is a pure function of problem, planner, settings and seed.
+    #[arg(long)]
+    time_limit: Option<f64>,
+    /// Weight of the goal-distance term of the searches for the goal hold: Fuzzy-MSP's, and Route-MSP's direct
+    /// attempt and fallback (default 0, the paper's uniform-cost search; 1 is A* on a motion bound).
+    #[arg(long)]
+    heuristic_weight: Option<f64>,
+}
+
+/// The settings of every run: the defaults, with the run cap and the goal-distance weight asked for.
+fn settings(a: &Args) -> Result<MspSettings, CliError> {
+    let d = MspSettings::default();
+    let w = a.heuristic_weight;
+    let settings = MspSettings {
+        wall_clock_s: a.time_limit,
+        heuristic_weight: w.unwrap_or(d.heuristic_weight),
+        route: clamber::search::RouteSettings {
+            goal_heuristic_weight: w.unwrap_or(d.route.goal_heuristic_weight),
+            ..d.route
+        },
+        ..d
+    };
+    settings.validate().map_err(|e| {
+        let flag = if a.time_limit.is_some_and(|t| !(t > 0.0 && t <= clamber::search::planner::MAX_WALL_CLOCK_S)) {
+            "--time-limit"
+        } else {
+            "--heuristic-weight"
+        };
+        CliError::Usage(format!("{flag}: {e}"))
+    })?;
+    Ok(settings)
 }
 
 /// Runs `clamber bench`.
@@ -55,8 +87,9 @@ pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
     if a.seeds == 0 || a.jobs == 0 {
         return Err(CliError::Usage("--seeds and --jobs must be positive".into()));
     }
+    let settings = settings(&a)?;
     if a.scaling {
-        return scaling(a);
+        return scaling(a, settings);
     }
     let paths = a.problems.clone().unwrap_or_else(paper_problem_paths);
     let problems: Vec<Problem> = paths.iter().map(clamber::load_problem).collect::<Result<_, _>>()?;
@@ -86,8 +119,7 @@ pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
     let contenders = contenders(&a.planners, &classifiers).map_err(|e| CliError::Usage(format!("--planners: {e}")))?;
     // The output directory is checked before hours of work.
     std::fs::create_dir_all(&a.out_dir).map_err(|e| CliError::Usage(format!("{}: {e}", a.out_dir.display())))?;
-    let experiment =
-        Experiment { problems, contenders, seeds: a.seeds, jobs: a.jobs, settings: MspSettings::default() };
+    let experiment = Experiment { problems, contenders, seeds: a.seeds, jobs: a.jobs, settings };
     let bar = crate::progress::bar(experiment.len() as u64, "benchmark runs");
     let report = experiment.run(&|_| bar.inc(1)).map_err(|e| CliError::Usage(e.to_string()))?;
     bar.finish_and_clear();
@@ -98,7 +130,7 @@ pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
 }
 
 /// `clamber bench --scaling`.
-fn scaling(mut a: Args) -> Result<ExitCode, CliError> {
+fn scaling(mut a: Args, settings: MspSettings) -> Result<ExitCode, CliError> {
     if a.heights.iter().any(|h| !(*h > 0.0 && *h <= 1000.0)) {
         return Err(CliError::Usage("--heights must be in (0, 1000] m".into()));
     }
@@ -120,12 +152,7 @@ fn scaling(mut a: Args) -> Result<ExitCode, CliError> {
         .collect::<Result<_, _>>()?;
     let contenders = contenders(&a.planners, &classifiers).map_err(|e| CliError::Usage(format!("--planners: {e}")))?;
     std::fs::create_dir_all(&a.out_dir).map_err(|e| CliError::Usage(format!("{}: {e}", a.out_dir.display())))?;
-    let suite = clamber::bench::Scaling {
-        heights: a.heights.clone(),
-        seeds: a.seeds,
-        contenders,
-        settings: MspSettings::default(),
-    };
+    let suite = clamber::bench::Scaling { heights: a.heights.clone(), seeds: a.seeds, contenders, settings };
     let bar =
         crate::progress::bar(suite.heights.len() as u64 * suite.seeds * suite.contenders.len() as u64, "scaling runs");
     let report = suite.run(&robot, &|_| bar.inc(1)).map_err(|e| CliError::Usage(e.to_string()))?;

@@ -790,3 +790,46 @@ fn a_closed_standard_output_costs_no_output_file() {
     assert_eq!(std::fs::read_to_string(&log).unwrap().lines().count(), 10, "paper-1's ten one-step queries");
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// `clamber bench` takes a wall-clock cap per run and the goal-distance weight; bad values are usage errors
+/// that name the flag, and the report records the settings its runs had.
+#[test]
+fn bench_takes_a_run_cap_and_a_goal_distance_weight() {
+    let d = scratch("bench-flags");
+    let dir = d.to_str().unwrap();
+    for (flag, value) in
+        [("--time-limit", "0"), ("--time-limit", "nan"), ("--heuristic-weight", "-1"), ("--heuristic-weight", "inf")]
+    {
+        let (code, _, err) = clamber(&["bench", "--quick", "--out-dir", dir, flag, value]);
+        assert_eq!(code, 2, "{flag} {value}: {err}");
+        assert!(err.contains(flag), "{flag} {value}: {err}");
+    }
+    let (code, _, err) = clamber(&[
+        "bench",
+        "--problems",
+        "fixtures/problems/paper-1.ron",
+        "--planners",
+        "fuzzy:nn,route:nn",
+        "--classifiers",
+        "nn",
+        "--seeds",
+        "1",
+        "--time-limit",
+        "60",
+        "--heuristic-weight",
+        "1",
+        "--out-dir",
+        dir,
+        "--force",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("runs.json")).unwrap()).unwrap();
+    assert_eq!(report["settings"]["wall_clock_s"], 60.0);
+    assert_eq!(report["settings"]["heuristic_weight"], 1.0);
+    assert_eq!(report["settings"]["route"]["goal_heuristic_weight"], 1.0);
+    let runs = report["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    assert!(runs.iter().all(|r| r["found"] == true && r["verified"] == true), "{runs:?}");
+    std::fs::remove_dir_all(&d).ok();
+}

@@ -104,8 +104,8 @@ impl RouteSettings {
         if !(self.direct_distance >= 0.0 && self.direct_distance.is_finite()) {
             return bad("direct_distance must be finite and non-negative");
         }
-        if !(self.goal_heuristic_weight >= 0.0 && self.goal_heuristic_weight <= 1000.0) {
-            return bad("goal_heuristic_weight must be in 0..=1000");
+        if !(self.goal_heuristic_weight >= 0.0 && self.goal_heuristic_weight.is_finite()) {
+            return bad("goal_heuristic_weight must be finite and non-negative");
         }
         if !(self.segment_length > 0.0 && self.segment_length.is_finite()) {
             return bad("segment_length must be positive and finite");
