@@ -47,8 +47,8 @@ pub struct Args {
     /// Without it every run is a pure function of problem, planner, settings and seed.
     #[arg(long)]
     time_limit: Option<f64>,
-    /// Weight of the goal-distance term of the searches for the goal hold: Fuzzy-MSP's, and Route-MSP's direct
-    /// attempt and fallback (default 0, the paper's uniform-cost search; 1 is A* on a motion bound).
+    /// Weight of the goal-distance term of the searches for the goal hold, Fuzzy-MSP's and Route-MSP's direct
+    /// attempt and fallback alike (defaults: 0 for Fuzzy-MSP, the paper's uniform-cost search; 1 for Route-MSP).
     #[arg(long)]
     heuristic_weight: Option<f64>,
 }

@@ -90,8 +90,8 @@ pub struct Args {
     /// Fuzzy-MSP's prior P+ of a feasible transition.
     #[arg(long, default_value_t = MspSettings::default().prior)]
     prior: f64,
-    /// Weight of the goal-distance term in searches for the goal hold: Fuzzy-MSP's, or Route-MSP's direct
-    /// attempt and fallback (default 0, the paper's uniform-cost search; 1 is A* on a motion bound).
+    /// Weight of the goal-distance term in searches for the goal hold: Fuzzy-MSP's (default 0, the paper's
+    /// uniform-cost search) or Route-MSP's direct attempt and fallback (default 1, A* on a motion bound).
     #[arg(long)]
     heuristic_weight: Option<f64>,
     /// Milestone attempts per one-step PRM query.

@@ -4,8 +4,9 @@
 //! exponentially with the climb's length and the wall's hold density. Route-MSP keeps every search short:
 //!
 //! 1. **Direct.** A goal within [`RouteSettings::direct_distance`] of the start stance is planned by Fuzzy-MSP
-//!    itself, with at most [`RouteSettings::direct_expansions`] expansions (and the goal-distance weight
-//!    [`RouteSettings::goal_heuristic_weight`]). The paper's problems end here, with Fuzzy-MSP's own plan.
+//!    itself, ordered by the goal-distance bound ([`RouteSettings::goal_heuristic_weight`]), with at most
+//!    [`RouteSettings::direct_expansions`] expansions and a graph of [`RouteSettings::direct_max_graph`]. The
+//!    paper's problems end here.
 //! 2. **The route.** Each hold's distance to the goal along a graph of the holds (edges between holds at most
 //!    the robot's reach apart; Dijkstra from the goal) measures progress, so dead ends and gaps cost what they
 //!    cost and "up" needs no definition.
@@ -51,10 +52,18 @@ pub struct RouteSettings {
     pub direct_distance: f64,
     /// Expansions of the direct attempt.
     pub direct_expansions: u64,
+    /// Cap on the direct attempt's graph, in nodes plus edges (within [`MspSettings::max_graph`]): a goal whose
+    /// search outgrows it is planned by the relay. The paper problems stay far below the default of 1,000,000
+    /// at goal-distance weight 1 (under 300,000), while a search of a dense 1.5 m wall reaches it in about
+    /// 0.4 s (docs/results.md).
+    #[serde(default = "default_direct_max_graph")]
+    pub direct_max_graph: u64,
     /// The goal-distance weight ([`MspSettings::heuristic_weight`]) of the searches for the goal hold itself:
-    /// the direct attempt and the fallback. 0 by default, Fuzzy-MSP's uniform-cost search. At 1 (A* on a
-    /// motion bound, `goal_bound.rs`) the paper problems plan faster, but the direct attempts on dense walls
-    /// of 1.5 m slow down up to tenfold (docs/results.md, "A goal-distance bound").
+    /// the direct attempt and the fallback. 1 by default: A* on a motion bound that never overestimates
+    /// (`goal_bound.rs`), under which the paper problems plan up to three times faster than under Fuzzy-MSP's
+    /// own weight, 0 (docs/results.md, "A goal-distance bound"). It goes with
+    /// [`direct_max_graph`](Self::direct_max_graph): without that cap, a dense wall's direct attempt spends
+    /// its time repairing a graph of a million transitions.
     pub goal_heuristic_weight: f64,
     /// How far along the route (m) each segment advances the mean of the stance's holds.
     pub segment_length: f64,
@@ -84,7 +93,8 @@ impl Default for RouteSettings {
         RouteSettings {
             direct_distance: 2.5,
             direct_expansions: 250_000,
-            goal_heuristic_weight: 0.0,
+            direct_max_graph: default_direct_max_graph(),
+            goal_heuristic_weight: 1.0,
             segment_length: 0.35,
             segment_expansions: 50_000,
             segment_prm_failures: 30,
@@ -95,6 +105,10 @@ impl Default for RouteSettings {
             shorten_expansions: 20_000,
         }
     }
+}
+
+fn default_direct_max_graph() -> u64 {
+    1_000_000
 }
 
 impl RouteSettings {
@@ -111,11 +125,12 @@ impl RouteSettings {
             return bad("segment_length must be positive and finite");
         }
         if self.direct_expansions == 0
+            || self.direct_max_graph == 0
             || self.segment_expansions == 0
             || self.total_expansions == 0
             || self.segment_prm_failures == 0
         {
-            return bad("expansion and failure budgets must be positive");
+            return bad("expansion, graph and failure budgets must be positive");
         }
         if self.candidates == 0 || self.candidates > 64 {
             return bad("candidates must be in 1..=64");
@@ -266,8 +281,14 @@ pub(crate) fn plan_route(
     let mut tried_direct_fully = false;
     if near(&problem.start_stance) <= rs.direct_distance {
         let budget = rs.direct_expansions.min(settings.max_expansions);
-        tried_direct_fully = budget == settings.max_expansions;
-        let direct = MspSettings { max_expansions: budget, heuristic_weight: rs.goal_heuristic_weight, ..base };
+        let graph = rs.direct_max_graph.min(settings.max_graph);
+        tried_direct_fully = budget == settings.max_expansions && graph == settings.max_graph;
+        let direct = MspSettings {
+            max_expansions: budget,
+            max_graph: graph,
+            heuristic_weight: rs.goal_heuristic_weight,
+            ..base
+        };
         let mut r = plan_until(problem, fuzzy, &direct, seed, &stop)?;
         stats.accumulate(&r.stats);
         log.append(&mut r.queries);

@@ -147,15 +147,15 @@ fn route_msp_is_fuzzy_msp_near_the_start_and_climbs_a_tall_wall() {
     let p = demo();
     let c = classifier(&p);
     let settings = MspSettings::default();
-    // The demo's goal is within the direct distance: Route-MSP's plan is Fuzzy-MSP's, also with a
-    // goal-distance weight (Route-MSP's is its goal searches' own).
+    // The demo's goal is within the direct distance: Route-MSP's plan is Fuzzy-MSP's at Route-MSP's
+    // goal-distance weight, and the paper's Fuzzy-MSP's when that weight is 0.
     let route = plan(&p, Planner::Route(&c, Posterior::Binary), &settings, 2).unwrap();
-    let fuzzy = plan(&p, Planner::Fuzzy(&c, Posterior::Binary), &settings, 2).unwrap();
+    let weighted = MspSettings { heuristic_weight: settings.route.goal_heuristic_weight, ..settings };
+    let fuzzy = plan(&p, Planner::Fuzzy(&c, Posterior::Binary), &weighted, 2).unwrap();
     assert_eq!(route.motions, fuzzy.motions);
-    let routed = MspSettings { route: RouteSettings { goal_heuristic_weight: 1.0, ..settings.route }, ..settings };
-    let route = plan(&p, Planner::Route(&c, Posterior::Binary), &routed, 2).unwrap();
-    let fuzzy =
-        plan(&p, Planner::Fuzzy(&c, Posterior::Binary), &MspSettings { heuristic_weight: 1.0, ..settings }, 2).unwrap();
+    let uniform = MspSettings { route: RouteSettings { goal_heuristic_weight: 0.0, ..settings.route }, ..settings };
+    let route = plan(&p, Planner::Route(&c, Posterior::Binary), &uniform, 2).unwrap();
+    let fuzzy = plan(&p, Planner::Fuzzy(&c, Posterior::Binary), &settings, 2).unwrap();
     assert_eq!(route.motions, fuzzy.motions);
     // A 3 m wall of 120 holds, which Fuzzy-MSP does not solve within its budgets: a relay of segments.
     let wall = Problem::load(fixture("problems/wall-3m.ron")).unwrap();
