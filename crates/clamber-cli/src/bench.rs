@@ -55,6 +55,9 @@ pub struct Args {
 
 /// The settings of every run: the defaults, with the run cap and the goal-distance weight asked for.
 fn settings(a: &Args) -> Result<MspSettings, CliError> {
+    if let Some(w) = a.heuristic_weight.filter(|w| !(*w >= 0.0 && w.is_finite())) {
+        return Err(CliError::Usage(format!("--heuristic-weight must be finite and non-negative, got {w}")));
+    }
     let d = MspSettings::default();
     let w = a.heuristic_weight;
     let settings = MspSettings {
@@ -66,14 +69,7 @@ fn settings(a: &Args) -> Result<MspSettings, CliError> {
         },
         ..d
     };
-    settings.validate().map_err(|e| {
-        let flag = if a.time_limit.is_some_and(|t| !(t > 0.0 && t <= clamber::search::planner::MAX_WALL_CLOCK_S)) {
-            "--time-limit"
-        } else {
-            "--heuristic-weight"
-        };
-        CliError::Usage(format!("{flag}: {e}"))
-    })?;
+    settings.validate().map_err(|e| CliError::Usage(format!("--time-limit: {e}")))?;
     Ok(settings)
 }
 

@@ -223,6 +223,12 @@ fn negative_numbers_are_values_and_nonsense_limits_are_refused() {
         assert_eq!(code, 2, "{limit}: {err}");
         assert!(err.contains("time limit"), "{limit}: {err}");
     }
+    for (planner, weight) in [("route-msp", "-1"), ("fuzzy-msp", "NaN"), ("route-msp", "inf")] {
+        let args = ["plan", "fixtures/problems/paper-1.ron", "--planner", planner, "--heuristic-weight", weight];
+        let (code, _, err) = clamber(&args);
+        assert_eq!(code, 2, "{planner} {weight}: {err}");
+        assert!(err.contains("--heuristic-weight must be finite and non-negative"), "{planner} {weight}: {err}");
+    }
 }
 
 #[test]
