@@ -499,8 +499,12 @@ pub fn plan_on<R: Rng + ?Sized>(
     }
 }
 
-/// Checks the unchecked edges of `path` (from `s`), marking each valid or invalid. Returns the waypoints of
-/// every edge, in path order, when all are valid; `None` at the first invalid one.
+/// Checks `path` (from `s`): returns the waypoints of every edge, in path order, when all are valid; `None`
+/// at the first invalid one, which it marks so.
+///
+/// The edges not checked yet go first, in path order: a path that fails at a new edge costs only its new
+/// edges, not the discretisation of the edges earlier queries found valid. Those are discretised again (in
+/// the direction this path takes them) only once every new edge has passed, for the waypoints.
 fn check_path(
     space: &StanceSpace,
     rm: &mut Roadmap,
@@ -508,30 +512,38 @@ fn check_path(
     path: &[(usize, u32)],
     stats: &mut PrmStats,
 ) -> Option<Vec<Vec<Config>>> {
-    let mut segments = Vec::with_capacity(path.len());
+    let mut segments: Vec<Option<Vec<Config>>> = Vec::with_capacity(path.len());
     let mut u = s;
     for &(v, id) in path {
-        let seg = space.local_path(&rm.points[u], &rm.points[v], &mut stats.checks);
-        let edge = &mut rm.edges[id as usize];
-        if edge.state == EdgeState::Unknown {
+        if rm.edges[id as usize].state == EdgeState::Unknown {
             stats.edges_tested += 1;
-        }
-        match seg {
-            Some(seg) => {
-                if edge.state == EdgeState::Unknown {
-                    stats.edges_valid += 1;
-                }
-                edge.state = EdgeState::Valid;
-                segments.push(seg);
-            }
-            None => {
+            let seg = space.local_path(&rm.points[u], &rm.points[v], &mut stats.checks);
+            let edge = &mut rm.edges[id as usize];
+            if seg.is_none() {
                 edge.state = EdgeState::Invalid;
+                return None;
+            }
+            stats.edges_valid += 1;
+            edge.state = EdgeState::Valid;
+            segments.push(seg);
+        } else {
+            segments.push(None);
+        }
+        u = v;
+    }
+    let mut u = s;
+    let mut out = Vec::with_capacity(path.len());
+    for (&(v, id), seg) in path.iter().zip(segments) {
+        match seg.or_else(|| space.local_path(&rm.points[u], &rm.points[v], &mut stats.checks)) {
+            Some(seg) => out.push(seg),
+            None => {
+                rm.edges[id as usize].state = EdgeState::Invalid;
                 return None;
             }
         }
         u = v;
     }
-    Some(segments)
+    Some(out)
 }
 
 /// Random shortcuts of the checked path, then its waypoints (the checked segments are reused).
