@@ -25,7 +25,7 @@
 //! | [`graph`] | [`StanceGraph`]: flat storage, frontier, incremental shortest-path repair |
 //! | [`predictor`] | [`TransitionPredictor`], the plug-in point for classifiers; clamber's own; the posterior |
 //! | `policy.rs` | what Basic, Pruned and Fuzzy do differently (how a transition enters, what it costs) |
-//! | `goal_bound.rs` | a lower bound on the motions left to the goal, Fuzzy-MSP's optional heuristic |
+//! | `goal_bound.rs` | a lower bound on the motions left to the goal: the heuristic of Route-MSP's goal searches, optional in Fuzzy-MSP |
 //! | `queries.rs` | the sampler, predictor and PRM calls, cached, timed and bounded by the termination |
 //! | [`connect`] | how likely a one-step motion is to be planned, before it is tried; the query log |
 //! | `engine.rs` | the search loop and the validation of candidate paths |
