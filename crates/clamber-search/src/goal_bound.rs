@@ -20,7 +20,7 @@
 //! search's optimality for focus.
 
 use crate::transition::{NodeKey, Role, hand_distance_bound};
-use clamber_model::{HoldId, NUM_LIMBS, Problem, Stance, Vector2};
+use clamber_model::{HoldId, NUM_LIMBS, Problem, Stance, Terrain, Vector2};
 
 /// The motion bound of the [module documentation](self), for one problem's goal hold.
 #[derive(Debug, Clone)]
@@ -31,8 +31,6 @@ pub(crate) struct GoalBound {
     spacing: [[f64; NUM_LIMBS]; NUM_LIMBS],
     /// `L(k)`: how far one grasp moves hand `k` at most.
     grasp_reach: [f64; NUM_LIMBS],
-    /// Hold positions by id (terrain order), so that a node's bound costs four reads.
-    holds: crate::queries::HashMap<HoldId, Vector2<f64>>,
 }
 
 impl GoalBound {
@@ -49,19 +47,18 @@ impl GoalBound {
                 .fold(f64::INFINITY, f64::min);
             2.0 * r + 2.0 * (r + hip)
         });
-        let holds = problem.terrain.holds().iter().map(|h| (h.id, h.pos)).collect();
-        Some(GoalBound { goal: goal_pos, goal_id: goal, spacing, grasp_reach, holds })
+        Some(GoalBound { goal: goal_pos, goal_id: goal, spacing, grasp_reach })
     }
 
-    /// Grasps needed from `stance` (4 holds, or 3 when `moving` is free), `moving` the limb that must grasp
-    /// another hold before anything else (a Release node's).
-    fn grasps(&self, stance: Stance, moving: Option<usize>) -> u32 {
+    /// Grasps needed from `stance` of `terrain` (4 holds, or 3 when `moving` is free), `moving` the limb that
+    /// must grasp another hold before anything else (a Release node's).
+    fn grasps(&self, terrain: &Terrain, stance: Stance, moving: Option<usize>) -> u32 {
         let mut dist = [0.0; NUM_LIMBS];
         let mut on_goal = [false; NUM_LIMBS];
         for (k, d) in dist.iter_mut().enumerate() {
             let Some(h) = stance.hold(k) else { continue };
             on_goal[k] = h == self.goal_id;
-            *d = self.holds.get(&h).map_or(0.0, |p| (p - self.goal).norm());
+            *d = terrain.hold(h).map_or(0.0, |x| (x.pos - self.goal).norm());
         }
         let mut best = u32::MAX;
         for l in 0..NUM_LIMBS {
@@ -84,13 +81,15 @@ impl GoalBound {
         best
     }
 
-    /// A lower bound on the motions from node `key` (`start`: the start stance) to grasping the goal.
-    pub(crate) fn motions(&self, start: Stance, key: NodeKey) -> u32 {
+    /// A lower bound on the motions from node `key` of `problem` (the one the bound was made for) to grasping
+    /// the goal.
+    pub(crate) fn motions(&self, problem: &Problem, key: NodeKey) -> u32 {
+        let terrain = &problem.terrain;
         match key {
-            NodeKey::Start => 2 * self.grasps(start, None),
+            NodeKey::Start => 2 * self.grasps(terrain, problem.start_stance, None),
             NodeKey::At(t, Role::Grasp) if t.stance.hold(t.free_limb) == Some(self.goal_id) => 0,
-            NodeKey::At(t, Role::Grasp) => 2 * self.grasps(t.stance, None),
-            NodeKey::At(t, Role::Release) => 2 * self.grasps(t.stance, Some(t.free_limb)) - 1,
+            NodeKey::At(t, Role::Grasp) => 2 * self.grasps(terrain, t.stance, None),
+            NodeKey::At(t, Role::Release) => 2 * self.grasps(terrain, t.stance, Some(t.free_limb)) - 1,
         }
     }
 }
@@ -108,7 +107,7 @@ mod tests {
     fn the_goal_bound_is_admissible_and_consistent() {
         let p = Problem::load(format!("{}/../../fixtures/problems/demo.ron", env!("CARGO_MANIFEST_DIR"))).unwrap();
         let bound = GoalBound::new(&p, p.goal_hold).unwrap();
-        let m = |k| bound.motions(p.start_stance, k);
+        let m = |k| bound.motions(&p, k);
         // Forward layers from the start, and each node's successors.
         let mut depth: HashMap<NodeKey, u32> = HashMap::from([(NodeKey::Start, 0)]);
         let mut succ: HashMap<NodeKey, Vec<NodeKey>> = HashMap::new();

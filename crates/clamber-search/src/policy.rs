@@ -238,7 +238,7 @@ impl Policy for Fuzzy<'_> {
             return self.motion_cost * f64::from(motions_to(target, problem.start_stance, key));
         }
         let Some((w, bound, step)) = &self.heuristic else { return 0.0 };
-        w * step * f64::from(bound.motions(problem.start_stance, key))
+        w * step * f64::from(bound.motions(problem, key))
     }
 }
 
