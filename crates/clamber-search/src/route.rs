@@ -53,10 +53,9 @@ pub struct RouteSettings {
     /// Expansions of the direct attempt.
     pub direct_expansions: u64,
     /// Cap on the direct attempt's graph, in nodes plus edges (within [`MspSettings::max_graph`]): a goal whose
-    /// search outgrows it is planned by the relay. The paper problems stay far below the default of 1,000,000
-    /// at goal-distance weight 1 (under 300,000), while a search of a dense 1.5 m wall reaches it in about
-    /// 0.4 s (docs/results.md).
-    #[serde(default = "default_direct_max_graph")]
+    /// search outgrows it is planned by the relay. At goal-distance weight 1 no run of the paper problems
+    /// reaches the default of 1,000,000 (seeds 1-10 with nn, nn-large and nn-wall), while a search of a dense
+    /// 1.5 m wall reaches it in about 0.4 s (docs/results.md).
     pub direct_max_graph: u64,
     /// The goal-distance weight ([`MspSettings::heuristic_weight`]) of the searches for the goal hold itself:
     /// the direct attempt and the fallback. 1 by default: A* on a motion bound that never overestimates
@@ -93,7 +92,7 @@ impl Default for RouteSettings {
         RouteSettings {
             direct_distance: 2.5,
             direct_expansions: 250_000,
-            direct_max_graph: default_direct_max_graph(),
+            direct_max_graph: 1_000_000,
             goal_heuristic_weight: 1.0,
             segment_length: 0.35,
             segment_expansions: 50_000,
@@ -105,10 +104,6 @@ impl Default for RouteSettings {
             shorten_expansions: 20_000,
         }
     }
-}
-
-fn default_direct_max_graph() -> u64 {
-    1_000_000
 }
 
 impl RouteSettings {
