@@ -22,6 +22,17 @@ fn clamber_with(args: &[&str], env: &[(&str, &std::ffi::OsStr)]) -> (i32, String
     )
 }
 
+/// The binary started from the repository's root with `args` and the given standard output and error.
+fn spawn(args: &[&str], stdout: std::process::Stdio, stderr: std::process::Stdio) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_clamber"))
+        .args(args)
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .stdout(stdout)
+        .stderr(stderr)
+        .spawn()
+        .expect("runs")
+}
+
 /// The demo problem with robot and terrain inline, as a plan of it embeds it (made in `dir`).
 fn demo_problem(dir: &std::path::Path) -> serde_json::Value {
     let plan = dir.join("demo-plan.json");
@@ -749,13 +760,7 @@ fn a_closed_standard_error_is_no_reason_to_panic() {
     use std::io::Read as _;
     use std::process::Stdio;
     let run = |args: &[&str]| {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_clamber"))
-            .args(args)
-            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .expect("runs");
+        let mut child = spawn(args, Stdio::piped(), Stdio::piped());
         // Close the reading end of standard error before the program writes to it.
         drop(child.stderr.take());
         let mut out = String::new();
@@ -778,16 +783,8 @@ fn a_closed_standard_output_costs_no_output_file() {
     use std::process::Stdio;
     let d = scratch("closed-stdout");
     let (plan, log) = (d.join("p.json"), d.join("q.jsonl"));
-    let mut child = Command::new(env!("CARGO_BIN_EXE_clamber"))
-        .args(["plan", "fixtures/problems/paper-1.ron", "--out"])
-        .arg(&plan)
-        .arg("--log-queries")
-        .arg(&log)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("runs");
+    let args = ["plan", "fixtures/problems/paper-1.ron", "--out", plan.to_str().unwrap(), "--log-queries"];
+    let mut child = spawn(&[&args[..], &[log.to_str().unwrap()]].concat(), Stdio::piped(), Stdio::null());
     // Close the reading end of standard output before the program writes to it.
     drop(child.stdout.take());
     let code = child.wait().expect("ends").code();
