@@ -25,7 +25,7 @@
 //! | [`graph`] | [`StanceGraph`]: flat storage, frontier, incremental shortest-path repair |
 //! | [`predictor`] | [`TransitionPredictor`], the plug-in point for classifiers; clamber's own; the posterior |
 //! | `policy.rs` | what Basic, Pruned and Fuzzy do differently (how a transition enters, what it costs) |
-//! | `goal_bound.rs` | a lower bound on the motions left to the goal: the heuristic of Route-MSP's goal searches, optional in Fuzzy-MSP |
+//! | `motion_bound.rs` | lower bounds on the motions left, to the goal hold or to a stance: the searches' heuristics |
 //! | `queries.rs` | the sampler, predictor and PRM calls, cached, timed and bounded by the termination |
 //! | [`connect`] | how likely a one-step motion is to be planned, before it is tried; the query log |
 //! | `engine.rs` | the search loop and the validation of candidate paths |
@@ -41,8 +41,8 @@ pub mod anytime;
 pub mod connect;
 mod engine;
 pub mod generate;
-mod goal_bound;
 pub mod graph;
+mod motion_bound;
 pub mod planfile;
 pub mod planner;
 mod policy;

@@ -19,12 +19,12 @@
 
 use crate::connect::HARD_MOTION;
 use crate::engine::Goal;
-use crate::goal_bound::GoalBound;
+use crate::motion_bound::{GoalBound, motions_to};
 use crate::planner::MspSettings;
 use crate::predictor::{Posterior, TransitionPredictor};
 use crate::queries::{Queries, Sample};
-use crate::transition::{NodeKey, Role, TransitionKey};
-use clamber_model::{Config, LimbSet, NUM_LIMBS, Problem, Stance};
+use crate::transition::{NodeKey, TransitionKey};
+use clamber_model::{Config, LimbSet, Problem, Stance};
 
 /// How one multi-step planner treats transitions; see the [module documentation](self).
 pub(crate) trait Policy {
@@ -121,22 +121,6 @@ impl Policy for Pruned<'_> {
 
     fn redraw_budget(&self, settings: &MspSettings) -> u64 {
         settings.path_budget
-    }
-}
-
-/// A lower bound on the motions from node `key` (`start`: the start's stance) to grasping into 4-hold stance
-/// `target`: each limb whose hold differs must be released and must grasp (two motions); a Release node has
-/// made the first of its limb's two, or, when that limb's hold is already the target's, must grasp elsewhere
-/// first and come back (its own grasp plus two).
-pub(crate) fn motions_to(target: Stance, start: Stance, key: NodeKey) -> u32 {
-    let differ = |s: Stance| (0..NUM_LIMBS).filter(|&l| s.hold(l) != target.hold(l)).count() as u32;
-    match key {
-        NodeKey::Start => 2 * differ(start),
-        NodeKey::At(t, Role::Grasp) => 2 * differ(t.stance),
-        NodeKey::At(t, Role::Release) => {
-            let d = differ(t.stance);
-            if t.stance.hold(t.free_limb) != target.hold(t.free_limb) { 2 * d - 1 } else { 2 * d + 3 }
-        }
     }
 }
 
@@ -239,66 +223,5 @@ impl Policy for Fuzzy<'_> {
         }
         let Some((w, bound, step)) = &self.heuristic else { return 0.0 };
         w * step * f64::from(bound.motions(problem, key))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::transition::successors;
-
-    /// The successors the engine expands: the successor rules without a Release node's re-grasp of its hold.
-    fn expanded(p: &Problem, k: NodeKey, out: &mut Vec<NodeKey>) {
-        out.clear();
-        successors(p, k, out);
-        if let NodeKey::At(t, Role::Release) = k {
-            out.retain(|&m| m != NodeKey::At(t, Role::Grasp));
-        }
-    }
-
-    /// `motions_to` never overestimates: on a small wall, a breadth-first search over the successors the
-    /// engine expands (every transition taken as feasible) reaches each target in at least the bound's motions,
-    /// and the bound drops by at most one per motion (consistency).
-    #[test]
-    fn the_motion_bound_is_admissible_and_consistent() {
-        let p = Problem::load(format!("{}/../../fixtures/problems/demo.ron", env!("CARGO_MANIFEST_DIR"))).unwrap();
-        let mut seen: std::collections::HashMap<NodeKey, u32> = std::collections::HashMap::new();
-        let mut layer = vec![NodeKey::Start];
-        seen.insert(NodeKey::Start, 0);
-        let mut out = Vec::new();
-        for depth in 1..=6 {
-            let mut next = Vec::new();
-            for &k in &layer {
-                expanded(&p, k, &mut out);
-                for &m in &out {
-                    if let std::collections::hash_map::Entry::Vacant(e) = seen.entry(m) {
-                        e.insert(depth);
-                        next.push(m);
-                    }
-                }
-            }
-            layer = next;
-        }
-        let targets: Vec<Stance> = seen
-            .keys()
-            .filter_map(|k| match k {
-                NodeKey::At(t, Role::Grasp) => Some(t.stance),
-                _ => None,
-            })
-            .collect();
-        assert!(targets.len() > 10, "the demo's first six motions reach {} stances", targets.len());
-        for &target in &targets {
-            // Distance in motions from the start to the target, by the breadth-first layers.
-            let reached = seen.iter().filter(|(k, _)| matches!(k, NodeKey::At(t, Role::Grasp) if t.stance == target));
-            let exact = reached.map(|(_, &d)| d).min().unwrap();
-            assert!(motions_to(target, p.start_stance, NodeKey::Start) <= exact, "start to {target}");
-            for (&k, _) in seen.iter().take(300) {
-                let h = motions_to(target, p.start_stance, k);
-                expanded(&p, k, &mut out);
-                for &m in &out {
-                    assert!(h <= 1 + motions_to(target, p.start_stance, m), "{k:?} -> {m:?} towards {target}");
-                }
-            }
-        }
     }
 }

@@ -59,7 +59,7 @@ pub struct RouteSettings {
     pub direct_max_graph: u64,
     /// The goal-distance weight ([`MspSettings::heuristic_weight`]) of the searches for the goal hold itself:
     /// the direct attempt and the fallback. 1 by default: A* on a motion bound that never overestimates
-    /// (`goal_bound.rs`), under which the paper problems plan up to three times faster than under Fuzzy-MSP's
+    /// (`motion_bound.rs`), under which the paper problems plan up to three times faster than under Fuzzy-MSP's
     /// own weight, 0 (docs/results.md, "A goal-distance bound"). It goes with
     /// [`direct_max_graph`](Self::direct_max_graph): without that cap, a dense wall's direct attempt spends
     /// its time repairing a graph of a million transitions.

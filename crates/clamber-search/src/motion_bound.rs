@@ -1,7 +1,13 @@
-//! A lower bound on the one-step motions left before a hand grasps the goal hold, from reach geometry alone:
-//! Fuzzy-MSP's goal-distance heuristic ([`MspSettings::heuristic_weight`](crate::MspSettings::heuristic_weight)).
+//! Lower bounds on the one-step motions left, from reach geometry alone: the searches' heuristics.
 //!
-//! The bound rests on two necessary conditions of the model (docs/model.md):
+//! - [`GoalBound`]: to grasping the goal hold. It orders Route-MSP's searches for the goal (and Fuzzy-MSP's with
+//!   [`MspSettings::heuristic_weight`](crate::MspSettings::heuristic_weight) above 0).
+//! - [`motions_to`]: to grasping into a given 4-hold stance. It orders the shortening windows (`shorten.rs`).
+//!
+//! Both never overestimate and drop by at most one per motion (consistent), as the unit tests check by
+//! breadth-first search on the demo wall.
+//!
+//! **The goal bound** rests on two necessary conditions of the model (docs/model.md):
 //!
 //! - **Hand spacing.** In a stance, hands `a` and `b` are at most [`hand_distance_bound`]`(a, b)` apart. So
 //!   when limb `l` grasps the goal `G`, every other limb `k` holds a hold within `B(l, k)` of `G`.
@@ -13,10 +19,9 @@
 //! Each grasp moves one hand. Limb `k` at distance `D` from `G` needs at least `ceil(D / L(k))` grasps to take
 //! `G`, and at least `ceil((D - B(l, k)) / L(k))` to come within `B(l, k)` of it. The bound is the least, over
 //! the limb `l` that takes the goal, of the sum of these grasps over the four limbs; each grasp is two motions
-//! (a release through the 4-hold stance, a grasp through the 3-hold one). It never overestimates, and drops by
-//! at most one per motion (consistent), as a unit test checks by breadth-first search on the demo wall.
+//! (a release through the 4-hold stance, a grasp through the 3-hold one).
 //!
-//! It is far from tight: statics, not kinematics, bound a real climber's grasps. The weight trades the
+//! It is far from tight: statics, not kinematics, bound a real climber's grasps. A weight above 1 trades the
 //! search's optimality for focus.
 
 use crate::transition::{NodeKey, Role, hand_distance_bound};
@@ -94,34 +99,46 @@ impl GoalBound {
     }
 }
 
+/// A lower bound on the motions from node `key` (`start`: the start's stance) to grasping into 4-hold stance
+/// `target`: each limb whose hold differs must be released and must grasp (two motions); a Release node has
+/// made the first of its limb's two, or, when that limb's hold is already the target's, must grasp elsewhere
+/// first and come back (its own grasp plus two).
+pub(crate) fn motions_to(target: Stance, start: Stance, key: NodeKey) -> u32 {
+    let differ = |s: Stance| (0..NUM_LIMBS).filter(|&l| s.hold(l) != target.hold(l)).count() as u32;
+    match key {
+        NodeKey::Start => 2 * differ(start),
+        NodeKey::At(t, Role::Grasp) => 2 * differ(t.stance),
+        NodeKey::At(t, Role::Release) => {
+            let d = differ(t.stance);
+            if t.stance.hold(t.free_limb) != target.hold(t.free_limb) { 2 * d - 1 } else { 2 * d + 3 }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::transition::successors;
     use std::collections::HashMap;
 
-    /// On the demo wall, breadth-first over the successors the engine expands (every transition taken as
-    /// feasible), no node's bound exceeds its true motions to the goal, the bound drops by at most one per
-    /// motion, and it is not trivial (it is positive away from the goal).
-    #[test]
-    fn the_goal_bound_is_admissible_and_consistent() {
-        let p = Problem::load(format!("{}/../../fixtures/problems/demo.ron", env!("CARGO_MANIFEST_DIR"))).unwrap();
-        let bound = GoalBound::new(&p, p.goal_hold).unwrap();
-        let m = |k| bound.motions(&p, k);
-        // Forward layers from the start, and each node's successors.
+    type Layers = (HashMap<NodeKey, u32>, HashMap<NodeKey, Vec<NodeKey>>);
+
+    /// Breadth-first from the start over the successors the engine expands (the successor rules without a
+    /// Release node's re-grasp of its hold; every transition taken as feasible), `layers` motions deep: each
+    /// node's depth, and the successors of each node expanded.
+    fn explore(p: &Problem, layers: u32) -> Layers {
         let mut depth: HashMap<NodeKey, u32> = HashMap::from([(NodeKey::Start, 0)]);
         let mut succ: HashMap<NodeKey, Vec<NodeKey>> = HashMap::new();
         let mut layer = vec![NodeKey::Start];
-        for d in 1..=10 {
+        for d in 1..=layers {
             let mut next = Vec::new();
             for &k in &layer {
                 let mut out = Vec::new();
-                successors(&p, k, &mut out);
+                successors(p, k, &mut out);
                 if let NodeKey::At(t, Role::Release) = k {
                     out.retain(|&n| n != NodeKey::At(t, Role::Grasp));
                 }
                 for &n in &out {
-                    assert!(m(k) <= 1 + m(n), "{k:?} ({}) -> {n:?} ({})", m(k), m(n));
                     if let std::collections::hash_map::Entry::Vacant(e) = depth.entry(n) {
                         e.insert(d);
                         next.push(n);
@@ -130,6 +147,26 @@ mod tests {
                 succ.insert(k, out);
             }
             layer = next;
+        }
+        (depth, succ)
+    }
+
+    fn demo() -> Problem {
+        Problem::load(format!("{}/../../fixtures/problems/demo.ron", env!("CARGO_MANIFEST_DIR"))).unwrap()
+    }
+
+    /// On the demo wall no node's goal bound exceeds its true motions to the goal, the bound drops by at most
+    /// one per motion, and it is not trivial (it is positive away from the goal).
+    #[test]
+    fn the_goal_bound_is_admissible_and_consistent() {
+        let p = demo();
+        let bound = GoalBound::new(&p, p.goal_hold).unwrap();
+        let m = |k| bound.motions(&p, k);
+        let (depth, succ) = explore(&p, 10);
+        for (&k, out) in &succ {
+            for &n in out {
+                assert!(m(k) <= 1 + m(n), "{k:?} ({}) -> {n:?} ({})", m(k), m(n));
+            }
         }
         // Backward: true motions to the goal within the explored layers (goal nodes 0).
         let mut togo: HashMap<NodeKey, u32> = depth.keys().filter(|k| k.grasps(p.goal_hold)).map(|&k| (k, 0)).collect();
@@ -152,5 +189,33 @@ mod tests {
             assert!(m(*k) <= d, "{k:?}: bound {} above {d} motions", m(*k));
         }
         assert!(m(NodeKey::Start) >= 2, "the start is {} motions from the goal by the bound", m(NodeKey::Start));
+    }
+
+    /// On the demo wall the start reaches each stance of the first six motions in at least `motions_to`'s
+    /// motions, and the bound drops by at most one per motion.
+    #[test]
+    fn the_stance_bound_is_admissible_and_consistent() {
+        let p = demo();
+        let (depth, succ) = explore(&p, 6);
+        let targets: Vec<Stance> = depth
+            .keys()
+            .filter_map(|k| match k {
+                NodeKey::At(t, Role::Grasp) => Some(t.stance),
+                _ => None,
+            })
+            .collect();
+        assert!(targets.len() > 10, "the demo's first six motions reach {} stances", targets.len());
+        for &target in &targets {
+            // Distance in motions from the start to the target, by the breadth-first layers.
+            let reached = depth.iter().filter(|(k, _)| matches!(k, NodeKey::At(t, Role::Grasp) if t.stance == target));
+            let exact = reached.map(|(_, &d)| d).min().unwrap();
+            assert!(motions_to(target, p.start_stance, NodeKey::Start) <= exact, "start to {target}");
+            for (&k, out) in succ.iter().take(300) {
+                let h = motions_to(target, p.start_stance, k);
+                for &m in out {
+                    assert!(h <= 1 + motions_to(target, p.start_stance, m), "{k:?} -> {m:?} towards {target}");
+                }
+            }
+        }
     }
 }
