@@ -55,11 +55,8 @@ pub struct Args {
 
 /// The settings of every run: the defaults, with the run cap and the goal-distance weight asked for.
 fn settings(a: &Args) -> Result<MspSettings, CliError> {
-    if let Some(w) = a.heuristic_weight.filter(|w| !(*w >= 0.0 && w.is_finite())) {
-        return Err(CliError::Usage(format!("--heuristic-weight must be finite and non-negative, got {w}")));
-    }
+    let w = crate::heuristic_weight(a.heuristic_weight)?;
     let d = MspSettings::default();
-    let w = a.heuristic_weight;
     let settings = MspSettings {
         wall_clock_s: a.time_limit,
         heuristic_weight: w.unwrap_or(d.heuristic_weight),

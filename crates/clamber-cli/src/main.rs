@@ -54,6 +54,16 @@ macro_rules! tell {
     }};
 }
 
+/// A `--heuristic-weight`: finite and non-negative, when given.
+pub fn heuristic_weight(weight: Option<f64>) -> Result<Option<f64>, CliError> {
+    match weight {
+        Some(w) if !(w >= 0.0 && w.is_finite()) => {
+            Err(CliError::Usage(format!("--heuristic-weight must be finite and non-negative, got {w}")))
+        }
+        w => Ok(w),
+    }
+}
+
 /// A `--time-limit` in seconds: positive, finite, at most 10^7 s.
 pub fn time_limit(seconds: Option<f64>) -> Result<Option<std::time::Duration>, CliError> {
     match seconds {

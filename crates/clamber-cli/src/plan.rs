@@ -245,9 +245,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         crate::output::prepare("--log-queries", log, &[a.problem.as_path(), classifier_file], &["jsonl"])?;
     }
     let problem: Problem = clamber::load_problem(&a.problem)?;
-    if let Some(w) = a.heuristic_weight.filter(|w| !(*w >= 0.0 && w.is_finite())) {
-        return Err(CliError::Usage(format!("--heuristic-weight must be finite and non-negative, got {w}")));
-    }
+    crate::heuristic_weight(a.heuristic_weight)?;
     let defaults = MspSettings::default();
     // One flag, the weight of whichever goal search the chosen planner runs.
     let (fuzzy_weight, route_weight) = match a.planner {
