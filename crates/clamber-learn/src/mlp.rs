@@ -1,7 +1,8 @@
 //! A multi-layer perceptron classifier trained by backpropagation (the paper's `Theta_NN`, and wider variants).
 //!
-//! Single-query inference runs plain loops over stack buffers (no allocation); training runs mini-batch
-//! Adam on the binary cross-entropy with a deterministic, seeded shuffle.
+//! Single-query inference runs in single precision over stack buffers (no allocation), vectorised for the best
+//! instruction set the CPU has (see [`Mlp::logit`]); training runs mini-batch Adam on the binary cross-entropy
+//! with a deterministic, seeded shuffle.
 
 use crate::features::{Body, FeatureMap, Input, MAX_INPUTS, Preprocess, Wall};
 use rand::SeedableRng;
@@ -168,7 +169,7 @@ pub struct Mlp {
     /// Single-precision copy of the layers for inference, built on first use: the baseline x86-64 target has
     /// two f64 lanes but four f32 lanes, and classification does not need double precision.
     #[serde(skip)]
-    fast: std::sync::OnceLock<Vec<LayerF32>>,
+    fast: std::sync::OnceLock<Fast>,
 }
 
 impl PartialEq for Mlp {
@@ -178,64 +179,148 @@ impl PartialEq for Mlp {
 }
 
 /// A layer in single precision, laid out for inference without horizontal sums: for each input `i`, the
-/// weights to outputs `8 jb .. 8 jb + 8` form one vector, so a layer is `n_in * ceil(n_out / 8)` fused
-/// multiply-adds of a broadcast input into eight outputs at once.
+/// weights to all outputs form one row, `w[i * out_pad ..][.. out_pad]`, so a layer is `n_in` broadcasts of an
+/// input multiplied into every output at once (outputs padded to a multiple of 8 with zero weights and biases,
+/// so padded outputs stay 0).
 #[derive(Debug, Clone)]
 struct LayerF32 {
     n_in: usize,
-    /// Output width in 8-lane vectors (padded with zero weights and biases, so padded outputs stay 0).
-    out_lanes: usize,
-    /// `w[i * out_lanes + jb]`: the weights from input `i` to outputs `8 jb ..`.
-    w: Vec<wide::f32x8>,
-    b: Vec<wide::f32x8>,
+    /// Output width padded to a multiple of 8.
+    out_pad: usize,
+    w: Vec<f32>,
+    b: Vec<f32>,
 }
+
+/// Outputs per block: a block's accumulators stay in registers across the inputs (eight 8-lane vectors under
+/// AVX2, sixteen 4-lane ones under SSE2).
+const BLOCK: usize = 64;
 
 impl LayerF32 {
     fn from(l: &Layer) -> LayerF32 {
-        let out_lanes = l.n_out.div_ceil(8);
-        let lane = |jb: usize, f: &dyn Fn(usize) -> f64| {
-            wide::f32x8::from(std::array::from_fn::<f32, 8, _>(|k| {
-                let j = 8 * jb + k;
-                if j < l.n_out { f(j) as f32 } else { 0.0 }
-            }))
-        };
-        let mut w = Vec::with_capacity(l.n_in * out_lanes);
+        let out_pad = l.n_out.div_ceil(8) * 8;
+        let mut w = vec![0.0f32; l.n_in * out_pad];
         for i in 0..l.n_in {
-            for jb in 0..out_lanes {
-                w.push(lane(jb, &|j| l.w[j * l.n_in + i]));
+            for j in 0..l.n_out {
+                w[i * out_pad + j] = l.w[j * l.n_in + i] as f32;
             }
         }
-        let b = (0..out_lanes).map(|jb| lane(jb, &|j| l.b[j])).collect();
-        LayerF32 { n_in: l.n_in, out_lanes, w, b }
+        let mut b = vec![0.0f32; out_pad];
+        for (d, s) in b.iter_mut().zip(&l.b) {
+            *d = *s as f32;
+        }
+        LayerF32 { n_in: l.n_in, out_pad, w, b }
     }
 
-    /// Reads `n_in` inputs from `x`; writes `out_lanes` vectors of outputs. Outputs go in blocks of four
-    /// vectors whose accumulators stay in registers across the inputs.
-    #[inline]
-    fn forward(&self, x: &[f32], out: &mut [wide::f32x8]) {
+    /// Reads `n_in` inputs from `x`; writes `out_pad` outputs to `out`: each output's bias plus its products
+    /// `w * x`, in a fixed order. `FUSED`: multiply-adds round once (the fused instruction), else twice.
+    #[inline(always)]
+    fn forward<const FUSED: bool>(&self, x: &[f32], out: &mut [f32]) {
         let x = &x[..self.n_in];
-        let ol = self.out_lanes;
-        let mut jb = 0;
-        while jb + 4 <= ol {
-            let (mut a0, mut a1, mut a2, mut a3) = (self.b[jb], self.b[jb + 1], self.b[jb + 2], self.b[jb + 3]);
-            for (i, &xi) in x.iter().enumerate() {
-                let s = wide::f32x8::splat(xi);
-                let r = &self.w[i * ol + jb..i * ol + jb + 4];
-                a0 = r[0].mul_add(s, a0);
-                a1 = r[1].mul_add(s, a1);
-                a2 = r[2].mul_add(s, a2);
-                a3 = r[3].mul_add(s, a3);
-            }
-            out[jb..jb + 4].copy_from_slice(&[a0, a1, a2, a3]);
-            jb += 4;
+        let mut j = 0;
+        while j + BLOCK <= self.out_pad {
+            self.block::<BLOCK, FUSED>(x, j, out);
+            j += BLOCK;
         }
-        for (j, o) in out.iter_mut().enumerate().take(ol).skip(jb) {
-            let mut a = self.b[j];
-            for (i, &xi) in x.iter().enumerate() {
-                a = self.w[i * ol + j].mul_add(wide::f32x8::splat(xi), a);
-            }
-            *o = a;
+        while j + 8 <= self.out_pad {
+            self.narrow_block::<FUSED>(x, j, out);
+            j += 8;
         }
+    }
+
+    /// Outputs `j .. j + N`, the inputs added in order (a block's `N` independent sums hide the latency of
+    /// each addition).
+    #[inline(always)]
+    fn block<const N: usize, const FUSED: bool>(&self, x: &[f32], j: usize, out: &mut [f32]) {
+        let mut acc: [f32; N] = self.b[j..j + N].try_into().expect("N outputs");
+        for (i, &xi) in x.iter().enumerate() {
+            let row: &[f32; N] = self.w[i * self.out_pad + j..][..N].try_into().expect("N weights");
+            for k in 0..N {
+                acc[k] = madd::<FUSED>(row[k], xi, acc[k]);
+            }
+        }
+        out[j..j + N].copy_from_slice(&acc);
+    }
+
+    /// Outputs `j .. j + 8` (the output layer's one unit, padded): with one vector of sums, each addition
+    /// would wait for the one before, so the inputs go into four partial sums, by input index modulo 4,
+    /// added as `(bias + s0 + s1) + (s2 + s3)`.
+    #[inline(always)]
+    fn narrow_block<const FUSED: bool>(&self, x: &[f32], j: usize, out: &mut [f32]) {
+        let (mut s0, mut s1, mut s2, mut s3) = ([0.0f32; 8], [0.0f32; 8], [0.0f32; 8], [0.0f32; 8]);
+        let row = |i: usize| -> &[f32; 8] { self.w[i * self.out_pad + j..][..8].try_into().expect("8 weights") };
+        let quads = x.len() / 4;
+        for q in 0..quads {
+            let i = 4 * q;
+            let (r0, r1, r2, r3) = (row(i), row(i + 1), row(i + 2), row(i + 3));
+            for k in 0..8 {
+                s0[k] = madd::<FUSED>(r0[k], x[i], s0[k]);
+                s1[k] = madd::<FUSED>(r1[k], x[i + 1], s1[k]);
+                s2[k] = madd::<FUSED>(r2[k], x[i + 2], s2[k]);
+                s3[k] = madd::<FUSED>(r3[k], x[i + 3], s3[k]);
+            }
+        }
+        for (i, &xi) in x.iter().enumerate().skip(4 * quads) {
+            let r = row(i);
+            let acc = match i % 4 {
+                0 => &mut s0,
+                1 => &mut s1,
+                _ => &mut s2,
+            };
+            for k in 0..8 {
+                acc[k] = madd::<FUSED>(r[k], xi, acc[k]);
+            }
+        }
+        let acc = [s0, s1, s2, s3];
+        for k in 0..8 {
+            out[j + k] = (self.b[j + k] + acc[0][k] + acc[1][k]) + (acc[2][k] + acc[3][k]);
+        }
+    }
+}
+
+/// `w * x + a`, rounded once (`FUSED`) or twice.
+#[inline(always)]
+fn madd<const FUSED: bool>(w: f32, x: f32, a: f32) -> f32 {
+    if FUSED { w.mul_add(x, a) } else { a + w * x }
+}
+
+/// The single-precision network: its layers and the instruction set found on this machine.
+#[derive(Debug, Clone)]
+struct Fast {
+    layers: Vec<LayerF32>,
+    /// The widest SIMD instruction set the CPU has, detected once (on x86-64, AVX2 with FMA on most machines
+    /// since 2013). The inference loop is compiled for each set and runs under the best one.
+    arch: pulp::Arch,
+}
+
+/// One forward pass, as an operation [`pulp::Arch::dispatch`] compiles for each instruction set.
+struct Infer<'a, const FUSED: bool> {
+    layers: &'a [LayerF32],
+    /// The first layer's inputs.
+    input: &'a [f32],
+    activation: Activation,
+}
+
+impl<const FUSED: bool> pulp::WithSimd for Infer<'_, FUSED> {
+    type Output = f64;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> f64 {
+        let (mut a, mut b) = ([0.0f32; MAX_WIDTH], [0.0f32; MAX_WIDTH]);
+        a[..self.input.len()].copy_from_slice(self.input);
+        let (mut from, mut to) = (&mut a, &mut b);
+        let last = self.layers.len() - 1;
+        for (k, l) in self.layers.iter().enumerate() {
+            l.forward::<FUSED>(&from[..], &mut to[..]);
+            if k < last {
+                let out = &mut to[..l.out_pad];
+                match self.activation {
+                    Activation::Relu => out.iter_mut().for_each(|v| *v = v.max(0.0)),
+                    Activation::Tanh => out.iter_mut().for_each(|v| *v = v.tanh()),
+                }
+            }
+            std::mem::swap(&mut from, &mut to);
+        }
+        from[0] as f64
     }
 }
 
@@ -292,32 +377,32 @@ impl Mlp {
         Ok(())
     }
 
-    /// The network's output logit for `f` (single-precision inference, 8-lane SIMD).
+    /// The network's output logit for `f`: single-precision inference, SIMD under the best instruction set of
+    /// the machine (detected on first use). With AVX2 and FMA (x86-64) and on aarch64 multiply-adds are fused,
+    /// and those machines agree to the bit; elsewhere they round twice, and the logit may differ in its last
+    /// bits. Within 1e-4 of [`logit_f64`](Self::logit_f64) (relative) for the shipped widths.
     #[inline]
     pub fn logit(&self, f: &Input) -> f64 {
-        const LANES: usize = MAX_WIDTH / 8;
-        let fast = self.fast.get_or_init(|| self.layers.iter().map(LayerF32::from).collect());
+        let fast = self
+            .fast
+            .get_or_init(|| Fast { layers: self.layers.iter().map(LayerF32::from).collect(), arch: pulp::Arch::new() });
         let mut inp = [0.0; MAX_INPUTS];
         self.pre.apply(f, &mut inp);
-        let mut buf = [0.0f32; MAX_WIDTH];
-        for (d, s) in buf.iter_mut().zip(&inp[..self.pre.dim()]) {
+        let mut a = [0.0f32; MAX_INPUTS];
+        for (d, s) in a.iter_mut().zip(&inp[..self.pre.dim()]) {
             *d = *s as f32;
         }
-        let mut acc = [wide::f32x8::ZERO; LANES];
-        let last = fast.len() - 1;
-        for (k, l) in fast.iter().enumerate() {
-            l.forward(&buf, &mut acc);
-            for (jb, v) in acc[..l.out_lanes].iter_mut().enumerate() {
-                if k < last {
-                    match self.activation {
-                        Activation::Relu => *v = v.max(wide::f32x8::ZERO),
-                        Activation::Tanh => *v = wide::f32x8::from(v.to_array().map(f32::tanh)),
-                    }
-                }
-                buf[8 * jb..8 * jb + 8].copy_from_slice(&v.to_array());
-            }
+        let (layers, activation) = (&fast.layers[..], self.activation);
+        // Fused multiply-adds where the hardware has them (x86-64 with AVX2 and FMA, every aarch64), so that
+        // those machines agree to the bit; elsewhere a fused multiply-add is a slow library call.
+        #[cfg(target_arch = "x86_64")]
+        if let pulp::Arch::V3(simd) = fast.arch {
+            return pulp::Simd::vectorize(simd, Infer::<true> { layers, input: &a[..self.pre.dim()], activation });
         }
-        buf[0] as f64
+        #[cfg(target_arch = "aarch64")]
+        return fast.arch.dispatch(Infer::<true> { layers, input: &a[..self.pre.dim()], activation });
+        #[allow(unreachable_code)]
+        fast.arch.dispatch(Infer::<false> { layers, input: &a[..self.pre.dim()], activation })
     }
 
     /// The logit in double precision (the reference for the single-precision path).
@@ -519,6 +604,55 @@ impl Adam {
             let (vw, vb) = &mut self.v[k];
             upd(&mut l.w, &grads[k].w, mw, vw, wd);
             upd(&mut l.b, &grads[k].b, mb, vb, 0.0);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::features::{Body, Input, Preprocess, Wall};
+    use pulp::WithSimd;
+    use rand::RngExt;
+
+    fn network(widths: &[usize], activation: Activation, rng: &mut ChaCha8Rng) -> Mlp {
+        let dim = FeatureMap::Raw.dim();
+        let mut layers = Vec::new();
+        let mut n_in = dim;
+        for &n_out in widths.iter().chain([&1]) {
+            let w = (0..n_in * n_out).map(|_| rng.random_range(-1.0..1.0)).collect();
+            let b = (0..n_out).map(|_| rng.random_range(-1.0..1.0)).collect();
+            layers.push(Layer { n_in, n_out, w, b });
+            n_in = n_out;
+        }
+        let pre = Preprocess { map: FeatureMap::Raw, mean: vec![0.0; dim], std: vec![1.0; dim] };
+        Mlp { pre, layers, activation, fast: std::sync::OnceLock::new() }
+    }
+
+    /// Both multiply-add variants of the single-precision pass agree with each other and with the double-precision
+    /// reference, for widths that fill whole blocks, narrow blocks and padded lanes.
+    #[test]
+    fn fused_and_unfused_inference_agree_with_the_reference() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let wall = Wall { incline_deg: 60.0, friction: 0.5 };
+        let body = Body::of(clamber_model::Robot::lemur2b().spec());
+        for widths in [&[5][..], &[8, 13], &[64, 64], &[72, 3], &[128, 64], &[256, 130]] {
+            for activation in [Activation::Relu, Activation::Tanh] {
+                let m = network(widths, activation, &mut rng);
+                let layers: Vec<LayerF32> = m.layers.iter().map(LayerF32::from).collect();
+                for _ in 0..50 {
+                    let features = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+                    let f = Input { features, wall, body };
+                    let input: Vec<f32> = features.iter().map(|&v| v as f32).collect();
+                    let fused = Infer::<true> { layers: &layers, input: &input, activation }.with_simd(pulp::Scalar);
+                    let plain = Infer::<false> { layers: &layers, input: &input, activation }.with_simd(pulp::Scalar);
+                    let (reference, dispatched) = (m.logit_f64(&f), m.logit(&f));
+                    let tol = 1e-4 * (1.0 + reference.abs()) * widths.iter().sum::<usize>() as f64 / 64.0;
+                    for v in [fused, plain, dispatched] {
+                        assert!((v - reference).abs() < tol, "{widths:?} {activation:?}: {v} vs {reference}");
+                    }
+                }
+            }
         }
     }
 }
