@@ -116,6 +116,10 @@ pub struct Args {
     /// Route-MSP: node expansions per shortening window.
     #[arg(long, default_value_t = MspSettings::default().route.shorten_expansions)]
     shorten_expansions: u64,
+    /// Route-MSP: break ties between a segment's paths of equal cost first-in, first-out, instead of towards
+    /// the route's progress.
+    #[arg(long)]
+    no_segment_tie_break: bool,
     /// Wall-clock cap in seconds (makes the run depend on machine speed).
     #[arg(long)]
     time_limit: Option<f64>,
@@ -272,6 +276,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
             segment_motion_cost: a.segment_motion_cost,
             shorten_window: a.shorten_window,
             shorten_expansions: a.shorten_expansions,
+            segment_tie_break: !a.no_segment_tie_break,
             goal_heuristic_weight: route_weight,
             ..Default::default()
         },
@@ -293,6 +298,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         (a.planner != Which::RouteMsp && a.shorten_window != d.route.shorten_window, "--shorten-window"),
         (a.planner != Which::RouteMsp && a.segment_motion_cost != d.route.segment_motion_cost, "--segment-motion-cost"),
         (a.planner != Which::RouteMsp && a.shorten_expansions != d.route.shorten_expansions, "--shorten-expansions"),
+        (a.planner != Which::RouteMsp && a.no_segment_tie_break, "--no-segment-tie-break"),
         (a.planner != Which::BasicMsp && a.explore_budget != d.explore_budget, "--explore-budget"),
         (a.planner == Which::BasicMsp && a.path_budget != d.path_budget, "--path-budget"),
         (!fuzzy && a.no_connectability, "--no-connectability"),

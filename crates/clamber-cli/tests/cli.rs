@@ -386,6 +386,10 @@ fn messages_are_worded_for_people() {
     let (code, _, err) = clamber(&["plan", "fixtures/problems/demo.ron", "--planner", "basic-msp", "--prior", "0.3"]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("warning: --prior is not used by basic-msp"), "{err}");
+    let (code, _, err) =
+        clamber(&["plan", "fixtures/problems/demo.ron", "--planner", "fuzzy-msp", "--no-segment-tie-break"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("warning: --no-segment-tie-break is not used by fuzzy-msp"), "{err}");
     // No Rust debug names in reports.
     let (_, out, _) = clamber(&["check", "fixtures/problems/demo.ron", "--config", "0,0,0,0,0,0,0,0,0,0,0"]);
     assert!(out.contains("failed test: contact") && out.contains("hip 8 N m, elbow 8 N m"), "{out}");

@@ -18,13 +18,13 @@
 //! edges of one-step motions predicted hard to plan (`connect.rs`) before it plans them.
 
 use crate::connect::HARD_MOTION;
-use crate::engine::Goal;
+use crate::engine::{Goal, mean_route_distance};
 use crate::motion_bound::{GoalBound, motions_to};
 use crate::planner::MspSettings;
 use crate::predictor::{Posterior, TransitionPredictor};
-use crate::queries::{Queries, Sample};
+use crate::queries::{HashMap, Queries, Sample};
 use crate::transition::{NodeKey, TransitionKey};
-use clamber_model::{Config, LimbSet, Problem, Stance};
+use clamber_model::{Config, HoldId, LimbSet, Problem, Stance};
 
 /// How one multi-step planner treats transitions; see the [module documentation](self).
 pub(crate) trait Policy {
@@ -142,7 +142,20 @@ pub(crate) struct Fuzzy<'a> {
     /// Whether motions predicted hard are first offered an easier component ([`MspSettings::predict_connectability`],
     /// also in Route-MSP's segments).
     components: bool,
+    /// A Route-MSP segment's holds' route distances, when its ties are broken towards the route's progress ([`RouteSettings::segment_tie_break`](crate::RouteSettings::segment_tie_break)).
+    progress: Option<&'a HashMap<HoldId, f64>>,
 }
+
+/// The progress tie-break of Route-MSP's segments: `motion_cost * TIE_WEIGHT` per metre of a stance's mean
+/// route distance to the goal, so that among paths of equal cost the search takes first the one whose stances
+/// lie further along the route, accepted stances included (the segment ends at the furthest of its cheapest).
+const TIE_WEIGHT: f64 = 1e-3;
+
+/// The route distance (m) up to which the tie-break counts; a stance with a hold off the route counts as this
+/// far. So the term is at most a tenth of one motion's price, and within a segment, whose stances' distances
+/// differ by a metre or two, a few thousandths: it never trades a motion for progress. It orders paths whose
+/// costs differ by less than that, which under the Binary posterior means paths of equal cost.
+const TIE_DISTANCE: f64 = 100.0;
 
 impl<'a> Fuzzy<'a> {
     pub(crate) fn new(
@@ -152,7 +165,7 @@ impl<'a> Fuzzy<'a> {
         settings: &MspSettings,
         surcharges: bool,
         motion_cost: f64,
-        goal: &Goal<'_>,
+        goal: &Goal<'a>,
     ) -> Fuzzy<'a> {
         // A shortening window's search is ordered by the motions to its stance; the goal-distance term orders
         // searches for the goal hold (Fuzzy-MSP, Route-MSP's direct attempt), not Route-MSP's segments.
@@ -177,6 +190,10 @@ impl<'a> Fuzzy<'a> {
             target,
             connectability: settings.predict_connectability && surcharges,
             components: settings.predict_connectability && surcharges,
+            progress: match *goal {
+                Goal::Progress { dist, .. } if settings.route.segment_tie_break => Some(dist),
+                _ => None,
+            },
         }
     }
 }
@@ -216,12 +233,87 @@ impl Policy for Fuzzy<'_> {
     }
 
     /// `w * c * m`: `m` a lower bound on the motions left to grasping the goal ([`GoalBound`]), each entering
-    /// an unsampled transition of cost `c` or more.
+    /// an unsampled transition of cost `c` or more. A shortening window's: the motion cost times the motions
+    /// left to its stance. A Route-MSP segment's: the progress tie-break ([`TIE_WEIGHT`]).
     fn heuristic(&self, problem: &Problem, key: NodeKey) -> f64 {
         if let Some(target) = self.target {
             return self.motion_cost * f64::from(motions_to(target, problem.start_stance, key));
         }
+        if let Some(dist) = self.progress {
+            let NodeKey::At(t, _) = key else { return 0.0 };
+            // Infinite (a hold off the route) clamps to the far end.
+            return self.motion_cost * TIE_WEIGHT * mean_route_distance(&t.stance, dist).min(TIE_DISTANCE);
+        }
         let Some((w, bound, step)) = &self.heuristic else { return 0.0 };
         w * step * f64::from(bound.motions(problem, key))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::predictor::TransitionClassifier;
+    use crate::transition::successors;
+
+    /// Route-MSP's progress tie-break on the 3 m wall, over every node within four motions of the start: at
+    /// most a tenth of a motion's price, ordered as the stances' mean route distances are, consistent (no edge
+    /// lowers it by more than the motion price its head costs at least), and absent when turned off or outside
+    /// a segment.
+    #[test]
+    fn the_progress_tie_break_orders_by_route_distance_and_stays_below_a_motion() {
+        let fixture = |p: &str| format!("{}/../../fixtures/{p}", env!("CARGO_MANIFEST_DIR"));
+        let p = Problem::load(fixture("problems/wall-3m.ron")).unwrap();
+        let file = clamber_learn::ModelFile::load(std::path::Path::new(&fixture("models/nn.json"))).unwrap();
+        let c = TransitionClassifier::from_file(&file, &p.robot, &p.terrain).unwrap();
+        let far = clamber_model::Vector2::repeat(100.0);
+        let dist = crate::route::route_distances(&p.terrain, p.goal_hold, p.robot.max_reach(), (-far, far));
+        let progress = Goal::Progress { dist: &dist, target: 0.5, goal: p.goal_hold };
+        let settings = MspSettings::default();
+        let motion = 1.0;
+        let on = Fuzzy::new(&c, Posterior::Binary, &p, &settings, false, motion, &progress);
+        let off_settings =
+            MspSettings { route: crate::RouteSettings { segment_tie_break: false, ..settings.route }, ..settings };
+        let off = Fuzzy::new(&c, Posterior::Binary, &p, &off_settings, false, motion, &progress);
+        let whole = Fuzzy::new(&c, Posterior::Binary, &p, &settings, false, motion, &Goal::Hold(p.goal_hold));
+        let (mut layer, mut seen, mut edges) =
+            (vec![NodeKey::Start], std::collections::HashSet::from([NodeKey::Start]), 0);
+        for _ in 0..4 {
+            let mut next = Vec::new();
+            for &u in &layer {
+                let mut out = Vec::new();
+                successors(&p, u, &mut out);
+                for &v in &out {
+                    let drop = on.heuristic(&p, u) - on.heuristic(&p, v);
+                    assert!(drop <= motion, "{u:?} -> {v:?} lowers the term by {drop}");
+                    edges += 1;
+                    if seen.insert(v) {
+                        next.push(v);
+                    }
+                }
+            }
+            layer = next;
+        }
+        assert!(seen.len() > 100 && edges > seen.len(), "{} nodes, {edges} edges", seen.len());
+        let distance = |k: NodeKey| match k {
+            NodeKey::At(t, _) => mean_route_distance(&t.stance, &dist),
+            NodeKey::Start => f64::NAN,
+        };
+        let mut ranked = Vec::new();
+        for &a in &seen {
+            let h = on.heuristic(&p, a);
+            assert!((0.0..=0.1 * motion).contains(&h), "{a:?}: {h}");
+            assert_eq!(off.heuristic(&p, a), 0.0);
+            assert_eq!(whole.heuristic(&p, a), 0.0, "not a segment: Fuzzy-MSP's weight 0");
+            if distance(a).is_finite() {
+                ranked.push((distance(a), h));
+            }
+        }
+        assert!(ranked.len() > 100, "{} nodes on the route", ranked.len());
+        ranked.sort_by(|x, y| x.0.total_cmp(&y.0));
+        for w in ranked.windows(2) {
+            if w[0].0 < w[1].0 {
+                assert!(w[0].1 < w[1].1, "further along the route, a lower term: {w:?}");
+            }
+        }
     }
 }

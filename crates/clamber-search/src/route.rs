@@ -18,7 +18,9 @@
 //!    one-step queries and starts from the configuration where the previous one ended. A segment's nodes cost
 //!    [`RouteSettings::segment_motion_cost`] on top of their `-ln P(T)`: the paper's cost leaves transitions
 //!    already witnessed free, and segments used to wander through them (on the 3 m walls of seeds 1-10 the
-//!    median plan had 45 motions at cost 0 and 41 at 1, docs/results.md). A segment that fails
+//!    median plan had 45 motions at cost 0 and 41 at 1, docs/results.md). Paths of equal cost are many; among
+//!    them a segment's search prefers those whose stances lie further along the route
+//!    ([`RouteSettings::segment_tie_break`]). A segment that fails
 //!    tries half and a quarter of the advance; when all of its [`RouteSettings::candidates`] legs fail, the relay
 //!    backtracks to the previous segment's next leg.
 //! 4. **Shortening.** The relay's plan is shortened window by window (`shorten.rs`): each window of at most
@@ -85,6 +87,13 @@ pub struct RouteSettings {
     pub shorten_window: usize,
     /// Expansions per shortening window.
     pub shorten_expansions: u64,
+    /// Whether a segment's search breaks ties between paths of equal cost towards the route's progress: a
+    /// heuristic of a thousandth of a motion's price per metre that the stance's holds lie, on average, short of
+    /// the segment's target. It never overestimates, so each segment still finds a cheapest path; among the many
+    /// that cost the same it takes one that ends further along the route. On the 3 m walls of seeds 1-30 it
+    /// shortened the median plan by about a tenth (docs/results.md, "Long climbs"). Without it (`false`), ties go
+    /// first-in, first-out.
+    pub segment_tie_break: bool,
 }
 
 impl Default for RouteSettings {
@@ -102,6 +111,7 @@ impl Default for RouteSettings {
             segment_motion_cost: 1.0,
             shorten_window: 12,
             shorten_expansions: 20_000,
+            segment_tie_break: true,
         }
     }
 }
@@ -145,7 +155,7 @@ impl RouteSettings {
 
 /// Each hold's distance to `goal` along the hold graph (edges between holds at most `reach` apart), over the
 /// holds in `region`; holds the graph does not connect to the goal are absent.
-fn route_distances(
+pub(crate) fn route_distances(
     terrain: &Terrain,
     goal: HoldId,
     reach: f64,
