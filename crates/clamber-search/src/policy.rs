@@ -245,9 +245,17 @@ impl Policy for Fuzzy<'_> {
             return self.motion_cost * TIE_WEIGHT * mean_route_distance(&t.stance, dist).min(TIE_DISTANCE);
         }
         let Some((w, bound, step)) = &self.heuristic else { return 0.0 };
-        w * step * f64::from(bound.motions(problem, key))
+        (1.0 + GOAL_TIE) * w * step * f64::from(bound.motions(problem, key))
     }
 }
+
+/// The goal-distance term's tie-break: the term is scaled by `1 + GOAL_TIE`, so that among frontier nodes of
+/// equal `g + h` the one with the smaller `h`, nearer the goal, comes first (the usual A* tie-break; first-in,
+/// first-out had the search widen across every path of the same cost). The search stays within a factor
+/// `1 + GOAL_TIE` of optimal in its costs, and can only reorder paths whose costs differ by less than a
+/// thousandth of the term. On paper-1..4 (seed 1, weight 1) it cut the expansions from 1,257 to 270, 649 to
+/// 550, 45,869 to 23,230 and 1,269 to 318 (docs/results.md, "A goal-distance bound").
+const GOAL_TIE: f64 = 1e-3;
 
 #[cfg(test)]
 mod tests {
