@@ -103,6 +103,10 @@ pub struct Args {
     /// Route-MSP: how far along the route (m) each segment advances the stance's mean hold.
     #[arg(long, default_value_t = MspSettings::default().route.segment_length)]
     segment_length: f64,
+    /// Route-MSP: the segment length (m) of a second relay run beside the first, whose plan is kept when
+    /// shorter (0: one relay).
+    #[arg(long, default_value_t = MspSettings::default().route.second_segment_length)]
+    second_segment_length: f64,
     /// Route-MSP: node expansions per segment.
     #[arg(long, default_value_t = MspSettings::default().route.segment_expansions)]
     segment_expansions: u64,
@@ -272,6 +276,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         log_queries: a.log_queries.is_some(),
         route: clamber::search::RouteSettings {
             segment_length: a.segment_length,
+            second_segment_length: a.second_segment_length,
             segment_expansions: a.segment_expansions,
             segment_motion_cost: a.segment_motion_cost,
             shorten_window: a.shorten_window,
@@ -294,6 +299,10 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         (!fuzzy && a.prior != d.prior, "--prior"),
         (!fuzzy && a.heuristic_weight.is_some(), "--heuristic-weight"),
         (a.planner != Which::RouteMsp && a.segment_length != d.route.segment_length, "--segment-length"),
+        (
+            a.planner != Which::RouteMsp && a.second_segment_length != d.route.second_segment_length,
+            "--second-segment-length",
+        ),
         (a.planner != Which::RouteMsp && a.segment_expansions != d.route.segment_expansions, "--segment-expansions"),
         (a.planner != Which::RouteMsp && a.shorten_window != d.route.shorten_window, "--shorten-window"),
         (a.planner != Which::RouteMsp && a.segment_motion_cost != d.route.segment_motion_cost, "--segment-motion-cost"),

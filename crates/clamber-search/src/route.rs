@@ -25,6 +25,8 @@
 //!    backtracks to the previous segment's next leg.
 //! 4. **Shortening.** The relay's plan is shortened window by window (`shorten.rs`): each window of at most
 //!    [`RouteSettings::shorten_window`] motions between two grasps is planned again for fewer motions.
+//!    Steps 3 and 4 run twice, beside each other, for segments of [`RouteSettings::segment_length`] and
+//!    [`RouteSettings::second_segment_length`], and the shorter plan is kept (the first's, of two as long).
 //! 5. **Fallback.** If the relay runs out of legs, Fuzzy-MSP plans the whole problem with the run's full
 //!    budgets, so that the relay never turns a problem Fuzzy-MSP solves into a failure.
 //!
@@ -33,8 +35,9 @@
 //! every sampler and PRM call of every segment. Memory is one segment's graph at a time. Seeds of the segments
 //! derive from the run's seed, so a run is a pure function of problem, settings and seed.
 
+use crate::MotionQuery;
 use crate::engine::{Goal, mean_route_distance};
-use crate::planner::{MspSettings, MspStats, PlanError, PlanResult, PlanStatus, Planner};
+use crate::planner::{Motion, MspSettings, MspStats, PlanError, PlanResult, PlanStatus, Planner};
 use crate::predictor::{Posterior, TransitionPredictor};
 use crate::queries::HashMap;
 use crate::search::{plan_to, plan_until};
@@ -94,6 +97,12 @@ pub struct RouteSettings {
     /// shortened the median plan by about a tenth (docs/results.md, "Long climbs"). Without it (`false`), ties go
     /// first-in, first-out.
     pub segment_tie_break: bool,
+    /// The segment length (m) of a second relay, run beside the first (in parallel where a second thread is
+    /// free; the plan does not depend on it), whose plan is kept when it is shorter; 0: one relay. Relays of
+    /// different lengths wander in different places: on the 3 m walls of seeds 1-30 the shorter of two plans,
+    /// of 0.35 m and 0.3 m, was within 1.3 times the shortest plan known on every wall, either alone on 27 to 28
+    /// (docs/results.md, "Long climbs"). It doubles the relay's work and, when both run at once, its memory.
+    pub second_segment_length: f64,
 }
 
 impl Default for RouteSettings {
@@ -112,6 +121,7 @@ impl Default for RouteSettings {
             shorten_window: 12,
             shorten_expansions: 20_000,
             segment_tie_break: true,
+            second_segment_length: 0.3,
         }
     }
 }
@@ -128,6 +138,9 @@ impl RouteSettings {
         }
         if !(self.segment_length > 0.0 && self.segment_length.is_finite()) {
             return bad("segment_length must be positive and finite");
+        }
+        if !(self.second_segment_length >= 0.0 && self.second_segment_length.is_finite()) {
+            return bad("second_segment_length must be finite and non-negative (0: one relay)");
         }
         if self.direct_expansions == 0
             || self.direct_max_graph == 0
@@ -314,95 +327,58 @@ pub(crate) fn plan_route(
         lo = lo.inf(&h.pos);
         hi = hi.sup(&h.pos);
     }
-    let margin = Vector2::repeat(2.0 * rs.segment_length + 4.0 * reach);
+    let margin = Vector2::repeat(2.0 * rs.segment_length.max(rs.second_segment_length) + 4.0 * reach);
     let dist = route_distances(terrain, problem.goal_hold, reach, (lo - margin, hi + margin));
-    // 3. The relay.
-    let mut motions = Vec::new();
-    let mut stack = vec![Level {
-        stance: problem.start_stance,
-        config: problem.start_config,
-        motions: 0,
-        legs: legs(&problem.start_stance, &dist, &rs),
-        next: 0,
-    }];
-    let mut relay_expansions = 0u64;
-    let not_found = |reason| PlanResult {
-        status: PlanStatus::NotFound(reason),
-        motions: Vec::new(),
-        goal_stance: None,
-        stats: MspStats::default(),
-        queries: Vec::new(),
+    // 3. The relay, and 4. its shortening: one per segment length, side by side where a second thread is free.
+    let run = |segment_length: f64, seed: u64| {
+        let rs = RouteSettings { segment_length, ..rs };
+        relay(problem, c, posterior, &base, &rs, &dist, seed, &stop)
     };
-    while let Some(depth) = stack.len().checked_sub(1) {
-        let level = &mut stack[depth];
-        if level.next >= level.legs.len() {
-            stack.pop();
-            if let Some(parent) = stack.last() {
-                motions.truncate(parent.motions);
-            }
-            continue;
-        }
-        if let Some(r) = stop.reason() {
-            return finish(not_found(r), stats, log);
-        }
-        if relay_expansions >= rs.total_expansions {
-            reason = Exhausted::Count;
-            break;
-        }
-        let (attempt, leg) = (level.next, level.legs[level.next]);
-        level.next += 1;
-        let here = mean_route_distance(&level.stance, &dist);
-        if leg != Leg::Final && !here.is_finite() {
-            // A hold of this stance is off the route (not joined to the goal by steps within reach): no
-            // advance can be measured from it.
-            continue;
-        }
-        let sub = Problem { start_stance: level.stance, start_config: level.config, ..problem.clone() };
-        let goal = match leg {
-            Leg::Final => Goal::Hold(problem.goal_hold),
-            Leg::Advance(by) => Goal::Progress { dist: &dist, target: here - by, goal: problem.goal_hold },
-        };
-        let budget = rs.segment_expansions.min(settings.max_expansions).min(rs.total_expansions - relay_expansions);
-        let sub_settings =
-            MspSettings { max_expansions: budget, max_prm_failures: Some(rs.segment_prm_failures), ..base };
-        // Segments do not surcharge motions predicted hard (the prediction still sizes their PRM budgets): on
-        // the 12 m walls of seeds 2, 9 and 10 the surcharges made segments try several times as many candidate
-        // paths, and the runs 3-5 times slower (docs/results.md).
-        let seed = segment_seed(seed, depth, attempt);
-        let mut r = plan_to(&sub, goal, fuzzy, &sub_settings, seed, &stop, false, rs.segment_motion_cost)?;
+    let relays = if rs.second_segment_length > 0.0 {
+        let (a, b) = rayon::join(|| run(rs.segment_length, seed), || run(rs.second_segment_length, seed));
+        vec![a?, b?]
+    } else {
+        vec![run(rs.segment_length, seed)?]
+    };
+    let mut best: Option<(Vec<Motion>, Stance)> = None;
+    let mut stopped = None;
+    for mut r in relays {
         stats.accumulate(&r.stats);
-        log.append(&mut r.queries);
-        relay_expansions += r.stats.expansions;
-        match r.status {
-            PlanStatus::Found => {
-                let Some(goal_stance) = r.goal_stance else { continue };
-                let end = r.motions.last().and_then(|m| m.waypoints.last()).copied().or(level.config);
-                // The hold the last motion's free limb took: the goal ends the plan, whichever leg took it.
-                let took = r.motions.last().and_then(|m| m.stance.free_limb()).and_then(|l| goal_stance.hold(l));
-                motions.extend(r.motions);
-                if leg == Leg::Final || took == Some(problem.goal_hold) {
-                    let mut short = shorten(problem, motions, goal_stance, c, posterior, &base, seed, &stop);
-                    stats.accumulate(&short.stats);
-                    log.append(&mut short.log);
-                    let motions = short.motions;
-                    let plan = PlanResult {
-                        status: PlanStatus::Found,
-                        motions,
-                        goal_stance: Some(goal_stance),
-                        stats: MspStats::default(),
-                        queries: Vec::new(),
-                    };
-                    return finish(plan, stats, log);
+        log.append(&mut r.log);
+        match r.outcome {
+            // The shorter plan; the first relay's of two as long.
+            Ok(plan) => {
+                if best.as_ref().is_none_or(|b| plan.0.len() < b.0.len()) {
+                    best = Some(plan);
                 }
-                let legs = legs(&goal_stance, &dist, &rs);
-                stack.push(Level { stance: goal_stance, config: end, motions: motions.len(), legs, next: 0 });
             }
-            PlanStatus::NotFound(r @ (Exhausted::Cancelled | Exhausted::WallClock)) => {
-                return finish(not_found(r), stats, log);
-            }
-            PlanStatus::NotFound(Exhausted::SearchSpace) => {}
-            PlanStatus::NotFound(r) => reason = r,
+            Err(why @ (Exhausted::Cancelled | Exhausted::WallClock)) => stopped = stopped.or(Some(why)),
+            Err(Exhausted::SearchSpace) => {}
+            Err(why) => reason = why,
         }
+    }
+    if let Some((motions, goal_stance)) = best {
+        let plan = PlanResult {
+            status: PlanStatus::Found,
+            motions,
+            goal_stance: Some(goal_stance),
+            stats: MspStats::default(),
+            queries: Vec::new(),
+        };
+        return finish(plan, stats, log);
+    }
+    if let Some(why) = stopped {
+        return finish(
+            PlanResult {
+                status: PlanStatus::NotFound(why),
+                motions: Vec::new(),
+                goal_stance: None,
+                stats: MspStats::default(),
+                queries: Vec::new(),
+            },
+            stats,
+            log,
+        );
     }
     // 5. Fallback: the whole problem at full budgets (unless the direct attempt already had them).
     if tried_direct_fully {
@@ -423,4 +399,106 @@ pub(crate) fn plan_route(
     stats.accumulate(&r.stats);
     log.append(&mut r.queries);
     finish(r, stats, log)
+}
+
+/// What one relay came to: its plan (shortened) and goal stance, or why none (a stop, or the last budget that ran
+/// out; [`Exhausted::SearchSpace`] when every segment emptied its frontier), with its work.
+struct Relay {
+    outcome: Result<(Vec<Motion>, Stance), Exhausted>,
+    stats: MspStats,
+    log: Vec<MotionQuery>,
+}
+
+/// Steps 3 and 4 of the [module documentation](self): the relay of segments of `rs.segment_length` from the
+/// problem's start, with backtracking, then the shortening of its plan.
+#[allow(clippy::too_many_arguments)]
+fn relay(
+    problem: &Problem,
+    c: &dyn TransitionPredictor,
+    posterior: Posterior,
+    base: &MspSettings,
+    rs: &RouteSettings,
+    dist: &HashMap<HoldId, f64>,
+    seed: u64,
+    stop: &Termination,
+) -> Result<Relay, PlanError> {
+    let fuzzy = Planner::Fuzzy(c, posterior);
+    let base = *base;
+    let rs = *rs;
+    let mut stats = MspStats::default();
+    let mut log = Vec::new();
+    let mut reason = Exhausted::SearchSpace;
+    let mut motions = Vec::new();
+    let mut stack = vec![Level {
+        stance: problem.start_stance,
+        config: problem.start_config,
+        motions: 0,
+        legs: legs(&problem.start_stance, dist, &rs),
+        next: 0,
+    }];
+    let mut relay_expansions = 0u64;
+    while let Some(depth) = stack.len().checked_sub(1) {
+        let level = &mut stack[depth];
+        if level.next >= level.legs.len() {
+            stack.pop();
+            if let Some(parent) = stack.last() {
+                motions.truncate(parent.motions);
+            }
+            continue;
+        }
+        if let Some(r) = stop.reason() {
+            return Ok(Relay { outcome: Err(r), stats, log });
+        }
+        if relay_expansions >= rs.total_expansions {
+            reason = Exhausted::Count;
+            break;
+        }
+        let (attempt, leg) = (level.next, level.legs[level.next]);
+        level.next += 1;
+        let here = mean_route_distance(&level.stance, dist);
+        if leg != Leg::Final && !here.is_finite() {
+            // A hold of this stance is off the route (not joined to the goal by steps within reach): no
+            // advance can be measured from it.
+            continue;
+        }
+        let sub = Problem { start_stance: level.stance, start_config: level.config, ..problem.clone() };
+        let goal = match leg {
+            Leg::Final => Goal::Hold(problem.goal_hold),
+            Leg::Advance(by) => Goal::Progress { dist, target: here - by, goal: problem.goal_hold },
+        };
+        let budget = rs.segment_expansions.min(base.max_expansions).min(rs.total_expansions - relay_expansions);
+        let sub_settings =
+            MspSettings { max_expansions: budget, max_prm_failures: Some(rs.segment_prm_failures), ..base };
+        // Segments do not surcharge motions predicted hard (the prediction still sizes their PRM budgets): on
+        // the 12 m walls of seeds 2, 9 and 10 the surcharges made segments try several times as many candidate
+        // paths, and the runs 3-5 times slower (docs/results.md).
+        let seed = segment_seed(seed, depth, attempt);
+        let mut r = plan_to(&sub, goal, fuzzy, &sub_settings, seed, stop, false, rs.segment_motion_cost)?;
+        stats.accumulate(&r.stats);
+        log.append(&mut r.queries);
+        relay_expansions += r.stats.expansions;
+        match r.status {
+            PlanStatus::Found => {
+                let Some(goal_stance) = r.goal_stance else { continue };
+                let end = r.motions.last().and_then(|m| m.waypoints.last()).copied().or(level.config);
+                // The hold the last motion's free limb took: the goal ends the plan, whichever leg took it.
+                let took = r.motions.last().and_then(|m| m.stance.free_limb()).and_then(|l| goal_stance.hold(l));
+                motions.extend(r.motions);
+                if leg == Leg::Final || took == Some(problem.goal_hold) {
+                    let mut short = shorten(problem, motions, goal_stance, c, posterior, &base, seed, stop);
+                    stats.accumulate(&short.stats);
+                    log.append(&mut short.log);
+                    return Ok(Relay { outcome: Ok((short.motions, goal_stance)), stats, log });
+                }
+                let legs = legs(&goal_stance, dist, &rs);
+                stack.push(Level { stance: goal_stance, config: end, motions: motions.len(), legs, next: 0 });
+            }
+            PlanStatus::NotFound(r @ (Exhausted::Cancelled | Exhausted::WallClock)) => {
+                return Ok(Relay { outcome: Err(r), stats, log });
+            }
+            PlanStatus::NotFound(Exhausted::SearchSpace) => {}
+            PlanStatus::NotFound(r) => reason = r,
+        }
+    }
+    Ok(Relay { outcome: Err(reason), stats, log })
 }

@@ -164,6 +164,27 @@ fn route_msp_is_fuzzy_msp_near_the_start_and_climbs_a_tall_wall() {
     assert!(r.motions.len() > 20, "a 3 m climb takes more than 20 motions, got {}", r.motions.len());
     let again = plan(&wall, Planner::Route(&c, Posterior::Binary), &settings, 1).unwrap();
     assert_eq!(again.motions, r.motions, "the same seed gives the same plan");
+    // Two relays, of the segment length and the second one, and the shorter plan: each alone is a relay of
+    // one length, and a single thread gives the same plan.
+    let one = |length: f64| {
+        let rs = RouteSettings { segment_length: length, second_segment_length: 0.0, ..settings.route };
+        plan(&wall, Planner::Route(&c, Posterior::Binary), &MspSettings { route: rs, ..settings }, 1).unwrap()
+    };
+    let (first, second) = (one(settings.route.segment_length), one(settings.route.second_segment_length));
+    assert_is_a_plan(&wall, &first, "the first relay alone");
+    assert_is_a_plan(&wall, &second, "the second relay alone");
+    let shorter = if second.motions.len() < first.motions.len() { &second } else { &first };
+    assert_eq!(
+        r.motions,
+        shorter.motions,
+        "the shorter of the relays' plans ({} and {} motions)",
+        first.motions.len(),
+        second.motions.len()
+    );
+    assert!(r.stats.expansions >= first.stats.expansions + second.stats.expansions, "both relays' work counts");
+    let single = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let alone = single.install(|| plan(&wall, Planner::Route(&c, Posterior::Binary), &settings, 1).unwrap());
+    assert_eq!(alone.motions, r.motions, "one thread, the same plan");
 }
 
 #[test]
