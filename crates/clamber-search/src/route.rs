@@ -367,32 +367,19 @@ pub(crate) fn plan_route(
         };
         return finish(plan, stats, log);
     }
+    let not_found = |why| PlanResult {
+        status: PlanStatus::NotFound(why),
+        motions: Vec::new(),
+        goal_stance: None,
+        stats: MspStats::default(),
+        queries: Vec::new(),
+    };
     if let Some(why) = stopped {
-        return finish(
-            PlanResult {
-                status: PlanStatus::NotFound(why),
-                motions: Vec::new(),
-                goal_stance: None,
-                stats: MspStats::default(),
-                queries: Vec::new(),
-            },
-            stats,
-            log,
-        );
+        return finish(not_found(why), stats, log);
     }
     // 5. Fallback: the whole problem at full budgets (unless the direct attempt already had them).
     if tried_direct_fully {
-        return finish(
-            PlanResult {
-                status: PlanStatus::NotFound(reason),
-                motions: Vec::new(),
-                goal_stance: None,
-                stats: MspStats::default(),
-                queries: Vec::new(),
-            },
-            stats,
-            log,
-        );
+        return finish(not_found(reason), stats, log);
     }
     let whole = MspSettings { heuristic_weight: rs.goal_heuristic_weight, ..base };
     let mut r = plan_until(problem, fuzzy, &whole, seed, &stop)?;
