@@ -287,7 +287,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         },
         ..MspSettings::default()
     };
-    settings.validate().map_err(|e| CliError::Usage(e.to_string()))?;
+    settings.validate().map_err(|e| CliError::Usage(flag_names(&e.to_string())))?;
     if a.anytime.is_some_and(|n| n == 0 || n > 100_000) {
         return Err(CliError::Usage("--anytime must be in 1..=100000 runs".into()));
     }
@@ -457,4 +457,64 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         PlanStatus::NotFound(clamber::prm::Exhausted::Cancelled) => ExitCode::from(130),
         PlanStatus::NotFound(_) => ExitCode::from(1),
     })
+}
+
+/// A settings error in the words of the command line: each settings field `clamber plan` sets from a flag is
+/// named by that flag (`route: segment_length must be ...` becomes `--segment-length must be ...`).
+fn flag_names(message: &str) -> String {
+    // Longest first, so that `segment_length` is not found inside `second_segment_length`.
+    const FLAGS: [(&str, &str); 12] = [
+        ("second_segment_length", "--second-segment-length"),
+        ("segment_motion_cost", "--segment-motion-cost"),
+        ("segment_expansions", "--segment-expansions"),
+        ("shorten_expansions", "--shorten-expansions"),
+        ("prm_requery_milestones", "--prm-requery-milestones"),
+        ("shorten_window", "--shorten-window"),
+        ("segment_length", "--segment-length"),
+        ("prm_milestones", "--prm-milestones"),
+        ("max_expansions", "--max-expansions"),
+        ("wall_clock_s", "--time-limit"),
+        ("max_graph", "--max-graph"),
+        ("prior", "--prior"),
+    ];
+    let mut out = message.strip_prefix("invalid planner settings: ").unwrap_or(message).replace("route: ", "");
+    for (field, flag) in FLAGS {
+        let mut from = 0;
+        while let Some(at) = out[from..].find(field).map(|i| i + from) {
+            let before = out[..at].chars().next_back();
+            let after = out[at + field.len()..].chars().next();
+            let word = |c: Option<char>| c.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == '-');
+            if word(before) || word(after) {
+                from = at + field.len();
+                continue;
+            }
+            out.replace_range(at..at + field.len(), flag);
+            from = at + flag.len();
+        }
+    }
+    format!("invalid settings: {out}")
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn settings_errors_name_the_flags() {
+        let f = super::flag_names;
+        assert_eq!(
+            f("invalid planner settings: route: second_segment_length must be finite and non-negative"),
+            "invalid settings: --second-segment-length must be finite and non-negative"
+        );
+        assert_eq!(
+            f("invalid planner settings: route: segment_length must be positive and finite"),
+            "invalid settings: --segment-length must be positive and finite"
+        );
+        assert_eq!(
+            f("invalid planner settings: PRM budgets, max_expansions, max_graph and max_prm_failures must be positive"),
+            "invalid settings: PRM budgets, --max-expansions, --max-graph and max_prm_failures must be positive"
+        );
+        assert_eq!(
+            f("invalid planner settings: prior must be in (0, 1)"),
+            "invalid settings: --prior must be in (0, 1)"
+        );
+    }
 }

@@ -605,6 +605,11 @@ fn plan_logs_its_one_step_queries() {
         clamber(&["plan", "fixtures/problems/paper-1.ron", "--planner", "basic-msp", "--no-connectability"]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("--no-connectability"), "an unused flag is named: {err}");
+    for bad in [["--second-segment-length", "-0.3"], ["--segment-length", "nan"]] {
+        let (code, _, err) = clamber(&["plan", "fixtures/problems/paper-1.ron", bad[0], bad[1]]);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains(&format!("{} must be", bad[0])), "a bad value names its flag: {err}");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
