@@ -32,7 +32,7 @@
 //!
 //! Every segment is Fuzzy-MSP, so a classifier mistake costs time, never success; a segment's "not found" is
 //! only ever "not found within its budget", and the run's [`Termination`] (deadline, cancel flag) reaches
-//! every sampler and PRM call of every segment. Memory is one segment's graph at a time. Seeds of the segments
+//! every sampler and PRM call of every segment. Memory is one segment's graph at a time per relay. Seeds of the segments
 //! derive from the run's seed, so a run is a pure function of problem, settings and seed.
 
 use crate::MotionQuery;
@@ -91,17 +91,18 @@ pub struct RouteSettings {
     /// Expansions per shortening window.
     pub shorten_expansions: u64,
     /// Whether a segment's search breaks ties between paths of equal cost towards the route's progress: a
-    /// heuristic of a thousandth of a motion's price per metre that the stance's holds lie, on average, short of
-    /// the segment's target. It never overestimates, so each segment still finds a cheapest path; among the many
-    /// that cost the same it takes one that ends further along the route. On the 3 m walls of seeds 1-30 it
-    /// shortened the median plan by about a tenth (docs/results.md, "Long climbs"). Without it (`false`), ties go
-    /// first-in, first-out.
+    /// heuristic of a thousandth of a motion's price per metre of the stance's mean route distance to the goal
+    /// (at most a tenth of a motion), so that among the many paths that cost the same the search takes one
+    /// that ends further along the route. On the 3 m walls of seeds 1-30 it shortened the median plan of one
+    /// relay by about a tenth (docs/results.md, "Path length"). Without it (`false`), ties go first-in,
+    /// first-out.
     pub segment_tie_break: bool,
     /// The segment length (m) of a second relay, run beside the first (in parallel where a second thread is
     /// free; the plan does not depend on it), whose plan is kept when it is shorter; 0: one relay. Relays of
     /// different lengths wander in different places: on the 3 m walls of seeds 1-30 the shorter of two plans,
-    /// of 0.35 m and 0.3 m, was within 1.3 times the shortest plan known on every wall, either alone on 27 to 28
-    /// (docs/results.md, "Long climbs"). It doubles the relay's work and, when both run at once, its memory.
+    /// of 0.35 m and 0.3 m, was within 1.3 times the shortest plan known on every wall, the 0.35 m relay alone
+    /// on 27 and the 0.3 m one on 24 (docs/results.md, "Path length"). It doubles the relay's work and, when
+    /// both run at once, its memory.
     pub second_segment_length: f64,
 }
 
