@@ -191,8 +191,8 @@ struct LayerF32 {
     b: Vec<f32>,
 }
 
-/// Outputs per block: a block's accumulators stay in registers across the inputs (eight 8-lane vectors under
-/// AVX2, sixteen 4-lane ones under SSE2).
+/// Outputs per block: under AVX2 a block's accumulators, eight 8-lane vectors, stay in registers across the
+/// inputs.
 const BLOCK: usize = 64;
 
 impl LayerF32 {

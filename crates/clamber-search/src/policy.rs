@@ -142,9 +142,18 @@ pub(crate) struct Fuzzy<'a> {
     /// Whether motions predicted hard are first offered an easier component ([`MspSettings::predict_connectability`],
     /// also in Route-MSP's segments).
     components: bool,
-    /// A Route-MSP segment's holds' route distances, when its ties are broken towards the route's progress ([`RouteSettings::segment_tie_break`](crate::RouteSettings::segment_tie_break)).
+    /// A Route-MSP segment's holds' route distances, when its ties are broken towards the route's progress
+    /// ([`RouteSettings::segment_tie_break`](crate::RouteSettings::segment_tie_break)).
     progress: Option<&'a HashMap<HoldId, f64>>,
 }
+
+/// The goal-distance term's tie-break: the term is scaled by `1 + GOAL_TIE`, so that among frontier nodes of
+/// equal `g + h` the one with the smaller `h`, nearer the goal, comes first (the usual A* tie-break; first-in,
+/// first-out had the search widen across every path of the same cost). The search stays within a factor
+/// `1 + GOAL_TIE` of optimal in its costs, and can only reorder paths whose costs differ by less than a
+/// thousandth of the term. On paper-1..4 (seed 1, weight 1) it cut the expansions from 1,257 to 270, 649 to
+/// 550, 45,869 to 23,230 and 1,269 to 318 (docs/results.md, "Ties in the searches for the goal").
+const GOAL_TIE: f64 = 1e-3;
 
 /// The progress tie-break of Route-MSP's segments: `motion_cost * TIE_WEIGHT` per metre of a stance's mean
 /// route distance to the goal, so that among paths of equal cost the search takes first the one whose stances
@@ -248,14 +257,6 @@ impl Policy for Fuzzy<'_> {
         (1.0 + GOAL_TIE) * w * step * f64::from(bound.motions(problem, key))
     }
 }
-
-/// The goal-distance term's tie-break: the term is scaled by `1 + GOAL_TIE`, so that among frontier nodes of
-/// equal `g + h` the one with the smaller `h`, nearer the goal, comes first (the usual A* tie-break; first-in,
-/// first-out had the search widen across every path of the same cost). The search stays within a factor
-/// `1 + GOAL_TIE` of optimal in its costs, and can only reorder paths whose costs differ by less than a
-/// thousandth of the term. On paper-1..4 (seed 1, weight 1) it cut the expansions from 1,257 to 270, 649 to
-/// 550, 45,869 to 23,230 and 1,269 to 318 (docs/results.md, "A goal-distance bound").
-const GOAL_TIE: f64 = 1e-3;
 
 #[cfg(test)]
 mod tests {
