@@ -251,6 +251,17 @@ pub fn steps(a: StepsArgs) -> Result<ExitCode, CliError> {
     let limit = crate::time_limit(a.time_limit)?;
     let problem: Problem = clamber::load_problem(&a.problem)?;
     let deadline = limit.map(|d| std::time::Instant::now() + d);
+    if !clamber::search::generate::start_feasible(&problem, a.budget, a.seed) {
+        crate::say!(
+            "{}: no feasible configuration of the start stance {} was found in {} samples (--budget), so no \
+             motion can start from it: unknown (give the problem a feasible start config, or check the stance \
+             with `clamber check`)",
+            problem.name,
+            problem.start_stance,
+            a.budget
+        );
+        return Ok(ExitCode::from(1));
+    }
     if problem.start_stance.uses(problem.goal_hold) {
         crate::say!(
             "{}: goal hold {} is held at the start: 0 motions (0-step problem)",

@@ -102,8 +102,19 @@ pub struct Terrain {
     friction: f64,
     holds: Vec<Hold>,
     index: HashMap<HoldId, usize>,
-    /// `(x, position in holds)` sorted by `x`: range queries on large walls without a scan of every hold.
-    by_x: Vec<(f64, u32)>,
+    /// The holds in columns of [`COLUMN_WIDTH_M`] across the slope: `(column, y, position in holds)` sorted by
+    /// column, then `y`. A box query looks at the columns it overlaps, and in each only at the holds whose `y`
+    /// lies in range, so its cost follows the holds near the box, not the width of the wall.
+    columns: Vec<(i32, f64, u32)>,
+}
+
+/// The width (m) of the columns of a terrain's hold index: about the span of a limb, so that the boxes the
+/// planners ask for (a stance's reach, about 1.1 m) overlap three or four columns.
+pub const COLUMN_WIDTH_M: f64 = 0.5;
+
+/// The index column of `x` (coordinates are within [`MAX_COORDINATE_M`], so it fits an `i32`).
+fn column(x: f64) -> i32 {
+    (x / COLUMN_WIDTH_M).floor().clamp(i32::MIN as f64, i32::MAX as f64) as i32
 }
 
 impl Terrain {
@@ -151,15 +162,16 @@ impl Terrain {
             }
             holds.push(Hold::new(h.id, h.x, h.y, h.normal_deg.to_radians()));
         }
-        let mut by_x: Vec<(f64, u32)> = holds.iter().enumerate().map(|(i, h)| (h.pos.x, i as u32)).collect();
-        by_x.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut columns: Vec<(i32, f64, u32)> =
+            holds.iter().enumerate().map(|(i, h)| (column(h.pos.x), h.pos.y, i as u32)).collect();
+        columns.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
         Ok(Terrain {
             incline: spec.incline_deg.to_radians(),
             incline_deg: spec.incline_deg,
             friction: spec.friction,
             holds,
             index,
-            by_x,
+            columns,
         })
     }
 
@@ -179,19 +191,27 @@ impl Terrain {
         }
     }
 
-    /// The holds inside the box `[min.x, max.x] x [min.y, max.y]`, in terrain order. Costs a binary search
-    /// and a pass over the holds whose `x` lies in range, not a scan of the whole wall.
+    /// The holds inside the box `[min.x, max.x] x [min.y, max.y]`, in terrain order. Costs a binary search per
+    /// column of the hold index that the box overlaps and a pass over the holds of those columns whose `y` lies
+    /// in range, not a scan of the whole wall. An infinite side is bounded by the wall's own extent.
     pub fn holds_in_box(&self, min: Vector2<f64>, max: Vector2<f64>) -> Vec<&Hold> {
+        let (Some(first), Some(last)) = (self.columns.first(), self.columns.last()) else { return Vec::new() };
         if !(min.x <= max.x && min.y <= max.y) {
             return Vec::new();
         }
-        let start = self.by_x.partition_point(|&(x, _)| x < min.x);
-        let mut idx: Vec<u32> = self.by_x[start..]
-            .iter()
-            .take_while(|&&(x, _)| x <= max.x)
-            .filter(|&&(_, i)| (min.y..=max.y).contains(&self.holds[i as usize].pos.y))
-            .map(|&(_, i)| i)
-            .collect();
+        let (lo, hi) = (column(min.x).max(first.0), column(max.x).min(last.0));
+        let mut idx: Vec<u32> = Vec::new();
+        let mut at = 0;
+        for col in lo..=hi {
+            // The first hold of this column at or above `min.y` (columns are sorted, so search from `at` on).
+            at += self.columns[at..].partition_point(|&(c, y, _)| c < col || (c == col && y < min.y));
+            let Some(&(c, _, _)) = self.columns.get(at) else { break };
+            if c > col {
+                continue;
+            }
+            let run = self.columns[at..].iter().take_while(|&&(c, y, _)| c == col && y <= max.y);
+            idx.extend(run.filter(|&&(_, _, i)| (min.x..=max.x).contains(&self.holds[i as usize].pos.x)).map(|e| e.2));
+        }
         idx.sort_unstable();
         idx.into_iter().map(|i| &self.holds[i as usize]).collect()
     }
@@ -236,5 +256,53 @@ impl Serialize for Terrain {
 impl<'de> Deserialize<'de> for Terrain {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Terrain, D::Error> {
         Terrain::from_spec(&TerrainSpec::deserialize(d)?).map_err(serde::de::Error::custom)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn terrain(points: &[(f64, f64)]) -> Terrain {
+        let holds = points
+            .iter()
+            .enumerate()
+            .map(|(i, &(x, y))| HoldSpec { id: HoldId(i as u32), x, y, normal_deg: 90.0 })
+            .collect();
+        Terrain::from_spec(&TerrainSpec { incline_deg: 60.0, friction: 0.5, holds }).unwrap()
+    }
+
+    proptest! {
+        /// The column index answers a box query with exactly the holds a scan of every hold finds, in terrain
+        /// order, for boxes inside, across, outside and around the wall (infinite sides included).
+        #[test]
+        fn box_queries_match_a_scan(
+            points in prop::collection::vec((-3.0f64..3.0, -3.0f64..3.0), 0..200),
+            a in -4.0f64..4.0, b in -4.0f64..4.0, w in 0.0f64..3.0, h in 0.0f64..3.0, open in 0u8..4,
+        ) {
+            let t = terrain(&points);
+            let mut min = Vector2::new(a, b);
+            let mut max = Vector2::new(a + w, b + h);
+            if open & 1 == 1 { min.x = f64::NEG_INFINITY; }
+            if open & 2 == 2 { max.y = f64::INFINITY; }
+            let scan: Vec<HoldId> = t.holds().iter()
+                .filter(|h| h.pos.x >= min.x && h.pos.x <= max.x && h.pos.y >= min.y && h.pos.y <= max.y)
+                .map(|h| h.id).collect();
+            let index: Vec<HoldId> = t.holds_in_box(min, max).iter().map(|h| h.id).collect();
+            prop_assert_eq!(index, scan);
+        }
+    }
+
+    #[test]
+    fn holds_on_column_boundaries_are_found() {
+        let t = terrain(&[(0.0, 0.0), (0.5, 0.0), (-0.5, 0.0), (1.0, 1.0), (0.5, -1.0)]);
+        let ids = |min: (f64, f64), max: (f64, f64)| -> Vec<u32> {
+            t.holds_in_box(Vector2::new(min.0, min.1), Vector2::new(max.0, max.1)).iter().map(|h| h.id.0).collect()
+        };
+        assert_eq!(ids((0.5, 0.0), (0.5, 0.0)), vec![1]);
+        assert_eq!(ids((-0.5, -1.0), (1.0, 1.0)), vec![0, 1, 2, 3, 4]);
+        assert_eq!(ids((0.1, 0.1), (0.4, 0.9)), Vec::<u32>::new());
+        assert_eq!(ids((1.0, 0.0), (0.0, 1.0)), Vec::<u32>::new());
     }
 }

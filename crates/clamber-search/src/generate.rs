@@ -206,8 +206,26 @@ pub fn min_steps(
     min_steps_until(problem, budget, max_steps, max_transitions, seed, None).0
 }
 
+/// Whether the start stance of `problem` has a feasible configuration: its given one (which loading
+/// checked), else one found by sampling the stance with `budget` samples (drawn from a generator of its own,
+/// seeded from `seed`). `false` proves nothing either: sampling cannot show a stance empty.
+pub fn start_feasible(problem: &Problem, budget: u64, seed: u64) -> bool {
+    if problem.start_config.is_some() {
+        return true;
+    }
+    let statics = Statics::new(problem.robot.clone(), problem.terrain.clone());
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5747_4152_5453);
+    statics
+        .checker(problem.start_stance, problem.start_stance.limbs())
+        .map(|c| StanceSampler::new(c).sample(&mut rng, &Budget::count(budget)).config().is_some())
+        .unwrap_or(false)
+}
+
 /// [`min_steps`] that stops at `deadline`: returns the step counts found so far and whether the search
-/// finished (`false` when the deadline ended it, so a hold's absence then proves nothing).
+/// finished (`false` when the deadline ended it, so a hold's absence then proves nothing). The deadline is
+/// asked before every transition is sampled, so a wall of a million holds, whose stances have tens of
+/// thousands of successors, stops on time too. A start stance without a feasible configuration
+/// ([`start_feasible`]) reaches nothing, not even its own holds, and the search counts as unfinished.
 pub fn min_steps_until(
     problem: &Problem,
     budget: u64,
@@ -216,9 +234,13 @@ pub fn min_steps_until(
     seed: u64,
     deadline: Option<std::time::Instant>,
 ) -> (HashMap<HoldId, u32>, bool) {
+    if !start_feasible(problem, budget, seed) {
+        return (HashMap::new(), false);
+    }
     let statics = Statics::new(problem.robot.clone(), problem.terrain.clone());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut feasible: HashMap<(Stance, usize), bool> = HashMap::new();
+    let late = || deadline.is_some_and(|d| std::time::Instant::now() >= d);
     let mut test = |s: Stance, limb: usize, rng: &mut ChaCha8Rng| -> bool {
         *feasible.entry((s, limb)).or_insert_with(|| {
             StanceSampler::transition(&statics, s, limb)
@@ -236,8 +258,8 @@ pub fn min_steps_until(
     let mut sampled = 0;
     let mut finished = true;
     let (mut releases, mut grasps) = (Vec::new(), Vec::new());
-    while let Some((key, steps)) = queue.pop_front() {
-        if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+    'search: while let Some((key, steps)) = queue.pop_front() {
+        if late() {
             finished = false;
             break;
         }
@@ -253,6 +275,10 @@ pub fn min_steps_until(
                 finished = false;
                 continue;
             }
+            if late() {
+                finished = false;
+                break 'search;
+            }
             if !test(t.stance, t.free_limb, &mut rng) {
                 continue;
             }
@@ -261,6 +287,10 @@ pub fn min_steps_until(
             for &grasp in &grasps {
                 // Re-grasping the hold just released is no step.
                 let Some(g) = grasp.transition().filter(|g| g.stance != t.stance) else { continue };
+                if late() {
+                    finished = false;
+                    break 'search;
+                }
                 if !test(g.stance, g.free_limb, &mut rng) {
                     continue;
                 }

@@ -275,7 +275,14 @@ mod tests {
         let file = clamber_learn::ModelFile::load(std::path::Path::new(&fixture("models/nn.json"))).unwrap();
         let c = TransitionClassifier::from_file(&file, &p.robot, &p.terrain).unwrap();
         let far = clamber_model::Vector2::repeat(100.0);
-        let dist = crate::route::route_distances(&p.terrain, p.goal_hold, p.robot.max_reach(), (-far, far));
+        let dist = crate::route::route_distances(
+            &p.terrain,
+            p.goal_hold,
+            p.robot.max_reach(),
+            (-far, far),
+            &clamber_prm::Termination::never(),
+        )
+        .unwrap();
         let progress = Goal::Progress { dist: &dist, target: 0.5, goal: p.goal_hold };
         let settings = MspSettings::default();
         let motion = 1.0;

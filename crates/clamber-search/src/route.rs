@@ -168,16 +168,19 @@ impl RouteSettings {
 }
 
 /// Each hold's distance to `goal` along the hold graph (edges between holds at most `reach` apart), over the
-/// holds in `region`; holds the graph does not connect to the goal are absent.
+/// holds in `region`; holds the graph does not connect to the goal are absent. On a dense wall this is the
+/// run's largest single piece of work (a hold of a wall of 28,000 holds per m^2 has 14,000 neighbours), so it
+/// asks `stop` before each hold it settles and ends with the reason when it must.
 pub(crate) fn route_distances(
     terrain: &Terrain,
     goal: HoldId,
     reach: f64,
     region: (Vector2<f64>, Vector2<f64>),
-) -> HashMap<HoldId, f64> {
+    stop: &Termination,
+) -> Result<HashMap<HoldId, f64>, Exhausted> {
     let mut dist: HashMap<HoldId, f64> = HashMap::default();
     if terrain.hold(goal).is_none() {
-        return dist;
+        return Ok(dist);
     }
     let inside = |p: Vector2<f64>| p.x >= region.0.x && p.y >= region.0.y && p.x <= region.1.x && p.y <= region.1.y;
     let mut heap = BinaryHeap::new();
@@ -187,6 +190,9 @@ pub(crate) fn route_distances(
         let d = f64::from_bits(bits);
         if dist.get(&h).is_some_and(|&e| e < d) {
             continue;
+        }
+        if let Some(why) = stop.reason() {
+            return Err(why);
         }
         let p = terrain.hold(h).expect("a hold of the terrain").pos;
         let r = Vector2::repeat(reach);
@@ -205,7 +211,7 @@ pub(crate) fn route_distances(
             }
         }
     }
-    dist
+    Ok(dist)
 }
 
 /// How far along the route a stance's lead hand is: its nearest hold's route distance to the goal.
@@ -329,7 +335,12 @@ pub(crate) fn plan_route(
         hi = hi.sup(&h.pos);
     }
     let margin = Vector2::repeat(2.0 * rs.segment_length.max(rs.second_segment_length) + 4.0 * reach);
-    let dist = route_distances(terrain, problem.goal_hold, reach, (lo - margin, hi + margin));
+    let dist = match route_distances(terrain, problem.goal_hold, reach, (lo - margin, hi + margin), &stop) {
+        Ok(dist) => dist,
+        Err(why) => {
+            return finish(not_found(why), stats, log);
+        }
+    };
     // 3. The relay, and 4. its shortening: one per segment length, side by side where a second thread is free.
     let run = |segment_length: f64, seed: u64| {
         let rs = RouteSettings { segment_length, ..rs };
@@ -368,13 +379,6 @@ pub(crate) fn plan_route(
         };
         return finish(plan, stats, log);
     }
-    let not_found = |why| PlanResult {
-        status: PlanStatus::NotFound(why),
-        motions: Vec::new(),
-        goal_stance: None,
-        stats: MspStats::default(),
-        queries: Vec::new(),
-    };
     if let Some(why) = stopped {
         return finish(not_found(why), stats, log);
     }
@@ -387,6 +391,17 @@ pub(crate) fn plan_route(
     stats.accumulate(&r.stats);
     log.append(&mut r.queries);
     finish(r, stats, log)
+}
+
+/// A result without a plan, for `why`.
+fn not_found(why: Exhausted) -> PlanResult {
+    PlanResult {
+        status: PlanStatus::NotFound(why),
+        motions: Vec::new(),
+        goal_stance: None,
+        stats: MspStats::default(),
+        queries: Vec::new(),
+    }
 }
 
 /// What one relay came to: its plan (shortened) and goal stance, or why none (a stop, or the last budget that ran
