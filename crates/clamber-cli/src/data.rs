@@ -410,7 +410,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         // Exit 1 for a budget that ran out, 130 (the shell's code for SIGINT) for an interruption.
         return Ok(ExitCode::from(if timed_out { 1 } else { 130 }));
     }
-    writer.finish(&args.out).map_err(|e| CliError::Usage(e.to_string()))?;
+    writer.finish_to(&args.out, crate::output::on_existing()).map_err(|e| CliError::Usage(e.to_string()))?;
     crate::say!(
         "{written} labelled transitions{} in {secs:.1} s ({:.0}/s this run) -> {}",
         args.shard.map(|s| format!(" (shard {s})")).unwrap_or_default(),

@@ -476,7 +476,7 @@ pub fn train(a: TrainArgs) -> Result<ExitCode, CliError> {
             "training produced an unusable model ({e}); try a smaller --learning-rate or --positive-weight"
         ))
     })?;
-    file.save(&a.out).map_err(|e| CliError::Usage(e.to_string()))?;
+    file.save_to(&a.out, crate::output::on_existing()).map_err(|e| CliError::Usage(e.to_string()))?;
     crate::say!("trained on {} examples in {secs:.1} s -> {}", x.len(), a.out.display());
     Ok(ExitCode::SUCCESS)
 }
@@ -757,7 +757,7 @@ pub fn learn(a: LearnArgs) -> Result<ExitCode, CliError> {
         ev.eval_ns / 1000.0
     );
     if let Some(out) = &a.out {
-        file.save(out).map_err(|e| CliError::Usage(e.to_string()))?;
+        file.save_to(out, crate::output::on_existing()).map_err(|e| CliError::Usage(e.to_string()))?;
         crate::say!("written to {}", out.display());
     }
     if !a.no_register {

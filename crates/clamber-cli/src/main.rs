@@ -54,11 +54,13 @@ macro_rules! tell {
     }};
 }
 
-/// A `--heuristic-weight`: finite and non-negative, when given.
+/// A `--heuristic-weight`: in `[0, MAX_HEURISTIC_WEIGHT]`, when given (a larger weight overflows the search's
+/// costs).
 pub fn heuristic_weight(weight: Option<f64>) -> Result<Option<f64>, CliError> {
+    use clamber::search::MAX_HEURISTIC_WEIGHT;
     match weight {
-        Some(w) if !(w >= 0.0 && w.is_finite()) => {
-            Err(CliError::Usage(format!("--heuristic-weight must be finite and non-negative, got {w}")))
+        Some(w) if !(0.0..=MAX_HEURISTIC_WEIGHT).contains(&w) => {
+            Err(CliError::Usage(format!("--heuristic-weight must be in [0, {MAX_HEURISTIC_WEIGHT}], got {w}")))
         }
         w => Ok(w),
     }

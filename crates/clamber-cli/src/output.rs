@@ -4,7 +4,9 @@
 //! - An existing file is replaced only with `--force`; an input of the same command is never replaced.
 //! - The directory must exist, and the name must have an extension the command writes.
 //! - The bytes go to a temporary file beside the target, then are renamed over it
-//!   ([`clamber::model::io::write_atomic`]), so a killed run never leaves a truncated file.
+//!   ([`clamber::model::io::write_atomic_to`]), so a killed run never leaves a truncated file. Without
+//!   `--force` the last step cannot replace a file that appeared after the check: the output is then kept
+//!   beside it, and the error says where.
 
 use crate::CliError;
 use std::path::Path;
@@ -80,7 +82,17 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
             Ok(()) => Ok(()),
         };
     }
-    clamber::model::io::write_atomic(path, bytes).map_err(CliError::from)
+    clamber::model::io::write_atomic_to(path, bytes, on_existing()).map_err(CliError::from)
+}
+
+/// What a final write does with a file that appeared at its path while the work went on: replace it only
+/// with `--force`; otherwise keep it and put the output beside it (the error says where).
+pub fn on_existing() -> clamber::model::io::OnExisting {
+    if FORCE.load(Ordering::Relaxed) {
+        clamber::model::io::OnExisting::Replace
+    } else {
+        clamber::model::io::OnExisting::Keep
+    }
 }
 
 /// Messages about an output go to standard error when the output itself is standard output.

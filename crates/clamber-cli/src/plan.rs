@@ -463,7 +463,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
 /// named by that flag (`route: segment_length must be ...` becomes `--segment-length must be ...`).
 fn flag_names(message: &str) -> String {
     // Longest first, so that `segment_length` is not found inside `second_segment_length`.
-    const FLAGS: [(&str, &str); 12] = [
+    const FLAGS: [(&str, &str); 15] = [
         ("second_segment_length", "--second-segment-length"),
         ("segment_motion_cost", "--segment-motion-cost"),
         ("segment_expansions", "--segment-expansions"),
@@ -474,6 +474,9 @@ fn flag_names(message: &str) -> String {
         ("prm_milestones", "--prm-milestones"),
         ("max_expansions", "--max-expansions"),
         ("wall_clock_s", "--time-limit"),
+        ("goal_heuristic_weight", "--heuristic-weight"),
+        ("explore_budget", "--explore-budget"),
+        ("path_budget", "--path-budget"),
         ("max_graph", "--max-graph"),
         ("prior", "--prior"),
     ];
@@ -509,12 +512,12 @@ mod tests {
             "invalid settings: --segment-length must be positive and finite"
         );
         assert_eq!(
-            f("invalid planner settings: PRM budgets, max_expansions, max_graph and max_prm_failures must be positive"),
-            "invalid settings: PRM budgets, --max-expansions, --max-graph and max_prm_failures must be positive"
+            f("invalid planner settings: max_graph must be positive, got 0"),
+            "invalid settings: --max-graph must be positive, got 0"
         );
         assert_eq!(
-            f("invalid planner settings: prior must be in (0, 1)"),
-            "invalid settings: --prior must be in (0, 1)"
+            f("invalid planner settings: prior must be in (0, 1), got 7"),
+            "invalid settings: --prior must be in (0, 1), got 7"
         );
     }
 }

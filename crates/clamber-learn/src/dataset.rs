@@ -595,9 +595,16 @@ pub fn write_labels(path: &Path, header: &LabelsHeader, records: &[LabelRecord])
 
 /// A labels file being written block by block: after each [`append`](Self::append) the file on disk ends
 /// with complete lines, so an interrupted run leaves a file that [`LabelsWriter::resume`] can continue.
+///
+/// Beside the file, `FILE.digests` ([`digests_path`]) records a digest of the header line and then one line
+/// per block appended, `{"records":N,"digest":"HEX"}`: 64-bit FNV-1a of the block's lines exactly as written.
+/// A resume checks every block it keeps against its digest, so a block that was repeated, cut, reordered or
+/// edited (one label flipped) is refused instead of joining the finished file. The digest guards against
+/// accidents (a copy gone wrong, an editor, a second writer), not an adversary, who could rewrite both files.
 pub struct LabelsWriter {
     path: std::path::PathBuf,
     w: std::io::BufWriter<std::fs::File>,
+    digests: std::io::BufWriter<std::fs::File>,
     written: u64,
 }
 
@@ -605,20 +612,64 @@ fn line_of<T: Serialize>(v: &T) -> Result<String, DataError> {
     serde_json::to_string(v).map_err(|e| DataError::Invalid(format!("cannot serialise a record: {e}")))
 }
 
+/// The file of block digests beside the partial labels file `path`: `PATH.digests`.
+pub fn digests_path(path: &Path) -> std::path::PathBuf {
+    let mut name = path.as_os_str().to_owned();
+    name.push(".digests");
+    std::path::PathBuf::from(name)
+}
+
+fn remove_digests(path: &Path) {
+    let _ = std::fs::remove_file(digests_path(path));
+}
+
+/// 64-bit FNV-1a, continued from `h` over `bytes`.
+fn fnv1a(mut h: u64, bytes: &[u8]) -> u64 {
+    for &b in bytes {
+        h = (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01B3);
+    }
+    h
+}
+
+const FNV_OFFSET: u64 = 0xCBF2_9CE4_8422_2325;
+
+/// One line of the digests file.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DigestLine {
+    /// Records of the block (absent on the header's line).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    records: Option<u64>,
+    /// 16 hexadecimal digits.
+    digest: String,
+}
+
+fn digest_line(records: Option<u64>, digest: u64) -> Result<String, DataError> {
+    line_of(&DigestLine { records, digest: format!("{digest:016x}") })
+}
+
 impl LabelsWriter {
-    /// Creates (or replaces) `path` and writes the header line.
+    /// Creates (or replaces) `path` and writes the header line, and its digests file.
     pub fn create(path: &Path, header: &LabelsHeader) -> Result<LabelsWriter, DataError> {
         let io = |source| DataError::Io { path: path.display().to_string(), source };
+        let header_line = format!("{}\n", line_of(&HeaderLine { header: header.clone() })?);
         let mut w = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
-        writeln!(w, "{}", line_of(&HeaderLine { header: header.clone() })?).map_err(io)?;
+        w.write_all(header_line.as_bytes()).map_err(io)?;
         w.flush().map_err(io)?;
-        Ok(LabelsWriter { path: path.to_path_buf(), w, written: 0 })
+        let dpath = digests_path(path);
+        let dio = |source| DataError::Io { path: dpath.display().to_string(), source };
+        let mut digests = std::io::BufWriter::new(std::fs::File::create(&dpath).map_err(dio)?);
+        writeln!(digests, "{}", digest_line(None, fnv1a(FNV_OFFSET, header_line.as_bytes()))?).map_err(dio)?;
+        digests.flush().map_err(dio)?;
+        Ok(LabelsWriter { path: path.to_path_buf(), w, digests, written: 0 })
     }
 
     /// Opens the partial file `path` of an interrupted run to continue it. Its header must be `header`
     /// exactly (the same robot, physics, seed, settings, count and shard). Keeps the whole blocks of
-    /// `blocks` that the file holds, cuts off anything after them (a block cut short, a torn last line),
-    /// and returns the writer and the first block still to generate.
+    /// `blocks` that the file holds and whose digests its digests file records, cuts off anything after them
+    /// (a block cut short or without its digest, a torn last line), and returns the writer and the first
+    /// block still to generate. A kept block that does not match its digest, a digests file that is missing
+    /// or belongs to another file, is an error: the partial file was changed after it was written.
     pub fn resume(
         path: &Path,
         header: &LabelsHeader,
@@ -642,40 +693,99 @@ impl LabelsWriter {
                  count, shard, robot or settings); remove it or run the command that made it"
             )));
         }
-        // Whole, parseable record lines after the header.
-        let mut offset = first.len();
-        let mut complete = Vec::new();
-        for line in lines {
-            if !line.ends_with('\n') || serde_json::from_str::<LabelRecord>(line.trim_end()).is_err() {
-                break;
+        let dpath = digests_path(path);
+        let dp = dpath.display().to_string();
+        let start_over = format!("remove {p} and {dp} to label the run from the start");
+        let dtext = match clamber_model::io::read_text(&dpath) {
+            Ok(t) => t,
+            Err(e) => {
+                return Err(DataError::Invalid(format!(
+                    "{p}: its block digests cannot be read ({e}), so its blocks cannot be checked; {start_over}"
+                )));
             }
-            offset += line.len();
-            complete.push(offset);
+        };
+        // Whole digest lines; a torn last one is dropped.
+        let mut dlines = dtext.split_inclusive('\n').filter(|l| l.ends_with('\n'));
+        let parse = |n: usize, l: &str| -> Result<(Option<u64>, u64), DataError> {
+            let d: DigestLine = serde_json::from_str(l.trim_end()).map_err(|e| DataError::Parse {
+                path: dp.clone(),
+                line: n,
+                message: format!("not a block digest: {e}; {start_over}"),
+            })?;
+            let v = u64::from_str_radix(&d.digest, 16).ok().filter(|_| d.digest.len() == 16).ok_or_else(|| {
+                DataError::Parse {
+                    path: dp.clone(),
+                    line: n,
+                    message: format!("not a 16-digit hex digest; {start_over}"),
+                }
+            })?;
+            Ok((d.records, v))
+        };
+        let header_digest = dlines.next().map(|l| parse(1, l)).transpose()?;
+        if header_digest != Some((None, fnv1a(FNV_OFFSET, first.as_bytes()))) {
+            return Err(DataError::Invalid(format!(
+                "{dp}: these digests are not those of {p} (its header's digest differs); {start_over}"
+            )));
         }
-        // Keep whole blocks only.
-        let (mut kept, mut next) = (0u64, blocks.start);
+        // Whole blocks, each checked against its digest; the first block without its lines or its digest ends
+        // what is kept.
+        let rest = &text[first.len()..];
+        let mut record_lines = rest.split_inclusive('\n').filter(|l| l.ends_with('\n'));
+        let (mut kept, mut next, mut keep_bytes, mut digest_bytes) =
+            (0u64, blocks.start, first.len(), dtext.split_inclusive('\n').next().map_or(0, str::len));
+        let mut line_no = 2usize;
         while next < blocks.end {
             let len = block_len(count, block_size, next);
-            if kept + len > complete.len() as u64 {
+            let Some(dl) = dlines.next() else { break };
+            let (records, want) = parse(next as usize - blocks.start as usize + 2, dl)?;
+            let block: Vec<&str> = record_lines.by_ref().take(len as usize).collect();
+            if (block.len() as u64) < len {
                 break;
             }
+            let bytes: usize = block.iter().map(|l| l.len()).sum();
+            let got = block.iter().fold(FNV_OFFSET, |h, l| fnv1a(h, l.as_bytes()));
+            if records != Some(len) || got != want {
+                return Err(DataError::Invalid(format!(
+                    "{p}: block {next} (lines {line_no}-{}) does not match the digest written with it: the file \
+                     was changed after it was written (a block repeated, cut, reordered or edited); {start_over}",
+                    line_no + len as usize - 1
+                )));
+            }
+            line_no += len as usize;
+            keep_bytes += bytes;
+            digest_bytes += dl.len();
             kept += len;
             next += 1;
         }
-        let keep_bytes = if kept == 0 { first.len() } else { complete[kept as usize - 1] };
         let file = std::fs::OpenOptions::new().write(true).open(path).map_err(io)?;
         file.set_len(keep_bytes as u64).map_err(io)?;
         let file = std::fs::OpenOptions::new().append(true).open(path).map_err(io)?;
-        Ok((LabelsWriter { path: path.to_path_buf(), w: std::io::BufWriter::new(file), written: kept }, next))
+        let dio = |source| DataError::Io { path: dp.clone(), source };
+        let dfile = std::fs::OpenOptions::new().write(true).open(&dpath).map_err(dio)?;
+        dfile.set_len(digest_bytes as u64).map_err(dio)?;
+        let dfile = std::fs::OpenOptions::new().append(true).open(&dpath).map_err(dio)?;
+        let writer = LabelsWriter {
+            path: path.to_path_buf(),
+            w: std::io::BufWriter::new(file),
+            digests: std::io::BufWriter::new(dfile),
+            written: kept,
+        };
+        Ok((writer, next))
     }
 
-    /// Appends records and flushes them to the file.
+    /// Appends one block of records, flushes them to the file, then records the block's digest.
     pub fn append(&mut self, records: &[LabelRecord]) -> Result<(), DataError> {
         let io = |source| DataError::Io { path: self.path.display().to_string(), source };
+        let mut digest = FNV_OFFSET;
         for r in records {
-            writeln!(self.w, "{}", line_of(r)?).map_err(io)?;
+            let line = format!("{}\n", line_of(r)?);
+            digest = fnv1a(digest, line.as_bytes());
+            self.w.write_all(line.as_bytes()).map_err(io)?;
         }
         self.w.flush().map_err(io)?;
+        let dio = |source| DataError::Io { path: digests_path(&self.path).display().to_string(), source };
+        writeln!(self.digests, "{}", digest_line(Some(records.len() as u64), digest)?).map_err(dio)?;
+        self.digests.flush().map_err(dio)?;
         self.written += records.len() as u64;
         Ok(())
     }
@@ -685,12 +795,20 @@ impl LabelsWriter {
         self.written
     }
 
-    /// Flushes the file to disk and renames it to `path`.
+    /// Flushes the file to disk and renames it to `path` (replacing a file there).
     pub fn finish(self, path: &Path) -> Result<(), DataError> {
+        self.finish_to(path, clamber_model::io::OnExisting::Replace)
+    }
+
+    /// [`finish`](Self::finish), doing `on_existing` when `path` exists ([`clamber_model::io::publish`]).
+    pub fn finish_to(self, path: &Path, on_existing: clamber_model::io::OnExisting) -> Result<(), DataError> {
         let io = |source| DataError::Io { path: path.display().to_string(), source };
         let file = self.w.into_inner().map_err(|e| io(e.into_error()))?;
         file.sync_all().map_err(io)?;
-        std::fs::rename(&self.path, path).map_err(io)
+        drop(file);
+        clamber_model::io::publish(&self.path, path, on_existing).map_err(|e| DataError::Invalid(e.to_string()))?;
+        remove_digests(&self.path);
+        Ok(())
     }
 }
 

@@ -296,9 +296,14 @@ pub enum ModelFileError {
 }
 
 impl ModelFile {
-    /// Writes the file as JSON or RON (by extension), atomically.
+    /// Writes the file as JSON or RON (by extension), atomically, replacing a file there.
     pub fn save(&self, path: &Path) -> Result<(), ModelFileError> {
-        Ok(clamber_model::io::write_file(path, self)?)
+        self.save_to(path, clamber_model::io::OnExisting::Replace)
+    }
+
+    /// [`save`](Self::save), doing `on_existing` when `path` exists ([`clamber_model::io::write_atomic_to`]).
+    pub fn save_to(&self, path: &Path, on_existing: clamber_model::io::OnExisting) -> Result<(), ModelFileError> {
+        Ok(clamber_model::io::write_file_to(path, self, on_existing)?)
     }
 
     /// Reads a JSON or RON model file and [validates](Self::validate) it.

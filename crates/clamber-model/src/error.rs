@@ -16,6 +16,28 @@ pub enum ModelError {
         /// The operating-system error.
         source: std::io::Error,
     },
+    /// The file could not be written.
+    #[error("{}: cannot write file: {source}", path.display())]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The operating-system error.
+        source: std::io::Error,
+    },
+    /// A write that must not replace a file found one at its path: one created while the work went on
+    /// (the path was checked when it started). The finished output was kept under another name.
+    #[error(
+        "{}: a file appeared there while the work went on, and it was not replaced (pass --force to replace \
+         it); the finished output is in {}",
+        path.display(),
+        kept.display()
+    )]
+    Exists {
+        /// The path that was to be written.
+        path: PathBuf,
+        /// Where the finished output is instead.
+        kept: PathBuf,
+    },
     /// The path names something other than a regular file (a directory, FIFO, device or socket), which clamber
     /// refuses to read so that it can neither block nor read without end.
     #[error("{}: {kind}; clamber reads only regular files", path.display())]

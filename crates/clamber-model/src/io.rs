@@ -115,28 +115,102 @@ pub fn temporary_path(path: &Path) -> PathBuf {
     path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }
 
-/// Writes `bytes` to `path` atomically: into a temporary file beside it, flushed to disk, then renamed over
-/// `path`. On failure the temporary file is removed and `path` is untouched.
+/// What a write does when its target exists.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OnExisting {
+    /// Replace the file (atomically: readers see the old file or the new one, never a mix).
+    Replace,
+    /// Leave the file alone, keep the new bytes under a free name beside it, and fail with
+    /// [`ModelError::Exists`], which names both. This holds even for a file created after the caller
+    /// checked the path: the last step is a hard link, which the file system refuses to make over an
+    /// existing file.
+    Keep,
+}
+
+/// Writes `bytes` to `path` atomically, replacing a file there: into a temporary file beside it, flushed to
+/// disk, then renamed over `path`. On failure the temporary file is removed and `path` is untouched.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ModelError> {
+    write_atomic_to(path, bytes, OnExisting::Replace)
+}
+
+/// [`write_atomic`], doing `on_existing` when `path` exists by the time the bytes are on disk.
+pub fn write_atomic_to(path: &Path, bytes: &[u8], on_existing: OnExisting) -> Result<(), ModelError> {
     let tmp = temporary_path(path);
-    let result = (|| {
+    let written = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
+        f.sync_all()
     })();
-    if let Err(e) = result {
+    if let Err(e) = written {
         let _ = std::fs::remove_file(&tmp);
-        return Err(io_err(path, e));
+        return Err(ModelError::Write { path: path.to_path_buf(), source: e });
     }
-    Ok(())
+    publish(&tmp, path, on_existing)
+}
+
+/// Moves the finished file `from` (beside `to`, on the same file system) to `to`, doing `on_existing` when
+/// `to` exists. With [`OnExisting::Keep`] and a file at `to`, `from` is moved to a free name beside `to`
+/// (`NAME-PID.EXT`, then `NAME-PID-2.EXT`, ...) and the error names it. On a file system without hard links
+/// the check and the rename are two steps, as they were before.
+pub fn publish(from: &Path, to: &Path, on_existing: OnExisting) -> Result<(), ModelError> {
+    let write_err = |source| ModelError::Write { path: to.to_path_buf(), source };
+    if on_existing == OnExisting::Replace {
+        return std::fs::rename(from, to).map_err(|e| {
+            let _ = std::fs::remove_file(from);
+            write_err(e)
+        });
+    }
+    match std::fs::hard_link(from, to) {
+        Ok(()) => std::fs::remove_file(from).map_err(write_err),
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+            let kept = keep_beside(from, to).map_err(write_err)?;
+            Err(ModelError::Exists { path: to.to_path_buf(), kept })
+        }
+        // No hard links here (some network and FAT file systems): check, then rename.
+        Err(_) if to.symlink_metadata().is_ok() => {
+            let kept = keep_beside(from, to).map_err(write_err)?;
+            Err(ModelError::Exists { path: to.to_path_buf(), kept })
+        }
+        Err(_) => std::fs::rename(from, to).map_err(write_err),
+    }
+}
+
+/// Moves `from` to the first free name `STEM-PID[-K].EXT` beside `to`, and returns it.
+fn keep_beside(from: &Path, to: &Path) -> std::io::Result<PathBuf> {
+    let stem = to.file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
+    let ext = to.extension().map(|e| format!(".{}", e.to_string_lossy())).unwrap_or_default();
+    let pid = std::process::id();
+    for k in 1..1000 {
+        let name = if k == 1 { format!("{stem}-{pid}{ext}") } else { format!("{stem}-{pid}-{k}{ext}") };
+        let kept = to.with_file_name(name);
+        match std::fs::hard_link(from, &kept) {
+            Ok(()) => {
+                std::fs::remove_file(from)?;
+                return Ok(kept);
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            // No hard links: a plain rename to a name that was free a moment ago.
+            Err(_) if kept.symlink_metadata().is_err() => {
+                std::fs::rename(from, &kept)?;
+                return Ok(kept);
+            }
+            Err(_) => continue,
+        }
+    }
+    // Nothing free: the output stays where it was written.
+    Ok(from.to_path_buf())
 }
 
 /// Serialises `value` in the format of `path`'s extension and writes it with [`write_atomic`].
 pub fn write_file<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), ModelError> {
+    write_file_to(path, value, OnExisting::Replace)
+}
+
+/// [`write_file`], doing `on_existing` when `path` exists ([`write_atomic_to`]).
+pub fn write_file_to<T: serde::Serialize>(path: &Path, value: &T, on_existing: OnExisting) -> Result<(), ModelError> {
     let format = Format::of_path(path)?;
     let text = to_string(value, format, path)?;
-    write_atomic(path, text.as_bytes())
+    write_atomic_to(path, text.as_bytes(), on_existing)
 }
 
 #[cfg(test)]
@@ -163,6 +237,32 @@ mod tests {
         assert!(!temporary_path(&p).exists());
         std::fs::write(&p, [0xff, 0xfe]).unwrap();
         assert!(read_text(&p).unwrap_err().to_string().contains("not UTF-8"));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_write_that_keeps_existing_files_never_replaces_one() {
+        let dir = std::env::temp_dir().join(format!("clamber-io-keep-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("plan.json");
+        write_atomic_to(&p, b"first", OnExisting::Keep).unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"first");
+        // A file that appeared after the caller's check: left alone, the new bytes kept beside it.
+        let e = write_atomic_to(&p, b"second", OnExisting::Keep).unwrap_err();
+        let ModelError::Exists { kept, .. } = &e else { panic!("{e}") };
+        assert_eq!(std::fs::read(&p).unwrap(), b"first");
+        assert_eq!(std::fs::read(kept).unwrap(), b"second");
+        assert_eq!(kept.extension().unwrap(), "json", "a reader still knows the format");
+        assert!(e.to_string().contains(&kept.display().to_string()), "{e}");
+        let e2 = write_atomic_to(&p, b"third", OnExisting::Keep).unwrap_err();
+        let ModelError::Exists { kept: kept2, .. } = &e2 else { panic!("{e2}") };
+        assert_ne!(kept, kept2);
+        assert!(!temporary_path(&p).exists());
+        write_atomic_to(&p, b"fourth", OnExisting::Replace).unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"fourth");
+        // A write error says "write", not "read".
+        let e = write_atomic(&dir.join("no-such-dir/x.json"), b"x").unwrap_err();
+        assert!(e.to_string().contains("cannot write file"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -57,7 +57,10 @@ pub use anytime::plan_anytime;
 pub use connect::{MotionEvidence, MotionQuery};
 pub use graph::{NodeId, StanceGraph};
 pub use planfile::{PLAN_FORMAT, PlanFile, PlanFileError, PlanFileStatus, PlannerInfo, PosteriorName};
-pub use planner::{Motion, MspSettings, MspStats, PhaseTimes, PlanError, PlanResult, PlanStatus, Planner, PlannerKind};
+pub use planner::{
+    MAX_HEURISTIC_WEIGHT, MAX_WALL_CLOCK_S, Motion, MspSettings, MspStats, PhaseTimes, PlanError, PlanResult,
+    PlanStatus, Planner, PlannerKind,
+};
 pub use predictor::{ClassifierError, Posterior, TransitionClassifier, TransitionPredictor};
 pub use route::RouteSettings;
 pub use search::{plan, plan_until};

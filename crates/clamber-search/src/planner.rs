@@ -207,29 +207,34 @@ impl Default for MspSettings {
 }
 
 impl MspSettings {
-    /// Checks the settings.
+    /// Checks the settings; an error names the field, the rule and the value given.
     pub fn validate(&self) -> Result<(), PlanError> {
-        let bad = |m: &str| Err(PlanError::Settings(m.into()));
-        if self.explore_budget == 0 || self.path_budget == 0 || self.start_budget == 0 {
-            return bad("sampler budgets must be positive");
-        }
-        if self.prm_milestones == 0
-            || self.prm_requery_milestones == 0
-            || self.prm_samples_per_milestone == 0
-            || self.max_expansions == 0
-            || self.max_graph == 0
-            || self.max_prm_failures == Some(0)
-        {
-            return bad("PRM budgets, max_expansions, max_graph and max_prm_failures must be positive");
+        let bad = |m: String| Err(PlanError::Settings(m));
+        let positive = [
+            ("explore_budget", self.explore_budget),
+            ("path_budget", self.path_budget),
+            ("start_budget", self.start_budget),
+            ("prm_milestones", self.prm_milestones),
+            ("prm_requery_milestones", self.prm_requery_milestones),
+            ("prm_samples_per_milestone", self.prm_samples_per_milestone),
+            ("max_expansions", self.max_expansions),
+            ("max_graph", self.max_graph),
+            ("max_prm_failures", self.max_prm_failures.unwrap_or(1)),
+        ];
+        if let Some((field, _)) = positive.iter().find(|(_, v)| *v == 0) {
+            return bad(format!("{field} must be positive, got 0"));
         }
         if !(self.prior > 0.0 && self.prior < 1.0) {
-            return bad("prior must be in (0, 1)");
+            return bad(format!("prior must be in (0, 1), got {}", self.prior));
         }
-        if !(self.heuristic_weight >= 0.0 && self.heuristic_weight.is_finite()) {
-            return bad("heuristic_weight must be finite and non-negative");
+        if !(self.heuristic_weight >= 0.0 && self.heuristic_weight <= MAX_HEURISTIC_WEIGHT) {
+            return bad(format!(
+                "heuristic_weight must be in [0, {MAX_HEURISTIC_WEIGHT}], got {}",
+                self.heuristic_weight
+            ));
         }
-        if self.wall_clock_s.is_some_and(|t| !(t > 0.0 && t <= MAX_WALL_CLOCK_S)) {
-            return bad("the time limit (wall_clock_s) must be positive and at most 10^7 s (about 115 days)");
+        if let Some(t) = self.wall_clock_s.filter(|&t| !(t > 0.0 && t <= MAX_WALL_CLOCK_S)) {
+            return bad(format!("wall_clock_s (the time limit) must be in (0, 10000000] s (about 115 days), got {t}"));
         }
         self.route.validate()
     }
@@ -259,6 +264,12 @@ impl MspSettings {
 
 /// The longest time limit a run accepts (s).
 pub const MAX_WALL_CLOCK_S: f64 = 1e7;
+
+/// The largest goal-distance weight ([`MspSettings::heuristic_weight`], [`RouteSettings::goal_heuristic_weight`])
+/// a run accepts. At 1000 a motion left costs a thousand times a predicted-feasible transition, so the search
+/// is already greedy on the bound; larger weights change nothing but the risk of overflowing the costs
+/// (`1e308` times a distance is infinite).
+pub const MAX_HEURISTIC_WEIGHT: f64 = 1000.0;
 
 /// Seconds spent per phase (docs/formats.md `stats.time_s`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]

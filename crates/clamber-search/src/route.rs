@@ -37,7 +37,7 @@
 
 use crate::MotionQuery;
 use crate::engine::{Goal, mean_route_distance};
-use crate::planner::{Motion, MspSettings, MspStats, PlanError, PlanResult, PlanStatus, Planner};
+use crate::planner::{MAX_HEURISTIC_WEIGHT, Motion, MspSettings, MspStats, PlanError, PlanResult, PlanStatus, Planner};
 use crate::predictor::{Posterior, TransitionPredictor};
 use crate::queries::HashMap;
 use crate::search::{plan_to, plan_until};
@@ -128,40 +128,46 @@ impl Default for RouteSettings {
 }
 
 impl RouteSettings {
-    /// Checks the settings.
+    /// Checks the settings; an error names the field (`route: FIELD`), the rule and the value given.
     pub fn validate(&self) -> Result<(), PlanError> {
-        let bad = |m: &str| Err(PlanError::Settings(format!("route: {m}")));
+        let bad = |m: String| Err(PlanError::Settings(format!("route: {m}")));
         if !(self.direct_distance >= 0.0 && self.direct_distance.is_finite()) {
-            return bad("direct_distance must be finite and non-negative");
+            return bad(format!("direct_distance must be finite and non-negative, got {}", self.direct_distance));
         }
-        if !(self.goal_heuristic_weight >= 0.0 && self.goal_heuristic_weight.is_finite()) {
-            return bad("goal_heuristic_weight must be finite and non-negative");
+        if !(self.goal_heuristic_weight >= 0.0 && self.goal_heuristic_weight <= MAX_HEURISTIC_WEIGHT) {
+            return bad(format!(
+                "goal_heuristic_weight must be in [0, {MAX_HEURISTIC_WEIGHT}], got {}",
+                self.goal_heuristic_weight
+            ));
         }
         if !(self.segment_length > 0.0 && self.segment_length.is_finite()) {
-            return bad("segment_length must be positive and finite");
+            return bad(format!("segment_length must be positive and finite, got {}", self.segment_length));
         }
         if !(self.second_segment_length >= 0.0 && self.second_segment_length.is_finite()) {
-            return bad("second_segment_length must be finite and non-negative (0: one relay)");
+            return bad(format!(
+                "second_segment_length must be finite and non-negative (0: one relay), got {}",
+                self.second_segment_length
+            ));
         }
-        if self.direct_expansions == 0
-            || self.direct_max_graph == 0
-            || self.segment_expansions == 0
-            || self.total_expansions == 0
-            || self.segment_prm_failures == 0
-        {
-            return bad("expansion, graph and failure budgets must be positive");
+        let positive = [
+            ("direct_expansions", self.direct_expansions),
+            ("direct_max_graph", self.direct_max_graph),
+            ("segment_expansions", self.segment_expansions),
+            ("total_expansions", self.total_expansions),
+            ("segment_prm_failures", self.segment_prm_failures),
+            ("shorten_expansions", self.shorten_expansions),
+        ];
+        if let Some((field, _)) = positive.iter().find(|(_, v)| *v == 0) {
+            return bad(format!("{field} must be positive, got 0"));
         }
         if self.candidates == 0 || self.candidates > 64 {
-            return bad("candidates must be in 1..=64");
+            return bad(format!("candidates must be in 1..=64, got {}", self.candidates));
         }
         if !(self.segment_motion_cost >= 0.0 && self.segment_motion_cost <= 1000.0) {
-            return bad("segment_motion_cost must be in 0..=1000");
+            return bad(format!("segment_motion_cost must be in [0, 1000], got {}", self.segment_motion_cost));
         }
         if self.shorten_window > 1000 {
-            return bad("shorten_window must be in 0..=1000");
-        }
-        if self.shorten_expansions == 0 {
-            return bad("shorten_expansions must be positive");
+            return bad(format!("shorten_window must be in 0..=1000, got {}", self.shorten_window));
         }
         Ok(())
     }
