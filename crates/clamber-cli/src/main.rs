@@ -129,8 +129,32 @@ pub enum CliError {
     Usage(String),
 }
 
+/// The command line's grammar: the derived one, with every option whose value is not a path taking values that
+/// start with `-` (`--stance -,1,2,3` for a free limb, `--seed -inf`, `--shard -1/2`), so that such a value
+/// reaches its own parser and is refused there with the flag named, not taken for an unknown flag. Path
+/// options keep clap's default, so `--out --force` still reads as a missing value.
+fn grammar() -> clap::Command {
+    fn hyphens(cmd: clap::Command) -> clap::Command {
+        cmd.mut_args(|arg| {
+            let path = matches!(
+                arg.get_value_hint(),
+                clap::ValueHint::AnyPath | clap::ValueHint::FilePath | clap::ValueHint::DirPath
+            );
+            if arg.get_action().takes_values() && !path && !arg.is_positional() {
+                arg.allow_hyphen_values(true)
+            } else {
+                arg
+            }
+        })
+        .mut_subcommands(hyphens)
+    }
+    use clap::CommandFactory;
+    hyphens(Cli::command())
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    use clap::FromArgMatches;
+    let cli = Cli::from_arg_matches(&grammar().get_matches()).unwrap_or_else(|e| e.exit());
     output::set_force(cli.force);
     let result = match cli.command {
         Command::Plan(args) => plan::run(args),

@@ -16,6 +16,10 @@ pub struct Args {
     /// embeds (which anyone can edit), and warn when the two differ.
     #[arg(long)]
     problem: Option<PathBuf>,
+    /// A model file of the classifier the plan records, when it is neither shipped nor registered on this
+    /// machine (repeat for several); without it such a plan is refused as an unknown classifier.
+    #[arg(long, value_name = "MODEL")]
+    classifier: Vec<PathBuf>,
     /// Decide equilibrium with the clarabel reference instead of the fast simplex.
     #[arg(long)]
     reference: bool,
@@ -57,6 +61,14 @@ pub fn read_plan(path: &Path) -> Result<PlanFile, CliError> {
 /// Runs `clamber verify`.
 pub fn run(a: Args) -> Result<ExitCode, CliError> {
     let original = a.problem.as_ref().map(clamber::load_problem).transpose()?;
+    let models = a
+        .classifier
+        .iter()
+        .map(|p| {
+            clamber::learn::ModelFile::load(p)
+                .map_err(|e| CliError::Usage(format!("--classifier {}: {e}", p.display())))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     let file = match PlanFile::load_strict(&a.plan) {
         Ok(f) => f,
         Err(PlanFileError::UnknownFields { fields, .. }) => {
@@ -81,7 +93,8 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
             clamber::verify::verify_against(&file, problem, solver)
         }
         None => clamber::verify::verify(&file, solver),
-    };
+    }
+    .and_then(|r| clamber::verify::check_classifier(&file, &models).map(|()| r));
     Ok(match result {
         Ok(r) => report(&a, true, None, (r.motions, r.waypoints), &warnings),
         Err(v) => {

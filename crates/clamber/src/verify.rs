@@ -34,6 +34,25 @@ pub enum Violation {
         /// The classifier recorded.
         classifier: Option<String>,
     },
+    /// The recorded settings are not ones a run accepts (`prior: 7`, `max_graph: 0`, ...).
+    #[error("planner.settings: {0}")]
+    Settings(String),
+    /// A recorded time is negative or not a number.
+    #[error("stats.time_s.{field} is {value}: times are finite and non-negative")]
+    Time {
+        /// The phase (`total`, `sampling`, ...).
+        field: &'static str,
+        /// The value recorded.
+        value: f64,
+    },
+    /// The recorded classifier is none that this machine knows: not shipped, not registered, not a model
+    /// file given to the check.
+    #[error(
+        "planner.classifier `{0}` is no shipped classifier ({names}), no model registered on this machine \
+         (`clamber learn`) and none of the model files given (`clamber verify --classifier MODEL.json`)",
+        names = crate::shipped::NAMES.join(", ")
+    )]
+    UnknownClassifier(String),
     /// A file whose status is not `found` has motions.
     #[error("status is `{0}`, but the file has motions")]
     MotionsWithoutPlan(PlanFileStatus),
@@ -214,6 +233,9 @@ impl Violation {
             Violation::Format(_) => "format",
             Violation::PlannerName(_) => "planner_name",
             Violation::Classifier { .. } => "classifier",
+            Violation::Settings(_) => "settings",
+            Violation::Time { .. } => "time",
+            Violation::UnknownClassifier(_) => "unknown_classifier",
             Violation::MotionsWithoutPlan(_) => "motions_without_plan",
             Violation::NoGoalStance => "no_goal_stance",
             Violation::PathLength { .. } => "path_length",
@@ -289,6 +311,27 @@ pub fn check_record(file: &PlanFile) -> Result<(), Violation> {
             return Err(Violation::Classifier { planner: name.to_owned(), classifier: classifier.clone() });
         }
     }
+    if let Some(c) = &file.planner.classifier
+        && (c.trim().is_empty() || c.chars().any(char::is_control) || c.len() > 1000)
+    {
+        return Err(Violation::UnknownClassifier(c.clone()));
+    }
+    file.planner.settings.msp.validate().map_err(|e| {
+        let text = e.to_string();
+        Violation::Settings(text.strip_prefix("invalid planner settings: ").unwrap_or(&text).to_owned())
+    })?;
+    let t = &file.stats.time_s;
+    for (field, value) in [
+        ("total", t.total),
+        ("sampling", t.sampling),
+        ("classifier", t.classifier),
+        ("planning", t.planning),
+        ("other", t.other),
+    ] {
+        if !(value >= 0.0 && value.is_finite()) {
+            return Err(Violation::Time { field, value });
+        }
+    }
     let found = file.status == PlanFileStatus::Found;
     if !found && !file.motions.is_empty() {
         return Err(Violation::MotionsWithoutPlan(file.status));
@@ -300,6 +343,25 @@ pub fn check_record(file: &PlanFile) -> Result<(), Violation> {
         return Err(Violation::PathLength { recorded: file.stats.path_length, motions: file.motions.len() });
     }
     Ok(())
+}
+
+/// Checks that the classifier a plan file records is one this machine knows: a shipped classifier, a model in
+/// the registry ([`crate::learn::registry`]), or one of `models` (model files the caller was given). Plan
+/// files record a classifier by the name in its model file; a name that no classifier here has is a record
+/// no run on this machine could have written, or one whose model the check was not given.
+pub fn check_classifier(file: &PlanFile, models: &[crate::learn::ModelFile]) -> Result<(), Violation> {
+    let Some(name) = &file.planner.classifier else { return Ok(()) };
+    if crate::shipped::NAMES.contains(&name.as_str()) || models.iter().any(|m| &m.name == name) {
+        return Ok(());
+    }
+    let registered = crate::learn::registry::dir()
+        .and_then(|d| std::fs::read_dir(d).ok())
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
+        .any(|e| crate::learn::ModelFile::load(&e.path()).is_ok_and(|m| &m.name == name));
+    if registered { Ok(()) } else { Err(Violation::UnknownClassifier(name.clone())) }
 }
 
 /// Checks a plan file's plan against `problem` (the original problem file, say) rather than the problem
