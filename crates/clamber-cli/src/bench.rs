@@ -77,8 +77,11 @@ pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
         a.planners = vec!["basic".into(), "fuzzy".into()];
         a.classifiers = vec![crate::plan::DEFAULT_CLASSIFIER.into()];
     }
-    if a.seeds == 0 || a.jobs == 0 {
-        return Err(CliError::Usage("--seeds and --jobs must be positive".into()));
+    if a.seeds == 0 {
+        return Err(CliError::Usage("--seeds must be positive, got 0".into()));
+    }
+    if a.jobs == 0 {
+        return Err(CliError::Usage("--jobs must be positive, got 0".into()));
     }
     let settings = settings(&a)?;
     if a.scaling {
@@ -124,8 +127,8 @@ pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
 
 /// `clamber bench --scaling`.
 fn scaling(mut a: Args, settings: MspSettings) -> Result<ExitCode, CliError> {
-    if a.heights.iter().any(|h| !(*h > 0.0 && *h <= 1000.0)) {
-        return Err(CliError::Usage("--heights must be in (0, 1000] m".into()));
+    if let Some(h) = a.heights.iter().find(|h| !(**h > 0.0 && **h <= 1000.0)) {
+        return Err(CliError::Usage(format!("--heights must each be in (0, 1000] m, got {h}")));
     }
     if a.planners == ["basic", "pruned:nn", "fuzzy", "fuzzy-calibrated:nn"] {
         a.planners = vec!["route".into(), "fuzzy".into()];

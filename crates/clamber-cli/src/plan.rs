@@ -288,8 +288,8 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         ..MspSettings::default()
     };
     settings.validate().map_err(|e| CliError::Usage(flag_names(&e.to_string())))?;
-    if a.anytime.is_some_and(|n| n == 0 || n > 100_000) {
-        return Err(CliError::Usage("--anytime must be in 1..=100000 runs".into()));
+    if let Some(n) = a.anytime.filter(|&n| n == 0 || n > 100_000) {
+        return Err(CliError::Usage(format!("--anytime must be in 1..=100000 runs, got {n}")));
     }
     // Options the chosen planner does not read: say so rather than ignore them silently.
     let d = MspSettings::default();

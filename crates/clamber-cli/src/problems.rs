@@ -245,8 +245,11 @@ pub struct StepsArgs {
 
 /// Runs `clamber steps`.
 pub fn steps(a: StepsArgs) -> Result<ExitCode, CliError> {
-    if a.budget == 0 || a.max_steps == 0 || a.max_steps > 1000 {
-        return Err(CliError::Usage("--budget must be positive and --max-steps in 1..=1000".into()));
+    if a.budget == 0 {
+        return Err(CliError::Usage("--budget must be positive, got 0".into()));
+    }
+    if !(1..=1000).contains(&a.max_steps) {
+        return Err(CliError::Usage(format!("--max-steps must be in 1..=1000, got {}", a.max_steps)));
     }
     let limit = crate::time_limit(a.time_limit)?;
     let problem: Problem = clamber::load_problem(&a.problem)?;

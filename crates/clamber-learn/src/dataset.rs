@@ -104,8 +104,11 @@ impl DataSettings {
         if !(0.0..=1.0).contains(&self.keep_uniform_negatives) {
             return bad("keep_uniform_negatives", "must be in [0, 1]", self.keep_uniform_negatives);
         }
-        if self.uniform_positives == 0 || self.max_uniform == 0 {
-            return bad("uniform_positives/max_uniform", "must be positive", 0.0);
+        if self.uniform_positives == 0 {
+            return bad("uniform_positives", "must be positive", 0.0);
+        }
+        if self.max_uniform == 0 {
+            return bad("max_uniform", "must be positive", 0.0);
         }
         Ok(())
     }

@@ -434,7 +434,19 @@ impl ModelFile {
             return if &self.robot == robot {
                 Ok(())
             } else {
-                Err(format!("model `{}` was trained for robot `{}`", self.name, self.robot.name))
+                let differs: Vec<String> = self
+                    .robot
+                    .differences(robot)
+                    .into_iter()
+                    .map(|(field, model, other)| format!("{field} ({model} in the model, {other} in the robot)"))
+                    .collect();
+                Err(format!(
+                    "model `{}` was trained for robot `{}`, and robot `{}` differs from it in {}",
+                    self.name,
+                    self.robot.name,
+                    robot.name,
+                    differs.join(", ")
+                ))
             };
         }
         let differs = fixed_parts_differ(&self.robot, robot);

@@ -41,19 +41,44 @@ impl Format {
     }
 }
 
-/// Parses `text` as a `T` in `format`; errors name `path` and the parser's line and column.
+/// Parses `text` as a `T` in `format`; errors name `path`, the field where parsing failed (`robot.
+/// hip_angles_deg`, `terrain.holds[3].x`) and the parser's line and column. A text that starts with a UTF-8
+/// byte-order mark is refused, naming it (neither JSON nor RON allows one).
 pub fn parse_str<T: DeserializeOwned>(text: &str, format: Format, path: &Path) -> Result<T, ModelError> {
-    let result = match format {
-        // `implicit_some` lets RON files write `torque_limits: (8.0, 8.0)` rather than `Some((8.0, 8.0))`.
-        Format::Ron => ron::Options::default()
-            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
-            // Deeply nested input must end in an error, not a stack overflow.
-            .with_recursion_limit(64)
-            .from_str(text)
-            .map_err(|e| e.to_string()),
-        Format::Json => serde_json::from_str(text).map_err(|e| e.to_string()),
+    let fail = |message: String| ModelError::Parse { path: path.to_path_buf(), message };
+    if text.starts_with('\u{feff}') {
+        return Err(fail(
+            "the file starts with a UTF-8 byte-order mark (BOM), which JSON and RON do not allow; save it as \
+             UTF-8 without BOM"
+                .into(),
+        ));
+    }
+    // Where in the schema the error is: serde_path_to_error tracks the fields and indices passed through.
+    let at = |p: &serde_path_to_error::Path| {
+        let p = p.to_string();
+        if p.is_empty() || p == "." { String::new() } else { format!("field `{p}`: ") }
     };
-    result.map_err(|message| ModelError::Parse { path: path.to_path_buf(), message })
+    match format {
+        Format::Ron => {
+            // `implicit_some` lets RON files write `torque_limits: (8.0, 8.0)` rather than `Some((8.0, 8.0))`.
+            let options = ron::Options::default()
+                .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+                // Deeply nested input must end in an error, not a stack overflow.
+                .with_recursion_limit(64);
+            let mut de = ron::Deserializer::from_str_with_options(text, &options).map_err(|e| fail(e.to_string()))?;
+            let value = serde_path_to_error::deserialize(&mut de)
+                .map_err(|e| fail(format!("{}{}", at(e.path()), de.span_error(e.into_inner()))))?;
+            de.end().map_err(|e| fail(de.span_error(e).to_string()))?;
+            Ok(value)
+        }
+        Format::Json => {
+            let mut de = serde_json::Deserializer::from_str(text);
+            let value = serde_path_to_error::deserialize(&mut de)
+                .map_err(|e| fail(format!("{}{}", at(e.path()), e.into_inner())))?;
+            de.end().map_err(|e| fail(e.to_string()))?;
+            Ok(value)
+        }
+    }
 }
 
 /// Serialises `value` in `format` (JSON compact, RON pretty-printed).

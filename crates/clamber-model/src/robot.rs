@@ -57,6 +57,20 @@ pub struct RobotSpec {
     pub torque_limits: Option<[f64; 2]>,
 }
 
+impl RobotSpec {
+    /// The fields in which `other` differs from this robot, alphabetically, each as `(field, this robot's
+    /// value, other's value)` in the file syntax: what a message about "another robot" should say, when the two
+    /// may even share a name.
+    pub fn differences(&self, other: &RobotSpec) -> Vec<(String, String, String)> {
+        let (a, b) = (serde_json::to_value(self), serde_json::to_value(other));
+        let (Ok(serde_json::Value::Object(a)), Ok(serde_json::Value::Object(b))) = (a, b) else { return Vec::new() };
+        a.iter()
+            .filter(|(k, v)| b.get(*k) != Some(*v))
+            .map(|(k, v)| (k.clone(), v.to_string(), b.get(k).unwrap_or(&serde_json::Value::Null).to_string()))
+            .collect()
+    }
+}
+
 /// A validated robot model, angles in radians.
 ///
 /// ```

@@ -91,10 +91,18 @@ impl TransitionClassifier {
     ) -> Result<TransitionClassifier, ClassifierError> {
         let ev = file.evaluation.as_ref().ok_or_else(|| ClassifierError::NoAccuracies { model: file.name.clone() })?;
         if file.robots.is_none() && &file.robot != robot.spec() {
+            let differences = file
+                .robot
+                .differences(robot.spec())
+                .into_iter()
+                .map(|(field, model, problem)| format!("{field} ({model} in the model, {problem} in the problem)"))
+                .collect::<Vec<_>>()
+                .join(", ");
             return Err(ClassifierError::WrongRobot {
                 model: file.name.clone(),
                 trained_for: file.robot.name.clone(),
                 robot: robot.name().to_owned(),
+                differences,
             });
         }
         file.serves(robot.spec()).map_err(ClassifierError::RobotOutsideModel)?;
@@ -185,7 +193,10 @@ pub enum ClassifierError {
         model: String,
     },
     /// The model was trained for another robot.
-    #[error("classifier: model `{model}` was trained for robot `{trained_for}`")]
+    #[error(
+        "classifier: model `{model}` was trained for robot `{trained_for}`, and the problem's robot `{robot}` \
+         differs from it in {differences}"
+    )]
     WrongRobot {
         /// The model's name.
         model: String,
@@ -193,6 +204,8 @@ pub enum ClassifierError {
         trained_for: String,
         /// The problem's robot.
         robot: String,
+        /// The fields that differ, with both values.
+        differences: String,
     },
     /// A robot-conditioned model does not serve the robot: it differs in a part the model holds fixed.
     #[error("classifier: {0}")]
