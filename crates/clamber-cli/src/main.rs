@@ -59,9 +59,10 @@ macro_rules! tell {
 pub fn heuristic_weight(weight: Option<f64>) -> Result<Option<f64>, CliError> {
     use clamber::search::MAX_HEURISTIC_WEIGHT;
     match weight {
-        Some(w) if !(0.0..=MAX_HEURISTIC_WEIGHT).contains(&w) => {
-            Err(CliError::Usage(format!("--heuristic-weight must be in [0, {MAX_HEURISTIC_WEIGHT}], got {w}")))
-        }
+        Some(w) if !(0.0..=MAX_HEURISTIC_WEIGHT).contains(&w) => Err(CliError::Usage(format!(
+            "--heuristic-weight must be in [0, {MAX_HEURISTIC_WEIGHT}], got {}",
+            clamber::model::error::show(w)
+        ))),
         w => Ok(w),
     }
 }
@@ -71,7 +72,10 @@ pub fn time_limit(seconds: Option<f64>) -> Result<Option<std::time::Duration>, C
     match seconds {
         None => Ok(None),
         Some(s) if s > 0.0 && s <= 1e7 => Ok(Some(std::time::Duration::from_secs_f64(s))),
-        Some(s) => Err(CliError::Usage(format!("--time-limit must be in (0, 10000000] seconds, got {s}"))),
+        Some(s) => Err(CliError::Usage(format!(
+            "--time-limit must be in (0, 10000000] seconds, got {}",
+            clamber::model::error::show(s)
+        ))),
     }
 }
 

@@ -238,7 +238,7 @@ fn negative_numbers_are_values_and_nonsense_limits_are_refused() {
         let args = ["plan", "fixtures/problems/paper-1.ron", "--planner", planner, "--heuristic-weight", weight];
         let (code, _, err) = clamber(&args);
         assert_eq!(code, 2, "{planner} {weight}: {err}");
-        assert!(err.contains("--heuristic-weight must be finite and non-negative"), "{planner} {weight}: {err}");
+        assert!(err.contains("--heuristic-weight must be in [0, 1000]"), "{planner} {weight}: {err}");
     }
 }
 

@@ -3,6 +3,7 @@
 use crate::connect::MotionQuery;
 use crate::predictor::{ClassifierError, Posterior, TransitionPredictor};
 use crate::route::RouteSettings;
+use clamber_model::error::show;
 use clamber_model::{Config, Stance};
 use clamber_prm::{Exhausted, PrmSettings};
 use serde::{Deserialize, Serialize};
@@ -225,16 +226,16 @@ impl MspSettings {
             return bad(format!("{field} must be positive, got 0"));
         }
         if !(self.prior > 0.0 && self.prior < 1.0) {
-            return bad(format!("prior must be in (0, 1), got {}", self.prior));
+            return bad(format!("prior must be in (0, 1), got {}", show(self.prior)));
         }
         if !(self.heuristic_weight >= 0.0 && self.heuristic_weight <= MAX_HEURISTIC_WEIGHT) {
             return bad(format!(
                 "heuristic_weight must be in [0, {MAX_HEURISTIC_WEIGHT}], got {}",
-                self.heuristic_weight
+                show(self.heuristic_weight)
             ));
         }
         if let Some(t) = self.wall_clock_s.filter(|&t| !(t > 0.0 && t <= MAX_WALL_CLOCK_S)) {
-            return bad(format!("wall_clock_s (the time limit) must be in (0, 10000000] s (about 115 days), got {t}"));
+            return bad(format!("wall_clock_s must be in (0, 10000000] s (about 115 days), got {}", show(t)));
         }
         self.route.validate()
     }

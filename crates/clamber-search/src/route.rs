@@ -137,7 +137,7 @@ impl RouteSettings {
         if !(self.goal_heuristic_weight >= 0.0 && self.goal_heuristic_weight <= MAX_HEURISTIC_WEIGHT) {
             return bad(format!(
                 "goal_heuristic_weight must be in [0, {MAX_HEURISTIC_WEIGHT}], got {}",
-                self.goal_heuristic_weight
+                clamber_model::error::show(self.goal_heuristic_weight)
             ));
         }
         if !(self.segment_length > 0.0 && self.segment_length.is_finite()) {
