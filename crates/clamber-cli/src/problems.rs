@@ -71,22 +71,29 @@ pub fn terrain(a: TerrainArgs) -> Result<ExitCode, CliError> {
         return wall(&a, &finite_in);
     }
     let steps = a.steps.unwrap_or(0);
-    let valid = (5..=100_000).contains(&a.holds)
-        && finite_in(a.width, 1e-3, 1000.0)
-        && finite_in(a.height, 1e-3, 1000.0)
-        && finite_in(a.min_spacing, 0.0, 100.0)
-        && finite_in(a.normal_spread, 0.0, 360.0)
-        && a.ladder_rung.is_none_or(|r| finite_in(r, 1e-3, 100.0))
-        && (2..=1000).contains(&steps)
-        && steps.is_multiple_of(2)
-        && a.budget > 0;
-    if !valid {
-        return Err(CliError::Usage(
-            "--holds in 5..=100000, --width and --height in [0.001, 1000] m, --min-spacing in [0, 100] m, \
-             --normal-spread in [0, 360] degrees, --ladder-rung in [0.001, 100] m, a positive --budget, and an \
-             even --steps in 2..=1000 are required"
-                .into(),
-        ));
+    let show = clamber::model::error::show;
+    let checks: [(bool, &str, &str, String); 8] = [
+        ((5..=100_000).contains(&a.holds), "--holds", "in 5..=100000", a.holds.to_string()),
+        (finite_in(a.width, 1e-3, 1000.0), "--width", "in [0.001, 1000] m", show(a.width)),
+        (finite_in(a.height, 1e-3, 1000.0), "--height", "in [0.001, 1000] m", show(a.height)),
+        (finite_in(a.min_spacing, 0.0, 100.0), "--min-spacing", "in [0, 100] m", show(a.min_spacing)),
+        (finite_in(a.normal_spread, 0.0, 360.0), "--normal-spread", "in [0, 360] degrees", show(a.normal_spread)),
+        (
+            a.ladder_rung.is_none_or(|r| finite_in(r, 1e-3, 100.0)),
+            "--ladder-rung",
+            "in [0.001, 100] m",
+            a.ladder_rung.map(show).unwrap_or_default(),
+        ),
+        (
+            (2..=1000).contains(&steps) && steps.is_multiple_of(2),
+            "--steps",
+            "an even number in 2..=1000",
+            a.steps.map(|s| s.to_string()).unwrap_or_else(|| "none".into()),
+        ),
+        ((1..=1_000_000_000).contains(&a.budget), "--budget", "in 1..=1000000000 samples", a.budget.to_string()),
+    ];
+    if let Some((_, flag, rule, value)) = checks.iter().find(|c| !c.0) {
+        return Err(CliError::Usage(format!("{flag} must be {rule}, got {value}")));
     }
     crate::output::prepare("--out", &a.out, &[], &["ron", "json"])?;
     let robot = Robot::lemur2b();
@@ -245,8 +252,8 @@ pub struct StepsArgs {
 
 /// Runs `clamber steps`.
 pub fn steps(a: StepsArgs) -> Result<ExitCode, CliError> {
-    if a.budget == 0 {
-        return Err(CliError::Usage("--budget must be positive, got 0".into()));
+    if !(1..=1_000_000_000).contains(&a.budget) {
+        return Err(CliError::Usage(format!("--budget must be in 1..=1000000000 samples, got {}", a.budget)));
     }
     if !(1..=1000).contains(&a.max_steps) {
         return Err(CliError::Usage(format!("--max-steps must be in 1..=1000, got {}", a.max_steps)));
@@ -254,7 +261,17 @@ pub fn steps(a: StepsArgs) -> Result<ExitCode, CliError> {
     let limit = crate::time_limit(a.time_limit)?;
     let problem: Problem = clamber::load_problem(&a.problem)?;
     let deadline = limit.map(|d| std::time::Instant::now() + d);
-    if !clamber::search::generate::start_feasible(&problem, a.budget, a.seed) {
+    let stop = deadline.map_or_else(clamber::prm::Termination::never, clamber::prm::Termination::at);
+    let start = clamber::search::generate::start_feasible(&problem, a.budget, a.seed, &stop);
+    if start.is_none() {
+        crate::say!(
+            "{}: the time limit ran out while sampling the start stance {}: unknown",
+            problem.name,
+            problem.start_stance
+        );
+        return Ok(ExitCode::from(1));
+    }
+    if start == Some(false) {
         crate::say!(
             "{}: no feasible configuration of the start stance {} was found in {} samples (--budget), so no \
              motion can start from it: unknown (give the problem a feasible start config, or check the stance \

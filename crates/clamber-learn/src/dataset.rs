@@ -611,6 +611,18 @@ pub struct LabelsWriter {
     written: u64,
 }
 
+/// One JSON line parsed as a `T`; the error names the field where parsing failed (`field \`holds[2]\`: ...`).
+fn json_line<T: serde::de::DeserializeOwned>(line: &str) -> Result<T, String> {
+    let mut de = serde_json::Deserializer::from_str(line);
+    let v = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let at = e.path().to_string();
+        let e = e.into_inner();
+        if at.is_empty() || at == "." { e.to_string() } else { format!("field `{at}`: {e}") }
+    })?;
+    de.end().map_err(|e| e.to_string())?;
+    Ok(v)
+}
+
 fn line_of<T: Serialize>(v: &T) -> Result<String, DataError> {
     serde_json::to_string(v).map_err(|e| DataError::Invalid(format!("cannot serialise a record: {e}")))
 }
@@ -864,7 +876,7 @@ pub fn read_labels(path: &Path) -> Result<(LabelsHeader, Vec<LabelRecord>), Data
             continue;
         }
         if line.trim_start().starts_with("{\"header\"") {
-            let h: HeaderLine = serde_json::from_str(&line).map_err(|e| perr(e.to_string()))?;
+            let h: HeaderLine = json_line(&line).map_err(perr)?;
             if h.header.format != LABELS_FORMAT {
                 return Err(perr(format!("format `{}`, expected `{LABELS_FORMAT}`", h.header.format)));
             }
@@ -872,7 +884,10 @@ pub fn read_labels(path: &Path) -> Result<(LabelsHeader, Vec<LabelRecord>), Data
             if !(0.0..=90.0).contains(&h.header.incline_deg)
                 || !(0.0..=clamber_model::terrain::MAX_FRICTION).contains(&h.header.friction)
             {
-                return Err(perr("header: incline must be in [0, 90] degrees and friction in [0, 10]".into()));
+                return Err(perr(format!(
+                    "header: incline must be in [0, 90] degrees and friction in [0, 10], got {} and {}",
+                    h.header.incline_deg, h.header.friction
+                )));
             }
             close(section.take())?;
             section = Some((i, h.header.records, 0));
@@ -897,7 +912,7 @@ pub fn read_labels(path: &Path) -> Result<(LabelsHeader, Vec<LabelRecord>), Data
         if header.is_none() {
             return Err(perr("the first line must be the header".into()));
         }
-        let mut r: LabelRecord = serde_json::from_str(&line).map_err(|e| perr(e.to_string()))?;
+        let mut r: LabelRecord = json_line(&line).map_err(perr)?;
         if r.free_limb >= 4 {
             return Err(perr(format!("free_limb {} is not a limb (0..3)", r.free_limb)));
         }

@@ -4,7 +4,7 @@ use crate::transition::{NodeKey, successors};
 use clamber_model::{
     Branch, Config, HoldId, HoldSpec, NUM_LIMBS, Problem, Robot, Stance, Terrain, TerrainSpec, Vector2,
 };
-use clamber_prm::{Budget, StanceSampler};
+use clamber_prm::{Budget, Exhausted, SampleOutcome, StanceSampler, Termination};
 use clamber_statics::Statics;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -208,17 +208,20 @@ pub fn min_steps(
 
 /// Whether the start stance of `problem` has a feasible configuration: its given one (which loading
 /// checked), else one found by sampling the stance with `budget` samples (drawn from a generator of its own,
-/// seeded from `seed`). `false` proves nothing either: sampling cannot show a stance empty.
-pub fn start_feasible(problem: &Problem, budget: u64, seed: u64) -> bool {
+/// seeded from `seed`), until `stop` says otherwise. `Some(false)` proves nothing either: sampling cannot show a
+/// stance empty. `None`: `stop` ended the sampling first.
+pub fn start_feasible(problem: &Problem, budget: u64, seed: u64, stop: &Termination) -> Option<bool> {
     if problem.start_config.is_some() {
-        return true;
+        return Some(true);
     }
     let statics = Statics::new(problem.robot.clone(), problem.terrain.clone());
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5747_4152_5453);
-    statics
-        .checker(problem.start_stance, problem.start_stance.limbs())
-        .map(|c| StanceSampler::new(c).sample(&mut rng, &Budget::count(budget)).config().is_some())
-        .unwrap_or(false)
+    let Ok(checker) = statics.checker(problem.start_stance, problem.start_stance.limbs()) else { return Some(false) };
+    match StanceSampler::new(checker).sample_until(&mut rng, &Budget::count(budget), stop) {
+        SampleOutcome::Found { .. } => Some(true),
+        SampleOutcome::NotFound { reason: Exhausted::Count, .. } => Some(false),
+        SampleOutcome::NotFound { .. } => None,
+    }
 }
 
 /// [`min_steps`] that stops at `deadline`: returns the step counts found so far and whether the search
@@ -234,19 +237,29 @@ pub fn min_steps_until(
     seed: u64,
     deadline: Option<std::time::Instant>,
 ) -> (HashMap<HoldId, u32>, bool) {
-    if !start_feasible(problem, budget, seed) {
+    let stop = deadline.map_or_else(Termination::never, Termination::at);
+    if start_feasible(problem, budget, seed, &stop) != Some(true) {
         return (HashMap::new(), false);
     }
     let statics = Statics::new(problem.robot.clone(), problem.terrain.clone());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut feasible: HashMap<(Stance, usize), bool> = HashMap::new();
     let late = || deadline.is_some_and(|d| std::time::Instant::now() >= d);
+    // A transition's sampling stops at the deadline too (a budget of billions of samples is minutes): then the
+    // search is unfinished and the transition's answer is not kept.
     let mut test = |s: Stance, limb: usize, rng: &mut ChaCha8Rng| -> bool {
-        *feasible.entry((s, limb)).or_insert_with(|| {
-            StanceSampler::transition(&statics, s, limb)
-                .map(|mut x| x.sample(rng, &Budget::count(budget)).config().is_some())
-                .unwrap_or(false)
-        })
+        if let Some(&known) = feasible.get(&(s, limb)) {
+            return known;
+        }
+        let outcome = StanceSampler::transition(&statics, s, limb)
+            .map(|mut x| x.sample_until(rng, &Budget::count(budget), &stop));
+        let known = match outcome {
+            Ok(SampleOutcome::Found { .. }) => true,
+            Ok(SampleOutcome::NotFound { reason: Exhausted::Count, .. }) | Err(_) => false,
+            Ok(SampleOutcome::NotFound { .. }) => return false,
+        };
+        feasible.insert((s, limb), known);
+        known
     };
     let mut best: HashMap<HoldId, u32> = HashMap::new();
     // BFS over the 4-hold stances reached by grasping, as the planners' nodes: the start, then Grasp nodes

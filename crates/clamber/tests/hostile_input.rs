@@ -58,16 +58,25 @@ fn inputs_that_once_crashed_are_refused_with_an_error() {
         let path = entry.unwrap().path();
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
         read_everything(&path);
-        if name.starts_with("problem-") {
+        if name.starts_with("problem-bom") {
+            let e = clamber::load_problem(&path).unwrap_err().to_string();
+            assert!(e.contains("byte-order mark (BOM)"), "{name}: the mark is named: {e}");
+        } else if name.starts_with("problem-") {
             let e = clamber::load_problem(&path).unwrap_err().to_string();
             assert!(e.contains("field"), "{name}: {e}");
+        } else if name.starts_with("plan-") {
+            // Plans whose records no run could write: strict reading takes them, the record check refuses them
+            // naming the field.
+            let f = PlanFile::load_strict(&path).unwrap();
+            let e = clamber::verify::check_record(&f).unwrap_err().to_string();
+            assert!(e.contains("planner.settings") || e.contains("stats.time_s"), "{name}: {e}");
         } else if name.starts_with("model-") {
             let e = ModelFile::load(&path).unwrap_err().to_string();
             assert!(e.contains(&name), "{name}: the error names the file: {e}");
         }
         n += 1;
     }
-    assert!(n >= 9, "the regression corpus is in fuzz/regressions ({n} files)");
+    assert!(n >= 16, "the regression corpus is in fuzz/regressions ({n} files)");
 }
 
 #[test]
