@@ -31,7 +31,10 @@ pub struct Args {
 fn parse_stance(s: &str, problem: &Problem) -> Result<Stance, CliError> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     if parts.len() != 4 {
-        return Err(CliError::Usage(format!("--stance needs 4 entries, got {}", parts.len())));
+        return Err(CliError::Usage(format!(
+            "--stance `{s}`: needs 4 entries (a hold id or - per limb, e.g. 0,1,2,- ), got {}",
+            parts.len()
+        )));
     }
     let mut holds = [None; 4];
     for (i, p) in parts.iter().enumerate() {
