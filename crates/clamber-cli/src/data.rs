@@ -459,7 +459,8 @@ pub struct MergeArgs {
 pub fn merge(a: MergeArgs) -> Result<ExitCode, CliError> {
     let inputs: Vec<&std::path::Path> = a.shards.iter().map(PathBuf::as_path).collect();
     crate::output::prepare("--out", &a.out, &inputs, &["jsonl"])?;
-    let r = clamber::learn::dataset::merge_shards(&inputs, &a.out).map_err(|e| CliError::Usage(e.to_string()))?;
+    let r = clamber::learn::dataset::merge_shards_to(&inputs, &a.out, crate::output::on_existing())
+        .map_err(|e| CliError::Usage(e.to_string()))?;
     crate::say!(
         "{} shards, {} blocks, {} records: checked and merged -> {}",
         r.shards,

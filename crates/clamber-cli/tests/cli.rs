@@ -232,7 +232,7 @@ fn negative_numbers_are_values_and_nonsense_limits_are_refused() {
     for limit in ["inf", "1e20", "NaN", "0"] {
         let (code, _, err) = clamber(&["plan", "fixtures/problems/paper-1.ron", "--time-limit", limit]);
         assert_eq!(code, 2, "{limit}: {err}");
-        assert!(err.contains("time limit"), "{limit}: {err}");
+        assert!(err.contains("--time-limit must be in (0, 10000000]"), "{limit}: {err}");
     }
     for (planner, weight) in [("route-msp", "-1"), ("fuzzy-msp", "NaN"), ("route-msp", "inf")] {
         let args = ["plan", "fixtures/problems/paper-1.ron", "--planner", planner, "--heuristic-weight", weight];

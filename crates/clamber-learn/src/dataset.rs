@@ -591,9 +591,19 @@ pub fn generate_blocks(
 /// Writes a labels file: the header line, then one record per line (atomically: into a temporary file
 /// that is renamed over `path`).
 pub fn write_labels(path: &Path, header: &LabelsHeader, records: &[LabelRecord]) -> Result<(), DataError> {
+    write_labels_to(path, header, records, clamber_model::io::OnExisting::Replace)
+}
+
+/// [`write_labels`], doing `on_existing` when `path` exists ([`clamber_model::io::publish`]).
+pub fn write_labels_to(
+    path: &Path,
+    header: &LabelsHeader,
+    records: &[LabelRecord],
+    on_existing: clamber_model::io::OnExisting,
+) -> Result<(), DataError> {
     let mut w = LabelsWriter::create(&clamber_model::io::temporary_path(path), header)?;
     w.append(records)?;
-    w.finish(path)
+    w.finish_to(path, on_existing)
 }
 
 /// A labels file being written block by block: after each [`append`](Self::append) the file on disk ends
@@ -821,9 +831,12 @@ impl LabelsWriter {
         let file = self.w.into_inner().map_err(|e| io(e.into_error()))?;
         file.sync_all().map_err(io)?;
         drop(file);
-        clamber_model::io::publish(&self.path, path, on_existing).map_err(|e| DataError::Invalid(e.to_string()))?;
-        remove_digests(&self.path);
-        Ok(())
+        let published = clamber_model::io::publish(&self.path, path, on_existing);
+        // The labels are whole once published, here or beside it: their digests have done their job.
+        if matches!(published, Ok(()) | Err(clamber_model::ModelError::Exists { .. })) {
+            remove_digests(&self.path);
+        }
+        published.map_err(|e| DataError::Invalid(e.to_string()))
     }
 }
 
@@ -965,8 +978,17 @@ pub struct MergeReport {
 /// that they belong together: every file has one header, all headers agree on robot, incline, friction,
 /// seed, budget, settings and count, their shards are `0/N .. N-1/N` each exactly once (so no block is
 /// missing or repeated), and each file holds exactly the records its shard's blocks have. The output is
-/// written atomically, with one header for the whole run.
+/// written atomically, with one header for the whole run, replacing a file there.
 pub fn merge_shards(inputs: &[&Path], out: &Path) -> Result<MergeReport, DataError> {
+    merge_shards_to(inputs, out, clamber_model::io::OnExisting::Replace)
+}
+
+/// [`merge_shards`], doing `on_existing` when `out` exists ([`clamber_model::io::publish`]).
+pub fn merge_shards_to(
+    inputs: &[&Path],
+    out: &Path,
+    on_existing: clamber_model::io::OnExisting,
+) -> Result<MergeReport, DataError> {
     let bad = |m: String| Err(DataError::Invalid(m));
     if inputs.is_empty() {
         return bad("no shard files to merge".into());
@@ -1021,7 +1043,7 @@ pub fn merge_shards(inputs: &[&Path], out: &Path) -> Result<MergeReport, DataErr
     }
     let header = LabelsHeader { shard: None, records: Some(total), ..first };
     let all: Vec<LabelRecord> = parts.into_iter().flat_map(|p| p.2).collect();
-    write_labels(out, &header, &all)?;
+    write_labels_to(out, &header, &all, on_existing)?;
     Ok(MergeReport { shards: n, blocks: count.div_ceil(bs), records: total })
 }
 

@@ -170,20 +170,21 @@ pub fn write_atomic_to(path: &Path, bytes: &[u8], on_existing: OnExisting) -> Re
         let _ = std::fs::remove_file(&tmp);
         return Err(ModelError::Write { path: path.to_path_buf(), source: e });
     }
-    publish(&tmp, path, on_existing)
+    let published = publish(&tmp, path, on_existing);
+    if matches!(published, Err(ModelError::Write { .. })) {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    published
 }
 
 /// Moves the finished file `from` (beside `to`, on the same file system) to `to`, doing `on_existing` when
-/// `to` exists. With [`OnExisting::Keep`] and a file at `to`, `from` is moved to a free name beside `to`
+/// `to` exists. On an error `from` stays where it is (or where [`ModelError::Exists`] says). With [`OnExisting::Keep`] and a file at `to`, `from` is moved to a free name beside `to`
 /// (`NAME-PID.EXT`, then `NAME-PID-2.EXT`, ...) and the error names it. On a file system without hard links
 /// the check and the rename are two steps, as they were before.
 pub fn publish(from: &Path, to: &Path, on_existing: OnExisting) -> Result<(), ModelError> {
     let write_err = |source| ModelError::Write { path: to.to_path_buf(), source };
     if on_existing == OnExisting::Replace {
-        return std::fs::rename(from, to).map_err(|e| {
-            let _ = std::fs::remove_file(from);
-            write_err(e)
-        });
+        return std::fs::rename(from, to).map_err(write_err);
     }
     match std::fs::hard_link(from, to) {
         Ok(()) => std::fs::remove_file(from).map_err(write_err),
