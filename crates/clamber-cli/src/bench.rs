@@ -80,8 +80,9 @@ pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
     if a.seeds == 0 {
         return Err(CliError::Usage("--seeds must be positive, got 0".into()));
     }
-    if a.jobs == 0 {
-        return Err(CliError::Usage("--jobs must be positive, got 0".into()));
+    // Each job is a thread of its own: 4294967296 of them never started (found by fault injection).
+    if !(1..=1024).contains(&a.jobs) {
+        return Err(CliError::Usage(format!("--jobs must be in 1..=1024, got {}", a.jobs)));
     }
     let settings = settings(&a)?;
     if a.scaling {

@@ -143,6 +143,8 @@ fn values_that_start_with_a_hyphen_reach_their_parsers() {
         (&["data", "--count", "10", "--out", "/tmp/x.jsonl", "--shard", "-1/2"], "--shard `-1/2`"),
         (&["plan", "fixtures/problems/paper-1.ron", "--time-limit", "-inf"], "--time-limit must be in"),
         (&["plan", "fixtures/problems/paper-1.ron", "--prior", "-1"], "--prior must be in (0, 1), got -1"),
+        // Found by fault injection: a thread per job, 2^32 of them.
+        (&["bench", "--seeds", "1", "--jobs", "4294967296"], "--jobs must be in 1..=1024, got 4294967296"),
     ];
     for (args, want) in cases {
         let (code, _, err) = clamber(args);
@@ -253,5 +255,31 @@ fn messages_name_the_field_the_value_and_what_differs() {
         assert_eq!(code, 2, "{args:?}: {err}");
         assert!(err.contains(want), "{args:?}: `{err}` lacks `{want}`");
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_labelling_time_limit_stops_inside_a_label() {
+    let dir = scratch("label-limit");
+    let out = dir.join("big.jsonl");
+    // Offsets of up to 10 m are mostly out of reach: each label samples its whole budget of 10^9, minutes of
+    // work, unless the time limit reaches into the sampler.
+    let t = std::time::Instant::now();
+    let (code, stdout, err) = clamber(&[
+        "data",
+        "--count",
+        "4",
+        "--budget",
+        "1000000000",
+        "--domain",
+        "10",
+        "--time-limit",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{stdout}{err}");
+    assert!(stdout.contains("time limit reached"), "{stdout}");
+    assert!(t.elapsed() < std::time::Duration::from_secs(10), "took {:?}", t.elapsed());
     std::fs::remove_dir_all(&dir).ok();
 }

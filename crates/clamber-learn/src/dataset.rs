@@ -265,11 +265,26 @@ pub fn label_transition(
     budget: u64,
     rng: &mut ChaCha8Rng,
 ) -> Result<Label, String> {
+    label_transition_until(robot, incline_deg, friction, t, budget, rng, &clamber_prm::Termination::never())
+}
+
+/// [`label_transition`] that stops sampling when `stop` says so (a label's budget may be 10^9 samples, minutes
+/// of work). A label cut short reads as "none found", so a caller that stops must drop it, as generation drops
+/// the block it belongs to.
+pub fn label_transition_until(
+    robot: &Robot,
+    incline_deg: f64,
+    friction: f64,
+    t: &Transition,
+    budget: u64,
+    rng: &mut ChaCha8Rng,
+    stop: &clamber_prm::Termination,
+) -> Result<Label, String> {
     let terrain = t.terrain(incline_deg, friction).map_err(|e| e.to_string())?;
     let statics = Statics::new(robot.clone(), terrain);
     let stance = Stance::new([Some(0), Some(1), Some(2), Some(3)]);
     let mut sampler = StanceSampler::transition(&statics, stance, t.free_limb).map_err(|e| e.to_string())?;
-    let out = sampler.sample(rng, &Budget::count(budget));
+    let out = sampler.sample_until(rng, &Budget::count(budget), stop);
     Ok((out.config().is_some(), out.config().copied(), out.samples()))
 }
 
@@ -346,7 +361,7 @@ pub fn generate_block(
     block: u64,
     len: usize,
 ) -> (Vec<LabelRecord>, GenerationStats) {
-    let never = std::sync::atomic::AtomicBool::new(false);
+    let never = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     generate_block_cancellable(robot, s, seed, block, len, &never).unwrap_or_default()
 }
 
@@ -357,9 +372,14 @@ fn generate_block_cancellable(
     seed: u64,
     block: u64,
     len: usize,
-    cancel: &std::sync::atomic::AtomicBool,
+    cancel: &std::sync::Arc<std::sync::atomic::AtomicBool>,
 ) -> Option<(Vec<LabelRecord>, GenerationStats)> {
     let cancelled = || cancel.load(std::sync::atomic::Ordering::Relaxed);
+    // The flag also stops a label's sampling; a block with a label cut short is dropped below.
+    let stop = clamber_prm::Termination::never().or_cancel(cancel.clone());
+    let label = |t: &Transition, rng: &mut ChaCha8Rng| {
+        label_transition_until(robot, s.incline_deg, s.friction, t, s.label_budget, rng, &stop)
+    };
     // Robots without evenly spaced hips have no canonical encoding; `generate` refuses them up front.
     let Ok(encoder) = Encoder::new(robot) else { return Some(Default::default()) };
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ block.wrapping_mul(0x9E37_79B9_7F4A_7C15).rotate_left(17));
@@ -376,7 +396,7 @@ fn generate_block_cancellable(
             return None;
         }
         let t = Transition { holds: uniform_holds(&mut rng, s.domain), free_limb: 0 };
-        let Ok(l) = label_transition(robot, s.incline_deg, s.friction, &t, s.label_budget, &mut rng) else {
+        let Ok(l) = label(&t, &mut rng) else {
             stats.label_failures += 1;
             continue;
         };
@@ -426,7 +446,7 @@ fn generate_block_cancellable(
                 }
             }
             let t = encoder.decode(&child);
-            let Ok(l) = label_transition(robot, s.incline_deg, s.friction, &t, s.label_budget, &mut rng) else {
+            let Ok(l) = label(&t, &mut rng) else {
                 stats.label_failures += 1;
                 continue;
             };
@@ -444,10 +464,14 @@ fn generate_block_cancellable(
             return None;
         }
         let t = Transition { holds: uniform_holds(&mut rng, s.domain), free_limb: 0 };
-        match label_transition(robot, s.incline_deg, s.friction, &t, s.label_budget, &mut rng) {
+        match label(&t, &mut rng) {
             Ok(l) => out.push(record(&encoder, &t, l)),
             Err(_) => stats.label_failures += 1,
         }
+    }
+    // The last label may have been cut short by the flag: such a block is never handed over.
+    if cancelled() {
+        return None;
     }
     stats.records = out.len() as u64;
     stats.positives = out.iter().filter(|r| r.label).count() as u64;
@@ -518,7 +542,7 @@ pub fn generate(
 ) -> Result<(Vec<LabelRecord>, GenerationStats), DataError> {
     let mut records = Vec::new();
     let blocks = shard_blocks(count, s.block_size as u64, shard);
-    let never = std::sync::atomic::AtomicBool::new(false);
+    let never = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     let (stats, _) = generate_blocks(robot, s, seed, count, blocks, &never, progress, &mut |_, r| {
         records.extend_from_slice(r);
         Ok(())
@@ -542,7 +566,7 @@ pub fn generate_blocks(
     seed: u64,
     count: u64,
     blocks: std::ops::Range<u64>,
-    cancel: &std::sync::atomic::AtomicBool,
+    cancel: &std::sync::Arc<std::sync::atomic::AtomicBool>,
     progress: &(dyn Fn(u64) + Sync),
     sink: &mut BlockSink<'_>,
 ) -> Result<(GenerationStats, u64), DataError> {

@@ -132,14 +132,14 @@ fn an_interrupted_run_resumes_to_the_same_file() {
     // The same run, stopped after two blocks, with a torn line appended as by a killed writer.
     let partial = dir.join("part.jsonl.partial");
     let mut w = LabelsWriter::create(&partial, &header).unwrap();
-    let never = AtomicBool::new(false);
+    let never = std::sync::Arc::new(AtomicBool::new(false));
     generate_blocks(&robot, &s, 5, count, 0..2, &never, &|_| {}, &mut |_, r| w.append(r)).unwrap();
     drop(w);
     let mut torn = std::fs::read_to_string(&partial).unwrap();
     torn.push_str("{\"holds\": [[0.1, 0.2");
     std::fs::write(&partial, torn).unwrap();
     // A cancelled generation hands over nothing and says where it stopped.
-    let stop = AtomicBool::new(true);
+    let stop = std::sync::Arc::new(AtomicBool::new(true));
     let (_, next) = generate_blocks(&robot, &s, 5, count, 2..5, &stop, &|_| {}, &mut |_, _| panic!()).unwrap();
     assert_eq!(next, 2);
     // Resume: two whole blocks kept, the torn line dropped, the rest generated.
