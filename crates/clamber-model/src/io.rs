@@ -45,7 +45,7 @@ impl Format {
 /// hip_angles_deg`, `terrain.holds[3].x`) and the parser's line and column. A text that starts with a UTF-8
 /// byte-order mark is refused, naming it (neither JSON nor RON allows one).
 pub fn parse_str<T: DeserializeOwned>(text: &str, format: Format, path: &Path) -> Result<T, ModelError> {
-    let fail = |message: String| ModelError::Parse { path: path.to_path_buf(), message };
+    let fail = |message: String| ModelError::Parse { path: path.to_path_buf(), message: elide(message) };
     if text.starts_with('\u{feff}') {
         return Err(fail(
             "the file starts with a UTF-8 byte-order mark (BOM), which JSON and RON do not allow; save it as \
@@ -79,6 +79,21 @@ pub fn parse_str<T: DeserializeOwned>(text: &str, format: Format, path: &Path) -
             Ok(value)
         }
     }
+}
+
+/// A parser's message of at most about 600 characters: a message that quotes a long value (a string of 100,000
+/// characters where a number belongs) keeps its start, where the field and the kind of error are, and its end,
+/// where the line and column are.
+fn elide(message: String) -> String {
+    const HEAD: usize = 360;
+    const TAIL: usize = 200;
+    let chars = message.chars().count();
+    if chars <= HEAD + TAIL + 40 {
+        return message;
+    }
+    let head: String = message.chars().take(HEAD).collect();
+    let tail: String = message.chars().skip(chars - TAIL).collect();
+    format!("{head} [... {} characters left out ...] {tail}", chars - HEAD - TAIL)
 }
 
 /// Serialises `value` in `format` (JSON compact, RON pretty-printed).
@@ -264,6 +279,19 @@ mod tests {
         std::fs::write(&p, [0xff, 0xfe]).unwrap();
         assert!(read_text(&p).unwrap_err().to_string().contains("not UTF-8"));
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_long_quoted_value_is_elided_in_the_message() {
+        let text = format!("{{\"x\": \"{}\"}}", "y".repeat(100_000));
+        #[derive(serde::Deserialize, Debug)]
+        #[allow(dead_code)]
+        struct S {
+            x: f64,
+        }
+        let e = parse_str::<S>(&text, Format::Json, Path::new("f.json")).unwrap_err().to_string();
+        assert!(e.len() < 700, "{} characters", e.len());
+        assert!(e.contains("field `x`") && e.contains("characters left out") && e.contains("column"), "{e}");
     }
 
     #[test]
