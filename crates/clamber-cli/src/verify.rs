@@ -16,10 +16,11 @@ pub struct Args {
     /// embeds (which anyone can edit), and warn when the two differ.
     #[arg(long)]
     problem: Option<PathBuf>,
-    /// A model file of the classifier the plan records, when it is neither shipped nor registered on this
-    /// machine (repeat for several); without it such a plan is refused as an unknown classifier.
-    #[arg(long, value_name = "MODEL")]
-    classifier: Vec<PathBuf>,
+    /// The classifier the plan records, when it is neither shipped nor registered on this machine: its model
+    /// file, or its name (a predictor of your own, not a model file); repeat for several. Without it such a
+    /// plan is refused as an unknown classifier.
+    #[arg(long, value_name = "MODEL|NAME")]
+    classifier: Vec<String>,
     /// Decide equilibrium with the clarabel reference instead of the fast simplex.
     #[arg(long)]
     reference: bool,
@@ -61,12 +62,15 @@ pub fn read_plan(path: &Path) -> Result<PlanFile, CliError> {
 /// Runs `clamber verify`.
 pub fn run(a: Args) -> Result<ExitCode, CliError> {
     let original = a.problem.as_ref().map(clamber::load_problem).transpose()?;
-    let models = a
+    // A path that exists is a model file, which must load; anything else is a name.
+    let known = a
         .classifier
         .iter()
-        .map(|p| {
-            clamber::learn::ModelFile::load(p)
-                .map_err(|e| CliError::Usage(format!("--classifier {}: {e}", p.display())))
+        .map(|c| match Path::new(c).exists() {
+            true => clamber::learn::ModelFile::load(Path::new(c))
+                .map(|m| m.name)
+                .map_err(|e| CliError::Usage(format!("--classifier {c}: {e}"))),
+            false => Ok(c.clone()),
         })
         .collect::<Result<Vec<_>, _>>()?;
     let file = match PlanFile::load_strict(&a.plan) {
@@ -94,7 +98,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         }
         None => clamber::verify::verify(&file, solver),
     }
-    .and_then(|r| clamber::verify::check_classifier(&file, &models).map(|()| r));
+    .and_then(|r| clamber::verify::check_classifier(&file, &known).map(|()| r));
     Ok(match result {
         Ok(r) => report(&a, true, None, (r.motions, r.waypoints), &warnings),
         Err(v) => {

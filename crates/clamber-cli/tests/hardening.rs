@@ -207,6 +207,9 @@ fn verify_refuses_records_no_run_could_write() {
     assert_eq!(code, 1, "{out}");
     let (code, out, err) = clamber(&["verify", f.to_str().unwrap(), "--classifier", m.to_str().unwrap()]);
     assert_eq!(code, 0, "{out}{err}");
+    // Or its name alone, as for a predictor of one's own that has no model file.
+    let (code, out, err) = clamber(&["verify", f.to_str().unwrap(), "--classifier", "my-model"]);
+    assert_eq!(code, 0, "{out}{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -193,8 +193,9 @@ pub fn write_atomic_to(path: &Path, bytes: &[u8], on_existing: OnExisting) -> Re
 }
 
 /// Moves the finished file `from` (beside `to`, on the same file system) to `to`, doing `on_existing` when
-/// `to` exists. On an error `from` stays where it is (or where [`ModelError::Exists`] says). With [`OnExisting::Keep`] and a file at `to`, `from` is moved to a free name beside `to`
-/// (`NAME-PID.EXT`, then `NAME-PID-2.EXT`, ...) and the error names it. On a file system without hard links
+/// `to` exists. With [`OnExisting::Keep`] and a file at `to`, `from` is moved to a free name beside `to`
+/// (`NAME-PID.EXT`, then `NAME-PID-2.EXT`, ...) and the error names it. On any other error `from` stays where
+/// it is. On a file system without hard links
 /// the check and the rename are two steps, as they were before.
 pub fn publish(from: &Path, to: &Path, on_existing: OnExisting) -> Result<(), ModelError> {
     let write_err = |source| ModelError::Write { path: to.to_path_buf(), source };

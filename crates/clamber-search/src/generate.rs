@@ -244,7 +244,7 @@ pub fn min_steps_until(
     let statics = Statics::new(problem.robot.clone(), problem.terrain.clone());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut feasible: HashMap<(Stance, usize), bool> = HashMap::new();
-    let late = || deadline.is_some_and(|d| std::time::Instant::now() >= d);
+    let late = || stop.reason().is_some();
     // A transition's sampling stops at the deadline too (a budget of billions of samples is minutes): then the
     // search is unfinished and the transition's answer is not kept.
     let mut test = |s: Stance, limb: usize, rng: &mut ChaCha8Rng| -> bool {

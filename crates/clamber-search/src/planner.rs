@@ -222,7 +222,7 @@ impl MspSettings {
             ("max_graph", self.max_graph),
             ("max_prm_failures", self.max_prm_failures.unwrap_or(1)),
         ];
-        if let Some((field, _)) = positive.iter().find(|(_, v)| *v == 0) {
+        if let Some(field) = first_zero(&positive) {
             return bad(format!("{field} must be positive, got 0"));
         }
         if !(self.prior > 0.0 && self.prior < 1.0) {
@@ -261,6 +261,11 @@ impl MspSettings {
         // `validate` bounds the value; `try_from` keeps an unvalidated one from panicking.
         self.wall_clock_s.and_then(|s| Duration::try_from_secs_f64(s).ok())
     }
+}
+
+/// The name of the first of `fields` whose value is 0 (budgets and caps that must be positive).
+pub(crate) fn first_zero(fields: &[(&'static str, u64)]) -> Option<&'static str> {
+    fields.iter().find(|(_, v)| *v == 0).map(|(f, _)| *f)
 }
 
 /// The longest time limit a run accepts (s).

@@ -157,7 +157,7 @@ impl RouteSettings {
             ("segment_prm_failures", self.segment_prm_failures),
             ("shorten_expansions", self.shorten_expansions),
         ];
-        if let Some((field, _)) = positive.iter().find(|(_, v)| *v == 0) {
+        if let Some(field) = crate::planner::first_zero(&positive) {
             return bad(format!("{field} must be positive, got 0"));
         }
         if self.candidates == 0 || self.candidates > 64 {

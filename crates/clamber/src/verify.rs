@@ -49,7 +49,7 @@ pub enum Violation {
     /// file given to the check.
     #[error(
         "planner.classifier `{0}` is no shipped classifier ({names}), no model registered on this machine \
-         (`clamber learn`) and none of the model files given (`clamber verify --classifier MODEL.json`)",
+         (`clamber learn`) and none of those given (`clamber verify --classifier MODEL.json|NAME`)",
         names = crate::shipped::NAMES.join(", ")
     )]
     UnknownClassifier(String),
@@ -346,12 +346,13 @@ pub fn check_record(file: &PlanFile) -> Result<(), Violation> {
 }
 
 /// Checks that the classifier a plan file records is one this machine knows: a shipped classifier, a model in
-/// the registry ([`crate::learn::registry`]), or one of `models` (model files the caller was given). Plan
-/// files record a classifier by the name in its model file; a name that no classifier here has is a record
-/// no run on this machine could have written, or one whose model the check was not given.
-pub fn check_classifier(file: &PlanFile, models: &[crate::learn::ModelFile]) -> Result<(), Violation> {
+/// the registry ([`crate::learn::registry`]), or one of `known` (names the caller vouches for: those of model
+/// files it was given, or of a [`TransitionPredictor`](crate::search::TransitionPredictor) of its own). Plan
+/// files record a classifier by its name; a name that no classifier here has is a record no run on this
+/// machine could have written, or one whose classifier the check was not told of.
+pub fn check_classifier(file: &PlanFile, known: &[String]) -> Result<(), Violation> {
     let Some(name) = &file.planner.classifier else { return Ok(()) };
-    if crate::shipped::NAMES.contains(&name.as_str()) || models.iter().any(|m| &m.name == name) {
+    if crate::shipped::NAMES.contains(&name.as_str()) || known.contains(name) {
         return Ok(());
     }
     let registered = crate::learn::registry::dir()
