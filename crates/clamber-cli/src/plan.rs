@@ -287,7 +287,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         },
         ..MspSettings::default()
     };
-    settings.validate().map_err(|e| CliError::Usage(flag_names(&e.to_string())))?;
+    settings.validate().map_err(|e| CliError::Usage(settings_message(&e)))?;
     if let Some(n) = a.anytime.filter(|&n| n == 0 || n > 100_000) {
         return Err(CliError::Usage(format!("--anytime must be in 1..=100000 runs, got {n}")));
     }
@@ -371,7 +371,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
                     )
                 })
             };
-            clamber::search::plan_anytime(&problem, planner, &settings, a.seed, &stop, rounds, &mut report)
+            clamber::search::plan_anytime(&problem, &planner, &settings, a.seed, &stop, rounds, &mut report)
         }
     }
     .map_err(|e| CliError::Usage(e.to_string()));
@@ -459,65 +459,39 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     })
 }
 
-/// A settings error in the words of the command line: each settings field `clamber plan` sets from a flag is
-/// named by that flag (`route: segment_length must be ...` becomes `--segment-length must be ...`).
-fn flag_names(message: &str) -> String {
-    // Longest first, so that `segment_length` is not found inside `second_segment_length`.
-    const FLAGS: [(&str, &str); 15] = [
-        ("second_segment_length", "--second-segment-length"),
-        ("segment_motion_cost", "--segment-motion-cost"),
-        ("segment_expansions", "--segment-expansions"),
-        ("shorten_expansions", "--shorten-expansions"),
-        ("prm_requery_milestones", "--prm-requery-milestones"),
-        ("shorten_window", "--shorten-window"),
-        ("segment_length", "--segment-length"),
-        ("prm_milestones", "--prm-milestones"),
-        ("max_expansions", "--max-expansions"),
-        ("wall_clock_s", "--time-limit"),
-        ("goal_heuristic_weight", "--heuristic-weight"),
-        ("explore_budget", "--explore-budget"),
-        ("path_budget", "--path-budget"),
-        ("max_graph", "--max-graph"),
-        ("prior", "--prior"),
-    ];
-    let mut out = message.strip_prefix("invalid planner settings: ").unwrap_or(message).replace("route: ", "");
-    for (field, flag) in FLAGS {
-        let mut from = 0;
-        while let Some(at) = out[from..].find(field).map(|i| i + from) {
-            let before = out[..at].chars().next_back();
-            let after = out[at + field.len()..].chars().next();
-            let word = |c: Option<char>| c.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == '-');
-            if word(before) || word(after) {
-                from = at + field.len();
-                continue;
-            }
-            out.replace_range(at..at + field.len(), flag);
-            from = at + flag.len();
-        }
-    }
-    format!("invalid settings: {out}")
+/// A settings error in the words of the command line: the field is named by the flag that sets it
+/// (`route.segment_length` by `--segment-length`, `wall_clock_s` by `--time-limit`).
+pub fn settings_message(e: &clamber::search::SettingsError) -> String {
+    let flag = match e.name() {
+        "wall_clock_s" => "--time-limit".to_string(),
+        "goal_heuristic_weight" => "--heuristic-weight".to_string(),
+        name => format!("--{}", name.replace('_', "-")),
+    };
+    format!("invalid settings: {flag} must be {}, got {}", e.rule, e.value)
 }
 
 #[cfg(test)]
 mod tests {
+    use clamber::search::{MspSettings, RouteSettings};
+
     #[test]
     fn settings_errors_name_the_flags() {
-        let f = super::flag_names;
+        let message = |s: MspSettings| super::settings_message(&s.validate().unwrap_err());
+        let d = MspSettings::default();
+        let route = |r: RouteSettings| MspSettings { route: r, ..d };
         assert_eq!(
-            f("invalid planner settings: route: second_segment_length must be finite and non-negative"),
-            "invalid settings: --second-segment-length must be finite and non-negative"
+            message(route(RouteSettings { second_segment_length: -1.0, ..d.route })),
+            "invalid settings: --second-segment-length must be finite and non-negative (0: one relay), got -1"
         );
         assert_eq!(
-            f("invalid planner settings: route: segment_length must be positive and finite"),
-            "invalid settings: --segment-length must be positive and finite"
+            message(route(RouteSettings { segment_length: 0.0, ..d.route })),
+            "invalid settings: --segment-length must be positive and finite, got 0"
         );
+        assert_eq!(message(MspSettings { max_graph: 0, ..d }), "invalid settings: --max-graph must be positive, got 0");
+        assert_eq!(message(MspSettings { prior: 7.0, ..d }), "invalid settings: --prior must be in (0, 1), got 7");
         assert_eq!(
-            f("invalid planner settings: max_graph must be positive, got 0"),
-            "invalid settings: --max-graph must be positive, got 0"
-        );
-        assert_eq!(
-            f("invalid planner settings: prior must be in (0, 1), got 7"),
-            "invalid settings: --prior must be in (0, 1), got 7"
+            message(MspSettings { wall_clock_s: Some(-1.0), ..d }),
+            "invalid settings: --time-limit must be in (0, 10000000] s (about 115 days), got -1"
         );
     }
 }

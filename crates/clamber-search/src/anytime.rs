@@ -1,18 +1,18 @@
 //! Anytime planning: the first plan as soon as a planner finds one, then shorter ones while time is left.
 //!
-//! [`plan_anytime`] runs the planner once; if it finds a plan, it keeps planning the same problem with other
-//! seeds (and, for Route-MSP, other segment lengths) until the [`Termination`] fires or `rounds` more runs are
+//! [`plan_anytime`] wraps any [`MultiStepPlanner`]: it runs the planner once; if it finds a plan, it keeps
+//! planning the same problem with other seeds (and the planner's [`round_settings`](MultiStepPlanner::round_settings):
+//! for Route-MSP, other segment lengths) until the [`Termination`] fires or `rounds` more runs are
 //! done, and reports every plan shorter than the best so far. The result is the shortest plan found, with the
 //! counters of every run summed and the wall-clock time of the whole.
 
-use crate::planner::{MspSettings, PlanError, PlanResult, PlanStatus, Planner};
-use crate::search::plan_until;
+use crate::error::PlanError;
+use crate::planner::MultiStepPlanner;
+use crate::result::{PlanResult, PlanStatus};
+use crate::settings::MspSettings;
 use clamber_model::Problem;
 use clamber_prm::Termination;
 use std::time::Instant;
-
-/// Route-MSP segment lengths tried by later rounds, around the default (m).
-const SEGMENT_LENGTHS: [f64; 6] = [0.35, 0.5, 0.25, 0.45, 0.3, 0.6];
 
 /// Plans `problem` with `planner`, then looks for shorter plans for up to `rounds` more runs or until `stop`
 /// fires, calling `on_plan` with every improvement (the first plan included). A run cut short by `stop` only
@@ -20,7 +20,7 @@ const SEGMENT_LENGTHS: [f64; 6] = [0.35, 0.5, 0.25, 0.45, 0.3, 0.6];
 /// result is returned as it is.
 pub fn plan_anytime(
     problem: &Problem,
-    planner: Planner<'_>,
+    planner: &dyn MultiStepPlanner,
     settings: &MspSettings,
     seed: u64,
     stop: &Termination,
@@ -28,9 +28,10 @@ pub fn plan_anytime(
     on_plan: &mut dyn FnMut(&PlanResult),
 ) -> Result<PlanResult, PlanError> {
     let t0 = Instant::now();
+    settings.validate()?;
     let stop = settings.termination(stop, t0);
-    let once = MspSettings { wall_clock_s: None, ..*settings };
-    let mut best = plan_until(problem, planner, &once, seed, &stop)?;
+    let once = settings.untimed();
+    let mut best = planner.plan(problem, &once, seed, &stop)?;
     if best.status != PlanStatus::Found {
         return Ok(best);
     }
@@ -40,11 +41,8 @@ pub fn plan_anytime(
         if stop.reason().is_some() {
             break;
         }
-        let mut s = once;
-        if matches!(planner, Planner::Route(..)) {
-            s.route.segment_length = SEGMENT_LENGTHS[round % SEGMENT_LENGTHS.len()];
-        }
-        let r = plan_until(problem, planner, &s, seed.wrapping_add(round as u64), &stop)?;
+        let s = planner.round_settings(&once, round);
+        let r = planner.plan(problem, &s, seed.wrapping_add(round as u64), &stop)?;
         total.accumulate(&r.stats);
         if r.status == PlanStatus::Found && r.motions.len() < best.motions.len() {
             best = r;

@@ -38,7 +38,7 @@
 //! within 50 milestone attempts (and all 39 in the same log under today's build, docs/results.md). The
 //! prediction orders the search and sizes the budget; it never removes an edge.
 
-use crate::queries::HashMap;
+use crate::maps::HashMap;
 use clamber_model::{Config, Stance};
 use clamber_prm::StanceSpace;
 use serde::{Deserialize, Serialize};

@@ -17,51 +17,60 @@
 //! docs/formats.md's plan file; [`plan_until`] also takes a [`Termination`](clamber_prm::Termination)
 //! (deadline, cancel flag from another thread).
 //!
-//! Where each idea lives:
+//! Where each idea lives, in import order (a file imports only those above it):
 //!
 //! | file | what |
 //! |---|---|
+//! | `maps.rs` | the search's hash maps |
 //! | [`transition`] | transitions, node roles, the successor rules, the reach prefilter |
-//! | [`graph`] | [`StanceGraph`]: flat storage, frontier, incremental shortest-path repair |
+//! | [`graph`] | [`StanceGraph`]: flat storage, frontier, incremental shortest-path repair; [`NodeId`] |
+//! | [`settings`] | [`MspSettings`], [`RouteSettings`], their checks and [`SettingsError`] |
 //! | [`predictor`] | [`TransitionPredictor`], the plug-in point for classifiers; clamber's own; the posterior |
-//! | `policy.rs` | what Basic, Pruned and Fuzzy do differently (how a transition enters, what it costs) |
-//! | `motion_bound.rs` | lower bounds on the motions left, to the goal hold or to a stance: the searches' heuristics |
-//! | `queries.rs` | the sampler, predictor and PRM calls, cached, timed and bounded by the termination |
+//! | `error.rs`, [`result`] | [`PlanError`]; [`PlanResult`], [`PlanStatus`], [`MspStats`] |
 //! | [`connect`] | how likely a one-step motion is to be planned, before it is tried; the query log |
-//! | `engine.rs` | the search loop and the validation of candidate paths |
-//! | `search.rs` | [`plan`] and [`plan_until`] |
-//! | [`route`] | Route-MSP: the relay of Fuzzy-MSP segments along a route over the holds |
-//! | `shorten.rs` | shortening a finished plan window by window (Route-MSP's last step) |
-//! | [`anytime`] | the first plan quickly, shorter ones with more time |
-//! | [`planner`] | [`Planner`], settings, statistics, results, errors |
+//! | `motion_bound.rs` | lower bounds on the motions left, to the goal hold or to a stance |
+//! | `goal.rs` | what ends a search and its heuristic: the goal hold, a route segment's progress, a shortening window |
+//! | `queries.rs` | the oracles: sampler, predictor and PRM calls, cached, timed and bounded by the termination |
+//! | `policy.rs` | what Basic, Pruned and Fuzzy do differently (how a transition enters, what it costs) |
+//! | `nodes.rs`, `components.rs`, `successors.rs`, `engine.rs` | the engine: node table, witness components, expansion, the search loop and path validation |
+//! | `search.rs` | one search: start configuration, engine, result |
+//! | [`planner`] | [`MultiStepPlanner`]; [`BasicMsp`], [`PrunedMsp`], [`FuzzyMsp`]; [`Planner`]; [`plan`], [`plan_until`] |
+//! | [`route`] | [`RouteMsp`]: the route over the holds, the relay of Fuzzy-MSP segments, the shortening |
+//! | [`anytime`] | the first plan quickly, shorter ones with more time, over any planner |
 //! | [`planfile`] | the plan file |
 //! | [`generate`] | problem generators |
 
 pub mod anytime;
+mod components;
 pub mod connect;
 mod engine;
+mod error;
 pub mod generate;
+mod goal;
 pub mod graph;
+mod maps;
 mod motion_bound;
+mod nodes;
 pub mod planfile;
 pub mod planner;
 mod policy;
 pub mod predictor;
 mod queries;
+pub mod result;
 pub mod route;
 mod search;
-mod shorten;
+pub mod settings;
+mod successors;
 pub mod transition;
 
 pub use anytime::plan_anytime;
 pub use connect::{MotionEvidence, MotionQuery};
+pub use error::PlanError;
 pub use graph::{NodeId, StanceGraph};
 pub use planfile::{PLAN_FORMAT, PlanFile, PlanFileError, PlanFileStatus, PlannerInfo, PosteriorName};
-pub use planner::{
-    MAX_HEURISTIC_WEIGHT, MAX_WALL_CLOCK_S, Motion, MspSettings, MspStats, PhaseTimes, PlanError, PlanResult,
-    PlanStatus, Planner, PlannerKind,
-};
+pub use planner::{BasicMsp, FuzzyMsp, MultiStepPlanner, Planner, PlannerKind, PrunedMsp, plan, plan_until};
 pub use predictor::{ClassifierError, Posterior, TransitionClassifier, TransitionPredictor};
-pub use route::RouteSettings;
-pub use search::{plan, plan_until};
+pub use result::{Motion, MspStats, PhaseTimes, PlanResult, PlanStatus};
+pub use route::RouteMsp;
+pub use settings::{MAX_HEURISTIC_WEIGHT, MAX_WALL_CLOCK_S, MspSettings, RouteSettings, SettingsError};
 pub use transition::{NodeKey, Role, TransitionKey};

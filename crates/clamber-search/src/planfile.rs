@@ -1,8 +1,10 @@
 //! The plan file of docs/formats.md (`clamber-plan/1`): what `clamber plan` writes and `clamber verify` and
 //! `clamber render` read.
 
-use crate::planner::{Motion, MspSettings, MspStats, PlanResult, PlanStatus, Planner};
+use crate::planner::MultiStepPlanner;
 use crate::predictor::Posterior;
+use crate::result::{Motion, MspStats, PlanResult, PlanStatus};
+use crate::settings::MspSettings;
 use clamber_model::{ProblemSpec, Stance};
 use clamber_prm::Exhausted;
 use serde::{Deserialize, Serialize};
@@ -69,16 +71,13 @@ pub struct PlanSettingsRecord {
 impl PlannerInfo {
     /// The record of a run of `planner` with `settings` and `seed`: its file name, classifier and, for
     /// Fuzzy-MSP, its posterior.
-    pub fn new(planner: &Planner<'_>, seed: u64, settings: &MspSettings) -> PlannerInfo {
-        let posterior = match planner {
-            Planner::Fuzzy(_, Posterior::Binary) | Planner::Route(_, Posterior::Binary) => Some(PosteriorName::Binary),
-            Planner::Fuzzy(_, Posterior::Calibrated) | Planner::Route(_, Posterior::Calibrated) => {
-                Some(PosteriorName::Calibrated)
-            }
-            _ => None,
-        };
+    pub fn new(planner: &dyn MultiStepPlanner, seed: u64, settings: &MspSettings) -> PlannerInfo {
+        let posterior = planner.posterior().map(|p| match p {
+            Posterior::Binary => PosteriorName::Binary,
+            Posterior::Calibrated => PosteriorName::Calibrated,
+        });
         PlannerInfo {
-            name: planner.name().into(),
+            name: planner.kind().name().into(),
             classifier: planner.classifier().map(str::to_owned),
             seed,
             settings: PlanSettingsRecord { msp: *settings, posterior },

@@ -1,13 +1,145 @@
-//! The multi-step planners' public face: which planner, its settings, statistics, results and errors.
+//! The multi-step planners: the [`MultiStepPlanner`] trait, the paper's three ([`BasicMsp`], [`PrunedMsp`],
+//! [`FuzzyMsp`]; Route-MSP is [`RouteMsp`](crate::route::RouteMsp)), the [`Planner`] enum that names any of
+//! them with its predictor, and the entry points [`plan`] and [`plan_until`].
 
-use crate::connect::MotionQuery;
-use crate::predictor::{ClassifierError, Posterior, TransitionPredictor};
-use crate::route::RouteSettings;
-use clamber_model::error::show;
-use clamber_model::{Config, Stance};
-use clamber_prm::{Exhausted, PrmSettings};
-use serde::{Deserialize, Serialize};
-use std::time::{Duration, Instant};
+use crate::error::PlanError;
+use crate::goal::GoalHold;
+use crate::policy::{Basic, Fuzzy, Pruned};
+use crate::predictor::{Posterior, TransitionPredictor};
+use crate::result::PlanResult;
+use crate::route::RouteMsp;
+use crate::search::search;
+use crate::settings::{MspSettings, SettingsError};
+use clamber_model::Problem;
+use clamber_prm::Termination;
+use std::time::Instant;
+
+/// A multi-step planner: plans a problem from its start stance to grasping its goal hold.
+///
+/// Implemented by the paper's three planners, by Route-MSP and by [`Planner`], which names any of them; a
+/// planner of one's own plugs into [`plan_anytime`](crate::plan_anytime) and the plan file's record the same
+/// way.
+pub trait MultiStepPlanner: Sync {
+    /// Which planner, by name.
+    fn kind(&self) -> PlannerKind;
+
+    /// The classifier's name, if the planner consults one.
+    fn classifier(&self) -> Option<&str> {
+        None
+    }
+
+    /// The posterior, if the planner turns probabilities into costs.
+    fn posterior(&self) -> Option<Posterior> {
+        None
+    }
+
+    /// Plans `problem`, all randomness from `seed`, until a plan is found, a budget of `settings` runs out or
+    /// `stop` fires (with `settings.wall_clock_s`, if given, as a further deadline from now).
+    fn plan(
+        &self,
+        problem: &Problem,
+        settings: &MspSettings,
+        seed: u64,
+        stop: &Termination,
+    ) -> Result<PlanResult, PlanError>;
+
+    /// The settings of round `round` (1, 2, ...) of an anytime run, which plans again for a shorter plan with
+    /// another seed: by default the same settings.
+    fn round_settings(&self, settings: &MspSettings, _round: usize) -> MspSettings {
+        *settings
+    }
+}
+
+/// Checks `settings` and turns their wall clock, counted from now, into a deadline of `stop`: what every
+/// planner does first. Returns the settings without a wall clock, for the searches inside the run.
+pub(crate) fn begin(settings: &MspSettings, stop: &Termination) -> Result<(MspSettings, Termination), PlanError> {
+    settings.validate()?;
+    Ok((settings.untimed(), settings.termination(stop, Instant::now())))
+}
+
+/// Basic-MSP: lazy breadth-first search, every transition met sampled with `explore_budget`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct BasicMsp;
+
+impl MultiStepPlanner for BasicMsp {
+    fn kind(&self) -> PlannerKind {
+        PlannerKind::Basic
+    }
+
+    fn plan(&self, problem: &Problem, s: &MspSettings, seed: u64, stop: &Termination) -> Result<PlanResult, PlanError> {
+        let (s, stop) = begin(s, stop)?;
+        search(problem, &GoalHold::plain(problem.goal_hold), Basic { settings: &s }, &s, seed, &stop)
+    }
+}
+
+/// Pruned-MSP: breadth-first over the transitions the predictor says are feasible.
+#[derive(Clone, Copy)]
+pub struct PrunedMsp<'a> {
+    /// The predictor consulted.
+    pub predictor: &'a dyn TransitionPredictor,
+}
+
+impl MultiStepPlanner for PrunedMsp<'_> {
+    fn kind(&self) -> PlannerKind {
+        PlannerKind::Pruned
+    }
+
+    fn classifier(&self) -> Option<&str> {
+        Some(self.predictor.name())
+    }
+
+    fn plan(&self, problem: &Problem, s: &MspSettings, seed: u64, stop: &Termination) -> Result<PlanResult, PlanError> {
+        let (s, stop) = begin(s, stop)?;
+        let policy = Pruned { predictor: self.predictor };
+        search(problem, &GoalHold::plain(problem.goal_hold), policy, &s, seed, &stop)
+    }
+}
+
+/// Fuzzy-MSP: uniform-cost search on `-sum ln P(T)` (with [`MspSettings::heuristic_weight`] above 0, ordered
+/// by a goal-distance bound too).
+#[derive(Clone, Copy)]
+pub struct FuzzyMsp<'a> {
+    /// The predictor consulted.
+    pub predictor: &'a dyn TransitionPredictor,
+    /// How probabilities become costs.
+    pub posterior: Posterior,
+}
+
+impl FuzzyMsp<'_> {
+    /// One Fuzzy-MSP search for the goal hold with goal-distance weight `weight` (settings checked, untimed).
+    pub(crate) fn search_goal(
+        &self,
+        problem: &Problem,
+        s: &MspSettings,
+        weight: f64,
+        seed: u64,
+        stop: &Termination,
+    ) -> Result<PlanResult, PlanError> {
+        let step = Fuzzy::step_cost(self.predictor, self.posterior, s.prior);
+        let goal = GoalHold::guided(problem, problem.goal_hold, weight, step);
+        let policy = Fuzzy::new(self.predictor, self.posterior, s, true, 0.0);
+        search(problem, &goal, policy, s, seed, stop)
+    }
+}
+
+impl MultiStepPlanner for FuzzyMsp<'_> {
+    fn kind(&self) -> PlannerKind {
+        PlannerKind::Fuzzy
+    }
+
+    fn classifier(&self) -> Option<&str> {
+        Some(self.predictor.name())
+    }
+
+    fn posterior(&self) -> Option<Posterior> {
+        Some(self.posterior)
+    }
+
+    fn plan(&self, problem: &Problem, s: &MspSettings, seed: u64, stop: &Termination) -> Result<PlanResult, PlanError> {
+        let (s, stop) = begin(s, stop)?;
+        self.search_goal(problem, &s, s.heuristic_weight, seed, &stop)
+    }
+}
 
 /// Which multi-step planner, with the predictor it consults.
 #[derive(Clone, Copy)]
@@ -62,16 +194,18 @@ impl std::fmt::Display for PlannerKind {
 }
 
 impl std::str::FromStr for PlannerKind {
-    type Err = PlanError;
-    fn from_str(s: &str) -> Result<PlannerKind, PlanError> {
+    type Err = SettingsError;
+    fn from_str(s: &str) -> Result<PlannerKind, SettingsError> {
         match s {
             "basic-msp" | "basic" => Ok(PlannerKind::Basic),
             "pruned-msp" | "pruned" => Ok(PlannerKind::Pruned),
             "fuzzy-msp" | "fuzzy" => Ok(PlannerKind::Fuzzy),
             "route-msp" | "route" => Ok(PlannerKind::Route),
-            other => Err(PlanError::Settings(format!(
-                "`{other}` is not a planner (basic-msp, pruned-msp, fuzzy-msp or route-msp)"
-            ))),
+            other => Err(SettingsError {
+                field: "planner",
+                rule: "basic-msp, pruned-msp, fuzzy-msp or route-msp".into(),
+                value: format!("`{other}`"),
+            }),
         }
     }
 }
@@ -116,290 +250,61 @@ impl Planner<'_> {
     }
 }
 
-/// Budgets and parameters of the multi-step planners.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct MspSettings {
-    /// Basic-MSP: sampler budget per transition met (the paper's low "time limit").
-    pub explore_budget: u64,
-    /// Pruned- and Fuzzy-MSP: sampler budget per transition on a candidate path (high).
-    pub path_budget: u64,
-    /// Budget for sampling a start configuration when the problem gives none.
-    pub start_budget: u64,
-    /// Milestone attempts per one-step PRM query.
-    pub prm_milestones: u64,
-    /// Milestone attempts of a one-step query through a stance whose roadmap (kept from earlier queries) already
-    /// has `prm_milestones` milestones.
-    #[serde(default = "default_prm_requery_milestones")]
-    pub prm_requery_milestones: u64,
-    /// Sampler budget per PRM milestone.
-    pub prm_samples_per_milestone: u64,
-    /// Node expansions before giving up.
-    pub max_expansions: u64,
-    /// Cap on the search graph's size, in nodes plus edges; the search ends "not found within budget"
-    /// ([`Exhausted::Memory`]) when it is reached. Bounds the memory of a
-    /// run: the default of 10,000,000 measured 0.48 GB peak on the tall walls of `fixtures/problems/` and 1.24 GB on
-    /// a wall of 10,000 dense holds (`docs/reliability.md`).
-    #[serde(default = "default_max_graph")]
-    pub max_graph: u64,
-    /// Optional wall-clock cap (s); without it a run is a pure function of problem, settings and seed.
-    pub wall_clock_s: Option<f64>,
-    /// Prior `P+` of a feasible transition among those the planner meets (Fuzzy-MSP).
-    pub prior: f64,
-    /// Failed one-step PRM queries before giving up ("not found within budget", [`Exhausted::Count`]); none by
-    /// default. A failure counts its share of a full query's budget: one that had the short re-query budget
-    /// (`prm_requery_milestones`, given to roadmaps already built and to motions predicted hard) counts 50/300.
-    /// Route-MSP's segments use [`RouteSettings::segment_prm_failures`].
-    #[serde(default)]
-    pub max_prm_failures: Option<u64>,
-    /// Route-MSP's parameters.
-    #[serde(default)]
-    pub route: RouteSettings,
-    /// Fuzzy-MSP only: weight of the goal-distance term that orders the frontier by `g + w * c * m` (`m` a
-    /// lower bound on the motions left to grasping the goal from reach geometry, over all four limbs; `c` the
-    /// cost of a predicted-feasible transition). 0 is the paper's uniform-cost search; 1 is A* on a bound that
-    /// never overestimates while the transitions ahead are unsampled; above 1 the search is focused and no
-    /// longer least-cost.
-    pub heuristic_weight: f64,
-    /// Fuzzy-MSP: before a candidate path's one-step motions are planned, a motion whose predicted
-    /// connectability `P` is below 1/2 (its ends put a contact limb on different elbow branches, or the chassis
-    /// moves far; `connect.rs` of this crate) adds `-ln P` to its edge's cost, so that the search looks for a
-    /// cheaper path first, and gets the short re-query budget (`prm_requery_milestones`) when it is tried.
-    /// Route-MSP's segments use only the budget part. `false` plans every motion of a candidate path as it
-    /// comes, with the full budget, as the paper does.
-    #[serde(default = "default_true")]
-    pub predict_connectability: bool,
-    /// Record every one-step query in [`PlanResult::queries`]: what predicted it and how it went.
-    #[serde(default)]
-    pub log_queries: bool,
-}
+impl MultiStepPlanner for Planner<'_> {
+    fn kind(&self) -> PlannerKind {
+        Planner::kind(self)
+    }
 
-fn default_true() -> bool {
-    true
-}
+    fn classifier(&self) -> Option<&str> {
+        Planner::classifier(self)
+    }
 
-fn default_prm_requery_milestones() -> u64 {
-    MspSettings::default().prm_requery_milestones
-}
+    fn posterior(&self) -> Option<Posterior> {
+        match *self {
+            Planner::Fuzzy(_, p) | Planner::Route(_, p) => Some(p),
+            Planner::Basic | Planner::Pruned(_) => None,
+        }
+    }
 
-fn default_max_graph() -> u64 {
-    10_000_000
-}
+    fn plan(&self, problem: &Problem, s: &MspSettings, seed: u64, stop: &Termination) -> Result<PlanResult, PlanError> {
+        match *self {
+            Planner::Basic => BasicMsp.plan(problem, s, seed, stop),
+            Planner::Pruned(predictor) => PrunedMsp { predictor }.plan(problem, s, seed, stop),
+            Planner::Fuzzy(predictor, posterior) => FuzzyMsp { predictor, posterior }.plan(problem, s, seed, stop),
+            Planner::Route(predictor, posterior) => RouteMsp { predictor, posterior }.plan(problem, s, seed, stop),
+        }
+    }
 
-impl Default for MspSettings {
-    fn default() -> Self {
-        MspSettings {
-            explore_budget: 1000,
-            path_budget: 30_000,
-            start_budget: 200_000,
-            prm_milestones: 300,
-            prm_requery_milestones: 50,
-            prm_samples_per_milestone: 200,
-            max_expansions: 1_000_000,
-            max_graph: default_max_graph(),
-            wall_clock_s: None,
-            prior: 0.1,
-            heuristic_weight: 0.0,
-            max_prm_failures: None,
-            route: RouteSettings::default(),
-            predict_connectability: true,
-            log_queries: false,
+    fn round_settings(&self, settings: &MspSettings, round: usize) -> MspSettings {
+        match *self {
+            Planner::Route(predictor, posterior) => RouteMsp { predictor, posterior }.round_settings(settings, round),
+            _ => *settings,
         }
     }
 }
 
-impl MspSettings {
-    /// Checks the settings; an error names the field, the rule and the value given.
-    pub fn validate(&self) -> Result<(), PlanError> {
-        let bad = |m: String| Err(PlanError::Settings(m));
-        let positive = [
-            ("explore_budget", self.explore_budget),
-            ("path_budget", self.path_budget),
-            ("start_budget", self.start_budget),
-            ("prm_milestones", self.prm_milestones),
-            ("prm_requery_milestones", self.prm_requery_milestones),
-            ("prm_samples_per_milestone", self.prm_samples_per_milestone),
-            ("max_expansions", self.max_expansions),
-            ("max_graph", self.max_graph),
-            ("max_prm_failures", self.max_prm_failures.unwrap_or(1)),
-        ];
-        if let Some(field) = first_zero(&positive) {
-            return bad(format!("{field} must be positive, got 0"));
-        }
-        if !(self.prior > 0.0 && self.prior < 1.0) {
-            return bad(format!("prior must be in (0, 1), got {}", show(self.prior)));
-        }
-        if !(self.heuristic_weight >= 0.0 && self.heuristic_weight <= MAX_HEURISTIC_WEIGHT) {
-            return bad(format!(
-                "heuristic_weight must be in [0, {MAX_HEURISTIC_WEIGHT}], got {}",
-                show(self.heuristic_weight)
-            ));
-        }
-        if let Some(t) = self.wall_clock_s.filter(|&t| !(t > 0.0 && t <= MAX_WALL_CLOCK_S)) {
-            return bad(format!("wall_clock_s must be in (0, 10000000] s (about 115 days), got {}", show(t)));
-        }
-        self.route.validate()
-    }
-
-    pub(crate) fn prm(&self) -> PrmSettings {
-        PrmSettings {
-            budget: clamber_prm::Budget::count(self.prm_milestones),
-            samples_per_milestone: self.prm_samples_per_milestone,
-            ..PrmSettings::default()
-        }
-    }
-
-    /// `stop`, and also this run's wall clock counted from `start`, if the settings have one: the one
-    /// termination a run hands down to its searches, samplers and PRM queries.
-    pub(crate) fn termination(&self, stop: &clamber_prm::Termination, start: Instant) -> clamber_prm::Termination {
-        match self.wall_clock().and_then(|d| start.checked_add(d)) {
-            Some(deadline) => stop.clone().or_at(deadline),
-            None => stop.clone(),
-        }
-    }
-
-    pub(crate) fn wall_clock(&self) -> Option<Duration> {
-        // `validate` bounds the value; `try_from` keeps an unvalidated one from panicking.
-        self.wall_clock_s.and_then(|s| Duration::try_from_secs_f64(s).ok())
-    }
+/// Plans `problem` with `planner`, all randomness from `seed`.
+pub fn plan(
+    problem: &Problem,
+    planner: Planner<'_>,
+    settings: &MspSettings,
+    seed: u64,
+) -> Result<PlanResult, PlanError> {
+    plan_until(problem, planner, settings, seed, &Termination::never())
 }
 
-/// The name of the first of `fields` whose value is 0 (budgets and caps that must be positive).
-pub(crate) fn first_zero(fields: &[(&'static str, u64)]) -> Option<&'static str> {
-    fields.iter().find(|(_, v)| *v == 0).map(|(f, _)| *f)
-}
-
-/// The longest time limit a run accepts (s).
-pub const MAX_WALL_CLOCK_S: f64 = 1e7;
-
-/// The largest goal-distance weight ([`MspSettings::heuristic_weight`], [`RouteSettings::goal_heuristic_weight`])
-/// a run accepts. At 1000 a motion left costs a thousand times a predicted-feasible transition, so the search
-/// is already greedy on the bound; larger weights change nothing but the risk of overflowing the costs
-/// (`1e308` times a distance is infinite).
-pub const MAX_HEURISTIC_WEIGHT: f64 = 1000.0;
-
-/// Seconds spent per phase (docs/formats.md `stats.time_s`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct PhaseTimes {
-    /// Transition and start-configuration sampling.
-    pub sampling: f64,
-    /// Running the classifier.
-    pub classifier: f64,
-    /// One-step PRM planning.
-    pub planning: f64,
-    /// Everything else (graph operations, set-up).
-    pub other: f64,
-    /// Wall-clock total.
-    pub total: f64,
-}
-
-impl PhaseTimes {
-    /// Sets the total to the time since `start` and `other` to what the phases do not account for.
-    pub(crate) fn close(&mut self, start: Instant) {
-        self.total = start.elapsed().as_secs_f64();
-        self.other = (self.total - self.sampling - self.classifier - self.planning).max(0.0);
-    }
-}
-
-/// Counters of a run (docs/formats.md `stats`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct MspStats {
-    /// Time per phase (absent from plan files written without times, e.g. `clamber plan --no-times`).
-    #[serde(default)]
-    pub time_s: PhaseTimes,
-    /// Transitions the sampler ran on.
-    pub transitions_sampled: u64,
-    /// Of which a witness was found.
-    pub transitions_sampled_feasible: u64,
-    /// Transitions the classifier ran on.
-    pub transitions_classified: u64,
-    /// Of which predicted feasible (probability at least 0.5).
-    pub transitions_predicted_feasible: u64,
-    /// Transitions sampled without finding a witness.
-    pub sampling_failures: u64,
-    /// One-step PRM queries.
-    pub prm_queries: u64,
-    /// Of which failed.
-    pub prm_failures: u64,
-    /// One-step motions in the plan.
-    pub path_length: u64,
-    /// Search nodes expanded.
-    pub expansions: u64,
-    /// Witnesses found beyond a transition's first, each kept with nodes of its own: another component
-    /// (elbow-branch combination or connected region) of a transition, reachable from a predecessor that its
-    /// first witness is not (absent from plan files written before it existed).
-    #[serde(default)]
-    pub components: u64,
-}
-
-impl MspStats {
-    /// Adds `other`'s counters and phase times to these (not the total time, which is wall-clock, nor the path
-    /// length): how a run made of several searches (Route-MSP's segments, anytime rounds) counts its work.
-    pub fn accumulate(&mut self, other: &MspStats) {
-        self.transitions_sampled += other.transitions_sampled;
-        self.transitions_sampled_feasible += other.transitions_sampled_feasible;
-        self.transitions_classified += other.transitions_classified;
-        self.transitions_predicted_feasible += other.transitions_predicted_feasible;
-        self.sampling_failures += other.sampling_failures;
-        self.prm_queries += other.prm_queries;
-        self.prm_failures += other.prm_failures;
-        self.expansions += other.expansions;
-        self.components += other.components;
-        self.time_s.sampling += other.time_s.sampling;
-        self.time_s.classifier += other.time_s.classifier;
-        self.time_s.planning += other.time_s.planning;
-    }
-}
-
-/// One one-step motion of a plan.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Motion {
-    /// The stance the motion goes through.
-    pub stance: Stance,
-    /// Waypoints (docs/model.md section 6).
-    pub waypoints: Vec<Config>,
-}
-
-/// How a run ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PlanStatus {
-    /// A plan was found.
-    Found,
-    /// No plan within the budgets (never a proof that none exists), or cancelled.
-    NotFound(Exhausted),
-}
-
-/// A run's outcome.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlanResult {
-    /// How it ended.
-    pub status: PlanStatus,
-    /// The motions (empty unless found).
-    pub motions: Vec<Motion>,
-    /// The 4-hold stance reached by grasping the goal hold.
-    pub goal_stance: Option<Stance>,
-    /// Counters.
-    pub stats: MspStats,
-    /// Every one-step query the run made, in order, when [`MspSettings::log_queries`] asked for them (empty
-    /// otherwise).
-    pub queries: Vec<MotionQuery>,
-}
-
-/// Why a run could not start (never why a plan was not found: that is a [`PlanStatus`]).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum PlanError {
-    /// Invalid settings; the text names the setting and its allowed range.
-    #[error("invalid planner settings: {0}")]
-    Settings(String),
-    /// The classifier cannot serve this problem.
-    #[error(transparent)]
-    Classifier(#[from] ClassifierError),
-    /// The start stance does not have four holds.
-    #[error("problem: the start stance must have 4 holds")]
-    StartStance,
-    /// The start stance's support could not be set up.
-    #[error("problem: {0}")]
-    Statics(#[from] clamber_statics::StaticsError),
-    /// The problem's start configuration fails a feasibility test.
-    #[error("problem: the start configuration is infeasible: {0}")]
-    InfeasibleStart(clamber_statics::Failure),
+/// [`plan`] that also stops when `stop` says so: a deadline or a cancel flag raised from another thread.
+/// `stop` reaches the search loop, every transition sample and every one-step PRM query, so a cancelled run
+/// ends promptly with [`PlanStatus::NotFound`](crate::PlanStatus::NotFound)`(`[`Exhausted::Cancelled`](clamber_prm::Exhausted::Cancelled)`)`
+/// (`cancelled` in a plan file), and one past its deadline with
+/// [`Exhausted::WallClock`](clamber_prm::Exhausted::WallClock). Nothing an interrupted query did not finish is
+/// taken as infeasible.
+pub fn plan_until(
+    problem: &Problem,
+    planner: Planner<'_>,
+    settings: &MspSettings,
+    seed: u64,
+    stop: &Termination,
+) -> Result<PlanResult, PlanError> {
+    planner.plan(problem, settings, seed, stop)
 }

@@ -11,18 +11,16 @@
 //! [`Queries::stopped`], so that an interrupted "not found" is never taken for infeasibility.
 
 use crate::connect::{Connectability, HARD_MOTION, MotionEvidence, MotionQuery};
-use crate::planner::{MspSettings, MspStats};
+use crate::maps::HashMap;
 use crate::predictor::{TransitionClassifier, TransitionPredictor};
+use crate::result::MspStats;
+use crate::settings::MspSettings;
 use crate::transition::TransitionKey;
 use clamber_model::{Config, LimbSet, Problem, Stance};
 use clamber_prm::{Budget, Exhausted, PrmSettings, PrmStatus, Roadmap, SampleOutcome, StanceSampler, Termination, prm};
 use clamber_statics::Statics;
 use rand_chacha::ChaCha8Rng;
 use std::time::Instant;
-
-/// The search's maps, hashed with foldhash's fixed-seed hasher: std's SipHash, built against hash flooding,
-/// was about 9% of a Fuzzy-MSP run on paper-3, and these keys are the planner's own.
-pub(crate) type HashMap<K, V> = std::collections::HashMap<K, V, foldhash::fast::FixedState>;
 
 /// What sampling a transition found.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -222,9 +220,9 @@ impl<'a> Queries<'a> {
     }
 
     /// The predictor's probability for `t`: `known` if it was classified before (the caller keeps the answers).
-    pub(crate) fn classify(&mut self, c: &dyn TransitionPredictor, t: TransitionKey, known: f64) -> f64 {
-        if !known.is_nan() {
-            return known;
+    pub(crate) fn classify(&mut self, c: &dyn TransitionPredictor, t: TransitionKey, known: Option<f64>) -> f64 {
+        if let Some(p) = known {
+            return p;
         }
         let t0 = Instant::now();
         // A user's predictor may answer outside [0, 1] or NaN: clamp, and treat NaN as "no information".

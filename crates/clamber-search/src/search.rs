@@ -1,59 +1,31 @@
-//! The multi-step planners' entry points: [`plan`] and [`plan_until`] check the problem, find the start
-//! configuration, and run the engine (`engine.rs`) with the policy (`policy.rs`) of the planner asked for.
+//! One search: check the problem, find the start configuration, and run the engine (`engine.rs`) for a goal
+//! (`goal.rs`) with a planner's policy (`policy.rs`). Every planner is made of such searches: Basic-, Pruned-
+//! and Fuzzy-MSP of one for the goal hold, Route-MSP (`route/`) of many.
 
-use crate::engine::{Engine, Goal};
-use crate::planner::{MspSettings, MspStats, PlanError, PlanResult, PlanStatus, Planner};
-use crate::policy::{Basic, Fuzzy, Policy, Pruned};
+use crate::engine::{Engine, Task};
+use crate::error::PlanError;
+use crate::goal::SearchGoal;
+use crate::policy::Policy;
 use crate::queries::Queries;
-use clamber_model::{Config, NUM_LIMBS, Problem};
-use clamber_prm::{Budget, StanceSampler, Termination};
+use crate::result::{MspStats, PlanResult, PlanStatus};
+use crate::settings::MspSettings;
+use clamber_model::{NUM_LIMBS, Problem};
+use clamber_prm::{Budget, SampleOutcome, StanceSampler, Termination};
 use clamber_statics::Statics;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::time::Instant;
 
-/// Plans `problem` with `planner`, all randomness from `seed`.
-pub fn plan(
+/// Searches `problem` for `goal` with `policy`, all randomness from `seed`, until a plan is found, a budget
+/// of `settings` runs out or `stop` fires (the run's one deadline and cancel flag; `settings.wall_clock_s` is
+/// not read here).
+pub(crate) fn search<P: Policy>(
     problem: &Problem,
-    planner: Planner<'_>,
-    settings: &MspSettings,
-    seed: u64,
-) -> Result<PlanResult, PlanError> {
-    plan_until(problem, planner, settings, seed, &Termination::never())
-}
-
-/// [`plan`] that also stops when `stop` says so: a deadline or a cancel flag raised from another thread.
-/// `stop` reaches the search loop, every transition sample and every one-step PRM query, so a cancelled run
-/// ends promptly with [`PlanStatus::NotFound`]`(`[`Exhausted::Cancelled`](clamber_prm::Exhausted::Cancelled)`)` (`cancelled` in a plan file),
-/// and one past its deadline with [`Exhausted::WallClock`](clamber_prm::Exhausted::WallClock). Nothing an interrupted query did not finish is
-/// taken as infeasible.
-pub fn plan_until(
-    problem: &Problem,
-    planner: Planner<'_>,
+    goal: &dyn SearchGoal,
+    policy: P,
     settings: &MspSettings,
     seed: u64,
     stop: &Termination,
-) -> Result<PlanResult, PlanError> {
-    settings.validate()?;
-    if let Planner::Route(predictor, posterior) = planner {
-        return crate::route::plan_route(problem, predictor, posterior, settings, seed, stop);
-    }
-    plan_to(problem, Goal::Hold(problem.goal_hold), planner, settings, seed, stop, true, 0.0)
-}
-
-/// [`plan_until`] to `goal` (settings validated by the caller). `surcharges`: whether Fuzzy-MSP surcharges
-/// motions predicted hard (with [`MspSettings::predict_connectability`]); Route-MSP's segments do not.
-/// `motion_cost`: what Fuzzy-MSP's nodes cost beyond `-ln P(T)` (0 for the paper's Fuzzy-MSP).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn plan_to(
-    problem: &Problem,
-    goal: Goal<'_>,
-    planner: Planner<'_>,
-    settings: &MspSettings,
-    seed: u64,
-    stop: &Termination,
-    surcharges: bool,
-    motion_cost: f64,
 ) -> Result<PlanResult, PlanError> {
     let t_total = Instant::now();
     if problem.start_stance.num_holds() != NUM_LIMBS {
@@ -62,9 +34,8 @@ pub(crate) fn plan_to(
     let statics = Statics::new(problem.robot.clone(), problem.terrain.clone());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut stats = MspStats::default();
-    let stop = settings.termination(stop, t_total);
     let empty =
-        |status, stats| Ok(PlanResult { status, motions: Vec::new(), goal_stance: None, stats, queries: Vec::new() });
+        |status, stats| Ok(PlanResult { status, stats, ..PlanResult::not_found(clamber_prm::Exhausted::Count) });
     // The start configuration: given, or sampled in F_start.
     let start_config = match problem.start_config {
         Some(q) => {
@@ -74,54 +45,26 @@ pub(crate) fn plan_to(
         None => {
             let t = Instant::now();
             let checker = statics.checker(problem.start_stance, problem.start_stance.limbs())?;
-            let out = StanceSampler::new(checker).sample_until(&mut rng, &Budget::count(settings.start_budget), &stop);
+            let out = StanceSampler::new(checker).sample_until(&mut rng, &Budget::count(settings.start_budget), stop);
             stats.time_s.sampling += t.elapsed().as_secs_f64();
             match out {
-                clamber_prm::SampleOutcome::Found { config, .. } => config,
-                clamber_prm::SampleOutcome::NotFound { reason, .. } => {
+                SampleOutcome::Found { config, .. } => config,
+                SampleOutcome::NotFound { reason, .. } => {
                     stats.time_s.total = t_total.elapsed().as_secs_f64();
                     return empty(PlanStatus::NotFound(reason), stats);
                 }
             }
         }
     };
-    if matches!(goal, Goal::Hold(h) if problem.start_stance.uses(h)) {
+    if goal.reached_at_start(problem.start_stance) {
         // A hand is already on the goal hold: the empty plan.
         stats.time_s.total = t_total.elapsed().as_secs_f64();
-        return Ok(PlanResult {
-            status: PlanStatus::Found,
-            motions: Vec::new(),
-            goal_stance: Some(problem.start_stance),
-            stats,
-            queries: Vec::new(),
-        });
+        return Ok(PlanResult { goal_stance: Some(problem.start_stance), ..empty(PlanStatus::Found, stats)? });
     }
-    let queries = Queries::new(problem, statics, settings, rng, stop, stats);
-    let mut result = match planner {
-        Planner::Basic => run(problem, goal, Basic { settings }, settings, queries, start_config),
-        Planner::Pruned(predictor) => run(problem, goal, Pruned { predictor }, settings, queries, start_config),
-        Planner::Fuzzy(predictor, posterior) => {
-            let policy = Fuzzy::new(predictor, posterior, problem, settings, surcharges, motion_cost, &goal);
-            run(problem, goal, policy, settings, queries, start_config)
-        }
-        Planner::Route(..) => unreachable!("Route-MSP runs Fuzzy-MSP segments"),
-    };
-    result.stats.time_s.close(t_total);
-    Ok(result)
-}
-
-/// One search with `policy`, from `start_config`.
-fn run<P: Policy>(
-    problem: &Problem,
-    goal: Goal<'_>,
-    policy: P,
-    settings: &MspSettings,
-    queries: Queries<'_>,
-    start_config: Config,
-) -> PlanResult {
-    let mut e = Engine::new(problem, goal, policy, settings, queries, start_config);
-    let outcome = e.search();
-    match outcome {
+    let queries = Queries::new(problem, statics, settings, rng, stop.clone(), stats);
+    let task = Task { problem, settings, goal };
+    let mut e = Engine::new(task, policy, queries, start_config);
+    let mut result = match e.search() {
         Ok(path) => {
             let motions = e.assemble(&path);
             let goal_stance = e.goal_stance(&path);
@@ -129,12 +72,10 @@ fn run<P: Policy>(
             stats.path_length = motions.len() as u64;
             PlanResult { status: PlanStatus::Found, motions, goal_stance, stats, queries: e.queries.take_log() }
         }
-        Err(reason) => PlanResult {
-            status: PlanStatus::NotFound(reason),
-            motions: Vec::new(),
-            goal_stance: None,
-            stats: e.queries.stats,
-            queries: e.queries.take_log(),
-        },
-    }
+        Err(reason) => {
+            PlanResult { stats: e.queries.stats, queries: e.queries.take_log(), ..PlanResult::not_found(reason) }
+        }
+    };
+    result.stats.time_s.close(t_total);
+    Ok(result)
 }

@@ -197,7 +197,7 @@ fn anytime_reports_ever_shorter_plans_and_returns_the_shortest() {
         let first = plan(&p, planner, &settings, 5).unwrap();
         let mut seen = Vec::new();
         let best =
-            clamber_search::plan_anytime(&p, planner, &settings, 5, &never, 6, &mut |r| seen.push(r.motions.len()))
+            clamber_search::plan_anytime(&p, &planner, &settings, 5, &never, 6, &mut |r| seen.push(r.motions.len()))
                 .unwrap();
         assert_is_a_plan(&p, &best, "anytime");
         assert_eq!(seen.first(), Some(&first.motions.len()), "the first report is the planner's own plan");
@@ -205,14 +205,14 @@ fn anytime_reports_ever_shorter_plans_and_returns_the_shortest() {
         assert_eq!(Some(&best.motions.len()), seen.last());
         assert_eq!(best.stats.path_length, best.motions.len() as u64);
         assert!(best.stats.expansions >= first.stats.expansions, "the counters of every round are summed");
-        let again = clamber_search::plan_anytime(&p, planner, &settings, 5, &never, 6, &mut |_| ()).unwrap();
+        let again = clamber_search::plan_anytime(&p, &planner, &settings, 5, &never, 6, &mut |_| ()).unwrap();
         assert_eq!(again.motions, best.motions, "deterministic for a seed");
     }
     // Cancelled before it starts: no plan, and the reason.
     let flag = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(true));
     let stop = clamber_prm::Termination::never().or_cancel(flag);
     let r =
-        clamber_search::plan_anytime(&p, Planner::Fuzzy(&c, Posterior::Binary), &settings, 5, &stop, 6, &mut |_| ())
+        clamber_search::plan_anytime(&p, &Planner::Fuzzy(&c, Posterior::Binary), &settings, 5, &stop, 6, &mut |_| ())
             .unwrap();
     assert_eq!(r.status, PlanStatus::NotFound(Exhausted::Cancelled));
 }

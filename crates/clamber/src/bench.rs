@@ -293,7 +293,7 @@ impl<'a> Experiment<'a> {
         if self.is_empty() || self.jobs == 0 {
             return Err(BenchError::Empty);
         }
-        self.settings.validate()?;
+        self.settings.validate().map_err(clamber_search::PlanError::from)?;
         let jobs: Vec<(usize, usize, u64)> = (0..self.contenders.len())
             .flat_map(|p| (0..self.problems.len()).flat_map(move |q| (1..=self.seeds).map(move |s| (p, q, s))))
             .collect();
@@ -710,7 +710,7 @@ impl Scaling<'_> {
         if self.heights.is_empty() || self.seeds == 0 || self.contenders.is_empty() {
             return Err(BenchError::Empty);
         }
-        self.settings.validate()?;
+        self.settings.validate().map_err(clamber_search::PlanError::from)?;
         let mut runs = Vec::new();
         for &height in &self.heights {
             for seed in 1..=self.seeds {

@@ -18,11 +18,13 @@
 //! checked; a window that finds nothing shorter, or whose joint fails, is left as it was. Seeds derive from the
 //! run's seed, and the run's termination reaches every search and query.
 
-use crate::engine::Goal;
-use crate::planner::{Motion, MspSettings, MspStats, PlanStatus, Planner};
-use crate::predictor::{Posterior, TransitionPredictor};
-use crate::search::plan_to;
-use crate::{MotionQuery, connect};
+use super::RouteMsp;
+use crate::connect::{self, MotionQuery};
+use crate::goal::StanceWindow;
+use crate::policy::Fuzzy;
+use crate::result::{Motion, MspStats, PlanStatus};
+use crate::search::search;
+use crate::settings::MspSettings;
 use clamber_model::{Config, NUM_LIMBS, Problem, Stance};
 use clamber_prm::{PrmStatus, Termination, prm};
 use clamber_statics::Statics;
@@ -56,7 +58,7 @@ fn state_at(problem: &Problem, motions: &[Motion], goal_stance: Stance, p: usize
 
 /// A seed per window search, mixed from the run's seed (splitmix64), apart from the relay's segment seeds.
 fn window_seed(seed: u64, attempt: usize) -> u64 {
-    crate::route::splitmix64(seed ^ 0x5348_4F52_5445_4E21 ^ (attempt as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15))
+    super::relay::splitmix64(seed ^ 0x5348_4F52_5445_4E21 ^ (attempt as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15))
 }
 
 /// What the shortening pass did: the plan, and the work it took (counted into the run's statistics).
@@ -68,15 +70,13 @@ pub(crate) struct Shortened {
     pub(crate) replaced: usize,
 }
 
-/// Shortens `motions` (a plan of `problem` ending at `goal_stance`) with predictor `c`; see the
+/// Shortens `motions` (a plan of `problem` ending at `goal_stance`) with Route-MSP's predictor; see the
 /// [module documentation](self). Returns the plan unchanged when the window setting is 0.
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn shorten(
+    route: &RouteMsp<'_>,
     problem: &Problem,
     mut motions: Vec<Motion>,
     goal_stance: Stance,
-    c: &dyn TransitionPredictor,
-    posterior: Posterior,
     settings: &MspSettings,
     seed: u64,
     stop: &Termination,
@@ -116,12 +116,11 @@ pub(crate) fn shorten(
             continue;
         }
         let sub = Problem { start_stance: sa, start_config: Some(qa), ..problem.clone() };
-        let fuzzy = Planner::Fuzzy(c, posterior);
         // At least two motions fewer (a grasp is two), with up to MOTION of `-ln P` to spare.
         let grasping = (b == motions.len()).then_some(problem.goal_hold);
-        let goal = Goal::Stance { stance: sb, grasping, cost_below: MOTION * (b - a - 1) as f64 };
-        let Ok(mut r) = plan_to(&sub, goal, fuzzy, &sub_settings, window_seed(seed, attempt), stop, true, MOTION)
-        else {
+        let goal = StanceWindow { stance: sb, grasping, cost_below: MOTION * (b - a - 1) as f64, motion_cost: MOTION };
+        let policy = Fuzzy::new(route.predictor, route.posterior, &sub_settings, true, MOTION);
+        let Ok(mut r) = search(&sub, &goal, policy, &sub_settings, window_seed(seed, attempt), stop) else {
             continue;
         };
         out.stats.accumulate(&r.stats);

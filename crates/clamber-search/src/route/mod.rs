@@ -1,0 +1,223 @@
+//! Route-MSP: long climbs as a relay of short Fuzzy-MSP searches along a coarse route over the holds.
+//!
+//! Uniform-cost search on `-sum ln P` expands every transition cheaper than the goal, and their number grows
+//! exponentially with the climb's length and the wall's hold density. Route-MSP keeps every search short:
+//!
+//! 1. **Direct.** A goal within [`RouteSettings::direct_distance`] of the start stance is planned by Fuzzy-MSP
+//!    itself, ordered by the goal-distance bound ([`RouteSettings::goal_heuristic_weight`]), with at most
+//!    [`RouteSettings::direct_expansions`] expansions and a graph of [`RouteSettings::direct_max_graph`]. The
+//!    paper's problems end here.
+//! 2. **The route.** ([`holds`]) Each hold's distance to the goal along a graph of the holds (edges between holds at most
+//!    the robot's reach apart; Dijkstra from the goal) measures progress, so dead ends and gaps cost what they
+//!    cost and "up" needs no definition.
+//! 3. **The relay.** ([`relay`](mod@relay)) From the current stance, Fuzzy-MSP plans until a grasp brings the stance's holds, on
+//!    average, [`RouteSettings::segment_length`] further along the route (the mean keeps the lagging hands
+//!    coming: a lead hand far ahead is no progress), or grasps the goal, which ends the plan; once the lead hand
+//!    is within two segment lengths of the goal, grasping the goal is tried first. Each segment has at most
+//!    [`RouteSettings::segment_expansions`] expansions and [`RouteSettings::segment_prm_failures`] failed
+//!    one-step queries and starts from the configuration where the previous one ended. A segment's nodes cost
+//!    [`RouteSettings::segment_motion_cost`] on top of their `-ln P(T)`: the paper's cost leaves transitions
+//!    already witnessed free, and segments used to wander through them (on the 3 m walls of seeds 1-10 the
+//!    median plan had 45 motions at cost 0 and 41 at 1, docs/results.md). Paths of equal cost are many; among
+//!    them a segment's search prefers those whose stances lie further along the route
+//!    ([`RouteSettings::segment_tie_break`]). A segment that fails
+//!    tries half and a quarter of the advance; when all of its [`RouteSettings::candidates`] legs fail, the relay
+//!    backtracks to the previous segment's next leg.
+//! 4. **Shortening.** The relay's plan is shortened window by window ([`shorten`]): each window of at most
+//!    [`RouteSettings::shorten_window`] motions between two grasps is planned again for fewer motions.
+//!    Steps 3 and 4 run twice, beside each other, for segments of [`RouteSettings::segment_length`] and
+//!    [`RouteSettings::second_segment_length`], and the shorter plan is kept (the first's, of two as long).
+//! 5. **Fallback.** If the relay runs out of legs, Fuzzy-MSP plans the whole problem with the run's full
+//!    budgets, so that the relay never turns a problem Fuzzy-MSP solves into a failure.
+//!
+//! Every segment is Fuzzy-MSP, so a classifier mistake costs time, never success; a segment's "not found" is
+//! only ever "not found within its budget", and the run's [`Termination`] (deadline, cancel flag) reaches
+//! every sampler and PRM call of every segment. Memory is one segment's graph at a time per relay. Seeds of the segments
+//! derive from the run's seed, so a run is a pure function of problem, settings and seed.
+
+//!
+//! The parts: [`RouteMsp`] and the run's steps here, the route over the holds in [`holds`], the relay in
+//! [`relay`](mod@relay), the shortening in [`shorten`]. Each search is one of Fuzzy-MSP (`search.rs` with the
+//! Fuzzy policy), for a goal of `goal.rs`: the goal hold, a segment's progress, a window's stance.
+
+pub mod holds;
+pub(crate) mod relay;
+pub(crate) mod shorten;
+
+use crate::error::PlanError;
+use crate::planner::{FuzzyMsp, MultiStepPlanner, PlannerKind, begin};
+use crate::predictor::{Posterior, TransitionPredictor};
+use crate::result::{Motion, MspStats, PlanResult, PlanStatus};
+use crate::settings::{MspSettings, RouteSettings};
+use clamber_model::{NUM_LIMBS, Problem, Stance, Vector2};
+use clamber_prm::{Exhausted, Termination};
+use holds::route_distances;
+use relay::relay;
+use std::time::Instant;
+
+/// Route-MSP segment lengths tried by later rounds of an anytime run, around the default (m).
+const SEGMENT_LENGTHS: [f64; 6] = [0.35, 0.5, 0.25, 0.45, 0.3, 0.6];
+
+/// Route-MSP: long climbs as a relay of short Fuzzy-MSP searches along a coarse route over the holds; a goal
+/// near the start is planned by Fuzzy-MSP directly. See the [module documentation](self).
+#[derive(Clone, Copy)]
+pub struct RouteMsp<'a> {
+    /// The predictor every search consults.
+    pub predictor: &'a dyn TransitionPredictor,
+    /// How probabilities become costs.
+    pub posterior: Posterior,
+}
+
+impl RouteMsp<'_> {
+    /// The Fuzzy-MSP of the direct attempt and the fallback.
+    fn fuzzy(&self) -> FuzzyMsp<'_> {
+        FuzzyMsp { predictor: self.predictor, posterior: self.posterior }
+    }
+}
+
+impl MultiStepPlanner for RouteMsp<'_> {
+    fn kind(&self) -> PlannerKind {
+        PlannerKind::Route
+    }
+
+    fn classifier(&self) -> Option<&str> {
+        Some(self.predictor.name())
+    }
+
+    fn posterior(&self) -> Option<Posterior> {
+        Some(self.posterior)
+    }
+
+    fn plan(&self, problem: &Problem, s: &MspSettings, seed: u64, stop: &Termination) -> Result<PlanResult, PlanError> {
+        let t_total = Instant::now();
+        let (base, stop) = begin(s, stop)?;
+        plan_route(self, problem, &base, seed, &stop, t_total)
+    }
+
+    /// Another segment length per round.
+    fn round_settings(&self, settings: &MspSettings, round: usize) -> MspSettings {
+        let mut s = *settings;
+        s.route.segment_length = SEGMENT_LENGTHS[round % SEGMENT_LENGTHS.len()];
+        s
+    }
+}
+
+/// Plans `problem` with Route-MSP (settings checked, without a wall clock: the run's deadline is in `stop`);
+/// see the [module documentation](self).
+fn plan_route(
+    route: &RouteMsp<'_>,
+    problem: &Problem,
+    base: &MspSettings,
+    seed: u64,
+    stop: &Termination,
+    t_total: Instant,
+) -> Result<PlanResult, PlanError> {
+    let (base, rs) = (*base, base.route);
+    let mut stats = MspStats::default();
+    // The one-step queries of every search, in order (when the settings log them).
+    let mut log = Vec::new();
+    let finish = |mut r: PlanResult, stats: MspStats, log: Vec<_>| {
+        r.stats = MspStats { path_length: r.motions.len() as u64, ..stats };
+        r.stats.time_s.close(t_total);
+        r.queries = log;
+        Ok(r)
+    };
+    let terrain = &problem.terrain;
+    let goal = terrain.hold(problem.goal_hold).map(|h| h.pos);
+    let near = |s: &Stance| {
+        (0..NUM_LIMBS)
+            .filter_map(|i| s.hold(i).and_then(|h| terrain.hold(h)))
+            .map(|h| goal.map_or(f64::INFINITY, |g| (h.pos - g).norm()))
+            .fold(f64::INFINITY, f64::min)
+    };
+    // Why no plan, if none: a budget that ran out in any search says so; the search space only if every
+    // search emptied its frontier.
+    let mut reason = Exhausted::SearchSpace;
+    // 1. Direct.
+    let mut tried_direct_fully = false;
+    if near(&problem.start_stance) <= rs.direct_distance {
+        let budget = rs.direct_expansions.min(base.max_expansions);
+        let graph = rs.direct_max_graph.min(base.max_graph);
+        tried_direct_fully = budget == base.max_expansions && graph == base.max_graph;
+        let direct = MspSettings {
+            max_expansions: budget,
+            max_graph: graph,
+            heuristic_weight: rs.goal_heuristic_weight,
+            ..base
+        };
+        let mut r = route.fuzzy().search_goal(problem, &direct, rs.goal_heuristic_weight, seed, stop)?;
+        stats.accumulate(&r.stats);
+        log.append(&mut r.queries);
+        match r.status {
+            PlanStatus::Found => return finish(r, stats, log),
+            PlanStatus::NotFound(reason @ (Exhausted::Cancelled | Exhausted::WallClock)) => {
+                return finish(PlanResult { status: PlanStatus::NotFound(reason), ..r }, stats, log);
+            }
+            PlanStatus::NotFound(r) => reason = r,
+        }
+    }
+    // 2. The route, over the holds in a box around the start and the goal (a wall of a million holds costs its
+    // neighbourhood).
+    let reach = problem.robot.max_reach();
+    let mut lo = goal.unwrap_or_default();
+    let mut hi = lo;
+    for h in (0..NUM_LIMBS).filter_map(|i| problem.start_stance.hold(i).and_then(|h| terrain.hold(h))) {
+        lo = lo.inf(&h.pos);
+        hi = hi.sup(&h.pos);
+    }
+    let margin = Vector2::repeat(2.0 * rs.segment_length.max(rs.second_segment_length) + 4.0 * reach);
+    let dist = match route_distances(terrain, problem.goal_hold, reach, (lo - margin, hi + margin), stop) {
+        Ok(dist) => dist,
+        Err(why) => return finish(PlanResult::not_found(why), stats, log),
+    };
+    // 3. The relay, and 4. its shortening: one per segment length, side by side where a second thread is free.
+    let run = |segment_length: f64, seed: u64| {
+        let rs = RouteSettings { segment_length, ..rs };
+        relay(route, problem, &base, &rs, &dist, seed, stop)
+    };
+    let relays = if rs.second_segment_length > 0.0 {
+        let (a, b) = rayon::join(|| run(rs.segment_length, seed), || run(rs.second_segment_length, seed));
+        vec![a?, b?]
+    } else {
+        vec![run(rs.segment_length, seed)?]
+    };
+    let mut best: Option<(Vec<Motion>, Stance)> = None;
+    let mut stopped = None;
+    for mut r in relays {
+        stats.accumulate(&r.stats);
+        log.append(&mut r.log);
+        match r.outcome {
+            // The shorter plan; the first relay's of two as long.
+            Ok(plan) => {
+                if best.as_ref().is_none_or(|b| plan.0.len() < b.0.len()) {
+                    best = Some(plan);
+                }
+            }
+            Err(why @ (Exhausted::Cancelled | Exhausted::WallClock)) => stopped = stopped.or(Some(why)),
+            Err(Exhausted::SearchSpace) => {}
+            Err(why) => reason = why,
+        }
+    }
+    if let Some((motions, goal_stance)) = best {
+        let plan = PlanResult {
+            status: PlanStatus::Found,
+            motions,
+            goal_stance: Some(goal_stance),
+            stats: MspStats::default(),
+            queries: Vec::new(),
+        };
+        return finish(plan, stats, log);
+    }
+    if let Some(why) = stopped {
+        return finish(PlanResult::not_found(why), stats, log);
+    }
+    // 5. Fallback: the whole problem at full budgets (unless the direct attempt already had them).
+    if tried_direct_fully {
+        return finish(PlanResult::not_found(reason), stats, log);
+    }
+    let whole = MspSettings { heuristic_weight: rs.goal_heuristic_weight, ..base };
+    let mut r = route.fuzzy().search_goal(problem, &whole, rs.goal_heuristic_weight, seed, stop)?;
+    stats.accumulate(&r.stats);
+    log.append(&mut r.queries);
+    finish(r, stats, log)
+}

@@ -1,0 +1,173 @@
+//! The relay: Fuzzy-MSP segments from the start along the route, each to a stance further along (or to the
+//! goal), with backtracking when every leg of a segment fails; then the shortening of its plan.
+
+use super::RouteMsp;
+use super::holds::lead_distance;
+use super::shorten::shorten;
+use crate::connect::MotionQuery;
+use crate::error::PlanError;
+use crate::goal::{GoalHold, RouteProgress, SearchGoal, mean_route_distance};
+use crate::maps::HashMap;
+use crate::policy::Fuzzy;
+use crate::result::{Motion, MspStats, PlanStatus};
+use crate::search::search;
+use crate::settings::{MspSettings, RouteSettings};
+use clamber_model::{Config, HoldId, Problem, Stance};
+use clamber_prm::{Exhausted, Termination};
+
+/// What one segment of the relay plans to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Leg {
+    /// Grasping the problem's goal hold.
+    Final,
+    /// A stance whose holds' mean route distance is this much shorter than the segment's start's.
+    Advance(f64),
+}
+
+/// One level of the relay: where a segment starts, and the legs it may try, in order.
+struct Level {
+    stance: Stance,
+    config: Option<Config>,
+    /// Motions of the plan before this level.
+    motions: usize,
+    legs: Vec<Leg>,
+    next: usize,
+}
+
+/// A seed per segment attempt, mixed from the run's seed (splitmix64), so attempts draw independent streams.
+pub(crate) fn segment_seed(seed: u64, level: usize, attempt: usize) -> u64 {
+    splitmix64(
+        seed ^ (level as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            ^ (attempt as u64).wrapping_mul(0xD1B5_4A32_D192_ED03),
+    )
+}
+
+/// splitmix64's output mix: turns nearby inputs into unrelated seeds (Route-MSP's segments, the shortening's
+/// windows).
+pub(crate) fn splitmix64(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The legs a segment from `stance` tries: the goal itself once the lead hand is within two segment lengths of
+/// it, then advances of one, a half and a quarter segment length.
+fn legs(stance: &Stance, dist: &HashMap<HoldId, f64>, s: &RouteSettings) -> Vec<Leg> {
+    let d = s.segment_length;
+    let mut legs = Vec::with_capacity(4);
+    if lead_distance(stance, dist) <= 2.0 * d {
+        legs.push(Leg::Final);
+    }
+    legs.extend([Leg::Advance(d), Leg::Advance(d / 2.0), Leg::Advance(d / 4.0)]);
+    legs.truncate(s.candidates);
+    legs
+}
+
+/// What one relay came to: its plan (shortened) and goal stance, or why none (a stop, or the last budget that ran
+/// out; [`Exhausted::SearchSpace`] when every segment emptied its frontier), with its work.
+pub(crate) struct Relay {
+    pub(crate) outcome: Result<(Vec<Motion>, Stance), Exhausted>,
+    pub(crate) stats: MspStats,
+    pub(crate) log: Vec<MotionQuery>,
+}
+
+/// Steps 3 and 4 of the [module documentation](super): the relay of segments of `rs.segment_length` from the
+/// problem's start, with backtracking, then the shortening of its plan.
+pub(crate) fn relay(
+    route: &RouteMsp<'_>,
+    problem: &Problem,
+    base: &MspSettings,
+    rs: &RouteSettings,
+    dist: &HashMap<HoldId, f64>,
+    seed: u64,
+    stop: &Termination,
+) -> Result<Relay, PlanError> {
+    let base = *base;
+    let rs = *rs;
+    let mut stats = MspStats::default();
+    let mut log = Vec::new();
+    let mut reason = Exhausted::SearchSpace;
+    let mut motions = Vec::new();
+    let mut stack = vec![Level {
+        stance: problem.start_stance,
+        config: problem.start_config,
+        motions: 0,
+        legs: legs(&problem.start_stance, dist, &rs),
+        next: 0,
+    }];
+    let mut relay_expansions = 0u64;
+    while let Some(depth) = stack.len().checked_sub(1) {
+        let level = &mut stack[depth];
+        if level.next >= level.legs.len() {
+            stack.pop();
+            if let Some(parent) = stack.last() {
+                motions.truncate(parent.motions);
+            }
+            continue;
+        }
+        if let Some(r) = stop.reason() {
+            return Ok(Relay { outcome: Err(r), stats, log });
+        }
+        if relay_expansions >= rs.total_expansions {
+            reason = Exhausted::Count;
+            break;
+        }
+        let (attempt, leg) = (level.next, level.legs[level.next]);
+        level.next += 1;
+        let here = mean_route_distance(&level.stance, dist);
+        if leg != Leg::Final && !here.is_finite() {
+            // A hold of this stance is off the route (not joined to the goal by steps within reach): no
+            // advance can be measured from it.
+            continue;
+        }
+        let sub = Problem { start_stance: level.stance, start_config: level.config, ..problem.clone() };
+        let budget = rs.segment_expansions.min(base.max_expansions).min(rs.total_expansions - relay_expansions);
+        let sub_settings =
+            MspSettings { max_expansions: budget, max_prm_failures: Some(rs.segment_prm_failures), ..base };
+        let (hold, progress);
+        let goal: &dyn SearchGoal = match leg {
+            Leg::Final => {
+                let step = Fuzzy::step_cost(route.predictor, route.posterior, base.prior);
+                hold = GoalHold::guided(&sub, problem.goal_hold, base.heuristic_weight, step);
+                &hold
+            }
+            Leg::Advance(by) => {
+                let tie_break = rs.segment_tie_break.then_some(rs.segment_motion_cost);
+                progress = RouteProgress { dist, target: here - by, goal: problem.goal_hold, tie_break };
+                &progress
+            }
+        };
+        // Segments do not surcharge motions predicted hard (the prediction still sizes their PRM budgets): on
+        // the 12 m walls of seeds 2, 9 and 10 the surcharges made segments try several times as many candidate
+        // paths, and the runs 3-5 times slower (docs/results.md).
+        let policy = Fuzzy::new(route.predictor, route.posterior, &sub_settings, false, rs.segment_motion_cost);
+        let seed = segment_seed(seed, depth, attempt);
+        let mut r = search(&sub, goal, policy, &sub_settings, seed, stop)?;
+        stats.accumulate(&r.stats);
+        log.append(&mut r.queries);
+        relay_expansions += r.stats.expansions;
+        match r.status {
+            PlanStatus::Found => {
+                let Some(goal_stance) = r.goal_stance else { continue };
+                let end = r.motions.last().and_then(|m| m.waypoints.last()).copied().or(level.config);
+                // The hold the last motion's free limb took: the goal ends the plan, whichever leg took it.
+                let took = r.motions.last().and_then(|m| m.stance.free_limb()).and_then(|l| goal_stance.hold(l));
+                motions.extend(r.motions);
+                if leg == Leg::Final || took == Some(problem.goal_hold) {
+                    let mut short = shorten(route, problem, motions, goal_stance, &base, seed, stop);
+                    stats.accumulate(&short.stats);
+                    log.append(&mut short.log);
+                    return Ok(Relay { outcome: Ok((short.motions, goal_stance)), stats, log });
+                }
+                let legs = legs(&goal_stance, dist, &rs);
+                stack.push(Level { stance: goal_stance, config: end, motions: motions.len(), legs, next: 0 });
+            }
+            PlanStatus::NotFound(r @ (Exhausted::Cancelled | Exhausted::WallClock)) => {
+                return Ok(Relay { outcome: Err(r), stats, log });
+            }
+            PlanStatus::NotFound(Exhausted::SearchSpace) => {}
+            PlanStatus::NotFound(r) => reason = r,
+        }
+    }
+    Ok(Relay { outcome: Err(reason), stats, log })
+}

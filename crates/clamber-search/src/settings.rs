@@ -1,0 +1,319 @@
+//! Every planner's settings in one record, as plan files store them ([`MspSettings`], with Route-MSP's own in
+//! [`RouteSettings`]), their checks, and [`SettingsError`], which names the field, the rule and the value.
+//!
+//! A run's time limit and cancellation are not settings of the search: they travel in a
+//! [`Termination`](clamber_prm::Termination) ([`MspSettings::wall_clock_s`] is only turned into one, once, where a
+//! run starts). Which planner reads which field is [`PlannerKind::reads`](crate::PlannerKind::reads).
+
+use clamber_model::error::show;
+use clamber_prm::PrmSettings;
+use serde::{Deserialize, Serialize};
+use std::time::{Duration, Instant};
+
+/// Why settings were refused: the field (`route.` before Route-MSP's own), the rule it breaks, and the value
+/// given. Front ends name the field in their own words (the CLI: by its flag).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{field} must be {rule}, got {value}")]
+pub struct SettingsError {
+    /// The field's path in [`MspSettings`]: `max_graph`, `route.segment_length`.
+    pub field: &'static str,
+    /// The rule: `positive`, `in (0, 1)`.
+    pub rule: String,
+    /// The value given, as text.
+    pub value: String,
+}
+
+impl SettingsError {
+    fn new(field: &'static str, rule: impl Into<String>, value: impl std::fmt::Display) -> SettingsError {
+        SettingsError { field, rule: rule.into(), value: value.to_string() }
+    }
+
+    /// The field's name without its section (`segment_length` for `route.segment_length`).
+    pub fn name(&self) -> &'static str {
+        self.field.rsplit('.').next().unwrap_or(self.field)
+    }
+}
+
+/// The first of `fields` whose value is 0 (budgets and caps that must be positive), as an error.
+fn positive(fields: &[(&'static str, u64)]) -> Result<(), SettingsError> {
+    match fields.iter().find(|(_, v)| *v == 0) {
+        Some(&(field, _)) => Err(SettingsError::new(field, "positive", 0)),
+        None => Ok(()),
+    }
+}
+
+/// `value` in `[0, max]` (NaN refused).
+fn within(field: &'static str, value: f64, max: f64) -> Result<(), SettingsError> {
+    if value >= 0.0 && value <= max {
+        Ok(())
+    } else {
+        Err(SettingsError::new(field, format!("in [0, {max}]"), show(value)))
+    }
+}
+
+/// Budgets and parameters of the multi-step planners.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MspSettings {
+    /// Basic-MSP: sampler budget per transition met (the paper's low "time limit").
+    pub explore_budget: u64,
+    /// Pruned- and Fuzzy-MSP: sampler budget per transition on a candidate path (high).
+    pub path_budget: u64,
+    /// Budget for sampling a start configuration when the problem gives none.
+    pub start_budget: u64,
+    /// Milestone attempts per one-step PRM query.
+    pub prm_milestones: u64,
+    /// Milestone attempts of a one-step query through a stance whose roadmap (kept from earlier queries) already
+    /// has `prm_milestones` milestones.
+    #[serde(default = "default_prm_requery_milestones")]
+    pub prm_requery_milestones: u64,
+    /// Sampler budget per PRM milestone.
+    pub prm_samples_per_milestone: u64,
+    /// Node expansions before giving up.
+    pub max_expansions: u64,
+    /// Cap on the search graph's size, in nodes plus edges; the search ends "not found within budget"
+    /// ([`Exhausted::Memory`](clamber_prm::Exhausted::Memory)) when it is reached. Bounds the memory of a
+    /// run: the default of 10,000,000 measured 0.48 GB peak on the tall walls of `fixtures/problems/` and 1.24 GB on
+    /// a wall of 10,000 dense holds (`docs/reliability.md`).
+    #[serde(default = "default_max_graph")]
+    pub max_graph: u64,
+    /// Optional wall-clock cap (s); without it a run is a pure function of problem, settings and seed.
+    pub wall_clock_s: Option<f64>,
+    /// Prior `P+` of a feasible transition among those the planner meets (Fuzzy-MSP).
+    pub prior: f64,
+    /// Failed one-step PRM queries before giving up ("not found within budget", [`Exhausted::Count`](clamber_prm::Exhausted::Count)); none by
+    /// default. A failure counts its share of a full query's budget: one that had the short re-query budget
+    /// (`prm_requery_milestones`, given to roadmaps already built and to motions predicted hard) counts 50/300.
+    /// Route-MSP's segments use [`RouteSettings::segment_prm_failures`].
+    #[serde(default)]
+    pub max_prm_failures: Option<u64>,
+    /// Route-MSP's parameters.
+    #[serde(default)]
+    pub route: RouteSettings,
+    /// Fuzzy-MSP only: weight of the goal-distance term that orders the frontier by `g + w * c * m` (`m` a
+    /// lower bound on the motions left to grasping the goal from reach geometry, over all four limbs; `c` the
+    /// cost of a predicted-feasible transition). 0 is the paper's uniform-cost search; 1 is A* on a bound that
+    /// never overestimates while the transitions ahead are unsampled; above 1 the search is focused and no
+    /// longer least-cost.
+    pub heuristic_weight: f64,
+    /// Fuzzy-MSP: before a candidate path's one-step motions are planned, a motion whose predicted
+    /// connectability `P` is below 1/2 (its ends put a contact limb on different elbow branches, or the chassis
+    /// moves far; `connect.rs` of this crate) adds `-ln P` to its edge's cost, so that the search looks for a
+    /// cheaper path first, and gets the short re-query budget (`prm_requery_milestones`) when it is tried.
+    /// Route-MSP's segments use only the budget part. `false` plans every motion of a candidate path as it
+    /// comes, with the full budget, as the paper does.
+    #[serde(default = "default_true")]
+    pub predict_connectability: bool,
+    /// Record every one-step query in [`PlanResult::queries`]: what predicted it and how it went.
+    #[serde(default)]
+    pub log_queries: bool,
+}
+
+fn default_true() -> bool {
+    true
+}
+
+fn default_prm_requery_milestones() -> u64 {
+    MspSettings::default().prm_requery_milestones
+}
+
+fn default_max_graph() -> u64 {
+    10_000_000
+}
+
+impl Default for MspSettings {
+    fn default() -> Self {
+        MspSettings {
+            explore_budget: 1000,
+            path_budget: 30_000,
+            start_budget: 200_000,
+            prm_milestones: 300,
+            prm_requery_milestones: 50,
+            prm_samples_per_milestone: 200,
+            max_expansions: 1_000_000,
+            max_graph: default_max_graph(),
+            wall_clock_s: None,
+            prior: 0.1,
+            heuristic_weight: 0.0,
+            max_prm_failures: None,
+            route: RouteSettings::default(),
+            predict_connectability: true,
+            log_queries: false,
+        }
+    }
+}
+
+impl MspSettings {
+    /// Checks the settings; an error names the field, the rule and the value given.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        positive(&[
+            ("explore_budget", self.explore_budget),
+            ("path_budget", self.path_budget),
+            ("start_budget", self.start_budget),
+            ("prm_milestones", self.prm_milestones),
+            ("prm_requery_milestones", self.prm_requery_milestones),
+            ("prm_samples_per_milestone", self.prm_samples_per_milestone),
+            ("max_expansions", self.max_expansions),
+            ("max_graph", self.max_graph),
+            ("max_prm_failures", self.max_prm_failures.unwrap_or(1)),
+        ])?;
+        if !(self.prior > 0.0 && self.prior < 1.0) {
+            return Err(SettingsError::new("prior", "in (0, 1)", show(self.prior)));
+        }
+        within("heuristic_weight", self.heuristic_weight, MAX_HEURISTIC_WEIGHT)?;
+        if let Some(t) = self.wall_clock_s.filter(|&t| !(t > 0.0 && t <= MAX_WALL_CLOCK_S)) {
+            return Err(SettingsError::new("wall_clock_s", "in (0, 10000000] s (about 115 days)", show(t)));
+        }
+        self.route.validate()
+    }
+
+    pub(crate) fn prm(&self) -> PrmSettings {
+        PrmSettings {
+            budget: clamber_prm::Budget::count(self.prm_milestones),
+            samples_per_milestone: self.prm_samples_per_milestone,
+            ..PrmSettings::default()
+        }
+    }
+
+    /// `stop`, and also this run's wall clock counted from `start`, if the settings have one: the one
+    /// termination a run hands down to its searches, samplers and PRM queries.
+    pub(crate) fn termination(&self, stop: &clamber_prm::Termination, start: Instant) -> clamber_prm::Termination {
+        match self.wall_clock().and_then(|d| start.checked_add(d)) {
+            Some(deadline) => stop.clone().or_at(deadline),
+            None => stop.clone(),
+        }
+    }
+
+    fn wall_clock(&self) -> Option<Duration> {
+        // `validate` bounds the value; `try_from` keeps an unvalidated one from panicking.
+        self.wall_clock_s.and_then(|s| Duration::try_from_secs_f64(s).ok())
+    }
+
+    /// These settings for the searches inside a run, which get their deadline from the run's termination.
+    pub(crate) fn untimed(&self) -> MspSettings {
+        MspSettings { wall_clock_s: None, ..*self }
+    }
+}
+
+/// The longest time limit a run accepts (s).
+pub const MAX_WALL_CLOCK_S: f64 = 1e7;
+
+/// The largest goal-distance weight ([`MspSettings::heuristic_weight`], [`RouteSettings::goal_heuristic_weight`])
+/// a run accepts. At 1000 a motion left costs a thousand times a predicted-feasible transition, so the search
+/// is already greedy on the bound; larger weights change nothing but the risk of overflowing the costs
+/// (`1e308` times a distance is infinite).
+pub const MAX_HEURISTIC_WEIGHT: f64 = 1000.0;
+
+/// Route-MSP's parameters (see [`crate::route`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct RouteSettings {
+    /// A goal at most this far (m) from the start stance's nearest hold is first planned directly.
+    pub direct_distance: f64,
+    /// Expansions of the direct attempt.
+    pub direct_expansions: u64,
+    /// Cap on the direct attempt's graph, in nodes plus edges (within [`MspSettings::max_graph`]): a goal whose
+    /// search outgrows it is planned by the relay. At goal-distance weight 1 no run of the paper problems
+    /// reaches the default of 1,000,000 (seeds 1-10 with nn, nn-large and nn-wall), while a search of a dense
+    /// 1.5 m wall reaches it in about 0.4 s (docs/results.md).
+    pub direct_max_graph: u64,
+    /// The goal-distance weight ([`MspSettings::heuristic_weight`]) of the searches for the goal hold itself:
+    /// the direct attempt and the fallback. 1 by default: A* on a motion bound that never overestimates
+    /// (`motion_bound.rs`), under which the paper problems plan up to three times faster than under Fuzzy-MSP's
+    /// own weight, 0 (docs/results.md, "A goal-distance bound"). It goes with
+    /// [`direct_max_graph`](Self::direct_max_graph): without that cap, a dense wall's direct attempt spends
+    /// its time repairing a graph of a million transitions.
+    pub goal_heuristic_weight: f64,
+    /// How far along the route (m) each segment advances the mean of the stance's holds.
+    pub segment_length: f64,
+    /// Expansions per segment.
+    pub segment_expansions: u64,
+    /// Failed one-step queries per segment before the segment gives up, each counted as its share of a full
+    /// query budget ([`MspSettings::max_prm_failures`]).
+    pub segment_prm_failures: u64,
+    /// Legs tried per segment before backtracking (the goal, when near, then advances of one, a half and a
+    /// quarter segment length).
+    pub candidates: usize,
+    /// Expansions over the whole relay (all segments, failed ones included).
+    pub total_expansions: u64,
+    /// What each node of a segment's search costs beyond its `-ln P(T)`: the price of one motion, so that
+    /// segments prefer fewer motions (0: the paper's Fuzzy-MSP cost, which leaves witnessed transitions free
+    /// and lets segments wander through them).
+    pub segment_motion_cost: f64,
+    /// The relay's plan is shortened window by window, each window at most this many motions (`shorten.rs`);
+    /// 0 turns shortening off.
+    pub shorten_window: usize,
+    /// Expansions per shortening window.
+    pub shorten_expansions: u64,
+    /// Whether a segment's search breaks ties between paths of equal cost towards the route's progress: a
+    /// heuristic of a thousandth of a motion's price per metre of the stance's mean route distance to the goal
+    /// (at most a tenth of a motion), so that among the many paths that cost the same the search takes one
+    /// that ends further along the route. On the 3 m walls of seeds 1-30 it shortened the median plan of one
+    /// relay by about a tenth (docs/results.md, "Path length"). Without it (`false`), ties go first-in,
+    /// first-out.
+    pub segment_tie_break: bool,
+    /// The segment length (m) of a second relay, run beside the first (in parallel where a second thread is
+    /// free; the plan does not depend on it), whose plan is kept when it is shorter; 0: one relay. Relays of
+    /// different lengths wander in different places: on the 3 m walls of seeds 1-30 the shorter of two plans,
+    /// of 0.35 m and 0.3 m, was within 1.3 times the shortest plan known on every wall, the 0.35 m relay alone
+    /// on 27 and the 0.3 m one on 24 (docs/results.md, "Path length"). It doubles the relay's work and, when
+    /// both run at once, its memory.
+    pub second_segment_length: f64,
+}
+
+impl Default for RouteSettings {
+    fn default() -> Self {
+        RouteSettings {
+            direct_distance: 2.5,
+            direct_expansions: 250_000,
+            direct_max_graph: 1_000_000,
+            goal_heuristic_weight: 1.0,
+            segment_length: 0.35,
+            segment_expansions: 50_000,
+            segment_prm_failures: 30,
+            candidates: 4,
+            total_expansions: 20_000_000,
+            segment_motion_cost: 1.0,
+            shorten_window: 12,
+            shorten_expansions: 20_000,
+            segment_tie_break: true,
+            second_segment_length: 0.3,
+        }
+    }
+}
+
+impl RouteSettings {
+    /// Checks the settings; an error names the field (`route.FIELD`), the rule and the value given.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        let bad = |field, rule: &str, value: f64| Err(SettingsError::new(field, rule, show(value)));
+        if !(self.direct_distance >= 0.0 && self.direct_distance.is_finite()) {
+            return bad("route.direct_distance", "finite and non-negative", self.direct_distance);
+        }
+        within("route.goal_heuristic_weight", self.goal_heuristic_weight, MAX_HEURISTIC_WEIGHT)?;
+        if !(self.segment_length > 0.0 && self.segment_length.is_finite()) {
+            return bad("route.segment_length", "positive and finite", self.segment_length);
+        }
+        if !(self.second_segment_length >= 0.0 && self.second_segment_length.is_finite()) {
+            return bad(
+                "route.second_segment_length",
+                "finite and non-negative (0: one relay)",
+                self.second_segment_length,
+            );
+        }
+        positive(&[
+            ("route.direct_expansions", self.direct_expansions),
+            ("route.direct_max_graph", self.direct_max_graph),
+            ("route.segment_expansions", self.segment_expansions),
+            ("route.total_expansions", self.total_expansions),
+            ("route.segment_prm_failures", self.segment_prm_failures),
+            ("route.shorten_expansions", self.shorten_expansions),
+        ])?;
+        if self.candidates == 0 || self.candidates > 64 {
+            return Err(SettingsError::new("route.candidates", "in 1..=64", self.candidates));
+        }
+        within("route.segment_motion_cost", self.segment_motion_cost, 1000.0)?;
+        if self.shorten_window > 1000 {
+            return Err(SettingsError::new("route.shorten_window", "in 0..=1000", self.shorten_window));
+        }
+        Ok(())
+    }
+}
