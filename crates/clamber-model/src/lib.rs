@@ -30,6 +30,7 @@
 
 pub mod config;
 pub mod error;
+pub mod geometry;
 pub mod io;
 pub mod kinematics;
 pub mod problem;

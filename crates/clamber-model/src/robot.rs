@@ -220,7 +220,7 @@ impl Robot {
     pub fn is_cyclically_symmetric(&self) -> bool {
         let step = std::f64::consts::TAU / NUM_LIMBS as f64;
         (1..NUM_LIMBS).all(|i| {
-            let d = crate::kinematics::wrap_angle(self.hip_angles[i] - self.hip_angles[0] - step * i as f64);
+            let d = crate::geometry::wrap_angle(self.hip_angles[i] - self.hip_angles[0] - step * i as f64);
             d.abs() < 1e-9
         })
     }
@@ -231,7 +231,7 @@ impl Robot {
         let sym = |l: [f64; 2]| (l[0] + l[1]).abs() < 1e-12;
         let hips_ok = self.hip_angles.iter().all(|&h| {
             let m = std::f64::consts::PI - h;
-            self.hip_angles.iter().any(|&o| crate::kinematics::wrap_angle(o - m).abs() < 1e-9)
+            self.hip_angles.iter().any(|&o| crate::geometry::wrap_angle(o - m).abs() < 1e-9)
         });
         hips_ok && sym(self.hip_limits) && sym(self.elbow_limits)
     }

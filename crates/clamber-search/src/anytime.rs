@@ -7,7 +7,7 @@
 //! counters of every run summed and the wall-clock time of the whole.
 
 use crate::error::PlanError;
-use crate::planner::MultiStepPlanner;
+use crate::msp::MultiStepPlanner;
 use crate::result::{PlanResult, PlanStatus};
 use crate::settings::MspSettings;
 use clamber_model::Problem;

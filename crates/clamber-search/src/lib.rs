@@ -32,10 +32,13 @@
 //! | `goal.rs` | what ends a search and its heuristic: the goal hold, a route segment's progress, a shortening window |
 //! | `queries.rs` | the oracles: sampler, predictor and PRM calls, cached, timed and bounded by the termination |
 //! | `policy.rs` | what Basic, Pruned and Fuzzy do differently (how a transition enters, what it costs) |
-//! | `nodes.rs`, `components.rs`, `successors.rs`, `engine.rs` | the engine: node table, witness components, expansion, the search loop and path validation |
+//! | `nodes.rs`, `components.rs`, `successors.rs` | the engine's parts: node table, witness components, successor cache |
+//! | `engine.rs` | the engine: the search loop and path validation |
+//! | `expand.rs`, `linking.rs` | the engine's expansion, and its linking of further witnesses |
 //! | `search.rs` | one search: start configuration, engine, result |
-//! | [`planner`] | [`MultiStepPlanner`]; [`BasicMsp`], [`PrunedMsp`], [`FuzzyMsp`]; [`Planner`]; [`plan`], [`plan_until`] |
+//! | [`msp`] | [`MultiStepPlanner`], [`PlannerKind`]; the paper's [`BasicMsp`], [`PrunedMsp`], [`FuzzyMsp`] |
 //! | [`route`] | [`RouteMsp`]: the route over the holds, the relay of Fuzzy-MSP segments, the shortening |
+//! | [`planner`] | [`Planner`], any of the four by name; [`plan`], [`plan_until`] |
 //! | [`anytime`] | the first plan quickly, shorter ones with more time, over any planner |
 //! | [`planfile`] | the plan file |
 //! | [`generate`] | problem generators |
@@ -45,11 +48,14 @@ mod components;
 pub mod connect;
 mod engine;
 mod error;
+mod expand;
 pub mod generate;
 mod goal;
 pub mod graph;
+mod linking;
 mod maps;
 mod motion_bound;
+pub mod msp;
 mod nodes;
 pub mod planfile;
 pub mod planner;
@@ -67,8 +73,9 @@ pub use anytime::plan_anytime;
 pub use connect::{MotionEvidence, MotionQuery};
 pub use error::PlanError;
 pub use graph::{NodeId, StanceGraph};
+pub use msp::{BasicMsp, FuzzyMsp, MultiStepPlanner, PlannerKind, PrunedMsp};
 pub use planfile::{PLAN_FORMAT, PlanFile, PlanFileError, PlanFileStatus, PlannerInfo, PosteriorName};
-pub use planner::{BasicMsp, FuzzyMsp, MultiStepPlanner, Planner, PlannerKind, PrunedMsp, plan, plan_until};
+pub use planner::{Planner, plan, plan_until};
 pub use predictor::{ClassifierError, Posterior, TransitionClassifier, TransitionPredictor};
 pub use result::{Motion, MspStats, PhaseTimes, PlanResult, PlanStatus};
 pub use route::RouteMsp;

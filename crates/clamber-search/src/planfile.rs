@@ -1,7 +1,7 @@
 //! The plan file of docs/formats.md (`clamber-plan/1`): what `clamber plan` writes and `clamber verify` and
 //! `clamber render` read.
 
-use crate::planner::MultiStepPlanner;
+use crate::msp::MultiStepPlanner;
 use crate::predictor::Posterior;
 use crate::result::{Motion, MspStats, PlanResult, PlanStatus};
 use crate::settings::MspSettings;

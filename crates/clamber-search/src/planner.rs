@@ -1,145 +1,14 @@
-//! The multi-step planners: the [`MultiStepPlanner`] trait, the paper's three ([`BasicMsp`], [`PrunedMsp`],
-//! [`FuzzyMsp`]; Route-MSP is [`RouteMsp`](crate::route::RouteMsp)), the [`Planner`] enum that names any of
-//! them with its predictor, and the entry points [`plan`] and [`plan_until`].
+//! [`Planner`]: any of the four multi-step planners chosen by name, with the predictor it consults, and the
+//! entry points [`plan`] and [`plan_until`].
 
 use crate::error::PlanError;
-use crate::goal::GoalHold;
-use crate::policy::{Basic, Fuzzy, Pruned};
+use crate::msp::{BasicMsp, FuzzyMsp, MultiStepPlanner, PlannerKind, PrunedMsp};
 use crate::predictor::{Posterior, TransitionPredictor};
 use crate::result::PlanResult;
 use crate::route::RouteMsp;
-use crate::search::search;
-use crate::settings::{MspSettings, SettingsError};
+use crate::settings::MspSettings;
 use clamber_model::Problem;
 use clamber_prm::Termination;
-use std::time::Instant;
-
-/// A multi-step planner: plans a problem from its start stance to grasping its goal hold.
-///
-/// Implemented by the paper's three planners, by Route-MSP and by [`Planner`], which names any of them; a
-/// planner of one's own plugs into [`plan_anytime`](crate::plan_anytime) and the plan file's record the same
-/// way.
-pub trait MultiStepPlanner: Sync {
-    /// Which planner, by name.
-    fn kind(&self) -> PlannerKind;
-
-    /// The classifier's name, if the planner consults one.
-    fn classifier(&self) -> Option<&str> {
-        None
-    }
-
-    /// The posterior, if the planner turns probabilities into costs.
-    fn posterior(&self) -> Option<Posterior> {
-        None
-    }
-
-    /// Plans `problem`, all randomness from `seed`, until a plan is found, a budget of `settings` runs out or
-    /// `stop` fires (with `settings.wall_clock_s`, if given, as a further deadline from now).
-    fn plan(
-        &self,
-        problem: &Problem,
-        settings: &MspSettings,
-        seed: u64,
-        stop: &Termination,
-    ) -> Result<PlanResult, PlanError>;
-
-    /// The settings of round `round` (1, 2, ...) of an anytime run, which plans again for a shorter plan with
-    /// another seed: by default the same settings.
-    fn round_settings(&self, settings: &MspSettings, _round: usize) -> MspSettings {
-        *settings
-    }
-}
-
-/// Checks `settings` and turns their wall clock, counted from now, into a deadline of `stop`: what every
-/// planner does first. Returns the settings without a wall clock, for the searches inside the run.
-pub(crate) fn begin(settings: &MspSettings, stop: &Termination) -> Result<(MspSettings, Termination), PlanError> {
-    settings.validate()?;
-    Ok((settings.untimed(), settings.termination(stop, Instant::now())))
-}
-
-/// Basic-MSP: lazy breadth-first search, every transition met sampled with `explore_budget`.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct BasicMsp;
-
-impl MultiStepPlanner for BasicMsp {
-    fn kind(&self) -> PlannerKind {
-        PlannerKind::Basic
-    }
-
-    fn plan(&self, problem: &Problem, s: &MspSettings, seed: u64, stop: &Termination) -> Result<PlanResult, PlanError> {
-        let (s, stop) = begin(s, stop)?;
-        search(problem, &GoalHold::plain(problem.goal_hold), Basic { settings: &s }, &s, seed, &stop)
-    }
-}
-
-/// Pruned-MSP: breadth-first over the transitions the predictor says are feasible.
-#[derive(Clone, Copy)]
-pub struct PrunedMsp<'a> {
-    /// The predictor consulted.
-    pub predictor: &'a dyn TransitionPredictor,
-}
-
-impl MultiStepPlanner for PrunedMsp<'_> {
-    fn kind(&self) -> PlannerKind {
-        PlannerKind::Pruned
-    }
-
-    fn classifier(&self) -> Option<&str> {
-        Some(self.predictor.name())
-    }
-
-    fn plan(&self, problem: &Problem, s: &MspSettings, seed: u64, stop: &Termination) -> Result<PlanResult, PlanError> {
-        let (s, stop) = begin(s, stop)?;
-        let policy = Pruned { predictor: self.predictor };
-        search(problem, &GoalHold::plain(problem.goal_hold), policy, &s, seed, &stop)
-    }
-}
-
-/// Fuzzy-MSP: uniform-cost search on `-sum ln P(T)` (with [`MspSettings::heuristic_weight`] above 0, ordered
-/// by a goal-distance bound too).
-#[derive(Clone, Copy)]
-pub struct FuzzyMsp<'a> {
-    /// The predictor consulted.
-    pub predictor: &'a dyn TransitionPredictor,
-    /// How probabilities become costs.
-    pub posterior: Posterior,
-}
-
-impl FuzzyMsp<'_> {
-    /// One Fuzzy-MSP search for the goal hold with goal-distance weight `weight` (settings checked, untimed).
-    pub(crate) fn search_goal(
-        &self,
-        problem: &Problem,
-        s: &MspSettings,
-        weight: f64,
-        seed: u64,
-        stop: &Termination,
-    ) -> Result<PlanResult, PlanError> {
-        let step = Fuzzy::step_cost(self.predictor, self.posterior, s.prior);
-        let goal = GoalHold::guided(problem, problem.goal_hold, weight, step);
-        let policy = Fuzzy::new(self.predictor, self.posterior, s, true, 0.0);
-        search(problem, &goal, policy, s, seed, stop)
-    }
-}
-
-impl MultiStepPlanner for FuzzyMsp<'_> {
-    fn kind(&self) -> PlannerKind {
-        PlannerKind::Fuzzy
-    }
-
-    fn classifier(&self) -> Option<&str> {
-        Some(self.predictor.name())
-    }
-
-    fn posterior(&self) -> Option<Posterior> {
-        Some(self.posterior)
-    }
-
-    fn plan(&self, problem: &Problem, s: &MspSettings, seed: u64, stop: &Termination) -> Result<PlanResult, PlanError> {
-        let (s, stop) = begin(s, stop)?;
-        self.search_goal(problem, &s, s.heuristic_weight, seed, &stop)
-    }
-}
 
 /// Which multi-step planner, with the predictor it consults.
 #[derive(Clone, Copy)]
@@ -153,61 +22,6 @@ pub enum Planner<'a> {
     /// Route-MSP: long climbs as a relay of short Fuzzy-MSP searches along a coarse route over the holds
     /// ([`crate::route`]); a goal near the start is planned by Fuzzy-MSP directly.
     Route(&'a dyn TransitionPredictor, Posterior),
-}
-
-/// The three multi-step planners by name, without their predictors: what plan files record and command
-/// lines name. `basic-msp`, `pruned-msp` and `fuzzy-msp` parse (as do `basic`, `pruned`, `fuzzy`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum PlannerKind {
-    /// Basic-MSP.
-    Basic,
-    /// Pruned-MSP.
-    Pruned,
-    /// Fuzzy-MSP.
-    Fuzzy,
-    /// Route-MSP.
-    Route,
-}
-
-impl PlannerKind {
-    /// All of them: the paper's three in its order, then Route-MSP.
-    pub const ALL: [PlannerKind; 4] = [PlannerKind::Basic, PlannerKind::Pruned, PlannerKind::Fuzzy, PlannerKind::Route];
-    /// The name plan files use.
-    pub fn name(self) -> &'static str {
-        match self {
-            PlannerKind::Basic => "basic-msp",
-            PlannerKind::Pruned => "pruned-msp",
-            PlannerKind::Fuzzy => "fuzzy-msp",
-            PlannerKind::Route => "route-msp",
-        }
-    }
-    /// Whether the planner consults a predictor.
-    pub fn uses_predictor(self) -> bool {
-        self != PlannerKind::Basic
-    }
-}
-
-impl std::fmt::Display for PlannerKind {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for PlannerKind {
-    type Err = SettingsError;
-    fn from_str(s: &str) -> Result<PlannerKind, SettingsError> {
-        match s {
-            "basic-msp" | "basic" => Ok(PlannerKind::Basic),
-            "pruned-msp" | "pruned" => Ok(PlannerKind::Pruned),
-            "fuzzy-msp" | "fuzzy" => Ok(PlannerKind::Fuzzy),
-            "route-msp" | "route" => Ok(PlannerKind::Route),
-            other => Err(SettingsError {
-                field: "planner",
-                rule: "basic-msp, pruned-msp, fuzzy-msp or route-msp".into(),
-                value: format!("`{other}`"),
-            }),
-        }
-    }
 }
 
 impl std::fmt::Display for Planner<'_> {

@@ -5,73 +5,20 @@
 //! expansions on paper-3 repeat one): those are resolved to node ids once, for the 3-hold stance, and each
 //! Release node skips the one that re-grasps the hold it releases.
 
-use crate::engine::Engine;
+//!
+//! This file holds the cache; expansion itself is in `expand.rs`.
+
 use crate::graph::NodeId;
 use crate::maps::HashMap;
-use crate::nodes::role_index;
-use crate::policy::Policy;
-use crate::queries::Sample;
-use crate::transition::{NodeKey, Role, successors};
+use crate::transition::NodeKey;
 use clamber_model::Stance;
 
 /// Buffers reused by every expansion, and the successors of Release nodes per 3-hold stance.
 #[derive(Default)]
 pub(crate) struct SuccessorCache {
-    keys: Vec<NodeKey>,
-    ids: Vec<NodeId>,
+    pub(crate) keys: Vec<NodeKey>,
+    pub(crate) ids: Vec<NodeId>,
     /// The successors of Release nodes per 3-hold stance: `shared[start .. start + len]`.
-    release: HashMap<Stance, (u32, u32)>,
-    shared: Vec<NodeId>,
-}
-
-impl<P: Policy> Engine<'_, P> {
-    /// The node of successor `key` of `n`: the one already made, or a new one if the policy admits it.
-    fn successor_node(&mut self, n: NodeId, key: NodeKey) -> Option<NodeId> {
-        let NodeKey::At(t, role) = key else { unreachable!("successors are transitions") };
-        let known = self.nodes.transition(&t);
-        if let Some(m) = known.and_then(|x| x.nodes[role_index(role)]) {
-            return Some(m);
-        }
-        // A transition kept out stays out: its sample and probability are cached.
-        let witnessed = match self.queries.sampled(&t) {
-            Some(Sample::Infeasible) => return None,
-            sampled => sampled.is_some(),
-        };
-        let near = self.config_of(n).map(|q| (q, key.motion_stance().expect("a transition").limbs()));
-        let known = known.and_then(|x| x.prob);
-        let admission = self.policy.admit(&mut self.queries, t, near, known, witnessed);
-        if let Some(p) = admission.probability {
-            self.nodes.set_probability(t, p);
-        }
-        admission.cost.map(|cost| self.new_node(key, cost))
-    }
-
-    /// Expands `n`: makes its out-edges to every successor that is or becomes a node.
-    pub(crate) fn expand(&mut self, n: NodeId) {
-        self.queries.stats.expansions += 1;
-        let mut ids = std::mem::take(&mut self.successors.ids);
-        ids.clear();
-        let key = self.nodes.key(n);
-        let shared = match key {
-            NodeKey::At(t, Role::Release) => Some(t.stance.release(t.free_limb)),
-            _ => None,
-        };
-        if let Some((start, len)) = shared.and_then(|r| self.successors.release.get(&r).copied()) {
-            ids.extend_from_slice(&self.successors.shared[start as usize..(start + len) as usize]);
-        } else {
-            let mut succ = std::mem::take(&mut self.successors.keys);
-            succ.clear();
-            successors(self.task.problem, key, &mut succ);
-            ids.extend(succ.iter().filter_map(|&key| self.successor_node(n, key)));
-            self.successors.keys = succ;
-            if let Some(r) = shared {
-                let start = self.successors.shared.len() as u32;
-                self.successors.shared.extend_from_slice(&ids);
-                self.successors.release.insert(r, (start, ids.len() as u32));
-            }
-        }
-        let regrasp = self.nodes.twin(n);
-        self.graph.expand(n, ids.iter().copied().filter(|&m| Some(m) != regrasp));
-        self.successors.ids = ids;
-    }
+    pub(crate) release: HashMap<Stance, (u32, u32)>,
+    pub(crate) shared: Vec<NodeId>,
 }

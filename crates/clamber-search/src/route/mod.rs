@@ -42,10 +42,11 @@
 
 pub mod holds;
 pub(crate) mod relay;
+mod seeds;
 pub(crate) mod shorten;
 
 use crate::error::PlanError;
-use crate::planner::{FuzzyMsp, MultiStepPlanner, PlannerKind, begin};
+use crate::msp::{FuzzyMsp, MultiStepPlanner, PlannerKind, begin};
 use crate::predictor::{Posterior, TransitionPredictor};
 use crate::result::{Motion, MspStats, PlanResult, PlanStatus};
 use crate::settings::{MspSettings, RouteSettings};
@@ -69,7 +70,7 @@ pub struct RouteMsp<'a> {
 }
 
 impl RouteMsp<'_> {
-    /// The Fuzzy-MSP of the direct attempt and the fallback.
+    /// The Fuzzy-MSP of every search of the run.
     fn fuzzy(&self) -> FuzzyMsp<'_> {
         FuzzyMsp { predictor: self.predictor, posterior: self.posterior }
     }
@@ -91,7 +92,7 @@ impl MultiStepPlanner for RouteMsp<'_> {
     fn plan(&self, problem: &Problem, s: &MspSettings, seed: u64, stop: &Termination) -> Result<PlanResult, PlanError> {
         let t_total = Instant::now();
         let (base, stop) = begin(s, stop)?;
-        plan_route(self, problem, &base, seed, &stop, t_total)
+        plan_route(&self.fuzzy(), problem, &base, seed, &stop, t_total)
     }
 
     /// Another segment length per round.
@@ -105,7 +106,7 @@ impl MultiStepPlanner for RouteMsp<'_> {
 /// Plans `problem` with Route-MSP (settings checked, without a wall clock: the run's deadline is in `stop`);
 /// see the [module documentation](self).
 fn plan_route(
-    route: &RouteMsp<'_>,
+    fuzzy: &FuzzyMsp<'_>,
     problem: &Problem,
     base: &MspSettings,
     seed: u64,
@@ -145,7 +146,7 @@ fn plan_route(
             heuristic_weight: rs.goal_heuristic_weight,
             ..base
         };
-        let mut r = route.fuzzy().search_goal(problem, &direct, rs.goal_heuristic_weight, seed, stop)?;
+        let mut r = fuzzy.search_goal(problem, &direct, rs.goal_heuristic_weight, seed, stop)?;
         stats.accumulate(&r.stats);
         log.append(&mut r.queries);
         match r.status {
@@ -173,7 +174,7 @@ fn plan_route(
     // 3. The relay, and 4. its shortening: one per segment length, side by side where a second thread is free.
     let run = |segment_length: f64, seed: u64| {
         let rs = RouteSettings { segment_length, ..rs };
-        relay(route, problem, &base, &rs, &dist, seed, stop)
+        relay(fuzzy, problem, &base, &rs, &dist, seed, stop)
     };
     let relays = if rs.second_segment_length > 0.0 {
         let (a, b) = rayon::join(|| run(rs.segment_length, seed), || run(rs.second_segment_length, seed));
@@ -216,7 +217,7 @@ fn plan_route(
         return finish(PlanResult::not_found(reason), stats, log);
     }
     let whole = MspSettings { heuristic_weight: rs.goal_heuristic_weight, ..base };
-    let mut r = route.fuzzy().search_goal(problem, &whole, rs.goal_heuristic_weight, seed, stop)?;
+    let mut r = fuzzy.search_goal(problem, &whole, rs.goal_heuristic_weight, seed, stop)?;
     stats.accumulate(&r.stats);
     log.append(&mut r.queries);
     finish(r, stats, log)

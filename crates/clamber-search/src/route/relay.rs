@@ -1,13 +1,14 @@
 //! The relay: Fuzzy-MSP segments from the start along the route, each to a stance further along (or to the
 //! goal), with backtracking when every leg of a segment fails; then the shortening of its plan.
 
-use super::RouteMsp;
 use super::holds::lead_distance;
+use super::seeds::segment_seed;
 use super::shorten::shorten;
 use crate::connect::MotionQuery;
 use crate::error::PlanError;
 use crate::goal::{GoalHold, RouteProgress, SearchGoal, mean_route_distance};
 use crate::maps::HashMap;
+use crate::msp::FuzzyMsp;
 use crate::policy::Fuzzy;
 use crate::result::{Motion, MspStats, PlanStatus};
 use crate::search::search;
@@ -34,22 +35,6 @@ struct Level {
     next: usize,
 }
 
-/// A seed per segment attempt, mixed from the run's seed (splitmix64), so attempts draw independent streams.
-pub(crate) fn segment_seed(seed: u64, level: usize, attempt: usize) -> u64 {
-    splitmix64(
-        seed ^ (level as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
-            ^ (attempt as u64).wrapping_mul(0xD1B5_4A32_D192_ED03),
-    )
-}
-
-/// splitmix64's output mix: turns nearby inputs into unrelated seeds (Route-MSP's segments, the shortening's
-/// windows).
-pub(crate) fn splitmix64(mut z: u64) -> u64 {
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
 /// The legs a segment from `stance` tries: the goal itself once the lead hand is within two segment lengths of
 /// it, then advances of one, a half and a quarter segment length.
 fn legs(stance: &Stance, dist: &HashMap<HoldId, f64>, s: &RouteSettings) -> Vec<Leg> {
@@ -74,7 +59,7 @@ pub(crate) struct Relay {
 /// Steps 3 and 4 of the [module documentation](super): the relay of segments of `rs.segment_length` from the
 /// problem's start, with backtracking, then the shortening of its plan.
 pub(crate) fn relay(
-    route: &RouteMsp<'_>,
+    fuzzy: &FuzzyMsp<'_>,
     problem: &Problem,
     base: &MspSettings,
     rs: &RouteSettings,
@@ -127,7 +112,7 @@ pub(crate) fn relay(
         let (hold, progress);
         let goal: &dyn SearchGoal = match leg {
             Leg::Final => {
-                let step = Fuzzy::step_cost(route.predictor, route.posterior, base.prior);
+                let step = Fuzzy::step_cost(fuzzy.predictor, fuzzy.posterior, base.prior);
                 hold = GoalHold::guided(&sub, problem.goal_hold, base.heuristic_weight, step);
                 &hold
             }
@@ -140,7 +125,7 @@ pub(crate) fn relay(
         // Segments do not surcharge motions predicted hard (the prediction still sizes their PRM budgets): on
         // the 12 m walls of seeds 2, 9 and 10 the surcharges made segments try several times as many candidate
         // paths, and the runs 3-5 times slower (docs/results.md).
-        let policy = Fuzzy::new(route.predictor, route.posterior, &sub_settings, false, rs.segment_motion_cost);
+        let policy = Fuzzy::new(fuzzy.predictor, fuzzy.posterior, &sub_settings, false, rs.segment_motion_cost);
         let seed = segment_seed(seed, depth, attempt);
         let mut r = search(&sub, goal, policy, &sub_settings, seed, stop)?;
         stats.accumulate(&r.stats);
@@ -154,7 +139,7 @@ pub(crate) fn relay(
                 let took = r.motions.last().and_then(|m| m.stance.free_limb()).and_then(|l| goal_stance.hold(l));
                 motions.extend(r.motions);
                 if leg == Leg::Final || took == Some(problem.goal_hold) {
-                    let mut short = shorten(route, problem, motions, goal_stance, &base, seed, stop);
+                    let mut short = shorten(fuzzy, problem, motions, goal_stance, &base, seed, stop);
                     stats.accumulate(&short.stats);
                     log.append(&mut short.log);
                     return Ok(Relay { outcome: Ok((short.motions, goal_stance)), stats, log });

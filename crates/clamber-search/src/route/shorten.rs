@@ -18,9 +18,10 @@
 //! checked; a window that finds nothing shorter, or whose joint fails, is left as it was. Seeds derive from the
 //! run's seed, and the run's termination reaches every search and query.
 
-use super::RouteMsp;
+use super::seeds::window_seed;
 use crate::connect::{self, MotionQuery};
 use crate::goal::StanceWindow;
+use crate::msp::FuzzyMsp;
 use crate::policy::Fuzzy;
 use crate::result::{Motion, MspStats, PlanStatus};
 use crate::search::search;
@@ -56,11 +57,6 @@ fn state_at(problem: &Problem, motions: &[Motion], goal_stance: Stance, p: usize
     Some((stance, config))
 }
 
-/// A seed per window search, mixed from the run's seed (splitmix64), apart from the relay's segment seeds.
-fn window_seed(seed: u64, attempt: usize) -> u64 {
-    super::relay::splitmix64(seed ^ 0x5348_4F52_5445_4E21 ^ (attempt as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15))
-}
-
 /// What the shortening pass did: the plan, and the work it took (counted into the run's statistics).
 pub(crate) struct Shortened {
     pub(crate) motions: Vec<Motion>,
@@ -73,7 +69,7 @@ pub(crate) struct Shortened {
 /// Shortens `motions` (a plan of `problem` ending at `goal_stance`) with Route-MSP's predictor; see the
 /// [module documentation](self). Returns the plan unchanged when the window setting is 0.
 pub(crate) fn shorten(
-    route: &RouteMsp<'_>,
+    fuzzy: &FuzzyMsp<'_>,
     problem: &Problem,
     mut motions: Vec<Motion>,
     goal_stance: Stance,
@@ -119,7 +115,7 @@ pub(crate) fn shorten(
         // At least two motions fewer (a grasp is two), with up to MOTION of `-ln P` to spare.
         let grasping = (b == motions.len()).then_some(problem.goal_hold);
         let goal = StanceWindow { stance: sb, grasping, cost_below: MOTION * (b - a - 1) as f64, motion_cost: MOTION };
-        let policy = Fuzzy::new(route.predictor, route.posterior, &sub_settings, true, MOTION);
+        let policy = Fuzzy::new(fuzzy.predictor, fuzzy.posterior, &sub_settings, true, MOTION);
         let Ok(mut r) = search(&sub, &goal, policy, &sub_settings, window_seed(seed, attempt), stop) else {
             continue;
         };

@@ -4,25 +4,22 @@
 //! instruction set the CPU has (see [`Mlp::logit`]); training runs mini-batch Adam on the binary cross-entropy
 //! with a deterministic, seeded shuffle.
 
+mod adam;
+mod fast;
+mod layer;
+#[cfg(test)]
+mod tests;
+
 use crate::features::{Body, FeatureMap, Input, MAX_INPUTS, Preprocess, Wall};
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-/// Largest hidden layer width (stack buffers).
-pub const MAX_WIDTH: usize = 256;
-
-const _: () = assert!(MAX_WIDTH.is_multiple_of(8) && crate::features::MAX_INPUTS <= MAX_WIDTH);
-
-/// Hidden-layer nonlinearity.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Activation {
-    /// `tanh` (the classic backpropagation network).
-    Tanh,
-    /// `max(0, x)`.
-    Relu,
-}
+use adam::Adam;
+use fast::{Fast, Infer, LayerF32};
+pub use layer::{Activation, Layer, MAX_WIDTH};
+use layer::{act, sigmoid};
 
 /// Hyper-parameters of [`Mlp::fit`]. Check them with [`MlpParams::check`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -115,48 +112,6 @@ impl MlpParams {
     }
 }
 
-/// Dot product with four independent accumulators, so the compiler can vectorise it (a single accumulator
-/// forbids reassociation).
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0f64; 4];
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    for (x, y) in ca.zip(cb) {
-        acc[0] += x[0] * y[0];
-        acc[1] += x[1] * y[1];
-        acc[2] += x[2] * y[2];
-        acc[3] += x[3] * y[3];
-    }
-    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-    for (x, y) in ra.iter().zip(rb) {
-        s += x * y;
-    }
-    s
-}
-
-/// One dense layer: `out = W in + b`, `W` row-major `n_out x n_in`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Layer {
-    /// Inputs.
-    pub n_in: usize,
-    /// Outputs.
-    pub n_out: usize,
-    /// Weights.
-    pub w: Vec<f64>,
-    /// Biases.
-    pub b: Vec<f64>,
-}
-
-impl Layer {
-    #[inline]
-    fn forward(&self, x: &[f64], out: &mut [f64]) {
-        for j in 0..self.n_out {
-            out[j] = self.b[j] + dot(&self.w[j * self.n_in..(j + 1) * self.n_in], x);
-        }
-    }
-}
-
 /// A trained network.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Mlp {
@@ -176,165 +131,6 @@ impl PartialEq for Mlp {
     fn eq(&self, o: &Mlp) -> bool {
         self.pre == o.pre && self.layers == o.layers && self.activation == o.activation
     }
-}
-
-/// A layer in single precision, laid out for inference without horizontal sums: for each input `i`, the
-/// weights to all outputs form one row, `w[i * out_pad ..][.. out_pad]`, so a layer is `n_in` broadcasts of an
-/// input multiplied into every output at once (outputs padded to a multiple of 8 with zero weights and biases,
-/// so padded outputs stay 0).
-#[derive(Debug, Clone)]
-struct LayerF32 {
-    n_in: usize,
-    /// Output width padded to a multiple of 8.
-    out_pad: usize,
-    w: Vec<f32>,
-    b: Vec<f32>,
-}
-
-/// Outputs per block: under AVX2 a block's accumulators, eight 8-lane vectors, stay in registers across the
-/// inputs.
-const BLOCK: usize = 64;
-
-impl LayerF32 {
-    fn from(l: &Layer) -> LayerF32 {
-        let out_pad = l.n_out.div_ceil(8) * 8;
-        let mut w = vec![0.0f32; l.n_in * out_pad];
-        for i in 0..l.n_in {
-            for j in 0..l.n_out {
-                w[i * out_pad + j] = l.w[j * l.n_in + i] as f32;
-            }
-        }
-        let mut b = vec![0.0f32; out_pad];
-        for (d, s) in b.iter_mut().zip(&l.b) {
-            *d = *s as f32;
-        }
-        LayerF32 { n_in: l.n_in, out_pad, w, b }
-    }
-
-    /// Reads `n_in` inputs from `x`; writes `out_pad` outputs to `out`: each output's bias plus its products
-    /// `w * x`, in a fixed order. `FUSED`: multiply-adds round once (the fused instruction), else twice.
-    #[inline(always)]
-    fn forward<const FUSED: bool>(&self, x: &[f32], out: &mut [f32]) {
-        let x = &x[..self.n_in];
-        let mut j = 0;
-        while j + BLOCK <= self.out_pad {
-            self.block::<BLOCK, FUSED>(x, j, out);
-            j += BLOCK;
-        }
-        while j + 8 <= self.out_pad {
-            self.narrow_block::<FUSED>(x, j, out);
-            j += 8;
-        }
-    }
-
-    /// Outputs `j .. j + N`, the inputs added in order (a block's `N` independent sums hide the latency of
-    /// each addition).
-    #[inline(always)]
-    fn block<const N: usize, const FUSED: bool>(&self, x: &[f32], j: usize, out: &mut [f32]) {
-        let mut acc: [f32; N] = self.b[j..j + N].try_into().expect("N outputs");
-        for (i, &xi) in x.iter().enumerate() {
-            let row: &[f32; N] = self.w[i * self.out_pad + j..][..N].try_into().expect("N weights");
-            for k in 0..N {
-                acc[k] = madd::<FUSED>(row[k], xi, acc[k]);
-            }
-        }
-        out[j..j + N].copy_from_slice(&acc);
-    }
-
-    /// Outputs `j .. j + 8` (the output layer's one unit, padded): with one vector of sums, each addition
-    /// would wait for the one before, so the inputs go into four partial sums, by input index modulo 4,
-    /// added as `(bias + s0 + s1) + (s2 + s3)`.
-    #[inline(always)]
-    fn narrow_block<const FUSED: bool>(&self, x: &[f32], j: usize, out: &mut [f32]) {
-        let (mut s0, mut s1, mut s2, mut s3) = ([0.0f32; 8], [0.0f32; 8], [0.0f32; 8], [0.0f32; 8]);
-        let row = |i: usize| -> &[f32; 8] { self.w[i * self.out_pad + j..][..8].try_into().expect("8 weights") };
-        let quads = x.len() / 4;
-        for q in 0..quads {
-            let i = 4 * q;
-            let (r0, r1, r2, r3) = (row(i), row(i + 1), row(i + 2), row(i + 3));
-            for k in 0..8 {
-                s0[k] = madd::<FUSED>(r0[k], x[i], s0[k]);
-                s1[k] = madd::<FUSED>(r1[k], x[i + 1], s1[k]);
-                s2[k] = madd::<FUSED>(r2[k], x[i + 2], s2[k]);
-                s3[k] = madd::<FUSED>(r3[k], x[i + 3], s3[k]);
-            }
-        }
-        for (i, &xi) in x.iter().enumerate().skip(4 * quads) {
-            let r = row(i);
-            let acc = match i % 4 {
-                0 => &mut s0,
-                1 => &mut s1,
-                _ => &mut s2,
-            };
-            for k in 0..8 {
-                acc[k] = madd::<FUSED>(r[k], xi, acc[k]);
-            }
-        }
-        let acc = [s0, s1, s2, s3];
-        for k in 0..8 {
-            out[j + k] = (self.b[j + k] + acc[0][k] + acc[1][k]) + (acc[2][k] + acc[3][k]);
-        }
-    }
-}
-
-/// `w * x + a`, rounded once (`FUSED`) or twice.
-#[inline(always)]
-fn madd<const FUSED: bool>(w: f32, x: f32, a: f32) -> f32 {
-    if FUSED { w.mul_add(x, a) } else { a + w * x }
-}
-
-/// The single-precision network: its layers and the instruction set found on this machine.
-#[derive(Debug, Clone)]
-struct Fast {
-    layers: Vec<LayerF32>,
-    /// The widest SIMD instruction set the CPU has, detected once (on x86-64, AVX2 with FMA on most machines
-    /// since 2013). The inference loop is compiled for each set and runs under the best one.
-    arch: pulp::Arch,
-}
-
-/// One forward pass, as an operation [`pulp::Arch::dispatch`] compiles for each instruction set.
-struct Infer<'a, const FUSED: bool> {
-    layers: &'a [LayerF32],
-    /// The first layer's inputs.
-    input: &'a [f32],
-    activation: Activation,
-}
-
-impl<const FUSED: bool> pulp::WithSimd for Infer<'_, FUSED> {
-    type Output = f64;
-
-    #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _: S) -> f64 {
-        let (mut a, mut b) = ([0.0f32; MAX_WIDTH], [0.0f32; MAX_WIDTH]);
-        a[..self.input.len()].copy_from_slice(self.input);
-        let (mut from, mut to) = (&mut a, &mut b);
-        let last = self.layers.len() - 1;
-        for (k, l) in self.layers.iter().enumerate() {
-            l.forward::<FUSED>(&from[..], &mut to[..]);
-            if k < last {
-                let out = &mut to[..l.out_pad];
-                match self.activation {
-                    Activation::Relu => out.iter_mut().for_each(|v| *v = v.max(0.0)),
-                    Activation::Tanh => out.iter_mut().for_each(|v| *v = v.tanh()),
-                }
-            }
-            std::mem::swap(&mut from, &mut to);
-        }
-        from[0] as f64
-    }
-}
-
-#[inline]
-fn act(a: Activation, v: f64) -> f64 {
-    match a {
-        Activation::Tanh => v.tanh(),
-        Activation::Relu => v.max(0.0),
-    }
-}
-
-#[inline]
-fn sigmoid(v: f64) -> f64 {
-    1.0 / (1.0 + (-v).exp())
 }
 
 impl Mlp {
@@ -569,90 +365,5 @@ impl Mlp {
             lr *= params.decay;
         }
         Ok(Mlp { pre, layers, activation: params.activation, fast: std::sync::OnceLock::new() })
-    }
-}
-
-struct Adam {
-    m: Vec<(Vec<f64>, Vec<f64>)>,
-    v: Vec<(Vec<f64>, Vec<f64>)>,
-    t: i32,
-}
-
-impl Adam {
-    fn new(layers: &[Layer]) -> Adam {
-        let zeros = || layers.iter().map(|l| (vec![0.0; l.w.len()], vec![0.0; l.b.len()])).collect();
-        Adam { m: zeros(), v: zeros(), t: 0 }
-    }
-
-    fn step(&mut self, layers: &mut [Layer], grads: &[Layer], scale: f64, lr: f64, wd: f64) {
-        const B1: f64 = 0.9;
-        const B2: f64 = 0.999;
-        const EPS: f64 = 1e-8;
-        self.t += 1;
-        let c1 = 1.0 - B1.powi(self.t);
-        let c2 = 1.0 - B2.powi(self.t);
-        for (k, l) in layers.iter_mut().enumerate() {
-            let upd = |p: &mut [f64], g: &[f64], m: &mut [f64], v: &mut [f64], decay: f64| {
-                for i in 0..p.len() {
-                    let gi = g[i] * scale + decay * p[i];
-                    m[i] = B1 * m[i] + (1.0 - B1) * gi;
-                    v[i] = B2 * v[i] + (1.0 - B2) * gi * gi;
-                    p[i] -= lr * (m[i] / c1) / ((v[i] / c2).sqrt() + EPS);
-                }
-            };
-            let (mw, mb) = &mut self.m[k];
-            let (vw, vb) = &mut self.v[k];
-            upd(&mut l.w, &grads[k].w, mw, vw, wd);
-            upd(&mut l.b, &grads[k].b, mb, vb, 0.0);
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::features::{Body, Input, Preprocess, Wall};
-    use pulp::WithSimd;
-    use rand::RngExt;
-
-    fn network(widths: &[usize], activation: Activation, rng: &mut ChaCha8Rng) -> Mlp {
-        let dim = FeatureMap::Raw.dim();
-        let mut layers = Vec::new();
-        let mut n_in = dim;
-        for &n_out in widths.iter().chain([&1]) {
-            let w = (0..n_in * n_out).map(|_| rng.random_range(-1.0..1.0)).collect();
-            let b = (0..n_out).map(|_| rng.random_range(-1.0..1.0)).collect();
-            layers.push(Layer { n_in, n_out, w, b });
-            n_in = n_out;
-        }
-        let pre = Preprocess { map: FeatureMap::Raw, mean: vec![0.0; dim], std: vec![1.0; dim] };
-        Mlp { pre, layers, activation, fast: std::sync::OnceLock::new() }
-    }
-
-    /// Both multiply-add variants of the single-precision pass agree with each other and with the double-precision
-    /// reference, for widths that fill whole blocks, narrow blocks and padded lanes.
-    #[test]
-    fn fused_and_unfused_inference_agree_with_the_reference() {
-        let mut rng = ChaCha8Rng::seed_from_u64(7);
-        let wall = Wall { incline_deg: 60.0, friction: 0.5 };
-        let body = Body::of(clamber_model::Robot::lemur2b().spec());
-        for widths in [&[5][..], &[8, 13], &[64, 64], &[72, 3], &[128, 64], &[256, 130]] {
-            for activation in [Activation::Relu, Activation::Tanh] {
-                let m = network(widths, activation, &mut rng);
-                let layers: Vec<LayerF32> = m.layers.iter().map(LayerF32::from).collect();
-                for _ in 0..50 {
-                    let features = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
-                    let f = Input { features, wall, body };
-                    let input: Vec<f32> = features.iter().map(|&v| v as f32).collect();
-                    let fused = Infer::<true> { layers: &layers, input: &input, activation }.with_simd(pulp::Scalar);
-                    let plain = Infer::<false> { layers: &layers, input: &input, activation }.with_simd(pulp::Scalar);
-                    let (reference, dispatched) = (m.logit_f64(&f), m.logit(&f));
-                    let tol = 1e-4 * (1.0 + reference.abs()) * widths.iter().sum::<usize>() as f64 / 64.0;
-                    for v in [fused, plain, dispatched] {
-                        assert!((v - reference).abs() < tol, "{widths:?} {activation:?}: {v} vs {reference}");
-                    }
-                }
-            }
-        }
     }
 }
