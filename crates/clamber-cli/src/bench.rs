@@ -2,7 +2,6 @@
 //! [`clamber::bench`], which runs the experiment and renders the report.
 
 use crate::CliError;
-use crate::plan::load_classifier;
 use clamber::bench::{Experiment, contenders, paper_problem_paths};
 use clamber::model::Problem;
 use clamber::search::{MspSettings, TransitionClassifier};
@@ -75,7 +74,7 @@ pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
     if a.quick {
         a.seeds = 2;
         a.planners = vec!["basic".into(), "fuzzy".into()];
-        a.classifiers = vec![crate::plan::DEFAULT_CLASSIFIER.into()];
+        a.classifiers = vec![clamber::classifier::DEFAULT_CLASSIFIER.into()];
     }
     if a.seeds == 0 {
         return Err(CliError::Usage("--seeds must be positive, got 0".into()));
@@ -95,7 +94,7 @@ pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
         .classifiers
         .iter()
         .map(|c| {
-            let file = load_classifier(c)?;
+            let file = crate::load_classifier(c)?;
             // A wall-conditioned model is specialised to one wall; the experiment shares it across problems.
             let w0 = clamber::learn::Wall::of(terrain);
             let same = |w: clamber::learn::Wall| {
@@ -143,7 +142,7 @@ fn scaling(mut a: Args, settings: MspSettings) -> Result<ExitCode, CliError> {
         .classifiers
         .iter()
         .map(|c| {
-            TransitionClassifier::from_file(&load_classifier(c)?, &robot, &wall.terrain)
+            TransitionClassifier::from_file(&crate::load_classifier(c)?, &robot, &wall.terrain)
                 .map_err(|e| CliError::Usage(e.to_string()))
         })
         .collect::<Result<_, _>>()?;

@@ -506,7 +506,7 @@ pub fn eval(a: EvalArgs) -> Result<ExitCode, CliError> {
         crate::output::prepare("--json", p, &not, &["json"])?;
     }
     // A shipped name (`nn-wall`, `nn`, `nn-large`, `svm`) or a model file.
-    let file = crate::plan::load_classifier(&a.model.to_string_lossy())?;
+    let file = crate::load_classifier(&a.model.to_string_lossy())?;
     let sets = LabelSets::load(&a.labels, true)?;
     for (p, h, _) in &sets.files {
         if let Err(e) = file.serves(&h.robot) {

@@ -10,9 +10,11 @@ mod interrupt;
 mod learn;
 mod output;
 mod plan;
+mod plan_report;
 mod problems;
 mod progress;
 mod render;
+mod search_args;
 mod verify;
 mod viewer;
 
@@ -77,6 +79,19 @@ pub fn time_limit(seconds: Option<f64>) -> Result<Option<std::time::Duration>, C
             clamber::model::error::show(s)
         ))),
     }
+}
+
+/// A classifier error in the words of the command line (`--classifier NAME: ...` for an unknown name).
+pub fn classifier_error(e: &clamber::classifier::ChoiceError) -> CliError {
+    match e {
+        clamber::classifier::ChoiceError::Unknown(_) => CliError::Usage(format!("--{e}")),
+        e => CliError::Usage(e.to_string()),
+    }
+}
+
+/// A shipped classifier by name, or a model file.
+pub fn load_classifier(name: &str) -> Result<clamber::learn::ModelFile, CliError> {
+    clamber::classifier::load_model(name).map_err(|e| classifier_error(&e))
 }
 
 /// Ends the program after standard output was closed by its reader: exit status 141, as for SIGPIPE.

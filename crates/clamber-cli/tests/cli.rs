@@ -602,9 +602,14 @@ fn plan_logs_its_one_step_queries() {
     let (code, _, err) = clamber(&["plan", "fixtures/problems/paper-1.ron", "--out", s, "--log-queries", s]);
     assert_eq!(code, 2, "{err}");
     let (code, _, err) =
+        clamber(&["plan", "fixtures/problems/paper-1.ron", "--planner", "basic-msp", "--prior", "0.2"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("--prior is not used by basic-msp"), "an unused flag is named: {err}");
+    // Every planner gives motions predicted hard the short re-query budget: not an unused flag.
+    let (code, _, err) =
         clamber(&["plan", "fixtures/problems/paper-1.ron", "--planner", "basic-msp", "--no-connectability"]);
     assert_eq!(code, 0, "{err}");
-    assert!(err.contains("--no-connectability"), "an unused flag is named: {err}");
+    assert!(!err.contains("not used"), "{err}");
     for bad in [["--second-segment-length", "-0.3"], ["--segment-length", "nan"]] {
         let (code, _, err) = clamber(&["plan", "fixtures/problems/paper-1.ron", bad[0], bad[1]]);
         assert_eq!(code, 2, "{err}");

@@ -36,6 +36,7 @@
 //! | `engine.rs` | the engine: the search loop and path validation |
 //! | `expand.rs`, `linking.rs` | the engine's expansion, and its linking of further witnesses |
 //! | `search.rs` | one search: start configuration, engine, result |
+//! | [`planner_settings`] | each planner's settings type, composed of [`Limits`] and [`OneStepBudgets`]; [`Checked`] |
 //! | [`msp`] | [`MultiStepPlanner`], [`PlannerKind`]; the paper's [`BasicMsp`], [`PrunedMsp`], [`FuzzyMsp`] |
 //! | [`route`] | [`RouteMsp`]: the route over the holds, the relay of Fuzzy-MSP segments, the shortening |
 //! | [`planner`] | [`Planner`], any of the four by name; [`plan`], [`plan_until`] |
@@ -59,6 +60,7 @@ pub mod msp;
 mod nodes;
 pub mod planfile;
 pub mod planner;
+pub mod planner_settings;
 mod policy;
 pub mod predictor;
 mod queries;
@@ -76,6 +78,9 @@ pub use graph::{NodeId, StanceGraph};
 pub use msp::{BasicMsp, FuzzyMsp, MultiStepPlanner, PlannerKind, PrunedMsp};
 pub use planfile::{PLAN_FORMAT, PlanFile, PlanFileError, PlanFileStatus, PlannerInfo, PosteriorName};
 pub use planner::{Planner, plan, plan_until};
+pub use planner_settings::{
+    BasicSettings, Checked, FuzzySettings, Limits, OneStepBudgets, PlannerSettings, PrunedSettings, RouteMspSettings,
+};
 pub use predictor::{ClassifierError, Posterior, TransitionClassifier, TransitionPredictor};
 pub use result::{Motion, MspStats, PhaseTimes, PlanResult, PlanStatus};
 pub use route::RouteMsp;

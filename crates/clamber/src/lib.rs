@@ -42,8 +42,12 @@ pub use clamber_search as search;
 pub use clamber_statics as statics;
 
 pub mod bench;
+pub mod classifier;
+pub mod run;
 pub mod shipped;
 pub mod verify;
+
+pub use run::{PlanJob, PlanOptions, Planned, RunError, plan_default};
 
 use std::path::Path;
 
@@ -54,6 +58,16 @@ pub fn load_problem(path: impl AsRef<Path>) -> Result<model::Problem, model::Mod
     let problem = model::Problem::load(path)?;
     statics::validate_problem(&problem, &path.display().to_string())?;
     Ok(problem)
+}
+
+/// A problem file ([`load_problem`]), or, where no file of that name exists, a shipped problem by name
+/// ([`shipped::problem`]: `paper-1`, `wall-12m`).
+pub fn open_problem(name_or_path: impl AsRef<Path>) -> Result<model::Problem, model::ModelError> {
+    let path = name_or_path.as_ref();
+    match path.to_str() {
+        Some(name) if !path.exists() && shipped::PROBLEMS.contains(&name) => shipped::problem(name),
+        _ => load_problem(path),
+    }
 }
 
 /// The types most programs need.

@@ -4,7 +4,7 @@
 //! re-validated, and every waypoint, step and junction is re-checked.
 
 use clamber_model::{Config, HoldId, LimbSet, ModelError, NUM_LIMBS, Problem, Stance, wrap_angle};
-use clamber_search::{PLAN_FORMAT, PlanFile, PlanFileStatus};
+use clamber_search::{PLAN_FORMAT, PlanFile, PlanFileError, PlanFileStatus};
 use clamber_statics::{EquilibriumSolver, Failure, Statics, StaticsError};
 use std::path::Path;
 
@@ -291,6 +291,31 @@ pub const MAX_STEP: (f64, f64) = (0.01, std::f64::consts::PI / 180.0);
 pub fn verify(file: &PlanFile, solver: EquilibriumSolver) -> Result<Report, Violation> {
     let problem = Problem::from_spec(&file.problem, Path::new("."), "plan.problem").map_err(Violation::Problem)?;
     verify_against(file, &problem, solver)
+}
+
+/// Every check `clamber verify PLAN.json` makes, in one call: the plan file's record, its plan against the
+/// problem it embeds (the fast equilibrium solver), and that its classifier is one this machine knows.
+pub fn verify_plan(file: &PlanFile) -> Result<Report, Violation> {
+    let report = verify(file, EquilibriumSolver::Fast)?;
+    check_classifier(file, &[])?;
+    Ok(report)
+}
+
+/// Why a plan file on disk did not verify.
+#[derive(Debug, thiserror::Error)]
+pub enum VerifyFileError {
+    /// It could not be read as a plan file (strictly: unknown fields are refused).
+    #[error("{0}")]
+    Read(PlanFileError),
+    /// It was read, and broke a rule.
+    #[error("invalid plan: {0}")]
+    Invalid(Violation),
+}
+
+/// [`verify_plan`] of the plan file at `path`, read strictly.
+pub fn verify_file(path: impl AsRef<Path>) -> Result<Report, VerifyFileError> {
+    let file = PlanFile::load_strict(path.as_ref()).map_err(VerifyFileError::Read)?;
+    verify_plan(&file).map_err(VerifyFileError::Invalid)
 }
 
 /// The plan file's own record: the format tag, a planner name docs/formats.md knows, a classifier exactly when

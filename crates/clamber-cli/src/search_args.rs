@@ -1,0 +1,198 @@
+//! The planner settings `clamber plan` takes as flags. Each flag is named after the settings field it sets
+//! (`--segment-length` sets `route.segment_length`); which planner reads which field comes from the planners'
+//! settings types (`PlannerKind::reads`), so the warning about options a planner ignores needs no table here.
+
+use clamber::search::{MspSettings, PlannerKind, RouteSettings, SettingsError};
+
+/// Budgets and parameters of the multi-step planners.
+#[derive(clap::Args)]
+pub struct SearchArgs {
+    /// Cap on the search graph (nodes plus edges): bounds the run's memory (the default peaked at 0.5-1.3 GB).
+    #[arg(long, default_value_t = MspSettings::default().max_graph)]
+    max_graph: u64,
+    /// Sampler budget per transition of Basic-MSP, and of the further witnesses Fuzzy- and Route-MSP look for.
+    #[arg(long, default_value_t = MspSettings::default().explore_budget)]
+    explore_budget: u64,
+    /// Pruned/Fuzzy-MSP's sampler budget per transition on a candidate path.
+    #[arg(long, default_value_t = MspSettings::default().path_budget)]
+    path_budget: u64,
+    /// Node expansions before giving up.
+    #[arg(long, default_value_t = MspSettings::default().max_expansions)]
+    max_expansions: u64,
+    /// Fuzzy-MSP's prior P+ of a feasible transition.
+    #[arg(long, default_value_t = MspSettings::default().prior)]
+    prior: f64,
+    /// Weight of the goal-distance term in searches for the goal hold: Fuzzy-MSP's (default 0, the paper's
+    /// uniform-cost search) or Route-MSP's direct attempt and fallback (default 1, A* on a motion bound).
+    #[arg(long)]
+    heuristic_weight: Option<f64>,
+    /// Milestone attempts per one-step PRM query.
+    #[arg(long, default_value_t = MspSettings::default().prm_milestones)]
+    prm_milestones: u64,
+    /// Milestone attempts per one-step query through a stance whose kept roadmap already has --prm-milestones.
+    #[arg(long, default_value_t = MspSettings::default().prm_requery_milestones)]
+    prm_requery_milestones: u64,
+    /// Route-MSP: how far along the route (m) each segment advances the stance's mean hold.
+    #[arg(long, default_value_t = RouteSettings::default().segment_length)]
+    segment_length: f64,
+    /// Route-MSP: the segment length (m) of a second relay run beside the first, whose plan is kept when
+    /// shorter (0: one relay).
+    #[arg(long, default_value_t = RouteSettings::default().second_segment_length)]
+    second_segment_length: f64,
+    /// Route-MSP: node expansions per segment.
+    #[arg(long, default_value_t = RouteSettings::default().segment_expansions)]
+    segment_expansions: u64,
+    /// Route-MSP: what each node of a segment's search costs beyond its -ln P(T), one motion's price (0: the
+    /// paper's Fuzzy-MSP cost).
+    #[arg(long, default_value_t = RouteSettings::default().segment_motion_cost)]
+    segment_motion_cost: f64,
+    /// Route-MSP: shorten the relay's plan in windows of at most this many motions (0: do not shorten).
+    #[arg(long, default_value_t = RouteSettings::default().shorten_window)]
+    shorten_window: usize,
+    /// Route-MSP: node expansions per shortening window.
+    #[arg(long, default_value_t = RouteSettings::default().shorten_expansions)]
+    shorten_expansions: u64,
+    /// Route-MSP: break ties between a segment's paths of equal cost first-in, first-out, instead of towards
+    /// the route's progress.
+    #[arg(long)]
+    no_segment_tie_break: bool,
+    /// Plan every motion of a candidate path as it comes, with the full budget, as the paper does, instead of
+    /// giving motions predicted hard (elbow-branch switches, long chassis moves) the short re-query budget
+    /// (every planner) and first weighing them against other paths (Fuzzy-MSP).
+    #[arg(long)]
+    no_connectability: bool,
+}
+
+/// A flag's name from the settings field it sets: `route.segment_length` is `--segment-length`.
+pub fn flag_of(field: &str) -> String {
+    let name = field.rsplit('.').next().unwrap_or(field);
+    match name {
+        "wall_clock_s" => "--time-limit".into(),
+        "goal_heuristic_weight" => "--heuristic-weight".into(),
+        "segment_tie_break" => "--no-segment-tie-break".into(),
+        "predict_connectability" => "--no-connectability".into(),
+        name => format!("--{}", name.replace('_', "-")),
+    }
+}
+
+/// A settings error in the words of the command line: the field named by its flag.
+pub fn settings_message(e: &SettingsError) -> String {
+    format!("invalid settings: {} must be {}, got {}", flag_of(e.field), e.rule, e.value)
+}
+
+impl SearchArgs {
+    /// `--heuristic-weight`, if given.
+    pub fn heuristic_weight_flag(&self) -> Option<f64> {
+        self.heuristic_weight
+    }
+
+    /// The settings of a run of `planner`: one `--heuristic-weight` for whichever goal search it runs.
+    pub fn settings(&self, planner: PlannerKind, time_limit: Option<f64>, log_queries: bool) -> MspSettings {
+        let d = MspSettings::default();
+        let (fuzzy_weight, route_weight) = match planner {
+            PlannerKind::Route => (d.heuristic_weight, self.heuristic_weight.unwrap_or(d.route.goal_heuristic_weight)),
+            _ => (self.heuristic_weight.unwrap_or(d.heuristic_weight), d.route.goal_heuristic_weight),
+        };
+        MspSettings {
+            explore_budget: self.explore_budget,
+            path_budget: self.path_budget,
+            max_expansions: self.max_expansions,
+            prior: self.prior,
+            heuristic_weight: fuzzy_weight,
+            prm_milestones: self.prm_milestones,
+            prm_requery_milestones: self.prm_requery_milestones,
+            max_graph: self.max_graph,
+            wall_clock_s: time_limit,
+            predict_connectability: !self.no_connectability,
+            log_queries,
+            route: RouteSettings {
+                segment_length: self.segment_length,
+                second_segment_length: self.second_segment_length,
+                segment_expansions: self.segment_expansions,
+                segment_motion_cost: self.segment_motion_cost,
+                shorten_window: self.shorten_window,
+                shorten_expansions: self.shorten_expansions,
+                segment_tie_break: !self.no_segment_tie_break,
+                goal_heuristic_weight: route_weight,
+                ..d.route
+            },
+            ..d
+        }
+    }
+
+    /// The flags given (set away from their defaults) that `planner` does not read.
+    pub fn ignored(&self, planner: PlannerKind) -> Vec<String> {
+        let d = MspSettings::default();
+        let s = self.settings(planner, None, false);
+        // Each field the flags set, and whether it was set away from its default; the goal-distance weight
+        // counts when given at all.
+        let weight_field =
+            if planner == PlannerKind::Route { "route.goal_heuristic_weight" } else { "heuristic_weight" };
+        let set = [
+            ("max_graph", s.max_graph != d.max_graph),
+            ("explore_budget", s.explore_budget != d.explore_budget),
+            ("path_budget", s.path_budget != d.path_budget),
+            ("max_expansions", s.max_expansions != d.max_expansions),
+            ("prior", s.prior != d.prior),
+            (weight_field, self.heuristic_weight.is_some()),
+            ("prm_milestones", s.prm_milestones != d.prm_milestones),
+            ("prm_requery_milestones", s.prm_requery_milestones != d.prm_requery_milestones),
+            ("route.segment_length", s.route.segment_length != d.route.segment_length),
+            ("route.second_segment_length", s.route.second_segment_length != d.route.second_segment_length),
+            ("route.segment_expansions", s.route.segment_expansions != d.route.segment_expansions),
+            ("route.segment_motion_cost", s.route.segment_motion_cost != d.route.segment_motion_cost),
+            ("route.shorten_window", s.route.shorten_window != d.route.shorten_window),
+            ("route.shorten_expansions", s.route.shorten_expansions != d.route.shorten_expansions),
+            ("route.segment_tie_break", s.route.segment_tie_break != d.route.segment_tie_break),
+            ("predict_connectability", s.predict_connectability != d.predict_connectability),
+        ];
+        set.iter().filter(|(f, changed)| *changed && !planner.reads(f)).map(|(f, _)| flag_of(f)).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(clap::Parser)]
+    struct Cli {
+        #[command(flatten)]
+        search: SearchArgs,
+    }
+
+    fn ignored(args: &[&str], planner: PlannerKind) -> Vec<String> {
+        Cli::parse_from(std::iter::once("clamber").chain(args.iter().copied())).search.ignored(planner)
+    }
+
+    #[test]
+    fn ignored_flags_follow_the_planners_settings_types() {
+        assert_eq!(
+            ignored(&["--prior", "0.2", "--segment-length", "0.4"], PlannerKind::Basic),
+            ["--prior", "--segment-length"]
+        );
+        assert!(ignored(&["--prior", "0.2", "--segment-length", "0.4"], PlannerKind::Route).is_empty());
+        assert_eq!(ignored(&["--explore-budget", "5"], PlannerKind::Pruned), ["--explore-budget"]);
+        // Fuzzy-MSP's further witnesses use the low budget; every planner sizes hard motions' PRM budgets.
+        assert!(ignored(&["--explore-budget", "5", "--no-connectability"], PlannerKind::Fuzzy).is_empty());
+        assert!(ignored(&["--no-connectability"], PlannerKind::Basic).is_empty());
+        assert_eq!(ignored(&["--heuristic-weight", "1"], PlannerKind::Pruned), ["--heuristic-weight"]);
+    }
+
+    #[test]
+    fn settings_errors_name_the_flags() {
+        let message = |s: MspSettings| settings_message(&s.validate().unwrap_err());
+        let d = MspSettings::default();
+        let route = |r: RouteSettings| MspSettings { route: r, ..d };
+        assert_eq!(
+            message(route(RouteSettings { second_segment_length: -1.0, ..d.route })),
+            "invalid settings: --second-segment-length must be finite and non-negative (0: one relay), got -1"
+        );
+        assert_eq!(message(MspSettings { max_graph: 0, ..d }), "invalid settings: --max-graph must be positive, got 0");
+        assert_eq!(message(MspSettings { prior: 7.0, ..d }), "invalid settings: --prior must be in (0, 1), got 7");
+        assert_eq!(
+            message(MspSettings { wall_clock_s: Some(-1.0), ..d }),
+            "invalid settings: --time-limit must be in (0, 10000000] s (about 115 days), got -1"
+        );
+    }
+}
