@@ -16,7 +16,6 @@ mod progress;
 mod render;
 mod search_args;
 mod verify;
-mod viewer;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -43,6 +43,7 @@ pub use clamber_statics as statics;
 
 pub mod bench;
 pub mod classifier;
+pub mod render;
 pub mod run;
 pub mod shipped;
 pub mod verify;

@@ -1,4 +1,4 @@
-//! `clamber render --html`: one self-contained page that plays a plan.
+//! The HTML player: one self-contained page that plays a plan (`clamber render --html`).
 //!
 //! The page needs no network and no server (it works from `file://`). Everything it draws is computed here,
 //! with the same kinematics and statics the planner uses: the robot's points at every waypoint, the centre of
@@ -10,9 +10,9 @@
 //! `#frame=N` in its address to open at frame `N` through the scrubber's own input handler, so that a headless
 //! browser can step it (`tests/browser/viewer.sh`).
 
-use clamber::model::{Config, Problem};
-use clamber::search::Motion;
-use clamber::statics::Statics;
+use crate::model::{Config, Problem};
+use crate::search::Motion;
+use crate::statics::Statics;
 use serde::Serialize;
 
 #[derive(Serialize)]
@@ -76,7 +76,7 @@ fn frame(problem: &Problem, q: &Config, k: i64) -> Frame {
     let robot = &problem.robot;
     let pose = robot.forward(q);
     let com = robot.center_of_mass(&pose);
-    let p = |v: clamber::model::Vector2<f64>| [round(v.x), round(v.y)];
+    let p = |v: crate::model::Vector2<f64>| [round(v.x), round(v.y)];
     Frame {
         c: p(pose.chassis),
         l: pose.limbs.map(|l| {
@@ -89,7 +89,7 @@ fn frame(problem: &Problem, q: &Config, k: i64) -> Frame {
 }
 
 /// The page for `problem` and its `motions` (empty for a bare problem: the start pose only).
-pub fn page(problem: &Problem, motions: &[Motion], title: &str, stats: serde_json::Value) -> String {
+pub(crate) fn page(problem: &Problem, motions: &[Motion], title: &str, stats: serde_json::Value) -> String {
     let statics = Statics::new(problem.robot.clone(), problem.terrain.clone());
     let mut frames = Vec::new();
     let mut infos = Vec::new();
@@ -146,4 +146,4 @@ fn html_escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
-const TEMPLATE: &str = include_str!("viewer.html");
+const TEMPLATE: &str = include_str!("player.html");
