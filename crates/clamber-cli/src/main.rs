@@ -15,6 +15,7 @@ mod problems;
 mod progress;
 mod render;
 mod search_args;
+mod train;
 mod verify;
 
 use clap::{Parser, Subcommand};
@@ -122,9 +123,9 @@ enum Command {
     /// repeated and that their headers agree.
     Merge(data::MergeArgs),
     /// Train a transition classifier (MLP or SVM) on a labels file, with k-fold cross-validation.
-    Train(learn::TrainArgs),
+    Train(train::TrainArgs),
     /// Score a saved classifier on any labels file: eps+, eps-, accuracy, AUC, time per query.
-    Eval(learn::EvalArgs),
+    Eval(train::EvalArgs),
     /// Print a shell completion script, e.g. `clamber completions bash > ~/.local/share/bash-completion/completions/clamber`.
     Completions {
         /// The shell.
@@ -185,8 +186,8 @@ fn main() -> ExitCode {
         Command::Data(args) => data::run(args),
         Command::Merge(args) => data::merge(args),
         Command::Learn(args) => learn::learn(args),
-        Command::Train(args) => learn::train(args),
-        Command::Eval(args) => learn::eval(args),
+        Command::Train(args) => train::train(args),
+        Command::Eval(args) => train::eval(args),
         Command::Completions { shell } => {
             use clap::CommandFactory;
             let mut out = Vec::new();

@@ -22,3 +22,29 @@ pub fn spinner(what: &str) -> ProgressBar {
     b.enable_steady_tick(std::time::Duration::from_millis(120));
     b
 }
+
+/// The library pipeline's [`Report`](clamber::learn::pipeline::Report) on the command line: lines on standard
+/// output, a spinner for each long step.
+#[derive(Default)]
+pub struct Lines {
+    spinner: Option<ProgressBar>,
+}
+
+impl clamber::learn::pipeline::Report for Lines {
+    fn say(&mut self, line: &str) {
+        crate::say!("{line}");
+    }
+    fn begin(&mut self, what: &str) {
+        self.spinner = Some(spinner(what));
+    }
+    fn end(&mut self) {
+        if let Some(s) = self.spinner.take() {
+            s.finish_and_clear();
+        }
+    }
+}
+
+/// A bar for a labelling run: its position the records labelled, its length the records expected.
+pub fn labelling() -> ProgressBar {
+    bar(0, "labelling")
+}

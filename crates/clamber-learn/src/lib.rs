@@ -17,6 +17,7 @@ pub mod features;
 pub mod metrics;
 pub mod mlp;
 pub mod model;
+pub mod pipeline;
 pub mod registry;
 pub mod svm;
 
