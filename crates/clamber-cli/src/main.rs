@@ -6,17 +6,21 @@
 mod bench;
 mod check;
 mod data;
+mod flags;
 mod interrupt;
 mod learn;
 mod output;
 mod plan;
 mod plan_report;
-mod problems;
 mod progress;
 mod render;
 mod search_args;
+mod steps;
+mod terrain;
 mod train;
 mod verify;
+
+pub use flags::{classifier_error, heuristic_weight, load_classifier, time_limit};
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -56,44 +60,6 @@ macro_rules! tell {
     }};
 }
 
-/// A `--heuristic-weight`: in `[0, MAX_HEURISTIC_WEIGHT]`, when given (a larger weight overflows the search's
-/// costs).
-pub fn heuristic_weight(weight: Option<f64>) -> Result<Option<f64>, CliError> {
-    use clamber::search::MAX_HEURISTIC_WEIGHT;
-    match weight {
-        Some(w) if !(0.0..=MAX_HEURISTIC_WEIGHT).contains(&w) => Err(CliError::Usage(format!(
-            "--heuristic-weight must be in [0, {MAX_HEURISTIC_WEIGHT}], got {}",
-            clamber::model::error::show(w)
-        ))),
-        w => Ok(w),
-    }
-}
-
-/// A `--time-limit` in seconds: positive, finite, at most 10^7 s.
-pub fn time_limit(seconds: Option<f64>) -> Result<Option<std::time::Duration>, CliError> {
-    match seconds {
-        None => Ok(None),
-        Some(s) if s > 0.0 && s <= 1e7 => Ok(Some(std::time::Duration::from_secs_f64(s))),
-        Some(s) => Err(CliError::Usage(format!(
-            "--time-limit must be in (0, 10000000] seconds, got {}",
-            clamber::model::error::show(s)
-        ))),
-    }
-}
-
-/// A classifier error in the words of the command line (`--classifier NAME: ...` for an unknown name).
-pub fn classifier_error(e: &clamber::classifier::ChoiceError) -> CliError {
-    match e {
-        clamber::classifier::ChoiceError::Unknown(_) => CliError::Usage(format!("--{e}")),
-        e => CliError::Usage(e.to_string()),
-    }
-}
-
-/// A shipped classifier by name, or a model file.
-pub fn load_classifier(name: &str) -> Result<clamber::learn::ModelFile, CliError> {
-    clamber::classifier::load_model(name).map_err(|e| classifier_error(&e))
-}
-
 /// Ends the program after standard output was closed by its reader: exit status 141, as for SIGPIPE.
 pub fn exit_broken_pipe() -> ! {
     std::process::exit(141)
@@ -110,9 +76,9 @@ enum Command {
     /// The paper's experiments: every planner on the shipped problems, several seeds; logs, tables, a chart.
     Bench(bench::Args),
     /// Generate a random terrain and problem with a given step count (verified by exhaustive search).
-    Terrain(problems::TerrainArgs),
+    Terrain(terrain::TerrainArgs),
     /// A problem's step count m: the fewest one-step motions after which a hand grasps the goal hold.
-    Steps(problems::StepsArgs),
+    Steps(steps::StepsArgs),
     /// Check a configuration's feasibility at a stance, test by test (default: the problem's start).
     Check(check::Args),
     /// Generate labelled training transitions (JSON Lines), in parallel, deterministic for a seed.
@@ -181,8 +147,8 @@ fn main() -> ExitCode {
         Command::Bench(args) => bench::run(args),
         Command::Verify(args) => verify::run(args),
         Command::Render(args) => render::run(args),
-        Command::Terrain(args) => problems::terrain(args),
-        Command::Steps(args) => problems::steps(args),
+        Command::Terrain(args) => terrain::terrain(args),
+        Command::Steps(args) => steps::steps(args),
         Command::Data(args) => data::run(args),
         Command::Merge(args) => data::merge(args),
         Command::Learn(args) => learn::learn(args),

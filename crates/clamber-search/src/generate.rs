@@ -336,3 +336,85 @@ pub fn choose_goal(problem: &Problem, depths: &HashMap<HoldId, u32>, steps: u32)
         })
         .map(|(h, _)| *h)
 }
+
+/// What [`problem_with_steps`] found for a seed whose terrain has no hold first graspable after exactly the
+/// steps asked for: how many holds are first graspable after each number of motions.
+pub type StepCounts = std::collections::BTreeMap<u32, usize>;
+
+/// The first seed of `seeds` whose random terrain (`p`) has a hold first graspable after exactly `steps`
+/// motions (exhaustive search, `budget` samples per transition), with its problem (that hold the goal);
+/// `missed` hears of every seed that has none. `None` when no seed of the range has one.
+pub fn problem_with_steps(
+    robot: &Robot,
+    p: &TerrainParams,
+    steps: u32,
+    budget: u64,
+    seeds: std::ops::Range<u64>,
+    name: &str,
+    missed: &mut dyn FnMut(u64, &StepCounts),
+) -> Option<(u64, Problem)> {
+    for seed in seeds {
+        let Some(mut problem) = random_problem(robot, p, seed, name) else { continue };
+        let depths = min_steps(&problem, budget, steps, 200_000, seed);
+        match choose_goal(&problem, &depths, steps) {
+            Some(goal) => {
+                problem.goal_hold = goal;
+                return Some((seed, problem));
+            }
+            None => {
+                let mut counts = StepCounts::new();
+                for d in depths.values() {
+                    *counts.entry(*d).or_insert(0) += 1;
+                }
+                missed(seed, &counts);
+            }
+        }
+    }
+    None
+}
+
+impl TerrainParams {
+    /// Checks the parameters: the first out of its range, as `(field, rule, value)` (the command line names
+    /// the field by its flag).
+    pub fn check(&self) -> Result<(), (&'static str, &'static str, String)> {
+        let show = clamber_model::error::show;
+        let finite_in = |v: f64, lo: f64, hi: f64| v.is_finite() && v >= lo && v <= hi;
+        let checks: [(bool, &str, &str, String); 6] = [
+            ((5..=100_000).contains(&self.holds), "holds", "in 5..=100000", self.holds.to_string()),
+            (finite_in(self.width, 1e-3, 1000.0), "width", "in [0.001, 1000] m", show(self.width)),
+            (finite_in(self.height, 1e-3, 1000.0), "height", "in [0.001, 1000] m", show(self.height)),
+            (finite_in(self.min_spacing, 0.0, 100.0), "min_spacing", "in [0, 100] m", show(self.min_spacing)),
+            (
+                finite_in(self.normal_spread_deg, 0.0, 360.0),
+                "normal_spread",
+                "in [0, 360] degrees",
+                show(self.normal_spread_deg),
+            ),
+            (
+                self.ladder_rung.is_none_or(|r| finite_in(r, 1e-3, 100.0)),
+                "ladder_rung",
+                "in [0.001, 100] m",
+                self.ladder_rung.map(show).unwrap_or_default(),
+            ),
+        ];
+        match checks.into_iter().find(|c| !c.0) {
+            Some((_, field, rule, value)) => Err((field, rule, value)),
+            None => Ok(()),
+        }
+    }
+}
+
+impl WallParams {
+    /// Whether every parameter is in its range: width in [0.5, 100] m, height in [0.1, 200] m, density in
+    /// [0, 400] holds per m^2, spacing in [0, 10] m, normal spread in [0, 360] degrees, route rung in
+    /// [0.05, 0.5] m.
+    pub fn is_valid(&self) -> bool {
+        let finite_in = |v: f64, lo: f64, hi: f64| v.is_finite() && v >= lo && v <= hi;
+        finite_in(self.width, 0.5, 100.0)
+            && finite_in(self.height, 0.1, 200.0)
+            && finite_in(self.density, 0.0, 400.0)
+            && finite_in(self.min_spacing, 0.0, 10.0)
+            && finite_in(self.normal_spread_deg, 0.0, 360.0)
+            && self.route_rung.is_none_or(|r| finite_in(r, 0.05, 0.5))
+    }
+}

@@ -1,0 +1,41 @@
+//! Values several commands take, checked the same way: the goal-distance weight, time limits, classifiers.
+
+use crate::CliError;
+
+/// A `--heuristic-weight`: in `[0, MAX_HEURISTIC_WEIGHT]`, when given (a larger weight overflows the search's
+/// costs).
+pub fn heuristic_weight(weight: Option<f64>) -> Result<Option<f64>, CliError> {
+    use clamber::search::MAX_HEURISTIC_WEIGHT;
+    match weight {
+        Some(w) if !(0.0..=MAX_HEURISTIC_WEIGHT).contains(&w) => Err(CliError::Usage(format!(
+            "--heuristic-weight must be in [0, {MAX_HEURISTIC_WEIGHT}], got {}",
+            clamber::model::error::show(w)
+        ))),
+        w => Ok(w),
+    }
+}
+
+/// A `--time-limit` in seconds: positive, finite, at most 10^7 s.
+pub fn time_limit(seconds: Option<f64>) -> Result<Option<std::time::Duration>, CliError> {
+    match seconds {
+        None => Ok(None),
+        Some(s) if s > 0.0 && s <= 1e7 => Ok(Some(std::time::Duration::from_secs_f64(s))),
+        Some(s) => Err(CliError::Usage(format!(
+            "--time-limit must be in (0, 10000000] seconds, got {}",
+            clamber::model::error::show(s)
+        ))),
+    }
+}
+
+/// A classifier error in the words of the command line (`--classifier NAME: ...` for an unknown name).
+pub fn classifier_error(e: &clamber::classifier::ChoiceError) -> CliError {
+    match e {
+        clamber::classifier::ChoiceError::Unknown(_) => CliError::Usage(format!("--{e}")),
+        e => CliError::Usage(e.to_string()),
+    }
+}
+
+/// A shipped classifier by name, or a model file.
+pub fn load_classifier(name: &str) -> Result<clamber::learn::ModelFile, CliError> {
+    clamber::classifier::load_model(name).map_err(|e| classifier_error(&e))
+}

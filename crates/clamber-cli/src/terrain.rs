@@ -1,0 +1,199 @@
+//! `clamber terrain`: random problems of a step count, and tall walls at a hold density (the generators of
+//! `clamber::search::generate`).
+
+use crate::CliError;
+use clamber::model::{Inline, Robot};
+use clamber::search::generate::{TerrainParams, WallParams, problem_with_steps, wall_problem};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `clamber terrain`.
+#[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
+pub struct TerrainArgs {
+    /// Number of holds.
+    #[arg(long, default_value_t = 20)]
+    holds: usize,
+    /// Wanted step count m of the problem (its shortest plan's motions); the goal is a hold first graspable
+    /// after exactly m motions. Seeds are tried from --seed on until one has such a hold.
+    #[arg(long, required_unless_present = "wall")]
+    steps: Option<u32>,
+    /// A tall wall instead: random holds at --density per m^2 over --width x --height, the goal the highest
+    /// hold, no step count prescribed (nor searched for).
+    #[arg(long, conflicts_with_all = ["steps", "ladder_rung"])]
+    wall: bool,
+    /// --wall: random holds per square metre (the paper's problems have about 20).
+    #[arg(long, default_value_t = WallParams::default().density, requires = "wall")]
+    density: f64,
+    /// --wall: also a guaranteed route, two columns of up-facing holds at x = +-0.3 m every this many metres.
+    #[arg(long, requires = "wall")]
+    route_rung: Option<f64>,
+    /// First seed to try.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Seeds to try.
+    #[arg(long, default_value_t = 50)]
+    tries: u64,
+    /// Region of extra holds: width (m).
+    #[arg(long, default_value_t = TerrainParams::default().width)]
+    width: f64,
+    /// Region of extra holds: height above the start (m).
+    #[arg(long, default_value_t = TerrainParams::default().height)]
+    height: f64,
+    /// Smallest hold spacing (m).
+    #[arg(long, default_value_t = TerrainParams::default().min_spacing)]
+    min_spacing: f64,
+    /// Ladder layout: extra holds alternate sides, this many metres apart in height (default: uniform).
+    #[arg(long)]
+    ladder_rung: Option<f64>,
+    /// Normals are 90 +- this (degrees).
+    #[arg(long, default_value_t = TerrainParams::default().normal_spread_deg)]
+    normal_spread: f64,
+    /// Sampler budget of the exhaustive search per transition.
+    #[arg(long, default_value_t = 50_000)]
+    budget: u64,
+    /// Problem name.
+    #[arg(long, default_value = "random")]
+    name: String,
+    /// Write the robot as this path (relative to the problem file) instead of inline.
+    #[arg(long)]
+    robot_ref: Option<String>,
+    /// Output problem file (.ron or .json).
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// Runs `clamber terrain`.
+pub fn terrain(a: TerrainArgs) -> Result<ExitCode, CliError> {
+    if a.wall {
+        return wall(&a);
+    }
+    let steps = a.steps.unwrap_or(0);
+    let params = TerrainParams {
+        holds: a.holds,
+        width: a.width,
+        height: a.height,
+        min_spacing: a.min_spacing,
+        ladder_rung: a.ladder_rung,
+        normal_spread_deg: a.normal_spread,
+        ..TerrainParams::default()
+    };
+    let flag = |field: &str| format!("--{}", field.replace('_', "-"));
+    if let Err((field, rule, value)) = params.check() {
+        return Err(CliError::Usage(format!("{} must be {rule}, got {value}", flag(field))));
+    }
+    if !((2..=1000).contains(&steps) && steps.is_multiple_of(2)) {
+        let value = a.steps.map(|s| s.to_string()).unwrap_or_else(|| "none".into());
+        return Err(CliError::Usage(format!("--steps must be an even number in 2..=1000, got {value}")));
+    }
+    if !(1..=1_000_000_000).contains(&a.budget) {
+        return Err(CliError::Usage(format!("--budget must be in 1..=1000000000 samples, got {}", a.budget)));
+    }
+    crate::output::prepare("--out", &a.out, &[], &["ron", "json"])?;
+    let robot = Robot::lemur2b();
+    let spin = crate::progress::spinner("generating terrains and searching their step counts");
+    let seeds = a.seed..a.seed.saturating_add(a.tries);
+    let mut missed = |seed: u64, counts: &clamber::search::generate::StepCounts| {
+        let counts: Vec<String> = counts.iter().map(|(d, n)| format!("{n} after {d}")).collect();
+        let counts = if counts.is_empty() { "none".to_string() } else { counts.join(", ") };
+        spin.suspend(|| {
+            crate::tell!(
+                "seed {seed}: no hold is first graspable after exactly {steps} motions (holds first graspable: {counts})"
+            )
+        });
+    };
+    let found = problem_with_steps(&robot, &params, steps, a.budget, seeds, &a.name, &mut missed);
+    spin.finish_and_clear();
+    let Some((seed, problem)) = found else {
+        crate::say!("no seed in {}..{} gives a {}-step problem", a.seed, a.seed + a.tries, steps);
+        return Ok(ExitCode::from(1));
+    };
+    let goal = problem.goal_hold;
+    let mut spec = problem.spec();
+    if let Some(r) = &a.robot_ref {
+        spec.robot = Inline::Path(r.clone());
+    }
+    let json = a.out.extension().and_then(|e| e.to_str()) == Some("json");
+    let text = match json {
+        true => serde_json::to_string_pretty(&spec).expect("serialisable"),
+        false => ron::ser::to_string_pretty(&spec, ron::ser::PrettyConfig::default()).expect("serialisable"),
+    };
+    let header = format!(
+        "// Generated by `clamber terrain --holds {} --steps {steps} --seed {seed} --tries 1 --width {} --height {} --min-spacing {} --normal-spread {}{} --budget {}`:\n// {} holds, shortest plan {steps} motions (exhaustive search, `clamber steps`).\n",
+        a.holds,
+        a.width,
+        a.height,
+        a.min_spacing,
+        a.normal_spread,
+        a.ladder_rung.map(|r| format!(" --ladder-rung {r}")).unwrap_or_default(),
+        a.budget,
+        a.holds,
+    );
+    let text = if json { text } else { header + &text };
+    crate::output::write(&a.out, text.as_bytes())?;
+    let (holds, out) = (a.holds, a.out.display());
+    crate::say!("seed {seed}: {holds} holds, goal hold {goal} first graspable after {steps} motions -> {out}");
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `clamber terrain --wall`: a tall wall at a hold density, its goal at the top.
+fn wall(a: &TerrainArgs) -> Result<ExitCode, CliError> {
+    let params = WallParams {
+        width: a.width,
+        height: a.height,
+        density: a.density,
+        min_spacing: a.min_spacing,
+        normal_spread_deg: a.normal_spread,
+        route_rung: a.route_rung,
+        ..WallParams::default()
+    };
+    if !params.is_valid() {
+        return Err(CliError::Usage(
+            "--wall needs --width in [0.5, 100] m, --height in [0.1, 200] m, --density in [0, 400] holds per m^2, \
+             --min-spacing in [0, 10] m, --normal-spread in [0, 360] degrees and --route-rung in [0.05, 0.5] m"
+                .into(),
+        ));
+    }
+    crate::output::prepare("--out", &a.out, &[], &["ron", "json"])?;
+    let robot = Robot::lemur2b();
+    let Some(problem) = wall_problem(&robot, &params, a.seed, &a.name) else {
+        crate::say!("seed {}: no wall with a feasible start for these parameters", a.seed);
+        return Ok(ExitCode::from(1));
+    };
+    let mut spec = problem.spec();
+    if let Some(r) = &a.robot_ref {
+        spec.robot = Inline::Path(r.clone());
+    }
+    let n = problem.terrain.holds().len();
+    let text = match a.out.extension().and_then(|e| e.to_str()) {
+        Some("json") => serde_json::to_string_pretty(&spec).map_err(|e| CliError::Usage(e.to_string()))?,
+        _ => {
+            let body = ron::ser::to_string_pretty(&spec, ron::ser::PrettyConfig::default())
+                .map_err(|e| CliError::Usage(e.to_string()))?;
+            format!(
+                "// Generated by `clamber terrain --wall --width {} --height {} --density {} --min-spacing {} \
+                 --normal-spread {}{} --seed {}`:\n// {n} holds, goal hold {} at the top; no step count prescribed.\n{body}",
+                a.width,
+                a.height,
+                a.density,
+                a.min_spacing,
+                a.normal_spread,
+                a.route_rung.map(|r| format!(" --route-rung {r}")).unwrap_or_default(),
+                a.seed,
+                problem.goal_hold
+            )
+        }
+    };
+    crate::output::write(&a.out, text.as_bytes())?;
+    let goal_y = problem.terrain.hold(problem.goal_hold).map(|h| h.pos.y).unwrap_or(0.0);
+    crate::output::note(
+        &a.out,
+        format_args!(
+            "seed {}: {n} holds, goal hold {} at y = {goal_y:.2} m -> {}",
+            a.seed,
+            problem.goal_hold,
+            a.out.display()
+        ),
+    );
+    Ok(ExitCode::SUCCESS)
+}
