@@ -2,9 +2,9 @@
 //! [`clamber::bench`], which runs the experiment and renders the report.
 
 use crate::CliError;
-use clamber::bench::{Experiment, contenders, paper_problem_paths};
 use clamber::model::Problem;
 use clamber::search::{MspSettings, TransitionClassifier};
+use clamber_bench::{Experiment, contenders, paper_problem_paths};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -134,9 +134,9 @@ fn scaling(mut a: Args, settings: MspSettings) -> Result<ExitCode, CliError> {
         a.planners = vec!["route".into(), "fuzzy".into()];
     }
     a.classifiers.truncate(1);
-    let robot = clamber::model::Robot::load(clamber::bench::fixture("robots/lemur2b.ron"))?;
+    let robot = clamber::model::Robot::load(clamber_bench::fixture("robots/lemur2b.ron"))?;
     // Every wall of the suite has the generator's default physics; the first one stands for all.
-    let wall = clamber::bench::scaling_wall(&robot, a.heights.first().copied().unwrap_or(1.5), 1)
+    let wall = clamber_bench::scaling_wall(&robot, a.heights.first().copied().unwrap_or(1.5), 1)
         .ok_or_else(|| CliError::Usage("the scaling suite's wall generator found no wall".into()))?;
     let classifiers: Vec<TransitionClassifier> = a
         .classifiers
@@ -148,7 +148,7 @@ fn scaling(mut a: Args, settings: MspSettings) -> Result<ExitCode, CliError> {
         .collect::<Result<_, _>>()?;
     let contenders = contenders(&a.planners, &classifiers).map_err(|e| CliError::Usage(format!("--planners: {e}")))?;
     std::fs::create_dir_all(&a.out_dir).map_err(|e| CliError::Usage(format!("{}: {e}", a.out_dir.display())))?;
-    let suite = clamber::bench::Scaling { heights: a.heights.clone(), seeds: a.seeds, contenders, settings };
+    let suite = clamber_bench::Scaling { heights: a.heights.clone(), seeds: a.seeds, contenders, settings };
     let bar =
         crate::progress::bar(suite.heights.len() as u64 * suite.seeds * suite.contenders.len() as u64, "scaling runs");
     let report = suite.run(&robot, &|_| bar.inc(1)).map_err(|e| CliError::Usage(e.to_string()))?;

@@ -71,10 +71,10 @@ pub fn write_and_report(a: &Args, problem: &Problem, planned: &Planned) -> Resul
         );
     }
     if a.json {
-        let (status, reason) = match result.status {
-            PlanStatus::Found => ("found", None),
-            PlanStatus::NotFound(clamber::prm::Exhausted::Cancelled) => ("cancelled", None),
-            PlanStatus::NotFound(r) => ("not_found", Some(r.to_string())),
+        let status = clamber::search::PlanFileStatus::from(result.status).to_string();
+        let reason = match result.status {
+            PlanStatus::NotFound(r) if r != clamber::prm::Exhausted::Cancelled => Some(r.to_string()),
+            _ => None,
         };
         let out = serde_json::json!({
             "problem": problem.name, "planner": planner, "classifier": file.planner.classifier,

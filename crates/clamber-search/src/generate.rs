@@ -418,3 +418,11 @@ impl WallParams {
             && self.route_rung.is_none_or(|r| finite_in(r, 0.05, 0.5))
     }
 }
+
+/// A wall of the scaling suite, the recipe of `fixtures/problems/wall-*.ron`: `height` m above the start,
+/// 1.2 m wide, 20 random holds per square metre at least 0.15 m apart with normals within 45 degrees of up,
+/// and a guaranteed two-column route with rungs every 0.2 m; seed `seed`.
+pub fn route_wall(robot: &Robot, height: f64, seed: u64) -> Option<Problem> {
+    let params = WallParams { height, min_spacing: 0.15, route_rung: Some(0.2), ..Default::default() };
+    wall_problem(robot, &params, seed, &format!("wall-{height}m-{seed}"))
+}

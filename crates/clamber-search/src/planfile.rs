@@ -37,6 +37,17 @@ pub enum PlanFileStatus {
     Cancelled,
 }
 
+impl From<PlanStatus> for PlanFileStatus {
+    /// The one mapping of a run's status to its recorded name: `found`, `cancelled`, else `not_found`.
+    fn from(status: PlanStatus) -> PlanFileStatus {
+        match status {
+            PlanStatus::Found => PlanFileStatus::Found,
+            PlanStatus::NotFound(Exhausted::Cancelled) => PlanFileStatus::Cancelled,
+            PlanStatus::NotFound(_) => PlanFileStatus::NotFound,
+        }
+    }
+}
+
 impl std::fmt::Display for PlanFileStatus {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(match self {
@@ -47,15 +58,8 @@ impl std::fmt::Display for PlanFileStatus {
     }
 }
 
-/// Fuzzy-MSP's posterior, as a plan file records it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum PosteriorName {
-    /// The paper's equations (1)-(2).
-    Binary,
-    /// The calibrated probability.
-    Calibrated,
-}
+/// Fuzzy-MSP's posterior, as a plan file records it: the [`Posterior`] itself (`binary`, `calibrated`).
+pub type PosteriorName = Posterior;
 
 /// Settings as recorded in a plan file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -72,10 +76,7 @@ impl PlannerInfo {
     /// The record of a run of `planner` with `settings` and `seed`: its file name, classifier and, for
     /// Fuzzy-MSP, its posterior.
     pub fn new(planner: &dyn MultiStepPlanner, seed: u64, settings: &MspSettings) -> PlannerInfo {
-        let posterior = planner.posterior().map(|p| match p {
-            Posterior::Binary => PosteriorName::Binary,
-            Posterior::Calibrated => PosteriorName::Calibrated,
-        });
+        let posterior = planner.posterior();
         PlannerInfo {
             name: planner.kind().name().into(),
             classifier: planner.classifier().map(str::to_owned),
@@ -107,11 +108,7 @@ pub struct PlanFile {
 impl PlanFile {
     /// The plan file of a result.
     pub fn new(problem: ProblemSpec, planner: PlannerInfo, result: &PlanResult) -> PlanFile {
-        let status = match result.status {
-            PlanStatus::Found => PlanFileStatus::Found,
-            PlanStatus::NotFound(Exhausted::Cancelled) => PlanFileStatus::Cancelled,
-            PlanStatus::NotFound(_) => PlanFileStatus::NotFound,
-        };
+        let status = PlanFileStatus::from(result.status);
         PlanFile {
             format: PLAN_FORMAT.into(),
             problem,

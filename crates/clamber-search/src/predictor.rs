@@ -148,8 +148,9 @@ impl TransitionClassifier {
     }
 }
 
-/// How Fuzzy-MSP turns the classifier's output into `P(T)`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// How Fuzzy-MSP turns the classifier's output into `P(T)`. Files spell it `binary` or `calibrated`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Posterior {
     /// The paper's equations (1)-(2): the binary label and the measured `eps+`, `eps-` with prior `P+`.
     Binary,
@@ -159,6 +160,17 @@ pub enum Posterior {
 }
 
 impl Posterior {
+    /// Both, in order.
+    pub const ALL: [Posterior; 2] = [Posterior::Binary, Posterior::Calibrated];
+
+    /// The name plan files and command lines use: `binary`, `calibrated`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Posterior::Binary => "binary",
+            Posterior::Calibrated => "calibrated",
+        }
+    }
+
     /// `P(T)` given the model probability `p`, classifier accuracies and the prior `prior` (`P+`).
     pub fn probability(self, p: f64, c: &dyn TransitionPredictor, prior: f64) -> f64 {
         let pp = prior;
@@ -180,6 +192,23 @@ impl Posterior {
         };
         // A predictor whose accuracies leave the posterior undefined gets the prior.
         if q.is_nan() { prior } else { q.clamp(1e-6, 1.0) }
+    }
+}
+
+impl std::fmt::Display for Posterior {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Posterior {
+    type Err = String;
+    /// `binary` or `calibrated`: the one parser of posterior names (command lines, bench specs).
+    fn from_str(s: &str) -> Result<Posterior, String> {
+        Posterior::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| format!("`{s}` is not a posterior (binary or calibrated)"))
     }
 }
 

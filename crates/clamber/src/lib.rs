@@ -41,7 +41,6 @@ pub use clamber_search as search;
 #[doc(inline)]
 pub use clamber_statics as statics;
 
-pub mod bench;
 pub mod classifier;
 pub mod render;
 pub mod run;

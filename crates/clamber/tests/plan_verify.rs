@@ -200,9 +200,9 @@ fn route_msp_plans_of_generated_walls_verify() {
     // Wall 1.5 m, seed 7 of `clamber bench --scaling`: a segment once grasped the goal on its way to a stance
     // further along, and the plan went on past it; a plan ends where a hand takes the goal.
     let robot = clamber::model::Robot::load(fixture("robots/lemur2b.ron")).unwrap();
-    let c = classifier(&clamber::bench::scaling_wall(&robot, 1.5, 7).unwrap());
+    let c = classifier(&clamber::search::generate::route_wall(&robot, 1.5, 7).unwrap());
     for (height, seed) in [(1.5, 7), (3.0, 2)] {
-        let p = clamber::bench::scaling_wall(&robot, height, seed).unwrap();
+        let p = clamber::search::generate::route_wall(&robot, height, seed).unwrap();
         let planner = Planner::Route(&c, Posterior::Binary);
         let r = plan(&p, planner, &MspSettings::default(), seed).unwrap();
         assert_eq!(r.status, PlanStatus::Found, "wall {height} m, seed {seed}");
@@ -219,7 +219,7 @@ fn shortening_a_relay_plan_never_lengthens_it_and_keeps_it_valid() {
     let robot = clamber::model::Robot::load(fixture("robots/lemur2b.ron")).unwrap();
     let mut shorter = 0;
     for seed in [7, 8] {
-        let p = clamber::bench::scaling_wall(&robot, 3.0, seed).unwrap();
+        let p = clamber::search::generate::route_wall(&robot, 3.0, seed).unwrap();
         let c = classifier(&p);
         let planner = Planner::Route(&c, Posterior::Binary);
         let mut off = MspSettings::default();

@@ -15,9 +15,11 @@
 //! | `draw.rs` | the [`View`] and its scale, the robot, the terrain, the side panel |
 //! | `picture.rs` | the static picture |
 //! | `animation.rs` | the animated picture |
+//! | [`chart`] | charts of benchmark results: Fig. 2, the scaling suite |
 //! | `player.rs`, `player.html` | the HTML player: every frame computed here, drawn by the page's script |
 
 mod animation;
+pub mod chart;
 mod draw;
 mod picture;
 mod player;

@@ -1,8 +1,8 @@
 //! The experiment harness: a small experiment's report has every run, verified, in a fixed order whatever the
 //! number of jobs, and its renderings hold what they claim.
 
-use clamber::bench::{BenchError, Experiment, contenders, fixture};
 use clamber::search::TransitionClassifier;
+use clamber_bench::{BenchError, Experiment, contenders, fixture};
 
 fn setup() -> (Vec<clamber::model::Problem>, Vec<TransitionClassifier>) {
     let demo = clamber::load_problem(fixture("problems/demo.ron")).unwrap();
@@ -28,7 +28,7 @@ fn a_small_experiment_reports_every_run_in_order_at_any_job_count() {
     assert!(one.runs.iter().all(|r| r.found && r.verified), "the demo is solved and every plan verifies");
     let two = Experiment { jobs: 2, ..experiment }.run(&|_| ()).unwrap();
     for (a, b) in one.runs.iter().zip(&two.runs) {
-        let counts = |r: &clamber::bench::Run| {
+        let counts = |r: &clamber_bench::Run| {
             let mut s = r.stats;
             s.time_s = Default::default();
             (r.planner.clone(), r.seed, r.found, s)
@@ -80,7 +80,7 @@ fn the_oracle_reruns_a_plans_transitions_and_motions() {
         2,
     )
     .unwrap();
-    let o = clamber::bench::oracle(p, &r.motions, r.goal_stance.unwrap(), &settings, 2).unwrap();
+    let o = clamber_bench::oracle(p, &r.motions, r.goal_stance.unwrap(), &settings, 2).unwrap();
     assert_eq!(o.motions, r.motions.len() as u64);
     assert_eq!(o.transitions, r.motions.len() as u64, "each motion ends on a transition's witness");
     assert!(o.sampling_failures + o.planning_failures <= 1, "{o:?}");

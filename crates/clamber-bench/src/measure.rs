@@ -1,0 +1,48 @@
+//! One planner on one problem, as every suite runs it: the plan, the plan file's independent verification
+//! ([`clamber::verify`]), and, when asked, the plan's [`Oracle`](crate::Oracle).
+
+use crate::oracle::oracle;
+use clamber::model::Problem;
+use clamber::search::{MspSettings, MspStats, PlanFile, PlanStatus, Planner, PlannerInfo, plan};
+use clamber::statics::EquilibriumSolver;
+
+/// What one run measured.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measured {
+    /// Whether a plan was found.
+    pub found: bool,
+    /// Whether the plan passed the independent verifier.
+    pub verified: bool,
+    /// The run's counters and times.
+    pub stats: MspStats,
+    /// The oracle's total time (s), when asked for and a plan was found.
+    pub oracle_s: Option<f64>,
+}
+
+/// Plans `problem` with `planner`, verifies the plan file, and with `with_oracle` measures the plan's oracle
+/// (seeded by `seed` too). A problem the planner cannot start on (a start stance of three holds, say) is a
+/// failed run.
+pub fn measure(
+    problem: &Problem,
+    planner: Planner<'_>,
+    settings: &MspSettings,
+    seed: u64,
+    with_oracle: bool,
+) -> Measured {
+    match plan(problem, planner, settings, seed) {
+        Ok(r) => {
+            let found = r.status == PlanStatus::Found;
+            let verified = found && {
+                let info = PlannerInfo::new(&planner, seed, settings);
+                clamber::verify::verify(&PlanFile::new(problem.spec(), info, &r), EquilibriumSolver::Fast).is_ok()
+            };
+            let oracle_s = r
+                .goal_stance
+                .filter(|_| found && with_oracle)
+                .and_then(|g| oracle(problem, &r.motions, g, settings, seed).ok())
+                .map(|o| o.total_s());
+            Measured { found, verified, stats: r.stats, oracle_s }
+        }
+        Err(_) => Measured { found: false, verified: false, stats: MspStats::default(), oracle_s: None },
+    }
+}
