@@ -8,39 +8,20 @@ use clamber::{PlanJob, PlanOptions};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-/// Which planner.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-// The variants spell the command-line values docs/formats.md fixes: basic-msp, pruned-msp, fuzzy-msp.
-#[allow(clippy::enum_variant_names)]
-pub enum Which {
-    /// Basic-MSP (no classifier).
-    BasicMsp,
-    /// Pruned-MSP.
-    PrunedMsp,
-    /// Fuzzy-MSP.
-    FuzzyMsp,
-    /// Route-MSP: long climbs as a relay of short Fuzzy-MSP searches along a route over the holds.
-    RouteMsp,
+/// `--planner`: the planners' names, parsed by [`PlannerKind`]'s own parser.
+fn planner_names() -> impl clap::builder::TypedValueParser<Value = PlannerKind> {
+    let names = PlannerKind::ALL.map(PlannerKind::name);
+    clap::builder::TypedValueParser::map(clap::builder::PossibleValuesParser::new(names), |s: String| {
+        s.parse::<PlannerKind>().expect("a listed name")
+    })
 }
 
-impl From<Which> for PlannerKind {
-    fn from(w: Which) -> Self {
-        match w {
-            Which::BasicMsp => PlannerKind::Basic,
-            Which::PrunedMsp => PlannerKind::Pruned,
-            Which::FuzzyMsp => PlannerKind::Fuzzy,
-            Which::RouteMsp => PlannerKind::Route,
-        }
-    }
-}
-
-/// Fuzzy-MSP's posterior.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum PosteriorArg {
-    /// The paper's equations (1)-(2).
-    Binary,
-    /// The calibrated probability, corrected to the planner's prior.
-    Calibrated,
+/// `--posterior`: the posteriors' names, parsed by [`Posterior`]'s own parser.
+fn posterior_names() -> impl clap::builder::TypedValueParser<Value = Posterior> {
+    let names = Posterior::ALL.map(Posterior::name);
+    clap::builder::TypedValueParser::map(clap::builder::PossibleValuesParser::new(names), |s: String| {
+        s.parse::<Posterior>().expect("a listed name")
+    })
 }
 
 /// Arguments of `clamber plan`.
@@ -49,9 +30,10 @@ pub enum PosteriorArg {
 pub struct Args {
     /// Problem file (.ron or .json), or the name of a shipped problem (paper-1 .. paper-4, demo, wall-3m, ...).
     pub(crate) problem: PathBuf,
-    /// Planner.
-    #[arg(long, value_enum, default_value_t = Which::RouteMsp)]
-    planner: Which,
+    /// Planner: route-msp (long climbs as a relay of short Fuzzy-MSP searches along a route over the holds),
+    /// fuzzy-msp, pruned-msp or basic-msp (no classifier).
+    #[arg(long, value_parser = planner_names(), default_value = "route-msp")]
+    planner: PlannerKind,
     /// Classifier: a shipped one (`nn`, `nn-wall`, `nn-robot`, `nn-large`, `svm`) or a model file path.
     /// Default for LEMUR IIb: `nn` on its training wall (60 degrees, friction 0.5), `nn-wall` on any other
     /// (trained over inclines 30-90 degrees and frictions 0.3-1.0). For another robot: the classifier
@@ -59,9 +41,10 @@ pub struct Args {
     /// (Basic-MSP).
     #[arg(long)]
     pub(crate) classifier: Option<String>,
-    /// Fuzzy-MSP's posterior.
-    #[arg(long, value_enum, default_value_t = PosteriorArg::Binary)]
-    posterior: PosteriorArg,
+    /// Fuzzy-MSP's posterior: binary (the paper's equations (1)-(2)) or calibrated (the calibrated
+    /// probability, corrected to the planner's prior).
+    #[arg(long, value_parser = posterior_names(), default_value = "binary")]
+    posterior: Posterior,
     /// Seed.
     #[arg(long, default_value_t = 1)]
     pub(crate) seed: u64,
@@ -119,7 +102,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     prepare_outputs(&a)?;
     let problem = clamber::open_problem(&a.problem)?;
     crate::heuristic_weight(a.search.heuristic_weight_flag())?;
-    let kind = PlannerKind::from(a.planner);
+    let kind = a.planner;
     let settings = a.search.settings(kind, a.time_limit, a.log_queries.is_some());
     settings.validate().map_err(|e| CliError::Usage(settings_message(&e)))?;
     if let Some(n) = a.anytime.filter(|&n| n == 0 || n > 100_000) {
@@ -128,17 +111,14 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     // Options the chosen planner does not read (its settings type has no such field): say so rather than
     // ignore them silently.
     let mut unused = a.search.ignored(kind);
-    if a.posterior != PosteriorArg::Binary && !matches!(kind, PlannerKind::Fuzzy | PlannerKind::Route) {
+    if a.posterior != Posterior::Binary && !matches!(kind, PlannerKind::Fuzzy | PlannerKind::Route) {
         unused.insert(0, "--posterior".into());
     }
     if !unused.is_empty() {
         let verb = if unused.len() == 1 { "is" } else { "are" };
         crate::tell!("warning: {} {verb} not used by {kind}", unused.join(", "));
     }
-    let posterior = match a.posterior {
-        PosteriorArg::Binary => Posterior::Binary,
-        PosteriorArg::Calibrated => Posterior::Calibrated,
-    };
+    let posterior = a.posterior;
     let mut classifier = a.classifier.clone();
     if kind == PlannerKind::Basic
         && let Some(c) = classifier.take()

@@ -10,24 +10,37 @@
 //! | 2 | [`statics`] | joint limits, collision, frictional equilibrium within torque limits |
 //! | 3 | [`prm`] | transition sampling and the one-step PRM planner |
 //! | 4 | [`learn`] | the transition encoding, training data, classifiers |
-//! | 5 | [`search`] | the stance graph and the Basic, Pruned and Fuzzy multi-step planners |
+//! | 5 | [`search`] | the stance graph and the Basic, Pruned, Fuzzy and Route multi-step planners |
+//! | 6 | this crate | the library's face: [`plan_default`], [`classifier`], [`render`], [`verify`], [`shipped`] |
+//! | 7 | `clamber-bench`, `clamber-cli` | the experiment harness; the `clamber` binary |
 //!
-//! Plan a shipped problem with Fuzzy-MSP and the shipped classifier, then verify the plan independently:
+//! Plan a shipped problem the way `clamber plan` does ([`plan_default`]: Route-MSP with the classifier chosen
+//! for the robot and wall), verify the plan with every check `clamber verify` makes, and save it (this is
+//! `examples/quickstart.rs`, and the README's program):
 //!
+//! ```no_run
+//! pub fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     let problem = clamber::shipped::problem("paper-1")?;
+//!     let planned = clamber::plan_default(&problem)?;
+//!     assert!(planned.found(), "{:?}", planned.result.status);
+//!     let report = clamber::verify::verify_plan(&planned.file)?;
+//!     println!("{} motions, {} waypoints verified", report.motions, report.waypoints);
+//!     planned.save("plan.json")?;
+//!     Ok(())
+//! }
 //! ```
-//! use clamber::prelude::*;
-//! use clamber::search::{plan, MspSettings, PlanFile, PlanStatus, Planner, Posterior, TransitionClassifier};
 //!
-//! let fixtures = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures");
-//! let problem = clamber::load_problem(format!("{fixtures}/problems/paper-4.ron")).unwrap();
-//! let model = clamber::learn::ModelFile::load(format!("{fixtures}/models/nn.json").as_ref()).unwrap();
-//! let classifier = TransitionClassifier::from_file(&model, &problem.robot, &problem.terrain).unwrap();
-//! let planner = Planner::Fuzzy(&classifier, Posterior::Binary);
-//! let result = plan(&problem, planner, &MspSettings::default(), 1).unwrap();
-//! assert_eq!(result.status, PlanStatus::Found);
-//! let info = clamber::search::PlannerInfo::new(&planner, 1, &MspSettings::default());
-//! let file = PlanFile::new(problem.spec(), info, &result);
-//! clamber::verify::verify(&file, clamber::statics::EquilibriumSolver::Fast).unwrap();
+//! The parts, to plan otherwise: [`PlanJob`] and [`PlanOptions`] (every option of `clamber plan`),
+//! [`classifier`] (which classifier serves a problem), [`search`] (the planners themselves, and
+//! [`search::MultiStepPlanner`] for one of your own), [`render`] (pictures and the HTML player),
+//! [`learn::pipeline`] (label, train, evaluate, register), [`shipped`] (problems, robot, classifiers).
+//!
+//! **Build profiles.** The planners are numerics-heavy: a dependent crate's debug build runs them many times
+//! slower than release (`docs/performance.md`, "Debug builds"). Optimise the dependencies in debug builds, in the dependent's `Cargo.toml`:
+//!
+//! ```toml
+//! [profile.dev.package."*"]
+//! opt-level = 3
 //! ```
 
 #[doc(inline)]
