@@ -29,7 +29,7 @@ fn posterior_names() -> impl clap::builder::TypedValueParser<Value = Posterior> 
 #[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Problem file (.ron or .json), or the name of a shipped problem (paper-1 .. paper-4, demo, wall-3m, ...).
-    pub(crate) problem: PathBuf,
+    problem: PathBuf,
     /// Planner: route-msp (long climbs as a relay of short Fuzzy-MSP searches along a route over the holds),
     /// fuzzy-msp, pruned-msp or basic-msp (no classifier).
     #[arg(long, value_parser = planner_names(), default_value = "route-msp")]
@@ -40,25 +40,25 @@ pub struct Args {
     /// registered for it (`clamber learn`), else `nn-robot` if the robot lies in its range, else none
     /// (Basic-MSP).
     #[arg(long)]
-    pub(crate) classifier: Option<String>,
+    classifier: Option<String>,
     /// Fuzzy-MSP's posterior: binary (the paper's equations (1)-(2)) or calibrated (the calibrated
     /// probability, corrected to the planner's prior).
     #[arg(long, value_parser = posterior_names(), default_value = "binary")]
     posterior: Posterior,
     /// Seed.
     #[arg(long, default_value_t = 1)]
-    pub(crate) seed: u64,
+    seed: u64,
     /// Write the plan here (JSON, format `clamber-plan/1`; `-` for standard output).
     #[arg(long)]
-    pub(crate) out: Option<PathBuf>,
+    out: Option<PathBuf>,
     /// Print one JSON object on standard output (status, reason, path length, every counter) instead of the
     /// summary.
     #[arg(long)]
-    pub(crate) json: bool,
+    json: bool,
     /// Leave the measured times out of the plan file, so that the same problem, settings and seed give a
     /// byte-identical file at any thread count.
     #[arg(long)]
-    pub(crate) no_times: bool,
+    no_times: bool,
     #[command(flatten)]
     search: SearchArgs,
     /// Wall-clock cap in seconds (makes the run depend on machine speed).
@@ -71,7 +71,7 @@ pub struct Args {
     /// Write every one-step query of the run to this file, one JSON object per line: its evidence (branch
     /// switches, chassis distance), the predicted probability, whether it found a motion, attempts and time.
     #[arg(long, value_name = "FILE")]
-    pub(crate) log_queries: Option<PathBuf>,
+    log_queries: Option<PathBuf>,
 }
 
 /// Checks the output options before any work.
@@ -146,7 +146,14 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     crate::interrupt::disarm();
     spin.finish_and_clear();
     let planned = planned?;
-    crate::plan_report::write_and_report(&a, &problem, &planned)?;
+    let outputs = crate::plan_report::Outputs {
+        out: a.out.as_deref(),
+        log_queries: a.log_queries.as_deref(),
+        json: a.json,
+        no_times: a.no_times,
+        seed: a.seed,
+    };
+    crate::plan_report::write_and_report(&outputs, &problem, &planned)?;
     Ok(match planned.result.status {
         PlanStatus::Found => ExitCode::SUCCESS,
         PlanStatus::NotFound(clamber::prm::Exhausted::Cancelled) => ExitCode::from(130),

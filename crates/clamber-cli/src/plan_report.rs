@@ -2,15 +2,28 @@
 //! object.
 
 use crate::CliError;
-use crate::plan::Args;
 use clamber::Planned;
 use clamber::model::Problem;
 use clamber::search::PlanStatus;
 use std::path::{Path, PathBuf};
 
+/// What `clamber plan` writes, from its flags.
+pub struct Outputs<'a> {
+    /// `--out`.
+    pub out: Option<&'a Path>,
+    /// `--log-queries`.
+    pub log_queries: Option<&'a Path>,
+    /// `--json`.
+    pub json: bool,
+    /// `--no-times`.
+    pub no_times: bool,
+    /// `--seed`, for the JSON object.
+    pub seed: u64,
+}
+
 /// Writes the files `a` asks for, then the summary (to standard error when the plan or `--json` is on
 /// standard output).
-pub fn write_and_report(a: &Args, problem: &Problem, planned: &Planned) -> Result<(), CliError> {
+pub fn write_and_report(a: &Outputs<'_>, problem: &Problem, planned: &Planned) -> Result<(), CliError> {
     let (result, file) = (&planned.result, &planned.file);
     let s = &result.stats;
     let planner = &file.planner.name;
@@ -35,8 +48,7 @@ pub fn write_and_report(a: &Args, problem: &Problem, planned: &Planned) -> Resul
         crate::output::write(log, text.as_bytes())?;
     }
     let dash = PathBuf::from("-");
-    let sink =
-        if a.json || a.out.as_deref().is_some_and(crate::output::is_stdout) { dash.as_path() } else { Path::new("") };
+    let sink = if a.json || a.out.is_some_and(crate::output::is_stdout) { dash.as_path() } else { Path::new("") };
     crate::output::note(sink, format_args!("{planner} on {}: {status}", problem.name));
     crate::output::note(
         sink,
