@@ -265,15 +265,16 @@ impl Report {
     }
 
     /// Writes `runs.json`, `runs.csv`, `tables.md` and `fig2.svg` into `dir` (made if missing), each atomically.
-    pub fn write_to(&self, dir: &Path) -> Result<(), BenchError> {
-        std::fs::create_dir_all(dir).map_err(|source| BenchError::OutDir { path: dir.to_path_buf(), source })?;
+    pub fn write_to(&self, dir: impl AsRef<Path>) -> Result<(), BenchError> {
+        let dir = dir.as_ref();
+        std::fs::create_dir_all(dir).map_err(|error| BenchError::OutDir { path: dir.to_path_buf(), error })?;
         for (name, text) in [
             ("runs.json", self.to_json()),
             ("runs.csv", self.to_csv()),
             ("tables.md", self.tables()),
             ("fig2.svg", self.fig2_svg()),
         ] {
-            clamber::model::io::write_atomic(&dir.join(name), text.as_bytes())?;
+            clamber::model::io::write_atomic(dir.join(name), text.as_bytes())?;
         }
         Ok(())
     }

@@ -19,7 +19,7 @@
 //! };
 //! let report = experiment.run(&|run| eprintln!("{} {} seed {}: {}", run.planner, run.problem, run.seed, run.found)).unwrap();
 //! println!("{}", report.tables());
-//! report.write_to("bench-out".as_ref()).unwrap();
+//! report.write_to("bench-out").unwrap();
 //! ```
 //!
 //! Timings are kept honest on a 2-core machine by running one planner run at a time by default (`jobs: 1`):
@@ -77,12 +77,12 @@ pub enum BenchError {
     #[error(transparent)]
     File(#[from] clamber::model::ModelError),
     /// The output directory could not be made.
-    #[error("{}: cannot make the output directory: {source}", path.display())]
+    #[error("{}: cannot make the output directory: {error}", path.display())]
     OutDir {
         /// The directory.
         path: PathBuf,
-        /// The operating-system error.
-        source: std::io::Error,
+        /// The operating-system error (in the message, so not also a source).
+        error: std::io::Error,
     },
 }
 

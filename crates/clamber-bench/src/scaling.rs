@@ -186,12 +186,13 @@ impl ScalingReport {
     }
 
     /// Writes `scaling.json`, `scaling.md` and `scaling.svg` into `dir`.
-    pub fn write_to(&self, dir: &Path) -> Result<(), BenchError> {
-        std::fs::create_dir_all(dir).map_err(|source| BenchError::OutDir { path: dir.to_path_buf(), source })?;
+    pub fn write_to(&self, dir: impl AsRef<Path>) -> Result<(), BenchError> {
+        let dir = dir.as_ref();
+        std::fs::create_dir_all(dir).map_err(|error| BenchError::OutDir { path: dir.to_path_buf(), error })?;
         for (name, text) in
             [("scaling.json", self.to_json()), ("scaling.md", self.tables()), ("scaling.svg", self.svg())]
         {
-            clamber::model::io::write_atomic(&dir.join(name), text.as_bytes())?;
+            clamber::model::io::write_atomic(dir.join(name), text.as_bytes())?;
         }
         Ok(())
     }

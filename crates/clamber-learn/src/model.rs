@@ -297,17 +297,24 @@ pub enum ModelFileError {
 
 impl ModelFile {
     /// Writes the file as JSON or RON (by extension), atomically, replacing a file there.
-    pub fn save(&self, path: &Path) -> Result<(), ModelFileError> {
+    pub fn save(&self, path: impl AsRef<Path>) -> Result<(), ModelFileError> {
+        let path = path.as_ref();
         self.save_to(path, clamber_model::io::OnExisting::Replace)
     }
 
     /// [`save`](Self::save), doing `on_existing` when `path` exists ([`clamber_model::io::write_atomic_to`]).
-    pub fn save_to(&self, path: &Path, on_existing: clamber_model::io::OnExisting) -> Result<(), ModelFileError> {
+    pub fn save_to(
+        &self,
+        path: impl AsRef<Path>,
+        on_existing: clamber_model::io::OnExisting,
+    ) -> Result<(), ModelFileError> {
+        let path = path.as_ref();
         Ok(clamber_model::io::write_file_to(path, self, on_existing)?)
     }
 
     /// Reads a JSON or RON model file and [validates](Self::validate) it.
-    pub fn load(path: &Path) -> Result<ModelFile, ModelFileError> {
+    pub fn load(path: impl AsRef<Path>) -> Result<ModelFile, ModelFileError> {
+        let path = path.as_ref();
         let f: ModelFile = clamber_model::io::read_file(path)?;
         f.validate().map_err(|message| ModelFileError::Invalid { path: path.display().to_string(), message })?;
         Ok(f)

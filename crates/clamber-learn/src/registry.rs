@@ -65,8 +65,9 @@ pub fn physics_distance(model: &ModelFile, incline_deg: f64, friction: f64) -> f
 }
 
 /// Writes `model` into the registry directory `dir` (created if needed); returns its path.
-pub fn register_in(dir: &Path, model: &ModelFile) -> Result<PathBuf, ModelFileError> {
-    std::fs::create_dir_all(dir).map_err(|source| clamber_model::ModelError::Io { path: dir.to_path_buf(), source })?;
+pub fn register_in(dir: impl AsRef<Path>, model: &ModelFile) -> Result<PathBuf, ModelFileError> {
+    let dir = dir.as_ref();
+    std::fs::create_dir_all(dir).map_err(|error| clamber_model::ModelError::Io { path: dir.to_path_buf(), error })?;
     let path = dir.join(file_name(model));
     model.save(&path)?;
     Ok(path)
@@ -84,7 +85,13 @@ pub fn register(model: &ModelFile) -> Result<PathBuf, ModelFileError> {
 /// The registered model in `dir` for `robot` whose incline and friction are closest to the given ones
 /// ([`physics_distance`]), if any; of equally close ones, the first by file name. Files that do not load
 /// are skipped.
-pub fn find_in(dir: &Path, robot: &RobotSpec, incline_deg: f64, friction: f64) -> Option<(PathBuf, ModelFile)> {
+pub fn find_in(
+    dir: impl AsRef<Path>,
+    robot: &RobotSpec,
+    incline_deg: f64,
+    friction: f64,
+) -> Option<(PathBuf, ModelFile)> {
+    let dir = dir.as_ref();
     let key = robot_key(robot);
     let mut paths: Vec<PathBuf> = std::fs::read_dir(dir).ok()?.flatten().map(|e| e.path()).collect();
     paths.sort();

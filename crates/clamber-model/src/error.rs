@@ -9,20 +9,20 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {
     /// The file could not be read.
-    #[error("{}: cannot read file: {source}", path.display())]
+    #[error("{}: cannot read file: {error}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
-        /// The operating-system error.
-        source: std::io::Error,
+        /// The operating-system error (in the message, so not also a [`source`](std::error::Error::source)).
+        error: std::io::Error,
     },
     /// The file could not be written.
-    #[error("{}: cannot write file: {source}", path.display())]
+    #[error("{}: cannot write file: {error}", path.display())]
     Write {
         /// The file.
         path: PathBuf,
-        /// The operating-system error.
-        source: std::io::Error,
+        /// The operating-system error (in the message, so not also a [`source`](std::error::Error::source)).
+        error: std::io::Error,
     },
     /// A write that must not replace a file found one at its path: one created while the work went on
     /// (the path was checked when it started). The finished output was kept under another name.

@@ -106,12 +106,13 @@ pub fn to_string<T: serde::Serialize>(value: &T, format: Format, path: &Path) ->
 }
 
 fn io_err(path: &Path, source: std::io::Error) -> ModelError {
-    ModelError::Io { path: path.to_path_buf(), source }
+    ModelError::Io { path: path.to_path_buf(), error: source }
 }
 
 /// Opens `path` for reading if it is a regular file (following symbolic links); refuses FIFOs, devices,
 /// sockets and directories with [`ModelError::NotAFile`].
-pub fn open_regular(path: &Path) -> Result<std::fs::File, ModelError> {
+pub fn open_regular(path: impl AsRef<Path>) -> Result<std::fs::File, ModelError> {
+    let path = path.as_ref();
     let meta = std::fs::metadata(path).map_err(|e| io_err(path, e))?;
     if !meta.is_file() {
         let kind = if meta.is_dir() { "a directory" } else { "not a regular file (a FIFO, device or socket)" };
@@ -122,12 +123,14 @@ pub fn open_regular(path: &Path) -> Result<std::fs::File, ModelError> {
 
 /// Reads the whole of a regular file as UTF-8 text, refusing special files and files larger than
 /// [`MAX_FILE_BYTES`].
-pub fn read_text(path: &Path) -> Result<String, ModelError> {
+pub fn read_text(path: impl AsRef<Path>) -> Result<String, ModelError> {
+    let path = path.as_ref();
     read_text_limited(path, MAX_FILE_BYTES)
 }
 
 /// [`read_text`] with another size limit.
-pub fn read_text_limited(path: &Path, limit: u64) -> Result<String, ModelError> {
+pub fn read_text_limited(path: impl AsRef<Path>, limit: u64) -> Result<String, ModelError> {
+    let path = path.as_ref();
     let file = open_regular(path)?;
     // The size from metadata can be stale (or 0 for some virtual files): read at most limit + 1 bytes and
     // decide on what was actually read.
@@ -143,7 +146,8 @@ pub fn read_text_limited(path: &Path, limit: u64) -> Result<String, ModelError> 
 }
 
 /// Reads and parses the file at `path` (format chosen by extension), through [`read_text`].
-pub fn read_file<T: DeserializeOwned>(path: &Path) -> Result<T, ModelError> {
+pub fn read_file<T: DeserializeOwned>(path: impl AsRef<Path>) -> Result<T, ModelError> {
+    let path = path.as_ref();
     let format = Format::of_path(path)?;
     let text = read_text(path)?;
     parse_str(&text, format, path)
@@ -169,12 +173,14 @@ pub enum OnExisting {
 
 /// Writes `bytes` to `path` atomically, replacing a file there: into a temporary file beside it, flushed to
 /// disk, then renamed over `path`. On failure the temporary file is removed and `path` is untouched.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ModelError> {
+pub fn write_atomic(path: impl AsRef<Path>, bytes: &[u8]) -> Result<(), ModelError> {
+    let path = path.as_ref();
     write_atomic_to(path, bytes, OnExisting::Replace)
 }
 
 /// [`write_atomic`], doing `on_existing` when `path` exists by the time the bytes are on disk.
-pub fn write_atomic_to(path: &Path, bytes: &[u8], on_existing: OnExisting) -> Result<(), ModelError> {
+pub fn write_atomic_to(path: impl AsRef<Path>, bytes: &[u8], on_existing: OnExisting) -> Result<(), ModelError> {
+    let path = path.as_ref();
     let tmp = temporary_path(path);
     let written = (|| {
         let mut f = std::fs::File::create(&tmp)?;
@@ -183,7 +189,7 @@ pub fn write_atomic_to(path: &Path, bytes: &[u8], on_existing: OnExisting) -> Re
     })();
     if let Err(e) = written {
         let _ = std::fs::remove_file(&tmp);
-        return Err(ModelError::Write { path: path.to_path_buf(), source: e });
+        return Err(ModelError::Write { path: path.to_path_buf(), error: e });
     }
     let published = publish(&tmp, path, on_existing);
     if matches!(published, Err(ModelError::Write { .. })) {
@@ -198,7 +204,7 @@ pub fn write_atomic_to(path: &Path, bytes: &[u8], on_existing: OnExisting) -> Re
 /// it is. On a file system without hard links
 /// the check and the rename are two steps, as they were before.
 pub fn publish(from: &Path, to: &Path, on_existing: OnExisting) -> Result<(), ModelError> {
-    let write_err = |source| ModelError::Write { path: to.to_path_buf(), source };
+    let write_err = |error| ModelError::Write { path: to.to_path_buf(), error };
     if on_existing == OnExisting::Replace {
         return std::fs::rename(from, to).map_err(write_err);
     }
@@ -244,12 +250,18 @@ fn keep_beside(from: &Path, to: &Path) -> std::io::Result<PathBuf> {
 }
 
 /// Serialises `value` in the format of `path`'s extension and writes it with [`write_atomic`].
-pub fn write_file<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), ModelError> {
+pub fn write_file<T: serde::Serialize>(path: impl AsRef<Path>, value: &T) -> Result<(), ModelError> {
+    let path = path.as_ref();
     write_file_to(path, value, OnExisting::Replace)
 }
 
 /// [`write_file`], doing `on_existing` when `path` exists ([`write_atomic_to`]).
-pub fn write_file_to<T: serde::Serialize>(path: &Path, value: &T, on_existing: OnExisting) -> Result<(), ModelError> {
+pub fn write_file_to<T: serde::Serialize>(
+    path: impl AsRef<Path>,
+    value: &T,
+    on_existing: OnExisting,
+) -> Result<(), ModelError> {
+    let path = path.as_ref();
     let format = Format::of_path(path)?;
     let text = to_string(value, format, path)?;
     write_atomic_to(path, text.as_bytes(), on_existing)
@@ -316,7 +328,7 @@ mod tests {
         write_atomic_to(&p, b"fourth", OnExisting::Replace).unwrap();
         assert_eq!(std::fs::read(&p).unwrap(), b"fourth");
         // A write error says "write", not "read".
-        let e = write_atomic(&dir.join("no-such-dir/x.json"), b"x").unwrap_err();
+        let e = write_atomic(dir.join("no-such-dir/x.json"), b"x").unwrap_err();
         assert!(e.to_string().contains("cannot write file"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();
     }

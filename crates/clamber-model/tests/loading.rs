@@ -132,6 +132,9 @@ fn unreadable_and_unknown_files() {
     let err = Robot::load("/nonexistent/robot.ron").unwrap_err();
     assert!(matches!(err, ModelError::Io { .. }), "{err:?}");
     assert!(err.to_string().contains("/nonexistent/robot.ron"));
+    // The cause is in the message once: a reporter that walks the chain does not print it again.
+    assert!(err.to_string().contains("No such file"), "{err}");
+    assert!(std::error::Error::source(&err).is_none(), "the cause would print twice");
     let err = Robot::load("robot.yaml").unwrap_err();
     assert!(matches!(err, ModelError::UnknownFormat { .. }));
     let d = tempdir::Dir::new("garbage");

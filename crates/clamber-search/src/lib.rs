@@ -30,7 +30,8 @@
 //! | [`connect`] | how likely a one-step motion is to be planned, before it is tried; the query log |
 //! | `motion_bound.rs` | lower bounds on the motions left, to the goal hold or to a stance |
 //! | `goal.rs` | what ends a search and its heuristic: the goal hold, a route segment's progress, a shortening window |
-//! | `queries.rs` | the oracles: sampler, predictor and PRM calls, cached, timed and bounded by the termination |
+//! | [`oracles`] | [`OneStepOracles`](oracles::OneStepOracles): the one-step questions behind a trait; clamber's [`PrmOracles`](oracles::PrmOracles) |
+//! | `queries.rs` | the oracles' and the predictor's answers, cached, timed, counted and bounded by the termination |
 //! | `policy.rs` | what Basic, Pruned and Fuzzy do differently (how a transition enters, what it costs) |
 //! | `nodes.rs`, `components.rs`, `successors.rs` | the engine's parts: node table, witness components, successor cache |
 //! | `engine.rs` | the engine: the search loop and path validation |
@@ -58,6 +59,7 @@ mod maps;
 mod motion_bound;
 pub mod msp;
 mod nodes;
+pub mod oracles;
 pub mod planfile;
 pub mod planner;
 pub mod planner_settings;

@@ -4,6 +4,7 @@
 
 use crate::error::PlanError;
 use crate::goal::GoalHold;
+use crate::oracles::{OneStepOracles, PrmOracles};
 use crate::policy::{Basic, Fuzzy, Pruned};
 use crate::predictor::{Posterior, TransitionPredictor};
 use crate::result::PlanResult;
@@ -33,14 +34,27 @@ pub trait MultiStepPlanner: Sync {
     }
 
     /// Plans `problem`, all randomness from `seed`, until a plan is found, a budget of `settings` runs out or
-    /// `stop` fires (with `settings.wall_clock_s`, if given, as a further deadline from now).
+    /// `stop` fires (with `settings.wall_clock_s`, if given, as a further deadline from now); the one-step
+    /// questions (witnesses, motions) answered by `oracles` ([`crate::oracles`]).
+    fn plan_with(
+        &self,
+        problem: &Problem,
+        settings: &MspSettings,
+        seed: u64,
+        stop: &Termination,
+        oracles: &dyn OneStepOracles,
+    ) -> Result<PlanResult, PlanError>;
+
+    /// [`plan_with`](Self::plan_with) clamber's own oracles, the transition sampler and the one-step PRM.
     fn plan(
         &self,
         problem: &Problem,
         settings: &MspSettings,
         seed: u64,
         stop: &Termination,
-    ) -> Result<PlanResult, PlanError>;
+    ) -> Result<PlanResult, PlanError> {
+        self.plan_with(problem, settings, seed, stop, &PrmOracles)
+    }
 
     /// The settings of round `round` (1, 2, ...) of an anytime run, which plans again for a shorter plan with
     /// another seed: by default the same settings.
@@ -65,9 +79,16 @@ impl MultiStepPlanner for BasicMsp {
         PlannerKind::Basic
     }
 
-    fn plan(&self, problem: &Problem, s: &MspSettings, seed: u64, stop: &Termination) -> Result<PlanResult, PlanError> {
+    fn plan_with(
+        &self,
+        problem: &Problem,
+        s: &MspSettings,
+        seed: u64,
+        stop: &Termination,
+        oracles: &dyn OneStepOracles,
+    ) -> Result<PlanResult, PlanError> {
         let (s, stop) = begin(s, stop)?;
-        search(problem, &GoalHold::plain(problem.goal_hold), Basic { settings: &s }, &s, seed, &stop)
+        search(problem, &GoalHold::plain(problem.goal_hold), Basic { settings: &s }, oracles, &s, seed, &stop)
     }
 }
 
@@ -87,10 +108,17 @@ impl MultiStepPlanner for PrunedMsp<'_> {
         Some(self.predictor.name())
     }
 
-    fn plan(&self, problem: &Problem, s: &MspSettings, seed: u64, stop: &Termination) -> Result<PlanResult, PlanError> {
+    fn plan_with(
+        &self,
+        problem: &Problem,
+        s: &MspSettings,
+        seed: u64,
+        stop: &Termination,
+        oracles: &dyn OneStepOracles,
+    ) -> Result<PlanResult, PlanError> {
         let (s, stop) = begin(s, stop)?;
         let policy = Pruned { predictor: self.predictor };
-        search(problem, &GoalHold::plain(problem.goal_hold), policy, &s, seed, &stop)
+        search(problem, &GoalHold::plain(problem.goal_hold), policy, oracles, &s, seed, &stop)
     }
 }
 
@@ -105,6 +133,22 @@ pub struct FuzzyMsp<'a> {
 }
 
 impl FuzzyMsp<'_> {
+    /// Fuzzy-MSP searches answered by `oracles`: what Route-MSP's parts run.
+    pub(crate) fn with<'o>(&'o self, oracles: &'o dyn OneStepOracles) -> FuzzySearch<'o> {
+        FuzzySearch { fuzzy: *self, oracles }
+    }
+}
+
+/// Fuzzy-MSP searches with given oracles (Route-MSP's direct attempt, segments, windows and fallback).
+#[derive(Clone, Copy)]
+pub(crate) struct FuzzySearch<'a> {
+    /// The predictor and posterior.
+    pub(crate) fuzzy: FuzzyMsp<'a>,
+    /// Who answers the one-step questions.
+    pub(crate) oracles: &'a dyn OneStepOracles,
+}
+
+impl FuzzySearch<'_> {
     /// One Fuzzy-MSP search for the goal hold with goal-distance weight `weight` (settings checked, untimed).
     pub(crate) fn search_goal(
         &self,
@@ -114,10 +158,11 @@ impl FuzzyMsp<'_> {
         seed: u64,
         stop: &Termination,
     ) -> Result<PlanResult, PlanError> {
-        let step = Fuzzy::step_cost(self.predictor, self.posterior, s.prior);
+        let (predictor, posterior) = (self.fuzzy.predictor, self.fuzzy.posterior);
+        let step = Fuzzy::step_cost(predictor, posterior, s.prior);
         let goal = GoalHold::guided(problem, problem.goal_hold, weight, step);
-        let policy = Fuzzy::new(self.predictor, self.posterior, s, true, 0.0);
-        search(problem, &goal, policy, s, seed, stop)
+        let policy = Fuzzy::new(predictor, posterior, s, true, 0.0);
+        search(problem, &goal, policy, self.oracles, s, seed, stop)
     }
 }
 
@@ -134,9 +179,16 @@ impl MultiStepPlanner for FuzzyMsp<'_> {
         Some(self.posterior)
     }
 
-    fn plan(&self, problem: &Problem, s: &MspSettings, seed: u64, stop: &Termination) -> Result<PlanResult, PlanError> {
+    fn plan_with(
+        &self,
+        problem: &Problem,
+        s: &MspSettings,
+        seed: u64,
+        stop: &Termination,
+        oracles: &dyn OneStepOracles,
+    ) -> Result<PlanResult, PlanError> {
         let (s, stop) = begin(s, stop)?;
-        self.search_goal(problem, &s, s.heuristic_weight, seed, &stop)
+        self.with(oracles).search_goal(problem, &s, s.heuristic_weight, seed, &stop)
     }
 }
 

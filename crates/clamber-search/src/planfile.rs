@@ -140,7 +140,8 @@ pub enum PlanFileError {
 impl PlanFile {
     /// Reads a plan file (through the bounded reader of [`clamber_model::io`]). Fields the schema does not
     /// define are ignored, as docs/formats.md allows; [`PlanFile::load_strict`] refuses them.
-    pub fn load(path: &std::path::Path) -> Result<PlanFile, PlanFileError> {
+    pub fn load(path: impl AsRef<std::path::Path>) -> Result<PlanFile, PlanFileError> {
+        let path = path.as_ref();
         let text = clamber_model::io::read_text(path)?;
         let file: PlanFile = clamber_model::io::parse_str(&text, clamber_model::io::Format::Json, path)?;
         file.check_waypoints(path)?;
@@ -163,7 +164,8 @@ impl PlanFile {
     }
 
     /// Reads a plan file and refuses any field the `clamber-plan/1` schema does not define, naming each.
-    pub fn load_strict(path: &std::path::Path) -> Result<PlanFile, PlanFileError> {
+    pub fn load_strict(path: impl AsRef<std::path::Path>) -> Result<PlanFile, PlanFileError> {
+        let path = path.as_ref();
         let text = clamber_model::io::read_text(path)?;
         let file: PlanFile = clamber_model::io::parse_str(&text, clamber_model::io::Format::Json, path)?;
         file.check_waypoints(path)?;
@@ -178,7 +180,8 @@ impl PlanFile {
 
     /// Writes the plan as JSON, atomically. With `times` false the measured times (`stats.time_s`) are
     /// left out, so that runs with the same problem, settings and seed give byte-identical files.
-    pub fn save(&self, path: &std::path::Path, times: bool) -> Result<(), PlanFileError> {
+    pub fn save(&self, path: impl AsRef<std::path::Path>, times: bool) -> Result<(), PlanFileError> {
+        let path = path.as_ref();
         let text = self.to_json(times);
         Ok(clamber_model::io::write_atomic(path, text.as_bytes())?)
     }

@@ -3,6 +3,7 @@
 
 use crate::error::PlanError;
 use crate::msp::{BasicMsp, FuzzyMsp, MultiStepPlanner, PlannerKind, PrunedMsp};
+use crate::oracles::OneStepOracles;
 use crate::predictor::{Posterior, TransitionPredictor};
 use crate::result::PlanResult;
 use crate::route::RouteMsp;
@@ -80,12 +81,23 @@ impl MultiStepPlanner for Planner<'_> {
         }
     }
 
-    fn plan(&self, problem: &Problem, s: &MspSettings, seed: u64, stop: &Termination) -> Result<PlanResult, PlanError> {
+    fn plan_with(
+        &self,
+        problem: &Problem,
+        s: &MspSettings,
+        seed: u64,
+        stop: &Termination,
+        o: &dyn OneStepOracles,
+    ) -> Result<PlanResult, PlanError> {
         match *self {
-            Planner::Basic => BasicMsp.plan(problem, s, seed, stop),
-            Planner::Pruned(predictor) => PrunedMsp { predictor }.plan(problem, s, seed, stop),
-            Planner::Fuzzy(predictor, posterior) => FuzzyMsp { predictor, posterior }.plan(problem, s, seed, stop),
-            Planner::Route(predictor, posterior) => RouteMsp { predictor, posterior }.plan(problem, s, seed, stop),
+            Planner::Basic => BasicMsp.plan_with(problem, s, seed, stop, o),
+            Planner::Pruned(predictor) => PrunedMsp { predictor }.plan_with(problem, s, seed, stop, o),
+            Planner::Fuzzy(predictor, posterior) => {
+                FuzzyMsp { predictor, posterior }.plan_with(problem, s, seed, stop, o)
+            }
+            Planner::Route(predictor, posterior) => {
+                RouteMsp { predictor, posterior }.plan_with(problem, s, seed, stop, o)
+            }
         }
     }
 

@@ -12,12 +12,13 @@
 
 use crate::connect::{Connectability, HARD_MOTION, MotionEvidence, MotionQuery};
 use crate::maps::HashMap;
+use crate::oracles::{OneStepOracles, Witness};
 use crate::predictor::{TransitionClassifier, TransitionPredictor};
 use crate::result::MspStats;
 use crate::settings::MspSettings;
 use crate::transition::TransitionKey;
 use clamber_model::{Config, LimbSet, Problem, Stance};
-use clamber_prm::{Budget, Exhausted, PrmSettings, PrmStatus, Roadmap, SampleOutcome, StanceSampler, Termination, prm};
+use clamber_prm::{Budget, Exhausted, PrmSettings, PrmStatus, Roadmap, Termination};
 use clamber_statics::Statics;
 use rand_chacha::ChaCha8Rng;
 use std::time::Instant;
@@ -45,6 +46,8 @@ pub(crate) enum MotionOutcome {
 /// The oracles of one run, with their caches and the run's random stream, counters and termination.
 pub(crate) struct Queries<'a> {
     problem: &'a Problem,
+    /// Who answers the one-step questions (`oracles.rs`).
+    oracles: &'a dyn OneStepOracles,
     statics: Statics,
     settings: &'a MspSettings,
     /// The run's one random stream: sampler and PRM draw from it in the order the search asks.
@@ -70,6 +73,7 @@ pub(crate) struct Queries<'a> {
 impl<'a> Queries<'a> {
     pub(crate) fn new(
         problem: &'a Problem,
+        oracles: &'a dyn OneStepOracles,
         statics: Statics,
         settings: &'a MspSettings,
         rng: ChaCha8Rng,
@@ -78,6 +82,7 @@ impl<'a> Queries<'a> {
     ) -> Queries<'a> {
         Queries {
             problem,
+            oracles,
             statics,
             settings,
             rng,
@@ -128,43 +133,14 @@ impl<'a> Queries<'a> {
             return Sample::Infeasible;
         }
         let t0 = Instant::now();
-        let stop = &self.stop;
-        // Ok(None): not found within the count; Err: interrupted by `stop` (which proves nothing).
-        let draw =
-            |s: &mut StanceSampler, rng: &mut ChaCha8Rng, n: u64| match s.sample_until(rng, &Budget::count(n), stop) {
-                SampleOutcome::Found { config, .. } => Ok(Some(config)),
-                SampleOutcome::NotFound { reason: Exhausted::Count, .. } => Ok(None),
-                SampleOutcome::NotFound { reason, .. } => Err(reason),
-            };
-        let s = match StanceSampler::transition(&self.statics, t.stance, t.free_limb) {
-            Ok(s) => {
-                let found = match near {
-                    Some((q, kept)) => {
-                        let mut s = s.require_branches_of(&q, kept);
-                        match draw(&mut s, &mut self.rng, budget / 2) {
-                            Ok(None) => {
-                                s.relax();
-                                draw(&mut s, &mut self.rng, budget - budget / 2)
-                            }
-                            other => other,
-                        }
-                    }
-                    None => {
-                        let mut s = s;
-                        draw(&mut s, &mut self.rng, budget)
-                    }
-                };
-                match found {
-                    Ok(Some(q)) => Sample::Feasible(q),
-                    Ok(None) => Sample::Infeasible,
-                    Err(reason) => {
-                        self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
-                        self.stopped = Some(reason);
-                        return Sample::Infeasible;
-                    }
-                }
+        let s = match self.oracles.witness(&self.statics, t, budget, near, &mut self.rng, &self.stop) {
+            Witness::Found(q) => Sample::Feasible(q),
+            Witness::NotFound => Sample::Infeasible,
+            Witness::Stopped(reason) => {
+                self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
+                self.stopped = Some(reason);
+                return Sample::Infeasible;
             }
-            Err(_) => Sample::Infeasible,
         };
         self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
         self.stats.transitions_sampled += 1;
@@ -191,19 +167,13 @@ impl<'a> Queries<'a> {
             return None;
         }
         let t0 = Instant::now();
-        let found = match StanceSampler::transition(&self.statics, t.stance, t.free_limb) {
-            Ok(s) => {
-                let mut s = s.require_branches_of(near, kept);
-                match s.sample_until(&mut self.rng, &Budget::count(budget), &self.stop) {
-                    SampleOutcome::Found { config, .. } => Some(config),
-                    SampleOutcome::NotFound { reason: Exhausted::Count, .. } => None,
-                    SampleOutcome::NotFound { reason, .. } => {
-                        self.stopped = Some(reason);
-                        None
-                    }
-                }
+        let found = match self.oracles.component(&self.statics, t, budget, near, kept, &mut self.rng, &self.stop) {
+            Witness::Found(q) => Some(q),
+            Witness::NotFound => None,
+            Witness::Stopped(reason) => {
+                self.stopped = Some(reason);
+                None
             }
-            Err(_) => None,
         };
         self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
         if self.stopped.is_none() {
@@ -256,11 +226,7 @@ impl<'a> Queries<'a> {
         let predicted = self.connect.probability(stance, &evidence);
         let hard = self.settings.predict_connectability && predicted < HARD_MOTION;
         let settings = if *attempts >= prm_settings.budget.count || hard { &requery_settings } else { &prm_settings };
-        let stop = &self.stop;
-        let mut watch = |_: &clamber_prm::Progress| stop.reason().is_none();
-        let progress: Option<&mut dyn FnMut(&clamber_prm::Progress) -> bool> =
-            if stop.is_never() { None } else { Some(&mut watch) };
-        let r = prm::plan_on(&self.statics, rm, qa, qb, settings, &mut self.rng, progress);
+        let r = self.oracles.motion(&self.statics, rm, qa, qb, settings, &mut self.rng, &self.stop);
         if let Ok(r) = &r {
             *attempts += r.stats.attempts;
         }

@@ -5,6 +5,7 @@
 use crate::engine::{Engine, Task};
 use crate::error::PlanError;
 use crate::goal::SearchGoal;
+use crate::oracles::OneStepOracles;
 use crate::policy::Policy;
 use crate::queries::Queries;
 use crate::result::{MspStats, PlanResult, PlanStatus};
@@ -16,13 +17,14 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::time::Instant;
 
-/// Searches `problem` for `goal` with `policy`, all randomness from `seed`, until a plan is found, a budget
-/// of `settings` runs out or `stop` fires (the run's one deadline and cancel flag; `settings.wall_clock_s` is
-/// not read here).
+/// Searches `problem` for `goal` with `policy`, the one-step questions answered by `oracles`, all randomness
+/// from `seed`, until a plan is found, a budget of `settings` runs out or `stop` fires (the run's one deadline
+/// and cancel flag; `settings.wall_clock_s` is not read here).
 pub(crate) fn search<P: Policy>(
     problem: &Problem,
     goal: &dyn SearchGoal,
     policy: P,
+    oracles: &dyn OneStepOracles,
     settings: &MspSettings,
     seed: u64,
     stop: &Termination,
@@ -61,7 +63,7 @@ pub(crate) fn search<P: Policy>(
         stats.time_s.total = t_total.elapsed().as_secs_f64();
         return Ok(PlanResult { goal_stance: Some(problem.start_stance), ..empty(PlanStatus::Found, stats)? });
     }
-    let queries = Queries::new(problem, statics, settings, rng, stop.clone(), stats);
+    let queries = Queries::new(problem, oracles, statics, settings, rng, stop.clone(), stats);
     let task = Task { problem, settings, goal };
     let mut e = Engine::new(task, policy, queries, start_config);
     let mut result = match e.search() {

@@ -182,9 +182,13 @@ fn route_msp_is_fuzzy_msp_near_the_start_and_climbs_a_tall_wall() {
         second.motions.len()
     );
     assert!(r.stats.expansions >= first.stats.expansions + second.stats.expansions, "both relays' work counts");
-    let single = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
-    let alone = single.install(|| plan(&wall, Planner::Route(&c, Posterior::Binary), &settings, 1).unwrap());
-    assert_eq!(alone.motions, r.motions, "one thread, the same plan");
+    // Two runs at once (four relays on two cores): the same plan as the run alone.
+    let (x, y) = std::thread::scope(|scope| {
+        let x = scope.spawn(|| plan(&wall, Planner::Route(&c, Posterior::Binary), &settings, 1).unwrap());
+        let y = plan(&wall, Planner::Route(&c, Posterior::Binary), &settings, 1).unwrap();
+        (x.join().unwrap(), y)
+    });
+    assert_eq!((&x.motions, &y.motions), (&r.motions, &r.motions), "runs side by side, the same plan");
 }
 
 #[test]

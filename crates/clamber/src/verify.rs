@@ -386,7 +386,7 @@ pub fn check_classifier(file: &PlanFile, known: &[String]) -> Result<(), Violati
         .flatten()
         .flatten()
         .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
-        .any(|e| crate::learn::ModelFile::load(&e.path()).is_ok_and(|m| &m.name == name));
+        .any(|e| crate::learn::ModelFile::load(e.path()).is_ok_and(|m| &m.name == name));
     if registered { Ok(()) } else { Err(Violation::UnknownClassifier(name.clone())) }
 }
 

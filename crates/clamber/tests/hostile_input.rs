@@ -133,7 +133,7 @@ fn mutated_fixtures_never_panic_a_reader() {
     let model = std::fs::read_to_string(root().join("fixtures/models/nn.json")).unwrap();
     // A real plan of paper-1, to tamper with.
     let p1 = clamber::load_problem(root().join("fixtures/problems/paper-1.ron")).unwrap();
-    let file = ModelFile::load(&root().join("fixtures/models/nn.json")).unwrap();
+    let file = ModelFile::load(root().join("fixtures/models/nn.json")).unwrap();
     let c = clamber::search::TransitionClassifier::from_file(&file, &p1.robot, &p1.terrain).unwrap();
     let planner = clamber::search::Planner::Fuzzy(&c, clamber::search::Posterior::Binary);
     let settings = clamber::search::MspSettings::default();

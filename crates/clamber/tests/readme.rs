@@ -38,7 +38,7 @@ fn the_readme_example_plans_verifies_and_saves() {
     std::env::set_current_dir(&dir).unwrap();
     let t0 = std::time::Instant::now();
     quickstart::main().unwrap();
-    let file = clamber::search::PlanFile::load(&dir.join("plan.json")).unwrap();
+    let file = clamber::search::PlanFile::load(dir.join("plan.json")).unwrap();
     assert_eq!(file.planner.name, "route-msp");
     assert_eq!(file.planner.classifier.as_deref(), Some("nn"));
     assert!(file.motions.len() >= 10, "paper-1 is a 10-step problem, got {}", file.motions.len());

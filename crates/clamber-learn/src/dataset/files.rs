@@ -9,7 +9,8 @@ use std::path::Path;
 
 /// Writes a labels file: the header line, then one record per line (atomically: into a temporary file
 /// that is renamed over `path`).
-pub fn write_labels(path: &Path, header: &LabelsHeader, records: &[LabelRecord]) -> Result<(), DataError> {
+pub fn write_labels(path: impl AsRef<Path>, header: &LabelsHeader, records: &[LabelRecord]) -> Result<(), DataError> {
+    let path = path.as_ref();
     write_labels_to(path, header, records, clamber_model::io::OnExisting::Replace)
 }
 
@@ -20,7 +21,7 @@ pub fn write_labels_to(
     records: &[LabelRecord],
     on_existing: clamber_model::io::OnExisting,
 ) -> Result<(), DataError> {
-    let mut w = LabelsWriter::create(&clamber_model::io::temporary_path(path), header)?;
+    let mut w = LabelsWriter::create(clamber_model::io::temporary_path(path), header)?;
     w.append(records)?;
     w.finish_to(path, on_existing)
 }
@@ -94,14 +95,15 @@ fn digest_line(records: Option<u64>, digest: u64) -> Result<String, DataError> {
 
 impl LabelsWriter {
     /// Creates (or replaces) `path` and writes the header line, and its digests file.
-    pub fn create(path: &Path, header: &LabelsHeader) -> Result<LabelsWriter, DataError> {
-        let io = |source| DataError::Io { path: path.display().to_string(), source };
+    pub fn create(path: impl AsRef<Path>, header: &LabelsHeader) -> Result<LabelsWriter, DataError> {
+        let path = path.as_ref();
+        let io = |error| DataError::Io { path: path.display().to_string(), error };
         let header_line = format!("{}\n", line_of(&HeaderLine { header: header.clone() })?);
         let mut w = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
         w.write_all(header_line.as_bytes()).map_err(io)?;
         w.flush().map_err(io)?;
         let dpath = digests_path(path);
-        let dio = |source| DataError::Io { path: dpath.display().to_string(), source };
+        let dio = |error| DataError::Io { path: dpath.display().to_string(), error };
         let mut digests = std::io::BufWriter::new(std::fs::File::create(&dpath).map_err(dio)?);
         writeln!(digests, "{}", digest_line(None, fnv1a(FNV_OFFSET, header_line.as_bytes()))?).map_err(dio)?;
         digests.flush().map_err(dio)?;
@@ -122,7 +124,7 @@ impl LabelsWriter {
         blocks: std::ops::Range<u64>,
     ) -> Result<(LabelsWriter, u64), DataError> {
         let p = path.display().to_string();
-        let io = |source| DataError::Io { path: p.clone(), source };
+        let io = |error| DataError::Io { path: p.clone(), error };
         let text = clamber_model::io::read_text(path).map_err(|e| DataError::Invalid(e.to_string()))?;
         let mut lines = text.split_inclusive('\n');
         let first = lines.next().unwrap_or("");
@@ -204,7 +206,7 @@ impl LabelsWriter {
         let file = std::fs::OpenOptions::new().write(true).open(path).map_err(io)?;
         file.set_len(keep_bytes as u64).map_err(io)?;
         let file = std::fs::OpenOptions::new().append(true).open(path).map_err(io)?;
-        let dio = |source| DataError::Io { path: dp.clone(), source };
+        let dio = |error| DataError::Io { path: dp.clone(), error };
         let dfile = std::fs::OpenOptions::new().write(true).open(&dpath).map_err(dio)?;
         dfile.set_len(digest_bytes as u64).map_err(dio)?;
         let dfile = std::fs::OpenOptions::new().append(true).open(&dpath).map_err(dio)?;
@@ -219,7 +221,7 @@ impl LabelsWriter {
 
     /// Appends one block of records, flushes them to the file, then records the block's digest.
     pub fn append(&mut self, records: &[LabelRecord]) -> Result<(), DataError> {
-        let io = |source| DataError::Io { path: self.path.display().to_string(), source };
+        let io = |error| DataError::Io { path: self.path.display().to_string(), error };
         let mut digest = FNV_OFFSET;
         for r in records {
             let line = format!("{}\n", line_of(r)?);
@@ -227,7 +229,7 @@ impl LabelsWriter {
             self.w.write_all(line.as_bytes()).map_err(io)?;
         }
         self.w.flush().map_err(io)?;
-        let dio = |source| DataError::Io { path: digests_path(&self.path).display().to_string(), source };
+        let dio = |error| DataError::Io { path: digests_path(&self.path).display().to_string(), error };
         writeln!(self.digests, "{}", digest_line(Some(records.len() as u64), digest)?).map_err(dio)?;
         self.digests.flush().map_err(dio)?;
         self.written += records.len() as u64;
@@ -240,13 +242,19 @@ impl LabelsWriter {
     }
 
     /// Flushes the file to disk and renames it to `path` (replacing a file there).
-    pub fn finish(self, path: &Path) -> Result<(), DataError> {
+    pub fn finish(self, path: impl AsRef<Path>) -> Result<(), DataError> {
+        let path = path.as_ref();
         self.finish_to(path, clamber_model::io::OnExisting::Replace)
     }
 
     /// [`finish`](Self::finish), doing `on_existing` when `path` exists ([`clamber_model::io::publish`]).
-    pub fn finish_to(self, path: &Path, on_existing: clamber_model::io::OnExisting) -> Result<(), DataError> {
-        let io = |source| DataError::Io { path: path.display().to_string(), source };
+    pub fn finish_to(
+        self,
+        path: impl AsRef<Path>,
+        on_existing: clamber_model::io::OnExisting,
+    ) -> Result<(), DataError> {
+        let path = path.as_ref();
+        let io = |error| DataError::Io { path: path.display().to_string(), error };
         let file = self.w.into_inner().map_err(|e| io(e.into_error()))?;
         file.sync_all().map_err(io)?;
         drop(file);
@@ -265,7 +273,8 @@ impl LabelsWriter {
 /// given `features` that disagree with the ones derived from `holds` (absent ones are derived). Where a
 /// header says how many records follow it (`records`, written by `clamber data`), a section with more or
 /// fewer is refused: the file was cut short or spliced.
-pub fn read_labels(path: &Path) -> Result<(LabelsHeader, Vec<LabelRecord>), DataError> {
+pub fn read_labels(path: impl AsRef<Path>) -> Result<(LabelsHeader, Vec<LabelRecord>), DataError> {
+    let path = path.as_ref();
     const MAX_LINE: usize = 1 << 20;
     let p = path.display().to_string();
     let file = clamber_model::io::open_regular(path).map_err(|e| DataError::Invalid(e.to_string()))?;
@@ -295,7 +304,7 @@ pub fn read_labels(path: &Path) -> Result<(LabelsHeader, Vec<LabelRecord>), Data
         let n = (&mut reader)
             .take(MAX_LINE as u64 + 1)
             .read_line(&mut line)
-            .map_err(|source| DataError::Io { path: p.clone(), source })?;
+            .map_err(|error| DataError::Io { path: p.clone(), error })?;
         if n == 0 {
             break;
         }

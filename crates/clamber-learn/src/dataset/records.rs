@@ -195,12 +195,12 @@ impl LabelRecord {
 #[derive(Debug, thiserror::Error)]
 pub enum DataError {
     /// I/O on a file.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Io {
         /// The file.
         path: String,
-        /// The error.
-        source: std::io::Error,
+        /// The error (in the message, so not also a [`source`](std::error::Error::source)).
+        error: std::io::Error,
     },
     /// A malformed line.
     #[error("{path}:{line}: {message}")]

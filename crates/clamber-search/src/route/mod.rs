@@ -25,7 +25,7 @@
 //!    backtracks to the previous segment's next leg.
 //! 4. **Shortening.** The relay's plan is shortened window by window ([`shorten`]): each window of at most
 //!    [`RouteSettings::shorten_window`] motions between two grasps is planned again for fewer motions.
-//!    Steps 3 and 4 run twice, beside each other, for segments of [`RouteSettings::segment_length`] and
+//!    Steps 3 and 4 run twice, beside each other (the second on a thread of its own), for segments of [`RouteSettings::segment_length`] and
 //!    [`RouteSettings::second_segment_length`], and the shorter plan is kept (the first's, of two as long).
 //! 5. **Fallback.** If the relay runs out of legs, Fuzzy-MSP plans the whole problem with the run's full
 //!    budgets, so that the relay never turns a problem Fuzzy-MSP solves into a failure.
@@ -46,7 +46,8 @@ mod seeds;
 pub(crate) mod shorten;
 
 use crate::error::PlanError;
-use crate::msp::{FuzzyMsp, MultiStepPlanner, PlannerKind, begin};
+use crate::msp::{FuzzyMsp, FuzzySearch, MultiStepPlanner, PlannerKind, begin};
+use crate::oracles::OneStepOracles;
 use crate::predictor::{Posterior, TransitionPredictor};
 use crate::result::{Motion, MspStats, PlanResult, PlanStatus};
 use crate::settings::{MspSettings, RouteSettings};
@@ -89,10 +90,17 @@ impl MultiStepPlanner for RouteMsp<'_> {
         Some(self.posterior)
     }
 
-    fn plan(&self, problem: &Problem, s: &MspSettings, seed: u64, stop: &Termination) -> Result<PlanResult, PlanError> {
+    fn plan_with(
+        &self,
+        problem: &Problem,
+        s: &MspSettings,
+        seed: u64,
+        stop: &Termination,
+        oracles: &dyn OneStepOracles,
+    ) -> Result<PlanResult, PlanError> {
         let t_total = Instant::now();
         let (base, stop) = begin(s, stop)?;
-        plan_route(&self.fuzzy(), problem, &base, seed, &stop, t_total)
+        plan_route(&self.fuzzy().with(oracles), problem, &base, seed, &stop, t_total)
     }
 
     /// Another segment length per round.
@@ -106,7 +114,7 @@ impl MultiStepPlanner for RouteMsp<'_> {
 /// Plans `problem` with Route-MSP (settings checked, without a wall clock: the run's deadline is in `stop`);
 /// see the [module documentation](self).
 fn plan_route(
-    fuzzy: &FuzzyMsp<'_>,
+    fuzzy: &FuzzySearch<'_>,
     problem: &Problem,
     base: &MspSettings,
     seed: u64,
@@ -177,7 +185,14 @@ fn plan_route(
         relay(fuzzy, problem, &base, &rs, &dist, seed, stop)
     };
     let relays = if rs.second_segment_length > 0.0 {
-        let (a, b) = rayon::join(|| run(rs.segment_length, seed), || run(rs.second_segment_length, seed));
+        // The second relay on a thread of its own, not on rayon's shared pool: a join there waits for a free
+        // pool thread, and while other work holds both (another run's relays, in the same process) a
+        // cancelled run could not even start to notice (seen as a 1.9 s stop under parallel tests).
+        let (a, b) = std::thread::scope(|scope| {
+            let second = scope.spawn(|| run(rs.second_segment_length, seed));
+            let a = run(rs.segment_length, seed);
+            (a, second.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
+        });
         vec![a?, b?]
     } else {
         vec![run(rs.segment_length, seed)?]

@@ -8,7 +8,7 @@ use crate::connect::MotionQuery;
 use crate::error::PlanError;
 use crate::goal::{GoalHold, RouteProgress, SearchGoal, mean_route_distance};
 use crate::maps::HashMap;
-use crate::msp::FuzzyMsp;
+use crate::msp::FuzzySearch;
 use crate::policy::Fuzzy;
 use crate::result::{Motion, MspStats, PlanStatus};
 use crate::search::search;
@@ -59,7 +59,7 @@ pub(crate) struct Relay {
 /// Steps 3 and 4 of the [module documentation](super): the relay of segments of `rs.segment_length` from the
 /// problem's start, with backtracking, then the shortening of its plan.
 pub(crate) fn relay(
-    fuzzy: &FuzzyMsp<'_>,
+    fuzzy: &FuzzySearch<'_>,
     problem: &Problem,
     base: &MspSettings,
     rs: &RouteSettings,
@@ -112,7 +112,7 @@ pub(crate) fn relay(
         let (hold, progress);
         let goal: &dyn SearchGoal = match leg {
             Leg::Final => {
-                let step = Fuzzy::step_cost(fuzzy.predictor, fuzzy.posterior, base.prior);
+                let step = Fuzzy::step_cost(fuzzy.fuzzy.predictor, fuzzy.fuzzy.posterior, base.prior);
                 hold = GoalHold::guided(&sub, problem.goal_hold, base.heuristic_weight, step);
                 &hold
             }
@@ -125,9 +125,10 @@ pub(crate) fn relay(
         // Segments do not surcharge motions predicted hard (the prediction still sizes their PRM budgets): on
         // the 12 m walls of seeds 2, 9 and 10 the surcharges made segments try several times as many candidate
         // paths, and the runs 3-5 times slower (docs/results.md).
-        let policy = Fuzzy::new(fuzzy.predictor, fuzzy.posterior, &sub_settings, false, rs.segment_motion_cost);
+        let policy =
+            Fuzzy::new(fuzzy.fuzzy.predictor, fuzzy.fuzzy.posterior, &sub_settings, false, rs.segment_motion_cost);
         let seed = segment_seed(seed, depth, attempt);
-        let mut r = search(&sub, goal, policy, &sub_settings, seed, stop)?;
+        let mut r = search(&sub, goal, policy, fuzzy.oracles, &sub_settings, seed, stop)?;
         stats.accumulate(&r.stats);
         log.append(&mut r.queries);
         relay_expansions += r.stats.expansions;

@@ -21,7 +21,7 @@
 use super::seeds::window_seed;
 use crate::connect::{self, MotionQuery};
 use crate::goal::StanceWindow;
-use crate::msp::FuzzyMsp;
+use crate::msp::FuzzySearch;
 use crate::policy::Fuzzy;
 use crate::result::{Motion, MspStats, PlanStatus};
 use crate::search::search;
@@ -69,7 +69,7 @@ pub(crate) struct Shortened {
 /// Shortens `motions` (a plan of `problem` ending at `goal_stance`) with Route-MSP's predictor; see the
 /// [module documentation](self). Returns the plan unchanged when the window setting is 0.
 pub(crate) fn shorten(
-    fuzzy: &FuzzyMsp<'_>,
+    fuzzy: &FuzzySearch<'_>,
     problem: &Problem,
     mut motions: Vec<Motion>,
     goal_stance: Stance,
@@ -115,8 +115,9 @@ pub(crate) fn shorten(
         // At least two motions fewer (a grasp is two), with up to MOTION of `-ln P` to spare.
         let grasping = (b == motions.len()).then_some(problem.goal_hold);
         let goal = StanceWindow { stance: sb, grasping, cost_below: MOTION * (b - a - 1) as f64, motion_cost: MOTION };
-        let policy = Fuzzy::new(fuzzy.predictor, fuzzy.posterior, &sub_settings, true, MOTION);
-        let Ok(mut r) = search(&sub, &goal, policy, &sub_settings, window_seed(seed, attempt), stop) else {
+        let policy = Fuzzy::new(fuzzy.fuzzy.predictor, fuzzy.fuzzy.posterior, &sub_settings, true, MOTION);
+        let Ok(mut r) = search(&sub, &goal, policy, fuzzy.oracles, &sub_settings, window_seed(seed, attempt), stop)
+        else {
             continue;
         };
         out.stats.accumulate(&r.stats);

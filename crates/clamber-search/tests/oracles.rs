@@ -1,0 +1,110 @@
+//! Another one-step planner plugs in through `OneStepOracles`: a wrapper around clamber's own oracles that
+//! counts the questions sees every one a run asks (as many as its counters say) and changes no plan; an
+//! oracle that finds no motion leaves every planner without a plan, "not found within budget".
+
+use clamber_learn::ModelFile;
+use clamber_model::{Config, LimbSet, Problem};
+use clamber_prm::{PrmError, PrmResult, PrmSettings, PrmStats, PrmStatus, Roadmap, Termination};
+use clamber_search::oracles::{OneStepOracles, PrmOracles, Witness};
+use clamber_search::{
+    MspSettings, MultiStepPlanner, PlanStatus, Planner, Posterior, TransitionClassifier, TransitionKey,
+};
+use clamber_statics::Statics;
+use rand_chacha::ChaCha8Rng;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+fn fixture(p: &str) -> String {
+    format!("{}/../../fixtures/{p}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// clamber's oracles, counted; with `no_motions`, every motion query fails instead.
+#[derive(Default)]
+struct Counting {
+    witnesses: AtomicU64,
+    components: AtomicU64,
+    motions: AtomicU64,
+    no_motions: bool,
+}
+
+impl OneStepOracles for Counting {
+    fn witness(
+        &self,
+        statics: &Statics,
+        t: TransitionKey,
+        budget: u64,
+        near: Option<(Config, LimbSet)>,
+        rng: &mut ChaCha8Rng,
+        stop: &Termination,
+    ) -> Witness {
+        self.witnesses.fetch_add(1, Ordering::Relaxed);
+        PrmOracles.witness(statics, t, budget, near, rng, stop)
+    }
+
+    fn component(
+        &self,
+        statics: &Statics,
+        t: TransitionKey,
+        budget: u64,
+        near: &Config,
+        kept: LimbSet,
+        rng: &mut ChaCha8Rng,
+        stop: &Termination,
+    ) -> Witness {
+        self.components.fetch_add(1, Ordering::Relaxed);
+        PrmOracles.component(statics, t, budget, near, kept, rng, stop)
+    }
+
+    fn motion(
+        &self,
+        statics: &Statics,
+        roadmap: &mut Roadmap,
+        qa: &Config,
+        qb: &Config,
+        settings: &PrmSettings,
+        rng: &mut ChaCha8Rng,
+        stop: &Termination,
+    ) -> Result<PrmResult, PrmError> {
+        self.motions.fetch_add(1, Ordering::Relaxed);
+        if self.no_motions {
+            let stats = PrmStats { attempts: settings.budget.count, ..PrmStats::default() };
+            return Ok(PrmResult {
+                status: PrmStatus::NotFound(clamber_prm::Exhausted::Count),
+                path: Vec::new(),
+                stats,
+            });
+        }
+        PrmOracles.motion(statics, roadmap, qa, qb, settings, rng, stop)
+    }
+}
+
+#[test]
+fn a_counting_oracle_sees_every_question_and_changes_no_plan() {
+    let p = Problem::load(fixture("problems/paper-4.ron")).unwrap();
+    let file = ModelFile::load(fixture("models/nn.json")).unwrap();
+    let c = TransitionClassifier::from_file(&file, &p.robot, &p.terrain).unwrap();
+    let never = Termination::never();
+    let settings = MspSettings::default();
+    for planner in [
+        Planner::Basic,
+        Planner::Pruned(&c),
+        Planner::Fuzzy(&c, Posterior::Binary),
+        Planner::Route(&c, Posterior::Binary),
+    ] {
+        let counting = Counting::default();
+        let own = planner.plan(&p, &settings, 3, &never).unwrap();
+        let plugged = planner.plan_with(&p, &settings, 3, &never, &counting).unwrap();
+        assert_eq!(own.status, PlanStatus::Found, "{planner}");
+        assert_eq!(own.motions, plugged.motions, "{planner}: the same plan through the plugged-in oracles");
+        let s = plugged.stats;
+        let asked = counting.witnesses.load(Ordering::Relaxed) + counting.components.load(Ordering::Relaxed);
+        assert_eq!(asked, s.transitions_sampled, "{planner}: every witness question is counted once");
+        assert!(counting.motions.load(Ordering::Relaxed) > 0, "{planner}");
+        // Route-MSP joins shortened windows on a fresh roadmap of its own, outside the oracles.
+        if planner.kind() != clamber_search::PlannerKind::Route {
+            assert_eq!(counting.motions.load(Ordering::Relaxed), s.prm_queries, "{planner}");
+        }
+        let failing = Counting { no_motions: true, ..Counting::default() };
+        let r = planner.plan_with(&p, &MspSettings { max_expansions: 2_000, ..settings }, 3, &never, &failing).unwrap();
+        assert!(matches!(r.status, PlanStatus::NotFound(_)) && r.motions.is_empty(), "{planner}: {:?}", r.status);
+    }
+}
