@@ -38,11 +38,11 @@ pub struct Run {
     pub seed: u64,
     /// Whether a plan was found.
     pub found: bool,
-    /// Whether the plan passed the independent verifier ([`crate::verify::verify`]).
+    /// Whether the plan passed the independent verifier ([`clamber::verify::verify`]).
     pub verified: bool,
     /// The run's counters and times.
     pub stats: MspStats,
-    /// The run's lower-bound reference ([`oracle`]): the time to sample just its plan's transitions and plan
+    /// The run's lower-bound reference ([`oracle`](crate::oracle())): the time to sample just its plan's transitions and plan
     /// just its motions (s); `None` without a plan.
     #[serde(default)]
     pub oracle_s: Option<f64>,

@@ -2,7 +2,7 @@
 //!
 //! The experiment harness behind `clamber bench` (the criterion micro-benchmarks are the workspace's
 //! `benches/` crate): every contender (a planner, with its classifier) on every
-//! problem for several seeds, each plan re-checked by [`crate::verify`], and the report the paper's
+//! problem for several seeds, each plan re-checked by [`clamber::verify`], and the report the paper's
 //! evaluation gives: per-run logs (JSON, CSV), summary tables with the paper's Tables I and II, and a chart in
 //! the manner of its Fig. 2 (SVG).
 //!

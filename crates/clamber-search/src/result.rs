@@ -109,7 +109,7 @@ pub struct PlanResult {
     pub goal_stance: Option<Stance>,
     /// Counters.
     pub stats: MspStats,
-    /// Every one-step query the run made, in order, when [`MspSettings::log_queries`] asked for them (empty
+    /// Every one-step query the run made, in order, when [`MspSettings::log_queries`](crate::MspSettings::log_queries) asked for them (empty
     /// otherwise).
     pub queries: Vec<MotionQuery>,
 }

@@ -103,7 +103,7 @@ pub struct MspSettings {
     /// comes, with the full budget, as the paper does.
     #[serde(default = "default_true")]
     pub predict_connectability: bool,
-    /// Record every one-step query in [`PlanResult::queries`]: what predicted it and how it went.
+    /// Record every one-step query in [`PlanResult::queries`](crate::PlanResult::queries): what predicted it and how it went.
     #[serde(default)]
     pub log_queries: bool,
 }

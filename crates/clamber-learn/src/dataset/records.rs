@@ -37,7 +37,7 @@ pub struct DataSettings {
 /// Metres per radian when normals and positions share a distance (density estimates, nearest neighbours).
 pub const NORMAL_SCALE: f64 = 0.1;
 
-/// The most records one run of [`generate`] may be asked for (ten billion).
+/// The most records one run of [`generate`](crate::dataset::generate()) may be asked for (ten billion).
 pub const MAX_COUNT: u64 = 10_000_000_000;
 
 impl DataSettings {

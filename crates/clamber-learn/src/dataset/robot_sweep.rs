@@ -3,7 +3,7 @@
 //! Robot `k` of the sweep is point `k` of Roberts' additive recurrence in 9 dimensions (`u_j = frac(0.5 + k
 //! alpha_j)`, `alpha_j = phi^-(j+1)`, `phi` the positive root of `x^10 = x + 1`), which spreads a few dozen
 //! points evenly where the Halton sequence's high bases would line them up. The 9 coordinates are scaled to
-//! the [`ROBOT_RANGES`](robot_sweep::ROBOT_RANGES): incline, friction, then the body. Point 0 is the middle
+//! the [`ROBOT_RANGES`]: incline, friction, then the body. Point 0 is the middle
 //! of every range: LEMUR IIb on a 60-degree wall with friction 0.65. Values are rounded (0.1 degree, 0.001, 1 mm, 10 g, 0.01 N m; ties to
 //! even). The parts a robot-conditioned model holds fixed (hip angles, link radius, joint limits) are LEMUR
 //! IIb's.

@@ -1,7 +1,7 @@
 //! Wall sweeps: the walls of a wall-conditioned training set.
 //!
 //! A wall-conditioned classifier ([`crate::FeatureMap::GeometricWall`]) learns from labels of many walls.
-//! Each wall's labels are an ordinary run of [`generate`] with that wall's incline and friction, in a file of
+//! Each wall's labels are an ordinary run of [`generate`](crate::dataset::generate()) with that wall's incline and friction, in a file of
 //! its own (so every labels file keeps one physics, as its header says). Wall `k` of a sweep over the
 //! rectangle `incline x friction` is point `k + 1` of the Halton sequence in bases 2 and 3, scaled to the
 //! rectangle, with the incline rounded to 0.1 degree and the friction to 0.001 (ties to even): every prefix of

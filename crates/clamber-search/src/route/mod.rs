@@ -10,7 +10,7 @@
 //! 2. **The route.** ([`holds`]) Each hold's distance to the goal along a graph of the holds (edges between holds at most
 //!    the robot's reach apart; Dijkstra from the goal) measures progress, so dead ends and gaps cost what they
 //!    cost and "up" needs no definition.
-//! 3. **The relay.** ([`relay`](mod@relay)) From the current stance, Fuzzy-MSP plans until a grasp brings the stance's holds, on
+//! 3. **The relay.** (`relay.rs`) From the current stance, Fuzzy-MSP plans until a grasp brings the stance's holds, on
 //!    average, [`RouteSettings::segment_length`] further along the route (the mean keeps the lagging hands
 //!    coming: a lead hand far ahead is no progress), or grasps the goal, which ends the plan; once the lead hand
 //!    is within two segment lengths of the goal, grasping the goal is tried first. Each segment has at most
@@ -23,7 +23,7 @@
 //!    ([`RouteSettings::segment_tie_break`]). A segment that fails
 //!    tries half and a quarter of the advance; when all of its [`RouteSettings::candidates`] legs fail, the relay
 //!    backtracks to the previous segment's next leg.
-//! 4. **Shortening.** The relay's plan is shortened window by window ([`shorten`]): each window of at most
+//! 4. **Shortening.** The relay's plan is shortened window by window (`shorten.rs`): each window of at most
 //!    [`RouteSettings::shorten_window`] motions between two grasps is planned again for fewer motions.
 //!    Steps 3 and 4 run twice, beside each other (the second on a thread of its own), for segments of [`RouteSettings::segment_length`] and
 //!    [`RouteSettings::second_segment_length`], and the shorter plan is kept (the first's, of two as long).
@@ -37,7 +37,7 @@
 
 //!
 //! The parts: [`RouteMsp`] and the run's steps here, the route over the holds in [`holds`], the relay in
-//! [`relay`](mod@relay), the shortening in [`shorten`]. Each search is one of Fuzzy-MSP (`search.rs` with the
+//! `relay.rs`, the shortening in `shorten.rs`. Each search is one of Fuzzy-MSP (`search.rs` with the
 //! Fuzzy policy), for a goal of `goal.rs`: the goal hold, a segment's progress, a window's stance.
 
 pub mod holds;
