@@ -44,7 +44,7 @@ mod scaling;
 
 pub use contender::{Contender, contenders};
 pub use experiment::{Experiment, Report, Run};
-pub use measure::{Measured, measure};
+pub use measure::{Measured, measure, measure_then};
 pub use oracle::{Oracle, oracle};
 pub use scaling::{Scaling, ScalingReport, ScalingRun, scaling_wall};
 

@@ -29,7 +29,22 @@ pub fn measure(
     seed: u64,
     with_oracle: bool,
 ) -> Measured {
-    match plan(problem, planner, settings, seed) {
+    measure_then(problem, planner, settings, seed, with_oracle, &mut || ())
+}
+
+/// [`measure`], calling `after_plan` as soon as the planner returns, before the verification and the oracle
+/// run (the scaling suite reads the run's peak memory there, so that theirs does not count).
+pub fn measure_then(
+    problem: &Problem,
+    planner: Planner<'_>,
+    settings: &MspSettings,
+    seed: u64,
+    with_oracle: bool,
+    after_plan: &mut dyn FnMut(),
+) -> Measured {
+    let planned = plan(problem, planner, settings, seed);
+    after_plan();
+    match planned {
         Ok(r) => {
             let found = r.status == PlanStatus::Found;
             let verified = found && {

@@ -3,7 +3,7 @@
 
 use crate::BenchError;
 use crate::contender::Contender;
-use crate::measure::measure;
+use crate::measure::measure_then;
 use clamber::render::chart::{ScalingPoint, median, scaling_chart};
 use clamber::search::{MspSettings, MspStats};
 use serde::{Deserialize, Serialize};
@@ -48,6 +48,10 @@ pub struct ScalingRun {
     pub peak_mb: Option<f64>,
     /// The run's counters and times.
     pub stats: MspStats,
+    /// The oracle's time for the run's plan (s): sampling just its transitions and planning just its motions
+    /// ([`Oracle`](crate::Oracle)); `None` without a plan (or in reports written before it existed).
+    #[serde(default)]
+    pub oracle_s: Option<f64>,
 }
 
 /// What the scaling suite measured.
@@ -94,8 +98,9 @@ impl Scaling<'_> {
                 let Some(problem) = scaling_wall(robot, height, seed) else { continue };
                 for c in &self.contenders {
                     let measured = reset_peak_rss();
-                    let m = measure(&problem, c.planner, &self.settings, seed, false);
-                    let peak_mb = if measured { peak_rss_mb() } else { None };
+                    let mut peak_mb = None;
+                    let mut read_peak = || peak_mb = if measured { peak_rss_mb() } else { None };
+                    let m = measure_then(&problem, c.planner, &self.settings, seed, true, &mut read_peak);
                     let (found, verified, stats) = (m.found, m.verified, m.stats);
                     let run = ScalingRun {
                         planner: c.label.clone(),
@@ -106,6 +111,7 @@ impl Scaling<'_> {
                         verified,
                         peak_mb,
                         stats,
+                        oracle_s: m.oracle_s,
                     };
                     on_run(&run);
                     runs.push(run);
@@ -135,7 +141,7 @@ impl ScalingReport {
     /// expansions and path length.
     pub fn tables(&self) -> String {
         let mut md = String::from(
-            "# clamber bench --scaling\n\nWalls 1.2 m wide, 20 holds per m^2 and a two-column route (rungs 0.2 m), one per height and seed; one run at a time.\n\n| planner | height (m) | holds (median) | success | verified | median time (s) | max time (s) | median peak memory (MB) | max peak memory (MB) | median expansions | median path length |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+            "# clamber bench --scaling\n\nWalls 1.2 m wide, 20 holds per m^2 and a two-column route (rungs 0.2 m), one per height and seed; one run at a time.\n\n| planner | height (m) | holds (median) | success | verified | median time (s) | max time (s) | median peak memory (MB) | max peak memory (MB) | median expansions | median path length | median time / oracle |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         );
         for p in &self.planners {
             for &h in &self.heights {
@@ -150,9 +156,14 @@ impl ScalingReport {
                 let mut len: Vec<f64> = ok.iter().map(|r| r.stats.path_length as f64).collect();
                 let mut holds: Vec<f64> = g.iter().map(|r| r.holds as f64).collect();
                 let max = |v: &[f64]| v.iter().copied().fold(f64::NAN, f64::max);
+                let mut ratio: Vec<f64> = ok
+                    .iter()
+                    .filter_map(|r| r.oracle_s.filter(|&o| o > 0.0).map(|o| r.stats.time_s.total / o))
+                    .collect();
+                let ratio = if ratio.is_empty() { "-".to_string() } else { format!("{:.2}", median(&mut ratio)) };
                 let _ = writeln!(
                     md,
-                    "| {p} | {h} | {:.0} | {}/{} | {}/{} | {:.2} | {:.2} | {:.0} | {:.0} | {:.0} | {:.0} |",
+                    "| {p} | {h} | {:.0} | {}/{} | {}/{} | {:.2} | {:.2} | {:.0} | {:.0} | {:.0} | {:.0} | {ratio} |",
                     median(&mut holds),
                     ok.len(),
                     g.len(),

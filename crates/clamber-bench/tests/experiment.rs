@@ -95,3 +95,29 @@ fn the_oracle_reruns_a_plans_transitions_and_motions() {
     assert_eq!(header.split(',').count(), csv.lines().nth(1).unwrap().split(',').count());
     assert!(report.tables().contains("median time / oracle"));
 }
+
+/// The scaling suite on one short wall: every run verified, every found plan with its oracle, and the
+/// median ratio of time to oracle in the tables.
+#[test]
+fn the_scaling_suite_reports_each_plans_oracle() {
+    let robot = clamber::shipped::robot();
+    let wall = clamber_bench::scaling_wall(&robot, 1.5, 1).unwrap();
+    let nn = TransitionClassifier::from_file(&clamber::shipped::load("nn").unwrap(), &robot, &wall.terrain).unwrap();
+    let classifiers = [nn];
+    let suite = clamber_bench::Scaling {
+        heights: vec![1.5],
+        seeds: 1,
+        contenders: contenders(&["route"], &classifiers).unwrap(),
+        settings: clamber::search::MspSettings::default(),
+    };
+    let report = suite.run(&robot, &|_| ()).unwrap();
+    assert_eq!(report.runs.len(), 1);
+    let run = &report.runs[0];
+    assert!(run.found && run.verified, "{run:?}");
+    let oracle = run.oracle_s.expect("a found plan has its oracle");
+    assert!(oracle > 0.0 && oracle < run.stats.time_s.total * 10.0, "oracle {oracle} s");
+    let tables = report.tables();
+    assert!(tables.contains("median time / oracle"), "{tables}");
+    let row = tables.lines().find(|l| l.starts_with("| route-msp/nn | 1.5 |")).expect("a row");
+    assert!(!row.trim_end().ends_with("| - |"), "the ratio is shown: {row}");
+}
