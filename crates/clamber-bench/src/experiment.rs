@@ -5,6 +5,7 @@
 use crate::BenchError;
 use crate::contender::Contender;
 use crate::measure::measure;
+use crate::measure::median_ratio;
 use clamber::model::Problem;
 use clamber::render::chart::{ChartRun, median, phase_chart};
 use clamber::search::{MspSettings, MspStats, Planner};
@@ -202,11 +203,7 @@ impl Report {
                 let mut sampled: Vec<f64> = g.iter().map(|r| r.stats.transitions_sampled as f64).collect();
                 let mut len: Vec<f64> = ok.iter().map(|r| r.stats.path_length as f64).collect();
                 let (mn, mx) = (t.iter().copied().fold(f64::INFINITY, f64::min), t.iter().copied().fold(0.0, f64::max));
-                let mut ratio: Vec<f64> = ok
-                    .iter()
-                    .filter_map(|r| r.oracle_s.filter(|&o| o > 0.0).map(|o| r.stats.time_s.total / o))
-                    .collect();
-                let ratio = if ratio.is_empty() { "-".to_string() } else { format!("{:.2}", median(&mut ratio)) };
+                let ratio = median_ratio(ok.iter().map(|r| (r.stats.time_s.total, r.oracle_s)));
                 let _ = writeln!(
                     md,
                     "| {pr} | {n} | {}/{} | {}/{} | {:.3} | {mn:.3} | {mx:.3} | {:.3} / {:.3} / {:.3} / {:.3} | {:.0} | {:.1} | {:.1} | {ratio} |",

@@ -61,3 +61,10 @@ pub fn measure_then(
         Err(_) => Measured { found: false, verified: false, stats: MspStats::default(), oracle_s: None },
     }
 }
+
+/// The median of `time / oracle` over runs of `(time, oracle)` with an oracle, as a table shows it (two
+/// decimals; `-` when no run has one).
+pub(crate) fn median_ratio(runs: impl Iterator<Item = (f64, Option<f64>)>) -> String {
+    let mut ratio: Vec<f64> = runs.filter_map(|(t, o)| o.filter(|&o| o > 0.0).map(|o| t / o)).collect();
+    if ratio.is_empty() { "-".to_string() } else { format!("{:.2}", clamber::render::chart::median(&mut ratio)) }
+}

@@ -4,6 +4,7 @@
 use crate::BenchError;
 use crate::contender::Contender;
 use crate::measure::measure_then;
+use crate::measure::median_ratio;
 use clamber::render::chart::{ScalingPoint, median, scaling_chart};
 use clamber::search::{MspSettings, MspStats};
 use serde::{Deserialize, Serialize};
@@ -156,11 +157,7 @@ impl ScalingReport {
                 let mut len: Vec<f64> = ok.iter().map(|r| r.stats.path_length as f64).collect();
                 let mut holds: Vec<f64> = g.iter().map(|r| r.holds as f64).collect();
                 let max = |v: &[f64]| v.iter().copied().fold(f64::NAN, f64::max);
-                let mut ratio: Vec<f64> = ok
-                    .iter()
-                    .filter_map(|r| r.oracle_s.filter(|&o| o > 0.0).map(|o| r.stats.time_s.total / o))
-                    .collect();
-                let ratio = if ratio.is_empty() { "-".to_string() } else { format!("{:.2}", median(&mut ratio)) };
+                let ratio = median_ratio(ok.iter().map(|r| (r.stats.time_s.total, r.oracle_s)));
                 let _ = writeln!(
                     md,
                     "| {p} | {h} | {:.0} | {}/{} | {}/{} | {:.2} | {:.2} | {:.0} | {:.0} | {:.0} | {:.0} | {ratio} |",
