@@ -74,11 +74,13 @@ pub fn load_problem(path: impl AsRef<Path>) -> Result<model::Problem, model::Mod
 }
 
 /// A problem file ([`load_problem`]), or, where no file of that name exists, a shipped problem by name
-/// ([`shipped::problem`]: `paper-1`, `wall-12m`).
+/// ([`shipped::problem`]: `paper-1`, `wall-12m`). A name without an extension that is neither is refused
+/// with the list of the shipped problems.
 pub fn open_problem(name_or_path: impl AsRef<Path>) -> Result<model::Problem, model::ModelError> {
     let path = name_or_path.as_ref();
+    let named = !path.exists() && path.extension().is_none();
     match path.to_str() {
-        Some(name) if !path.exists() && shipped::PROBLEMS.contains(&name) => shipped::problem(name),
+        Some(name) if named || (!path.exists() && shipped::PROBLEMS.contains(&name)) => shipped::problem(name),
         _ => load_problem(path),
     }
 }

@@ -30,3 +30,16 @@ fn an_infeasible_start_configuration_is_rejected_with_its_reason() {
     assert!(msg.contains("start.config") && msg.contains("not feasible at the start stance"), "{msg}");
     assert!(msg.contains("hand is"), "names the failed test: {msg}");
 }
+
+/// `open_problem` takes a file or a shipped problem's name; a name that is neither lists the shipped ones,
+/// and a missing file with an extension is a missing file.
+#[test]
+fn open_problem_takes_a_file_or_a_shipped_name() {
+    let by_name = clamber::open_problem("wall-3m").unwrap();
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/problems/wall-3m.ron");
+    assert_eq!(by_name.spec(), clamber::open_problem(file).unwrap().spec());
+    let e = clamber::open_problem("paper-9").unwrap_err().to_string();
+    assert!(e.contains("not a shipped problem") && e.contains("paper-1"), "{e}");
+    let e = clamber::open_problem("/nonexistent/p.ron").unwrap_err().to_string();
+    assert!(e.contains("cannot read file"), "{e}");
+}
