@@ -106,6 +106,32 @@ impl Planned {
 impl PlanJob {
     /// Chooses the classifier for `problem` as `options` ask and checks the settings.
     pub fn new(problem: &Problem, options: &PlanOptions) -> Result<PlanJob, RunError> {
+        PlanJob::build(problem, options, None)
+    }
+
+    /// A job that plans with `model`, a classifier already in memory (trained by
+    /// [`TrainSpec`](crate::learn::pipeline::TrainSpec), loaded from anywhere), instead of the one
+    /// `options.classifier` names; `source` is the name plan files record for it. Basic-MSP ignores it.
+    ///
+    /// ```
+    /// let problem = clamber::shipped::problem("paper-4").unwrap();
+    /// let model = clamber::shipped::load("nn-large").unwrap();
+    /// let job = clamber::PlanJob::with_model(&problem, &Default::default(), &model, "nn-large").unwrap();
+    /// let planned = job.run(&problem, &clamber::prm::Termination::never(), None).unwrap();
+    /// assert!(planned.found());
+    /// assert_eq!(planned.file.planner.classifier.as_deref(), Some("nn-large"));
+    /// ```
+    pub fn with_model(
+        problem: &Problem,
+        options: &PlanOptions,
+        model: &crate::learn::ModelFile,
+        source: &str,
+    ) -> Result<PlanJob, RunError> {
+        let choice = crate::classifier::wrap(model, problem, true, source)?;
+        PlanJob::build(problem, &PlanOptions { classifier: Some(source.to_owned()), ..options.clone() }, Some(choice))
+    }
+
+    fn build(problem: &Problem, options: &PlanOptions, given: Option<Choice>) -> Result<PlanJob, RunError> {
         options.settings.validate().map_err(PlanError::from)?;
         let mut notes = Vec::new();
         let (choice, kind) = match (options.planner, &options.classifier) {
@@ -115,7 +141,10 @@ impl PlanJob {
                 }
                 (None, PlannerKind::Basic)
             }
-            (kind, Some(name)) => (Some(crate::classifier::named(name, problem)?), kind),
+            (kind, Some(name)) => match given {
+                Some(choice) => (Some(choice), kind),
+                None => (Some(crate::classifier::named(name, problem)?), kind),
+            },
             (kind, None) => match crate::classifier::default_for(problem)? {
                 Some(choice) => (Some(choice), kind),
                 None => {

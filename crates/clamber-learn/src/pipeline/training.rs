@@ -32,6 +32,10 @@ pub enum ModelKind {
 }
 
 impl ModelKind {
+    /// Every kind, in the order of [`name`](Self::name)'s list.
+    pub const ALL: [ModelKind; 5] =
+        [ModelKind::Nn, ModelKind::NnWall, ModelKind::NnRobot, ModelKind::NnPaper, ModelKind::Svm];
+
     /// The name model files get by default: `nn`, `nn-wall`, `nn-robot`, `nn-paper`, `svm`.
     pub fn name(self) -> &'static str {
         match self {
