@@ -1,0 +1,427 @@
+//! Planning from Python: `plan` (what `clamber plan` does, with every planner and the same default choice),
+//! and its result, `Plan`: status, counters, motions as NumPy arrays, files, verification and rendering.
+
+use crate::convert::{array_f64, array_i64, merged, to_py};
+use crate::errors;
+use crate::interrupt::Interruption;
+use crate::learning::Classifier;
+use crate::problem::{Problem, StanceTuple, stance_tuple};
+use clamber::model::{CONFIG_DIM, NUM_LIMBS};
+use clamber::prm::{Exhausted, Termination};
+use clamber::search::{MspSettings, PlanFile, PlanFileStatus, PlanResult, PlanStatus, PlannerKind, Posterior};
+use clamber::{PlanJob, PlanOptions};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+use std::time::{Duration, Instant};
+
+/// How often a progress callback hears of a run at the least.
+const PROGRESS_EVERY: Duration = Duration::from_millis(200);
+
+/// The problem argument: a `Problem`, or a file path or shipped name (as `clamber plan` reads it).
+fn problem_of(obj: &Bound<'_, PyAny>) -> PyResult<clamber::model::Problem> {
+    if let Ok(p) = obj.cast::<Problem>() {
+        return Ok(p.get().problem.clone());
+    }
+    match obj.extract::<PathBuf>() {
+        Ok(path) => clamber::open_problem(&path).map_err(errors::model),
+        Err(_) => {
+            Err(errors::argument("problem", "must be a Problem, a problem file's path or a shipped problem's name"))
+        }
+    }
+}
+
+/// Plans `problem` as `clamber plan` does, and returns the `Plan` (found or not: see its `status`).
+///
+/// `planner` is `route-msp` (the default), `fuzzy-msp`, `pruned-msp` or `basic-msp`; `classifier` is None
+/// (the default choice for the robot and wall), a shipped classifier's name, a model file's path or a
+/// `Classifier`; `posterior` is `binary` or `calibrated`; `time_limit` caps the run in seconds; `anytime`
+/// plans again with other seeds up to that many times, keeping the shortest plan; `settings` changes
+/// planner budgets by name (the keys of `default_settings()`). The interpreter is free while the plan runs;
+/// `progress`, if given, is called about every 0.2 s and at every anytime improvement with a dict
+/// (`elapsed_s`, `plans`, `best_motions`), and cancels the run by returning False. Ctrl-C cancels it too,
+/// and raises `Cancelled` (a KeyboardInterrupt) whose `plan` is the cancelled run's.
+#[pyfunction]
+#[pyo3(signature = (problem, planner = "route-msp", classifier = None, posterior = "binary", seed = 1, time_limit = None, anytime = None, settings = None, progress = None))]
+pub fn plan(
+    py: Python<'_>,
+    problem: &Bound<'_, PyAny>,
+    planner: &str,
+    classifier: Option<&Bound<'_, PyAny>>,
+    posterior: &str,
+    seed: u64,
+    time_limit: Option<f64>,
+    anytime: Option<usize>,
+    settings: Option<&Bound<'_, PyDict>>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<Plan> {
+    let problem = problem_of(problem)?;
+    let kind: PlannerKind = planner.parse().map_err(|_| {
+        let names: Vec<&str> = PlannerKind::ALL.iter().map(|k| k.name()).collect();
+        errors::argument("planner", format!("`{planner}` is none of {}", names.join(", ")))
+    })?;
+    let posterior: Posterior = posterior.parse().map_err(|_| {
+        let names: Vec<&str> = Posterior::ALL.iter().map(|p| p.name()).collect();
+        errors::argument("posterior", format!("`{posterior}` is none of {}", names.join(", ")))
+    })?;
+    let mut msp = match settings {
+        Some(d) => merged(&MspSettings::default(), d.as_any(), "", "settings")?,
+        None => MspSettings::default(),
+    };
+    if let Some(t) = time_limit {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(errors::argument("time_limit", format!("must be a positive number of seconds, got {t}")));
+        }
+        msp.wall_clock_s = Some(t);
+    }
+    msp.validate().map_err(|e| errors::settings(&e))?;
+    if let Some(n) = anytime.filter(|&n| n == 0 || n > 100_000) {
+        return Err(errors::argument("anytime", format!("must be in 1..=100000 runs, got {n}")));
+    }
+    let mut options = PlanOptions { planner: kind, classifier: None, posterior, seed, settings: msp, anytime };
+    let mut known = Vec::new();
+    let job = match classifier {
+        None => PlanJob::new(&problem, &options),
+        Some(c) => match c.cast::<Classifier>() {
+            Ok(model) => {
+                let model = model.get();
+                known.push(model.file.name.clone());
+                PlanJob::with_model(&problem, &options, &model.file, &model.file.name)
+            }
+            Err(_) => {
+                let name: String = c.extract::<PathBuf>().map(|p| p.to_string_lossy().into_owned()).map_err(|_| {
+                    errors::argument("classifier", "must be a Classifier, a shipped name or a model file")
+                })?;
+                options.classifier = Some(name);
+                PlanJob::new(&problem, &options)
+            }
+        },
+    }
+    .map_err(errors::run)?;
+    run_job(py, &job, &problem, progress, known)
+}
+
+/// Runs `job` off the interpreter, with Ctrl-C and the progress callback watched.
+fn run_job(
+    py: Python<'_>,
+    job: &PlanJob,
+    problem: &clamber::model::Problem,
+    progress: Option<Py<PyAny>>,
+    known: Vec<String>,
+) -> PyResult<Plan> {
+    let cancel = Arc::new(AtomicBool::new(false));
+    let stop = Termination::never().or_cancel(cancel.clone());
+    let (improved, improvements) = std::sync::mpsc::channel::<usize>();
+    let t0 = Instant::now();
+    let (mut plans, mut best, mut last) = (0usize, None::<usize>, Instant::now());
+    let mut tick = move |py: Python<'_>| -> PyResult<bool> {
+        let mut news = false;
+        while let Ok(n) = improvements.try_recv() {
+            plans += 1;
+            best = Some(best.map_or(n, |b: usize| b.min(n)));
+            news = true;
+        }
+        let Some(callback) = &progress else { return Ok(true) };
+        if !news && last.elapsed() < PROGRESS_EVERY {
+            return Ok(true);
+        }
+        last = Instant::now();
+        let event = PyDict::new(py);
+        event.set_item("elapsed_s", t0.elapsed().as_secs_f64())?;
+        event.set_item("plans", plans)?;
+        event.set_item("best_motions", best)?;
+        let answer = callback.call1(py, (event,))?;
+        Ok(!answer.bind(py).is(pyo3::types::PyBool::new(py, false)))
+    };
+    let work = || {
+        let mut on_plan = |r: &PlanResult| {
+            let _ = improved.send(r.motions.len());
+        };
+        job.run(problem, &stop, Some(&mut on_plan))
+    };
+    let (planned, interruption) = crate::interrupt::run(py, &cancel, work, &mut tick)?;
+    let planned = planned.map_err(errors::plan)?;
+    let reason = match planned.result.status {
+        PlanStatus::Found => None,
+        PlanStatus::NotFound(why) => Some(why),
+    };
+    let plan = Plan { file: planned.file, reason, notes: job.notes.clone(), known };
+    match interruption {
+        Some(Interruption::Raised(e)) if e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) => {
+            let plan = Py::new(py, plan)?;
+            Err(errors::raise_with("Cancelled", "planning cancelled by KeyboardInterrupt", "plan", plan.into_any()))
+        }
+        Some(Interruption::Raised(e)) => Err(e),
+        Some(Interruption::Declined) | None => Ok(plan),
+    }
+}
+
+/// One one-step motion of a plan: the stance it goes through and its waypoints.
+#[pyclass(module = "clamber", frozen)]
+pub struct Motion {
+    motion: clamber::search::Motion,
+}
+
+#[pymethods]
+impl Motion {
+    /// The stance the motion goes through: a hold number per limb, None for the free limb.
+    #[getter]
+    fn stance(&self) -> StanceTuple {
+        stance_tuple(&self.motion.stance)
+    }
+    /// The waypoints, shape `(k, 11)`: chassis `x, y, theta`, then hip and elbow angle per limb (radians).
+    #[getter]
+    fn waypoints(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let rows: Vec<Vec<f64>> = self.motion.waypoints.iter().map(|c| c.0.to_vec()).collect();
+        array_f64(py, &rows, CONFIG_DIM)
+    }
+    fn __len__(&self) -> usize {
+        self.motion.waypoints.len()
+    }
+    fn __repr__(&self) -> String {
+        format!("Motion(stance={:?}, {} waypoints)", self.stance(), self.motion.waypoints.len())
+    }
+}
+
+/// A planning run's result, as its plan file (`clamber-plan/1`) records it: the problem, the planner, the
+/// status, the motions and the counters.
+#[pyclass(module = "clamber", frozen)]
+pub struct Plan {
+    pub(crate) file: PlanFile,
+    reason: Option<Exhausted>,
+    notes: Vec<String>,
+    known: Vec<String>,
+}
+
+#[pymethods]
+impl Plan {
+    /// Reads a plan file (strictly: a field the format does not define is an error).
+    #[staticmethod]
+    fn load(path: PathBuf) -> PyResult<Plan> {
+        let file = PlanFile::load_strict(&path).map_err(errors::plan_file)?;
+        Ok(Plan { file, reason: None, notes: Vec::new(), known: Vec::new() })
+    }
+
+    /// Writes the plan file (JSON), atomically; `times=False` leaves the measured times out, so that the same
+    /// problem, settings and seed give the same file byte for byte.
+    #[pyo3(signature = (path, times = true))]
+    fn save(&self, path: PathBuf, times: bool) -> PyResult<()> {
+        self.file.save(&path, times).map_err(errors::plan_file)
+    }
+
+    /// The plan file's text (JSON).
+    #[pyo3(signature = (times = true))]
+    fn to_json(&self, times: bool) -> String {
+        self.file.to_json(times)
+    }
+
+    /// The plan file as a dict.
+    fn to_dict(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        to_py(py, &self.file)
+    }
+
+    /// `found`, `not_found` or `cancelled`.
+    #[getter]
+    fn status(&self) -> String {
+        self.file.status.to_string()
+    }
+    /// Whether a plan was found.
+    #[getter]
+    fn found(&self) -> bool {
+        self.file.status == PlanFileStatus::Found
+    }
+    /// Why no plan was found (a budget that ran out, never a proof that none exists), for a run of this
+    /// session; None for a found plan or one read from a file.
+    #[getter]
+    fn reason(&self) -> Option<String> {
+        self.reason.map(|r| r.to_string())
+    }
+    /// What the run's choices were (the classifier for other physics, Basic-MSP for want of a classifier).
+    #[getter]
+    fn notes(&self) -> Vec<String> {
+        self.notes.clone()
+    }
+    /// The planner's name.
+    #[getter]
+    fn planner(&self) -> &str {
+        &self.file.planner.name
+    }
+    /// The classifier's name, or None (Basic-MSP).
+    #[getter]
+    fn classifier(&self) -> Option<String> {
+        self.file.planner.classifier.clone()
+    }
+    /// The seed.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.file.planner.seed
+    }
+    /// The planner's settings as recorded (`default_settings()`'s keys).
+    #[getter]
+    fn settings(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        to_py(py, &self.file.planner.settings.msp)
+    }
+    /// The counters and phase times (docs/formats.md, `stats`).
+    #[getter]
+    fn stats(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        to_py(py, &self.file.stats)
+    }
+    /// The problem the plan solves.
+    #[getter]
+    fn problem(&self) -> PyResult<Problem> {
+        let problem = clamber::model::Problem::from_spec(&self.file.problem, std::path::Path::new("."), "plan.problem")
+            .map_err(errors::model)?;
+        Ok(Problem { problem })
+    }
+    /// The motions.
+    #[getter]
+    fn motions(&self) -> Vec<Motion> {
+        self.file.motions.iter().map(|m| Motion { motion: m.clone() }).collect()
+    }
+    /// The stance of each motion, shape `(motions, 4)`: hold numbers, -1 for the free limb.
+    #[getter]
+    fn stances(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let rows: Vec<Vec<i64>> = self
+            .file
+            .motions
+            .iter()
+            .map(|m| m.stance.0.iter().map(|h| h.map_or(-1, |h| i64::from(h.0))).collect())
+            .collect();
+        array_i64(py, &rows, NUM_LIMBS)
+    }
+    /// Every waypoint of the plan in order, shape `(waypoints, 11)` (consecutive motions share their junction
+    /// configuration, which appears at the end of one and the start of the next).
+    #[getter]
+    fn configurations(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let rows: Vec<Vec<f64>> =
+            self.file.motions.iter().flat_map(|m| m.waypoints.iter().map(|c| c.0.to_vec())).collect();
+        array_f64(py, &rows, CONFIG_DIM)
+    }
+    /// The configuration at the end of each motion, shape `(motions, 11)`: where the robot stands after it.
+    #[getter]
+    fn ends(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let rows: Vec<Vec<f64>> =
+            self.file.motions.iter().filter_map(|m| m.waypoints.last()).map(|c| c.0.to_vec()).collect();
+        array_f64(py, &rows, CONFIG_DIM)
+    }
+    /// The 4-hold stance reached by grasping the goal hold, or None.
+    #[getter]
+    fn goal_stance(&self) -> Option<StanceTuple> {
+        self.file.goal_stance.as_ref().map(stance_tuple)
+    }
+
+    /// Checks the plan against every rule of the model, as `clamber verify` does: against the problem it
+    /// embeds, or against `problem`. Returns `{"motions": n, "waypoints": k}`; raises `VerificationError`
+    /// (its `rule` names the broken rule in a word, `motion` the motion) for an invalid plan. `classifiers`
+    /// names classifiers (names or files) that this machine should know besides the shipped and registered
+    /// ones; `reference=True` decides equilibrium with the reference solver.
+    #[pyo3(signature = (problem = None, classifiers = Vec::new(), reference = false))]
+    fn verify(
+        &self,
+        py: Python<'_>,
+        problem: Option<&Bound<'_, Problem>>,
+        classifiers: Vec<PathBuf>,
+        reference: bool,
+    ) -> PyResult<Py<PyAny>> {
+        use clamber::statics::EquilibriumSolver;
+        let solver = if reference { EquilibriumSolver::Reference } else { EquilibriumSolver::Fast };
+        let mut known = self.known.clone();
+        for c in classifiers {
+            known.push(match c.is_file() {
+                true => clamber::learn::ModelFile::load(&c).map_err(errors::model_file)?.name,
+                false => c.to_string_lossy().into_owned(),
+            });
+        }
+        let original = problem.map(|p| p.get().problem.clone());
+        let file = &self.file;
+        let result = py.detach(|| {
+            match &original {
+                Some(p) => {
+                    clamber::verify::check_record(file).and_then(|()| clamber::verify::verify_against(file, p, solver))
+                }
+                None => clamber::verify::verify(file, solver),
+            }
+            .and_then(|r| clamber::verify::check_classifier(file, &known).map(|()| r))
+        });
+        match result {
+            Ok(r) => {
+                let d = PyDict::new(py);
+                d.set_item("motions", r.motions)?;
+                d.set_item("waypoints", r.waypoints)?;
+                Ok(d.into_any().unbind())
+            }
+            Err(v) => Err(errors::violation(&v)),
+        }
+    }
+
+    /// An SVG picture of the plan: the terrain, holds, goal and the robot at each stance.
+    fn svg(&self) -> PyResult<String> {
+        self.scene()?.svg().map_err(render_error)
+    }
+    /// An animated SVG of the motion, `seconds` long.
+    #[pyo3(signature = (seconds = 20.0))]
+    fn animation(&self, seconds: f64) -> PyResult<String> {
+        Ok(self.scene()?.animation(seconds).map_err(render_error)?.0)
+    }
+    /// The interactive player: one self-contained HTML page that works offline.
+    fn html(&self) -> PyResult<String> {
+        Ok(self.scene()?.html())
+    }
+    /// Writes the picture (`.svg`) or the player (`.html`) to `path`, by its extension.
+    fn render(&self, path: PathBuf) -> PyResult<()> {
+        let text = match path.extension().and_then(|e| e.to_str()) {
+            Some("svg") => self.svg()?,
+            Some("html") | Some("htm") => self.html()?,
+            _ => return Err(errors::argument("path", format!("{}: give a .svg or .html file", path.display()))),
+        };
+        clamber::model::io::write_atomic(&path, text.as_bytes()).map_err(errors::model)
+    }
+    /// The player inside a notebook (Jupyter shows this for a plan): the page in an iframe.
+    fn _repr_html_(&self) -> PyResult<String> {
+        let page = self.html()?;
+        let escaped = page.replace('&', "&amp;").replace('"', "&quot;");
+        Ok(format!(
+            "<iframe srcdoc=\"{escaped}\" style=\"width: 100%; height: 640px; border: 0\" \
+             title=\"clamber plan player\"></iframe>"
+        ))
+    }
+
+    fn __len__(&self) -> usize {
+        self.file.motions.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Plan(status={:?}, planner={:?}, classifier={}, motions={})",
+            self.status(),
+            self.file.planner.name,
+            self.file.planner.classifier.as_ref().map_or("None".into(), |c| format!("{c:?}")),
+            self.file.motions.len()
+        )
+    }
+}
+
+impl Plan {
+    fn scene(&self) -> PyResult<clamber::render::Scene> {
+        clamber::render::Scene::of_plan(&self.file, "plan").map_err(errors::model)
+    }
+}
+
+/// A picture that cannot be drawn.
+pub fn render_error(e: clamber::render::RenderError) -> PyErr {
+    errors::raise("RenderError", e.to_string(), &[])
+}
+
+/// The planner settings `plan` uses unless told otherwise, by name (its `settings` keys).
+#[pyfunction]
+pub fn default_settings(py: Python<'_>) -> PyResult<Py<PyAny>> {
+    to_py(py, &MspSettings::default())
+}
+
+/// The planners' names (`plan`'s `planner`).
+#[pyfunction]
+pub fn planners() -> Vec<&'static str> {
+    PlannerKind::ALL.iter().map(|k| k.name()).collect()
+}
