@@ -218,12 +218,14 @@ pub fn label(
     run.check().map_err(errors::pipeline)?;
     let counts = Arc::new(Counts::default());
     let cancel = Arc::new(AtomicBool::new(false));
-    let seen = counts.clone();
-    let report = |done: u64, of: u64| {
-        seen.0.store(done, Ordering::Relaxed);
-        seen.1.store(of, Ordering::Relaxed);
+    let (seen, flag) = (counts.clone(), cancel.clone());
+    let work = move || {
+        let report = |done: u64, of: u64| {
+            seen.0.store(done, Ordering::Relaxed);
+            seen.1.store(of, Ordering::Relaxed);
+        };
+        run.run(&flag, &report, &mut Lines(None))
     };
-    let work = || run.run(&cancel, &report, &mut Lines(None));
     let (outcome, interruption) = crate::interrupt::run(py, &cancel, work, &mut count_tick(progress, counts))?;
     let outcome = outcome.map_err(errors::pipeline)?;
     stopped(interruption, py)?;
@@ -255,7 +257,7 @@ fn seconds(name: &str, s: Option<f64>) -> PyResult<Option<std::time::Duration>> 
 /// Trains a classifier on labels files (`clamber train`), k-fold cross-validated (`folds`), and returns it
 /// (not saved: `save` or `register` it). `model` is `nn`, `nn-wall`, `nn-robot`, `nn-paper` or `svm`; the
 /// other keywords are the training options of `clamber train`; `report` (a callable taking a line) hears
-/// of the cross-validation.
+/// of the cross-validation. The interpreter is free while it trains; Ctrl-C is taken when training ends.
 #[pyfunction]
 #[pyo3(signature = (labels, model = "nn", seed = 1, folds = 5, max_examples = None, epochs = None, hidden = None, learning_rate = None, c = None, gamma = None, positive_weight = 1.0, search = 0, name = None, report = None))]
 pub fn train(
@@ -348,13 +350,15 @@ pub fn learn(
     };
     let counts = Arc::new(Counts::default());
     let cancel = Arc::new(AtomicBool::new(false));
-    let seen = counts.clone();
-    let on_count = |done: u64, of: u64| {
-        seen.0.store(done, Ordering::Relaxed);
-        seen.1.store(of, Ordering::Relaxed);
-    };
+    let (seen, flag) = (counts.clone(), cancel.clone());
     let mut lines = Lines(report);
-    let work = || spec.run(&cancel, &on_count, &mut lines);
+    let work = move || {
+        let on_count = |done: u64, of: u64| {
+            seen.0.store(done, Ordering::Relaxed);
+            seen.1.store(of, Ordering::Relaxed);
+        };
+        spec.run(&flag, &on_count, &mut lines)
+    };
     let (learned, interruption) = crate::interrupt::run(py, &cancel, work, &mut count_tick(progress, counts))?;
     let learned = learned.map_err(errors::pipeline)?;
     stopped(interruption, py)?;

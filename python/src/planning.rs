@@ -100,14 +100,14 @@ pub fn plan(
         },
     }
     .map_err(errors::run)?;
-    run_job(py, &job, &problem, progress, known)
+    run_job(py, job, problem, progress, known)
 }
 
 /// Runs `job` off the interpreter, with Ctrl-C and the progress callback watched.
 fn run_job(
     py: Python<'_>,
-    job: &PlanJob,
-    problem: &clamber::model::Problem,
+    job: PlanJob,
+    problem: clamber::model::Problem,
     progress: Option<Py<PyAny>>,
     known: Vec<String>,
 ) -> PyResult<Plan> {
@@ -135,11 +135,12 @@ fn run_job(
         let answer = callback.call1(py, (event,))?;
         Ok(!answer.bind(py).is(pyo3::types::PyBool::new(py, false)))
     };
-    let work = || {
+    let notes = job.notes.clone();
+    let work = move || {
         let mut on_plan = |r: &PlanResult| {
             let _ = improved.send(r.motions.len());
         };
-        job.run(problem, &stop, Some(&mut on_plan))
+        job.run(&problem, &stop, Some(&mut on_plan))
     };
     let (planned, interruption) = crate::interrupt::run(py, &cancel, work, &mut tick)?;
     let planned = planned.map_err(errors::plan)?;
@@ -147,7 +148,7 @@ fn run_job(
         PlanStatus::Found => None,
         PlanStatus::NotFound(why) => Some(why),
     };
-    let plan = Plan { file: planned.file, reason, notes: job.notes.clone(), known };
+    let plan = Plan { file: planned.file, reason, notes, known };
     match interruption {
         Some(Interruption::Raised(e)) if e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) => {
             let plan = Py::new(py, plan)?;
