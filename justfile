@@ -4,6 +4,11 @@
 test:
     cargo test --workspace --release
 
+# The Python package: build it into the active environment (a virtual environment is advised) and test it.
+python-test:
+    pip install './python[test]'
+    pytest python
+
 # Formatting and lints, as CI checks them.
 lint:
     cargo fmt --all -- --check
