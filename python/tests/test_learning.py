@@ -137,3 +137,8 @@ def test_error_classes():
         assert issubclass(cls, clamber.ClamberError) != (cls is errors.Cancelled)
     assert issubclass(errors.Cancelled, KeyboardInterrupt)
     assert issubclass(errors.InputError, ValueError) and issubclass(errors.FileError, OSError)
+
+
+def test_provenance_records_how_a_model_was_made(labels):
+    assert clamber.train(labels, epochs=2, folds=2).provenance == "clamber (Python): train"
+    assert clamber.Classifier.load("nn").provenance

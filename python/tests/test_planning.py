@@ -134,6 +134,8 @@ def test_arrays_of_a_wall_plan():
     assert plan.ends[-1, 1] > plan.problem.start_config[1] + 2.0  # the chassis climbed the wall
     assert plan.goal_stance is not None and plan.problem.goal_hold in plan.goal_stance
     assert plan.motions[0].stance == tuple(None if h < 0 else int(h) for h in plan.stances[0])
+    assert all(isinstance(motion, clamber.Motion) for motion in plan.motions)
+    assert repr(plan.motions[0]).startswith("Motion(stance=")
 
 
 def test_plan_files_round_trip(tmp_path, paper1_plan):

@@ -250,3 +250,11 @@ def test_wall_problem():
         clamber.wall_problem(width=0.1)
     with pytest.raises(errors.InputError, match="dencity"):
         clamber.wall_problem(dencity=3)
+
+
+def test_robot_getters_match_its_file():
+    r = clamber.Robot.lemur2b()
+    d = r.to_dict()
+    for field in ["chassis_radius", "hip_angles_deg", "link_radius", "hip_limits_deg", "elbow_limits_deg"]:
+        assert getattr(r, field) == d[field], field
+    assert math.isclose(r.max_reach, sum(r.link_lengths))
