@@ -5,9 +5,11 @@
 //! | [`GoalHold`] | a Grasp node taking the hold | none, or a weighted lower bound on the motions left (`motion_bound.rs`) | none |
 //! | [`RouteProgress`] | a Grasp into a stance far enough along the route, or the goal hold | a progress tie-break (at most a tenth of a motion) | none |
 //! | [`StanceWindow`] | a Grasp into one 4-hold stance (and hold, when the window ends the plan) | the motions left to that stance, at the window's motion price | the window's cost |
+//! | [`AnyStance`] | a Grasp into any of several 4-hold stances | the motions left to the nearest, at a motion price | none |
 //!
 //! The multi-step planners search for a [`GoalHold`]; Route-MSP's relay (`route/relay.rs`) for a
-//! [`RouteProgress`] per segment, and its shortening (`route/shorten.rs`) for a [`StanceWindow`] per window.
+//! [`RouteProgress`] per segment, and its shortening (`route/shorten.rs`) for a [`StanceWindow`] per window;
+//! a replanning (`replan.rs`) for an [`AnyStance`] of the plan it repairs.
 
 use crate::maps::HashMap;
 use crate::motion_bound::{GoalBound, motions_to};
@@ -151,6 +153,34 @@ impl SearchGoal for StanceWindow {
 
     fn cost_bound(&self) -> Option<f64> {
         Some(self.cost_below)
+    }
+}
+
+/// A grasp into any of several 4-hold stances (each with the hold its grasp must take, if any): a
+/// replanning's detour back to the plan being executed (`replan.rs`), to whichever of its next stances is
+/// reached first.
+pub(crate) struct AnyStance {
+    /// The stances, and the hold a grasp into each must take (the goal hold, for the plan's goal stance).
+    pub(crate) targets: Vec<(Stance, Option<HoldId>)>,
+    /// What each motion costs in the search, times the weight of the heuristic (above 1: focused, no longer
+    /// least-cost).
+    pub(crate) motion_cost: f64,
+}
+
+impl SearchGoal for AnyStance {
+    fn accepts(&self, key: NodeKey) -> bool {
+        match key {
+            NodeKey::At(t, Role::Grasp) => {
+                self.targets.iter().any(|(s, h)| t.stance == *s && h.is_none_or(|h| key.grasps(h)))
+            }
+            _ => false,
+        }
+    }
+
+    /// The motion cost times a lower bound on the motions left to the nearest target ([`motions_to`]).
+    fn heuristic(&self, problem: &Problem, key: NodeKey) -> f64 {
+        let left = self.targets.iter().map(|(s, _)| motions_to(*s, problem.start_stance, key)).min().unwrap_or(0);
+        self.motion_cost * f64::from(left)
     }
 }
 

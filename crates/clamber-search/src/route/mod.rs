@@ -42,7 +42,7 @@
 
 pub mod holds;
 pub(crate) mod relay;
-mod seeds;
+pub(crate) mod seeds;
 pub(crate) mod shorten;
 
 use crate::error::PlanError;

@@ -133,8 +133,18 @@ pub(crate) fn shorten(
             else {
                 continue;
             };
-            let Some(joint) = join(&statics, sb, &start, &end, settings, window_seed(seed, attempt), stop, &mut out)
-            else {
+            let joined = join(
+                &statics,
+                sb,
+                &start,
+                &end,
+                settings,
+                window_seed(seed, attempt),
+                stop,
+                &mut out.stats,
+                &mut out.log,
+            );
+            let Some(joint) = joined else {
                 continue;
             };
             replacement.push(Motion { stance: sb, waypoints: joint });
@@ -150,9 +160,10 @@ pub(crate) fn shorten(
     out
 }
 
-/// A one-step motion through `stance` from `start` to `end` on a fresh roadmap, within the run's termination.
+/// A one-step motion through `stance` from `start` to `end` on a fresh roadmap, within the run's termination;
+/// the query counted into `stats` (and `log`, when the settings log queries).
 #[allow(clippy::too_many_arguments)]
-fn join(
+pub(crate) fn join(
     statics: &Statics,
     stance: Stance,
     start: &Config,
@@ -160,23 +171,24 @@ fn join(
     settings: &MspSettings,
     seed: u64,
     stop: &Termination,
-    out: &mut Shortened,
+    stats: &mut MspStats,
+    log: &mut Vec<MotionQuery>,
 ) -> Option<Vec<Config>> {
     let t0 = std::time::Instant::now();
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x4A4F_494E);
     let mut watch = |_: &clamber_prm::Progress| stop.reason().is_none();
     let r = prm::plan(statics, stance, start, end, &settings.prm(), &mut rng, Some(&mut watch));
-    out.stats.time_s.planning += t0.elapsed().as_secs_f64();
-    out.stats.prm_queries += 1;
+    stats.time_s.planning += t0.elapsed().as_secs_f64();
+    stats.prm_queries += 1;
     let found = matches!(&r, Ok(r) if r.status == PrmStatus::Found);
     if !found {
-        out.stats.prm_failures += 1;
+        stats.prm_failures += 1;
     }
     if settings.log_queries {
         let (attempts, time_s) = (r.as_ref().map_or(0, |r| r.stats.attempts), t0.elapsed().as_secs_f64());
         let evidence = connect::MotionEvidence::of(stance, start, end);
         let predicted = connect::prior_probability(&evidence);
-        out.log.push(MotionQuery { stance, evidence, predicted, found, attempts, time_s });
+        log.push(MotionQuery { stance, evidence, predicted, found, attempts, time_s });
     }
     r.ok().filter(|r| r.status == PrmStatus::Found).map(|r| r.path)
 }
