@@ -56,6 +56,7 @@ pub use clamber_statics as statics;
 
 pub mod classifier;
 pub mod render;
+pub mod replan;
 pub mod run;
 pub mod shipped;
 pub mod verify;

@@ -1,0 +1,104 @@
+//! Replanning a plan file on the wall (`clamber replan`): the robot has executed a plan up to a motion, and the
+//! wall turned out other than the map said; a new plan from there, on the changed wall, with the planner and
+//! classifier the plan was made with. The search and what it reuses are
+//! [`clamber_search::replan`](mod@crate::search::replan).
+//!
+//! ```
+//! use clamber::search::WallChange;
+//! let problem = clamber::shipped::problem("wall-3m").unwrap();
+//! let planned = clamber::plan_default(&problem).unwrap();
+//! // The hold the robot is to grasp at its 11th motion broke.
+//! let next = planned.file.motions[12].stance;
+//! let broken = (0..4).filter_map(|l| next.hold(l)).find(|h| !planned.file.motions[10].stance.uses(*h)).unwrap();
+//! let change = WallChange { removed: vec![broken], moved: vec![] };
+//! let options = clamber::replan::ReplanOptions { at: 10, change, ..Default::default() };
+//! let replanned = clamber::replan::replan_file(&planned.file, &options).unwrap();
+//! assert!(replanned.planned.found());
+//! clamber::verify::verify_plan(&replanned.planned.file).unwrap();
+//! ```
+
+use crate::model::Problem;
+use crate::prm::Termination;
+use crate::search::{MspSettings, PlanFile, PlanFileStatus, PlannerInfo, PlannerKind, Repair, ReplanError, WallChange};
+use crate::{PlanJob, PlanOptions, Planned, RunError};
+
+/// What to replan.
+#[derive(Debug, Clone, Default)]
+pub struct ReplanOptions {
+    /// The motion the robot has reached: motions `0..at` are done.
+    pub at: usize,
+    /// What is different on the wall.
+    pub change: WallChange,
+    /// The seed; `None`: the plan's own.
+    pub seed: Option<u64>,
+    /// A wall-clock cap (s) for the replanning; `None`: the plan's own setting.
+    pub time_limit: Option<f64>,
+    /// Stops the run from outside (a cancel flag, a deadline).
+    pub stop: Termination,
+}
+
+/// A replanning's result.
+#[derive(Debug, Clone)]
+pub struct Replanned {
+    /// The new plan and its plan file, whose problem is the changed wall starting where the robot stands.
+    pub planned: Planned,
+    /// How many of its motions are the old plan's.
+    pub reused: usize,
+    /// How it was made: the old plan's rest, a detour rejoining it, the rest planned again.
+    pub how: Repair,
+}
+
+/// Why a replanning could not start.
+#[derive(Debug, thiserror::Error)]
+pub enum ReplanFileError {
+    /// The plan file's problem does not load.
+    #[error("the plan's problem: {0}")]
+    Problem(crate::model::ModelError),
+    /// The plan has no plan to continue (its status is not `found`).
+    #[error("the plan's status is `{0}`: there is no plan to continue")]
+    NotFound(PlanFileStatus),
+    /// The planner or classifier the plan records cannot be had again.
+    #[error("{0}")]
+    Run(RunError),
+    /// The change or the motion cannot be replanned from.
+    #[error("{0}")]
+    Replan(ReplanError),
+}
+
+/// Replans `file` as `options` say, with the planner, classifier, posterior and settings it records.
+pub fn replan_file(file: &PlanFile, options: &ReplanOptions) -> Result<Replanned, ReplanFileError> {
+    if file.status != PlanFileStatus::Found {
+        return Err(ReplanFileError::NotFound(file.status));
+    }
+    let problem = Problem::from_spec(&file.problem, std::path::Path::new("."), "plan.problem")
+        .map_err(ReplanFileError::Problem)?;
+    let recorded = &file.planner;
+    let planner: PlannerKind = recorded
+        .name
+        .parse()
+        .map_err(|e: crate::search::SettingsError| ReplanFileError::Run(RunError::Plan(e.into())))?;
+    let mut settings: MspSettings = recorded.settings.msp;
+    if options.time_limit.is_some() {
+        settings.wall_clock_s = options.time_limit;
+    }
+    // The classifier the plan records: the default choice when it is that one (a registered model is named
+    // by its model's name, not by a file), else by name or file.
+    let default = crate::classifier::default_for(&problem).ok().flatten();
+    let classifier = match (&recorded.classifier, &default) {
+        (Some(name), Some(d)) if d.classifier.name == *name => None,
+        (name, _) => name.clone(),
+    };
+    let seed = options.seed.unwrap_or(recorded.seed);
+    let posterior = recorded.settings.posterior.unwrap_or(crate::search::Posterior::Binary);
+    let plan_options = PlanOptions { planner, classifier, posterior, seed, settings, anytime: None };
+    let job = PlanJob::new(&problem, &plan_options).map_err(ReplanFileError::Run)?;
+    let planner = job.planner();
+    let goal_stance = file.goal_stance.ok_or(ReplanFileError::NotFound(file.status))?;
+    let (at, change) = (options.at, &options.change);
+    let (stop, motions) = (&options.stop, &file.motions);
+    let r = crate::search::replan(&planner, &problem, motions, goal_stance, at, change, &settings, seed, stop)
+        .map_err(ReplanFileError::Replan)?;
+    let info = PlannerInfo::new(&planner, seed, &settings);
+    let new_file = PlanFile::new(r.problem.spec(), info, &r.result);
+    Ok(Replanned { planned: Planned { result: r.result, file: new_file }, reused: r.reused, how: r.how })
+}

@@ -1,0 +1,116 @@
+//! Replanning a plan of the 3 m wall: every new plan passes the independent verifier against the changed wall,
+//! starts where the robot stands, keeps the old plan's motions it says it reused, and bad requests are
+//! refused with what is wrong.
+
+use clamber::model::{HoldId, Vector2};
+use clamber::replan::{ReplanFileError, ReplanOptions, replan_file};
+use clamber::search::{PlanFile, Repair, ReplanError, WallChange};
+use std::sync::OnceLock;
+
+fn plan() -> &'static PlanFile {
+    static PLAN: OnceLock<PlanFile> = OnceLock::new();
+    PLAN.get_or_init(|| {
+        let problem = clamber::shipped::problem("wall-3m").unwrap();
+        let planned = clamber::plan_default(&problem).unwrap();
+        assert!(planned.found());
+        planned.file
+    })
+}
+
+/// The first hold the next five motions grasp that the robot does not hold at motion `at`.
+fn next_hold(file: &PlanFile, at: usize) -> HoldId {
+    let m = &file.motions;
+    let held = |h: HoldId| m[at.saturating_sub(1)].stance.uses(h) || m[at].stance.uses(h);
+    m[at..at + 5].iter().flat_map(|m| m.stance.0).flatten().find(|&h| !held(h)).expect("a hold ahead")
+}
+
+fn replan(at: usize, change: WallChange) -> Result<clamber::replan::Replanned, ReplanFileError> {
+    replan_file(plan(), &ReplanOptions { at, change, ..Default::default() })
+}
+
+#[test]
+fn a_hold_ahead_removed_gives_a_valid_plan_from_where_the_robot_stands() {
+    let file = plan();
+    // Even and odd motions: the robot has just grasped, or stands where it is about to release.
+    for at in [4, 9, 16, 23] {
+        let hold = next_hold(file, at);
+        let r = replan(at, WallChange { removed: vec![hold], moved: vec![] }).unwrap();
+        assert!(r.planned.found(), "at {at}: {:?}", r.planned.result.status);
+        let report = clamber::verify::verify_plan(&r.planned.file).unwrap_or_else(|v| panic!("at {at}: {v}"));
+        assert_eq!(report.motions, r.planned.file.motions.len());
+        // The new problem is the changed wall, starting where motion at-1 ended.
+        let problem = &r.planned.file.problem;
+        let start = problem.start.config.clone().unwrap();
+        assert_eq!(start, file.motions[at - 1].waypoints.last().unwrap().0.to_vec(), "at {at}");
+        let terrain = clamber::model::Terrain::from_spec(match &problem.terrain {
+            clamber::model::problem::Inline::Inline(t) => t,
+            _ => unreachable!(),
+        })
+        .unwrap();
+        assert!(!terrain.contains(hold), "at {at}: hold {} is gone", hold.0);
+        assert!(r.planned.file.motions.iter().all(|m| !m.stance.uses(hold)), "at {at}");
+        // What it says it reused is the old plan's end, as it was.
+        let (new, old) = (&r.planned.file.motions, &file.motions);
+        assert_eq!(new[new.len() - r.reused..], old[old.len() - r.reused..], "at {at}");
+        assert_ne!(r.how, Repair::NotFound);
+    }
+}
+
+#[test]
+fn a_change_behind_the_robot_keeps_the_plan() {
+    let file = plan();
+    // A hold of the first stances, never used again after motion 20.
+    let early = (0..4)
+        .filter_map(|l| file.motions[0].stance.hold(l))
+        .find(|&h| file.motions[20..].iter().all(|m| !m.stance.uses(h)) && !file.goal_stance.unwrap().uses(h))
+        .expect("a start hold left behind");
+    for at in [20, 21] {
+        let r = replan(at, WallChange { removed: vec![early], moved: vec![] }).unwrap();
+        assert_eq!(r.how, Repair::Unchanged);
+        assert_eq!(r.reused, file.motions.len() - at);
+        clamber::verify::verify_plan(&r.planned.file).unwrap();
+    }
+}
+
+#[test]
+fn a_moved_hold_is_replanned_for_its_new_place() {
+    let file = plan();
+    let hold = next_hold(file, 12);
+    let problem = clamber::shipped::problem("wall-3m").unwrap();
+    let p = problem.terrain.hold(hold).unwrap().pos;
+    let change = WallChange { removed: vec![], moved: vec![(hold, p + Vector2::new(0.04, -0.03))] };
+    let r = replan(12, change).unwrap();
+    assert!(r.planned.found());
+    clamber::verify::verify_plan(&r.planned.file).unwrap();
+}
+
+#[test]
+fn the_same_request_gives_the_same_plan() {
+    let file = plan();
+    let change = WallChange { removed: vec![next_hold(file, 16)], moved: vec![] };
+    let a = replan(16, change.clone()).unwrap().planned.file.to_json(false);
+    assert_eq!(a, replan(16, change).unwrap().planned.file.to_json(false));
+}
+
+#[test]
+fn bad_requests_say_what_is_wrong() {
+    let file = plan();
+    let n = file.motions.len();
+    let err = |at, change| replan(at, change).unwrap_err().to_string();
+    assert!(err(n, WallChange::default()).contains("past the plan's end"));
+    assert!(err(3, WallChange { removed: vec![HoldId(9999)], moved: vec![] }).contains("hold 9999 is not on the wall"));
+    let held = file.motions[10].stance.hold(0).unwrap();
+    let e = err(10, WallChange { removed: vec![held], moved: vec![] });
+    assert!(e.contains("the robot holds hold"), "{e}");
+    let goal = file.problem.goal_hold;
+    assert!(err(3, WallChange { removed: vec![goal], moved: vec![] }).contains("removes the goal hold"));
+    let mut not_found = file.clone();
+    not_found.status = clamber::search::PlanFileStatus::NotFound;
+    not_found.motions.clear();
+    let e = replan_file(&not_found, &ReplanOptions::default()).unwrap_err();
+    assert!(matches!(e, ReplanFileError::NotFound(_)), "{e}");
+    assert!(matches!(
+        replan(n + 3, WallChange::default()).unwrap_err(),
+        ReplanFileError::Replan(ReplanError::PastTheEnd { .. })
+    ));
+}
