@@ -35,17 +35,20 @@
 //! | `oracle.rs` | [`Oracle`]: the time a planner that knew its plan would still need |
 //! | `experiment.rs` | [`Experiment`], [`Run`], [`Report`]: the paper's experiments and their tables and chart |
 //! | `scaling.rs` | [`Scaling`], [`ScalingRun`], [`ScalingReport`]: time and memory against wall height |
+//! | `replanning.rs` | [`Replanning`], [`ReplanRun`], [`ReplanReport`]: replanning after a hold ahead is gone |
 
 mod contender;
 mod experiment;
 mod measure;
 mod oracle;
+mod replanning;
 mod scaling;
 
 pub use contender::{Contender, contenders};
 pub use experiment::{Experiment, Report, Run};
 pub use measure::{Measured, measure, measure_then};
 pub use oracle::{Oracle, oracle};
+pub use replanning::{AHEAD, ReplanReport, ReplanRun, Replanning};
 pub use scaling::{Scaling, ScalingReport, ScalingRun, scaling_wall};
 
 use std::path::PathBuf;
@@ -76,6 +79,9 @@ pub enum BenchError {
     /// A problem or a report file could not be read or written.
     #[error(transparent)]
     File(#[from] clamber::model::ModelError),
+    /// A plan of the suite could not be started.
+    #[error("{0}")]
+    Plan(String),
     /// The output directory could not be made.
     #[error("{}: cannot make the output directory: {error}", path.display())]
     OutDir {

@@ -39,7 +39,12 @@ pub struct Args {
     /// writes scaling.json, scaling.md and scaling.svg.
     #[arg(long)]
     scaling: bool,
-    /// Wall heights of the scaling suite (m).
+    /// The replanning suite instead: walls of the --heights with a route, --seeds per height, each planned,
+    /// then replanned at 5 motions of the plan without a hold of the next five motions; writes replan.json and
+    /// replan.md.
+    #[arg(long, conflicts_with = "scaling")]
+    replan: bool,
+    /// Wall heights of the scaling and replanning suites (m).
     #[arg(long, value_delimiter = ',', default_value = "1.5,3,6,12,24")]
     heights: Vec<f64>,
     /// Wall-clock cap of each run (s); a run that reaches it counts as not found ("wall clock" in runs.json).
@@ -86,6 +91,17 @@ pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
     let settings = settings(&a)?;
     if a.scaling {
         return scaling(a, settings);
+    }
+    if a.replan {
+        let robot = clamber::model::Robot::load(clamber_bench::fixture("robots/lemur2b.ron"))?;
+        let suite = clamber_bench::Replanning { heights: a.heights.clone(), seeds: a.seeds, points: 5 };
+        let bar = crate::progress::bar(a.heights.len() as u64 * a.seeds * 5, "replannings");
+        let report = suite.run(&robot, &|_| bar.inc(1)).map_err(|e| CliError::Usage(e.to_string()))?;
+        bar.finish_and_clear();
+        report.write_to(&a.out_dir).map_err(|e| CliError::Usage(e.to_string()))?;
+        print!("{}", report.tables());
+        crate::say!("\nwritten: {}/replan.json, replan.md", a.out_dir.display());
+        return Ok(ExitCode::SUCCESS);
     }
     let paths = a.problems.clone().unwrap_or_else(paper_problem_paths);
     let problems: Vec<Problem> = paths.iter().map(clamber::load_problem).collect::<Result<_, _>>()?;

@@ -14,6 +14,7 @@ mod plan;
 mod plan_report;
 mod progress;
 mod render;
+mod replan;
 mod search_args;
 mod steps;
 mod terrain;
@@ -73,6 +74,9 @@ enum Command {
     Verify(verify::Args),
     /// Draw a plan (or a problem) as SVG, optionally animated.
     Render(render::Args),
+    /// Replan from a motion of a plan on a wall that changed (holds gone or moved): a new plan from where the
+    /// robot stands, reusing the plan's motions that are still valid.
+    Replan(replan::Args),
     /// The paper's experiments: every planner on the shipped problems, several seeds; logs, tables, a chart.
     Bench(bench::Args),
     /// Generate a random terrain and problem with a given step count (verified by exhaustive search).
@@ -147,6 +151,7 @@ fn main() -> ExitCode {
         Command::Bench(args) => bench::run(args),
         Command::Verify(args) => verify::run(args),
         Command::Render(args) => render::run(args),
+        Command::Replan(args) => replan::run(args),
         Command::Terrain(args) => terrain::terrain(args),
         Command::Steps(args) => steps::steps(args),
         Command::Data(args) => data::run(args),

@@ -1,0 +1,64 @@
+//! `clamber replan`: a new plan from a motion of a plan file on a changed wall, which `clamber verify`
+//! accepts; bad requests exit 2 naming what is wrong. (On a wall of few holds, such as the demo's, a hold
+//! taken away can leave no plan: that ends "not found", exit 1.)
+
+mod common;
+use common::clamber;
+
+#[test]
+fn replan_after_a_hold_is_gone_verifies() {
+    let dir = common::scratch("replan");
+    let plan = dir.join("wall-3m.json");
+    let new = dir.join("new.json");
+    let (code, _, err) = clamber(&["plan", "wall-3m", "--out", plan.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let file: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&plan).unwrap()).unwrap();
+    let motions = file["motions"].as_array().unwrap();
+    let at = 10;
+    let held: Vec<u64> = [at - 1, at]
+        .iter()
+        .flat_map(|&k| motions[k]["stance"].as_array().unwrap().iter().filter_map(|h| h.as_u64()))
+        .collect();
+    let goal = file["problem"]["goal_hold"].as_u64().unwrap();
+    let hold = motions[at..]
+        .iter()
+        .flat_map(|m| m["stance"].as_array().unwrap().iter().filter_map(|h| h.as_u64()))
+        .find(|h| !held.contains(h) && *h != goal)
+        .expect("a hold ahead");
+    let (code, out, err) = clamber(&[
+        "replan",
+        plan.to_str().unwrap(),
+        "--at",
+        &at.to_string(),
+        "--without",
+        &hold.to_string(),
+        "--out",
+        new.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("replanned from motion 10"), "{out}");
+    let (code, out, err) = clamber(&["verify", new.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
+    let (code, out, _) = clamber(&["replan", plan.to_str().unwrap(), "--at", "0", "--json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(out.lines().last().unwrap()).unwrap();
+    assert_eq!(v["status"], "found");
+    for (args, want) in [
+        (vec!["--at", "999"], "past the plan's end"),
+        (vec!["--at", "1", "--without", "99999"], "hold 99999 is not on the wall"),
+        (vec!["--at", "1", "--moved", "5=0.1"], "is not HOLD=X,Y"),
+        (vec!["--at", "1", "--moved", "5=nan,1"], "is not HOLD=X,Y"),
+        (vec!["--at", "1", "--without", &goal.to_string()], "removes the goal hold"),
+        (vec!["--at", "-1"], "--at"),
+        (vec!["--at", "1", "--time-limit", "-3"], "--time-limit"),
+    ] {
+        let mut all = vec!["replan", plan.to_str().unwrap()];
+        all.extend(args.iter().copied());
+        let (code, _, err) = clamber(&all);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+    let (code, _, err) = clamber(&["replan", "Cargo.toml", "--at", "1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("not a plan file"), "{err}");
+}
