@@ -259,6 +259,15 @@ class Plan:
         reference: bool = False,
     ) -> dict[str, int]:
         """Checks every rule of the model; raises ``VerificationError`` naming the broken rule."""
+    def replan(
+        self,
+        at: int,
+        without: Sequence[int] = (),
+        moved: Optional[dict[int, tuple[float, float]]] = None,
+        seed: Optional[int] = None,
+        time_limit: Optional[float] = None,
+    ) -> Plan:
+        """A new plan from motion ``at`` on the wall with holds gone (``without``) or elsewhere (``moved``)."""
     def svg(self) -> str: ...
     def animation(self, seconds: float = 20.0) -> str: ...
     def html(self) -> str:

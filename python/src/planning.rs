@@ -357,6 +357,76 @@ impl Plan {
         }
     }
 
+    /// Replans from motion `at` (motions `0..at` done) on the wall with the holds of `without` gone and those
+    /// of `moved` (`{hold: (x, y)}`) at their true positions, as `clamber replan` does: with this plan's
+    /// planner, classifier and settings, reusing its motions that are still valid. The new plan's problem is
+    /// the changed wall starting where the robot stands; its `notes` say how it was made. Ctrl-C raises
+    /// `Cancelled`.
+    #[pyo3(signature = (at, without = Vec::new(), moved = None, seed = None, time_limit = None))]
+    fn replan(
+        &self,
+        py: Python<'_>,
+        at: usize,
+        without: Vec<u32>,
+        moved: Option<std::collections::BTreeMap<u32, (f64, f64)>>,
+        seed: Option<u64>,
+        time_limit: Option<f64>,
+    ) -> PyResult<Plan> {
+        use clamber::replan::{ReplanFileError, ReplanOptions};
+        use clamber::search::{ReplanError, WallChange};
+        if let Some(t) = time_limit.filter(|t| !(t.is_finite() && *t > 0.0)) {
+            return Err(errors::argument("time_limit", format!("must be a positive number of seconds, got {t}")));
+        }
+        let moved: Vec<_> = moved
+            .unwrap_or_default()
+            .into_iter()
+            .map(|(h, (x, y))| (clamber::model::HoldId(h), clamber::model::Vector2::new(x, y)))
+            .collect();
+        if let Some((h, _)) = moved.iter().find(|(_, p)| !(p.x.is_finite() && p.y.is_finite())) {
+            return Err(errors::argument("moved", format!("hold {}: the position must be finite", h.0)));
+        }
+        let change = WallChange { removed: without.into_iter().map(clamber::model::HoldId).collect(), moved };
+        let cancel = Arc::new(AtomicBool::new(false));
+        let stop = Termination::never().or_cancel(cancel.clone());
+        let options = ReplanOptions { at, change, seed, time_limit, stop };
+        let file = self.file.clone();
+        let work = move || clamber::replan::replan_file(&file, &options);
+        let (replanned, interruption) = crate::interrupt::run(py, &cancel, work, &mut |_| Ok(true))?;
+        let r = replanned.map_err(|e| match e {
+            ReplanFileError::Problem(m) => errors::model(m),
+            ReplanFileError::Run(r) => errors::run(r),
+            ReplanFileError::Replan(ReplanError::Plan(p)) => errors::plan(p),
+            ReplanFileError::Replan(ReplanError::Terrain(m)) => errors::model(m),
+            e @ ReplanFileError::NotFound(_) => errors::argument("plan", e),
+            ReplanFileError::Replan(e) => {
+                let field = match e {
+                    ReplanError::PastTheEnd { .. } | ReplanError::NoPlan => "at",
+                    _ => "without",
+                };
+                errors::argument(field, e)
+            }
+        })?;
+        let reason = match r.planned.result.status {
+            PlanStatus::Found => None,
+            PlanStatus::NotFound(why) => Some(why),
+        };
+        let note = format!("replanned from motion {at}: {:?}, {} motions reused", r.how, r.reused);
+        let plan = Plan { file: r.planned.file, reason, notes: vec![note], known: self.known.clone() };
+        match interruption {
+            Some(Interruption::Raised(e)) if e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) => {
+                let plan = Py::new(py, plan)?;
+                Err(errors::raise_with(
+                    "Cancelled",
+                    "replanning cancelled by KeyboardInterrupt",
+                    "plan",
+                    plan.into_any(),
+                ))
+            }
+            Some(Interruption::Raised(e)) => Err(e),
+            _ => Ok(plan),
+        }
+    }
+
     /// An SVG picture of the plan: the terrain, holds, goal and the robot at each stance.
     fn svg(&self) -> PyResult<String> {
         self.scene()?.svg().map_err(render_error)

@@ -26,3 +26,10 @@ def paper1_plan() -> clamber.Plan:
     plan = clamber.plan("paper-1")
     assert plan.found
     return plan
+
+
+@pytest.fixture(scope="session")
+def wall3m_plan() -> clamber.Plan:
+    plan = clamber.plan("wall-3m")
+    assert plan.found
+    return plan

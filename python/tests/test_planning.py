@@ -122,8 +122,8 @@ def test_not_found_within_budget_is_not_infeasible():
     assert e.value.rule == "no_plan"
 
 
-def test_arrays_of_a_wall_plan():
-    plan = clamber.plan("wall-3m")
+def test_arrays_of_a_wall_plan(wall3m_plan):
+    plan = wall3m_plan
     m = len(plan)
     assert plan.stances.shape == (m, 4) and plan.stances.dtype == np.int64
     assert (plan.stances == -1).sum(axis=1).max() == 1  # a 3-hold stance has one free limb
@@ -264,3 +264,34 @@ def test_planning_releases_the_interpreter():
     done.set()
     counter.join()
     assert len(ticks) > 10
+
+
+def test_replan_after_a_hold_is_gone(wall3m_plan):
+    plan, at = wall3m_plan, 10
+    held = set(plan.stances[at - 1]) | set(plan.stances[at])
+    goal = plan.problem.goal_hold
+    hold = next(int(h) for row in plan.stances[at : at + 5] for h in row if h >= 0 and h not in held and h != goal)
+    new = plan.replan(at, without=[hold])
+    assert new.found and new.verify()["motions"] == len(new)
+    assert hold not in new.problem.terrain.ids
+    np.testing.assert_array_equal(new.problem.start_config, plan.ends[at - 1])
+    assert new.notes[0].startswith("replanned from motion 10")
+    moved = plan.replan(at, moved={hold: tuple(plan.problem.terrain.holds[list(plan.problem.terrain.ids).index(hold), :2] + 0.03)})
+    assert moved.found and moved.verify()
+
+
+def test_replan_bad_input(wall3m_plan):
+    plan = wall3m_plan
+    with pytest.raises(errors.InputError) as e:
+        plan.replan(len(plan))
+    assert e.value.field == "at"
+    with pytest.raises(errors.InputError, match="99999"):
+        plan.replan(3, without=[99999])
+    with pytest.raises(errors.InputError, match="goal"):
+        plan.replan(3, without=[plan.problem.goal_hold])
+    with pytest.raises(errors.InputError, match="moved"):
+        plan.replan(3, moved={5: (float("nan"), 0.0)})
+    with pytest.raises(errors.InputError, match="time_limit"):
+        plan.replan(3, time_limit=-1.0)
+    with pytest.raises(errors.InputError, match="plan"):
+        clamber.plan("symmetric").replan(0)
