@@ -266,6 +266,7 @@ class Plan:
         moved: Optional[dict[int, tuple[float, float]]] = None,
         seed: Optional[int] = None,
         time_limit: Optional[float] = None,
+        classifier: Union[None, str, PathLike, Classifier] = None,
     ) -> Plan:
         """A new plan from motion ``at`` on the wall with holds gone (``without``) or elsewhere (``moved``)."""
     def svg(self) -> str: ...

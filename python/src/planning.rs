@@ -360,9 +360,10 @@ impl Plan {
     /// Replans from motion `at` (motions `0..at` done) on the wall with the holds of `without` gone and those
     /// of `moved` (`{hold: (x, y)}`) at their true positions, as `clamber replan` does: with this plan's
     /// planner, classifier and settings, reusing its motions that are still valid. The new plan's problem is
-    /// the changed wall starting where the robot stands; its `notes` say how it was made. Ctrl-C raises
-    /// `Cancelled`.
-    #[pyo3(signature = (at, without = Vec::new(), moved = None, seed = None, time_limit = None))]
+    /// the changed wall starting where the robot stands; its `notes` say how it was made. `classifier` (a
+    /// `Classifier`, a shipped name or a model file) replaces the one the plan records, which is needed for a
+    /// plan made with a classifier that is neither shipped nor registered. Ctrl-C raises `Cancelled`.
+    #[pyo3(signature = (at, without = Vec::new(), moved = None, seed = None, time_limit = None, classifier = None))]
     fn replan(
         &self,
         py: Python<'_>,
@@ -371,6 +372,7 @@ impl Plan {
         moved: Option<std::collections::BTreeMap<u32, (f64, f64)>>,
         seed: Option<u64>,
         time_limit: Option<f64>,
+        classifier: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Plan> {
         use clamber::replan::{ReplanFileError, ReplanOptions};
         use clamber::search::{ReplanError, WallChange};
@@ -388,7 +390,22 @@ impl Plan {
         let change = WallChange { removed: without.into_iter().map(clamber::model::HoldId).collect(), moved };
         let cancel = Arc::new(AtomicBool::new(false));
         let stop = Termination::never().or_cancel(cancel.clone());
-        let options = ReplanOptions { at, change, seed, time_limit, stop };
+        let (mut by_name, mut model) = (None, None);
+        match classifier {
+            None => {}
+            Some(c) => match c.cast::<Classifier>() {
+                Ok(m) => model = Some((m.get().file.clone(), m.get().file.name.clone())),
+                Err(_) => {
+                    let name = c.extract::<PathBuf>().map_err(|_| {
+                        errors::argument("classifier", "must be a Classifier, a shipped name or a model file")
+                    })?;
+                    by_name = Some(name.to_string_lossy().into_owned());
+                }
+            },
+        }
+        let mut known = self.known.clone();
+        known.extend(model.as_ref().map(|(_, n): &(clamber::learn::ModelFile, String)| n.clone()));
+        let options = ReplanOptions { at, change, seed, time_limit, classifier: by_name, model, stop };
         let file = self.file.clone();
         let work = move || clamber::replan::replan_file(&file, &options);
         let (replanned, interruption) = crate::interrupt::run(py, &cancel, work, &mut |_| Ok(true))?;
@@ -411,7 +428,7 @@ impl Plan {
             PlanStatus::NotFound(why) => Some(why),
         };
         let note = format!("replanned from motion {at}: {:?}, {} motions reused", r.how, r.reused);
-        let plan = Plan { file: r.planned.file, reason, notes: vec![note], known: self.known.clone() };
+        let plan = Plan { file: r.planned.file, reason, notes: vec![note], known };
         match interruption {
             Some(Interruption::Raised(e)) if e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) => {
                 let plan = Py::new(py, plan)?;

@@ -142,3 +142,20 @@ def test_error_classes():
 def test_provenance_records_how_a_model_was_made(labels):
     assert clamber.train(labels, epochs=2, folds=2).provenance == "clamber (Python): train"
     assert clamber.Classifier.load("nn").provenance
+
+
+def test_replan_with_a_classifier_in_memory(labels):
+    model = clamber.train(labels, epochs=5, folds=2, name="mine")
+    plan = clamber.plan("paper-1", classifier=model)
+    assert plan.found and plan.classifier == "mine"
+    at = 2
+    held = set(plan.stances[at - 1]) | set(plan.stances[at])
+    hold = next(int(h) for row in plan.stances[at:] for h in row if h >= 0 and h not in held and h != plan.problem.goal_hold)
+    # The plan records `mine`, which is neither shipped nor registered: name it, or hand it over.
+    with pytest.raises(errors.ClassifierError, match="mine"):
+        plan.replan(at, without=[hold])
+    new = plan.replan(at, without=[hold], classifier=model)
+    assert new.classifier == "mine"
+    if new.found:
+        new.verify()
+    assert plan.replan(at, without=[hold], classifier="nn").classifier == "nn"

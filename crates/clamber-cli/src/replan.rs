@@ -24,6 +24,9 @@ pub struct Args {
     /// A hold that is elsewhere: its id and its true position in metres (repeat for more).
     #[arg(long, value_name = "HOLD=X,Y", value_parser = moved)]
     moved: Vec<(HoldId, Vector2<f64>)>,
+    /// The classifier: a shipped one or a model file (default: the one the plan records).
+    #[arg(long)]
+    classifier: Option<String>,
     /// Seed (default: the plan's own).
     #[arg(long)]
     seed: Option<u64>,
@@ -67,7 +70,15 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     let file = PlanFile::load_strict(&a.plan).map_err(|e| CliError::Usage(format!("not a plan file: {e}")))?;
     let change = WallChange { removed: a.without.iter().map(|&h| HoldId(h)).collect(), moved: a.moved.clone() };
     let stop = clamber::prm::Termination::never().or_cancel(crate::interrupt::arm());
-    let options = ReplanOptions { at: a.at, change, seed: a.seed, time_limit: a.time_limit, stop };
+    let options = ReplanOptions {
+        at: a.at,
+        change,
+        seed: a.seed,
+        time_limit: a.time_limit,
+        classifier: a.classifier.clone(),
+        model: None,
+        stop,
+    };
     let t0 = std::time::Instant::now();
     let replanned = clamber::replan::replan_file(&file, &options);
     crate::interrupt::disarm();

@@ -43,7 +43,13 @@ fn replan_after_a_hold_is_gone_verifies() {
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(out.lines().last().unwrap()).unwrap();
     assert_eq!(v["status"], "found");
+    let (code, out, err) =
+        clamber(&["replan", plan.to_str().unwrap(), "--at", "0", "--classifier", "nn-large", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.lines().last().unwrap()).unwrap();
+    assert_eq!(v["classifier"], "nn-large");
     for (args, want) in [
+        (vec!["--at", "1", "--classifier", "nn-huge"], "nn-huge"),
         (vec!["--at", "999"], "past the plan's end"),
         (vec!["--at", "1", "--without", "99999"], "hold 99999 is not on the wall"),
         (vec!["--at", "1", "--moved", "5=0.1"], "is not HOLD=X,Y"),

@@ -33,6 +33,12 @@ pub struct ReplanOptions {
     pub seed: Option<u64>,
     /// A wall-clock cap (s) for the replanning; `None`: the plan's own setting.
     pub time_limit: Option<f64>,
+    /// The classifier to plan with, a shipped name or a model file; `None`: the one the plan records (by its
+    /// name: shipped, or the one the default choice gives, e.g. a registered model).
+    pub classifier: Option<String>,
+    /// A classifier in memory to plan with instead (e.g. one trained and not saved), and the name plan files
+    /// record for it.
+    pub model: Option<(crate::learn::ModelFile, String)>,
     /// Stops the run from outside (a cancel flag, a deadline).
     pub stop: Termination,
 }
@@ -84,14 +90,19 @@ pub fn replan_file(file: &PlanFile, options: &ReplanOptions) -> Result<Replanned
     // The classifier the plan records: the default choice when it is that one (a registered model is named
     // by its model's name, not by a file), else by name or file.
     let default = crate::classifier::default_for(&problem).ok().flatten();
-    let classifier = match (&recorded.classifier, &default) {
-        (Some(name), Some(d)) if d.classifier.name == *name => None,
-        (name, _) => name.clone(),
+    let classifier = match (&options.classifier, &recorded.classifier, &default) {
+        (Some(given), _, _) => Some(given.clone()),
+        (None, Some(name), Some(d)) if d.classifier.name == *name => None,
+        (None, name, _) => name.clone(),
     };
     let seed = options.seed.unwrap_or(recorded.seed);
     let posterior = recorded.settings.posterior.unwrap_or(crate::search::Posterior::Binary);
     let plan_options = PlanOptions { planner, classifier, posterior, seed, settings, anytime: None };
-    let job = PlanJob::new(&problem, &plan_options).map_err(ReplanFileError::Run)?;
+    let job = match &options.model {
+        Some((model, name)) => PlanJob::with_model(&problem, &plan_options, model, name),
+        None => PlanJob::new(&problem, &plan_options),
+    }
+    .map_err(ReplanFileError::Run)?;
     let planner = job.planner();
     let goal_stance = file.goal_stance.ok_or(ReplanFileError::NotFound(file.status))?;
     let (at, change) = (options.at, &options.change);
