@@ -84,7 +84,8 @@ impl Deadline {
 #[derive(Debug, Clone, Default)]
 pub struct Termination {
     deadline: Option<Instant>,
-    cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    /// The cancel flags, any of which stops the work (shared, so that a clone costs one reference count).
+    cancel: Option<std::sync::Arc<[std::sync::Arc<std::sync::atomic::AtomicBool>]>>,
 }
 
 impl Termination {
@@ -106,14 +107,26 @@ impl Termination {
         self
     }
     /// Also stops once `flag` is true (set it from any thread: a UI, a signal handler, a supervisor).
+    /// The flags given before stay: any of them stops the work.
+    ///
+    /// ```
+    /// use clamber_prm::{Exhausted, Termination};
+    /// use std::sync::{Arc, atomic::{AtomicBool, Ordering}};
+    /// let (user, supervisor) = (Arc::new(AtomicBool::new(false)), Arc::new(AtomicBool::new(false)));
+    /// let stop = Termination::never().or_cancel(user.clone()).or_cancel(supervisor.clone());
+    /// user.store(true, Ordering::Relaxed);
+    /// assert_eq!(stop.reason(), Some(Exhausted::Cancelled));
+    /// ```
     pub fn or_cancel(mut self, flag: std::sync::Arc<std::sync::atomic::AtomicBool>) -> Termination {
-        self.cancel = Some(flag);
+        let mut flags: Vec<_> = self.cancel.as_deref().unwrap_or_default().to_vec();
+        flags.push(flag);
+        self.cancel = Some(flags.into());
         self
     }
     /// Why work must stop now, if it must: [`Exhausted::Cancelled`] once the flag is raised, else
     /// [`Exhausted::WallClock`] once the deadline has passed.
     pub fn reason(&self) -> Option<Exhausted> {
-        if self.cancel.as_ref().is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed)) {
+        if self.cancel.as_deref().is_some_and(|c| c.iter().any(|c| c.load(std::sync::atomic::Ordering::Relaxed))) {
             return Some(Exhausted::Cancelled);
         }
         if self.deadline.is_some_and(|d| Instant::now() >= d) {
