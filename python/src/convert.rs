@@ -87,3 +87,13 @@ fn merge_into(
     }
     Ok(())
 }
+
+/// A duration argument in seconds: positive and finite, or absent.
+pub fn seconds(name: &str, s: Option<f64>) -> PyResult<Option<f64>> {
+    match s {
+        Some(t) if !(t.is_finite() && t > 0.0) => {
+            Err(crate::errors::argument(name, format!("must be a positive number of seconds, got {t}")))
+        }
+        s => Ok(s),
+    }
+}

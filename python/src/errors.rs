@@ -9,19 +9,22 @@ use clamber::model::ModelError;
 use clamber::search::{PlanError, PlanFileError, SettingsError};
 use pyo3::prelude::*;
 
-/// An exception of class `kind` of `clamber.errors` with `message` and the attributes `attrs`.
-pub fn raise(kind: &str, message: impl Into<String>, attrs: &[(&str, Option<String>)]) -> PyErr {
-    let message = message.into();
+/// An exception of class `kind` of `clamber.errors` with `message`, its attributes set by `set`. Should the
+/// class itself fail to load, that failure is raised instead.
+fn exception(kind: &str, message: &str, set: impl FnOnce(&Bound<'_, PyAny>) -> PyResult<()>) -> PyErr {
     Python::attach(|py| {
         let make = || -> PyResult<PyErr> {
-            let value = py.import("clamber.errors")?.getattr(kind)?.call1((message.clone(),))?;
-            for (name, v) in attrs {
-                value.setattr(*name, v.clone())?;
-            }
+            let value = py.import("clamber.errors")?.getattr(kind)?.call1((message,))?;
+            set(&value)?;
             Ok(PyErr::from_value(value))
         };
         make().unwrap_or_else(|e| e)
     })
+}
+
+/// An exception of class `kind` of `clamber.errors` with `message` and the attributes `attrs`.
+pub fn raise(kind: &str, message: impl Into<String>, attrs: &[(&str, Option<String>)]) -> PyErr {
+    exception(kind, &message.into(), |value| attrs.iter().try_for_each(|(name, v)| value.setattr(*name, v.clone())))
 }
 
 /// A problem, robot or terrain that cannot be read or is not valid.
@@ -135,25 +138,13 @@ fn python_names(message: &str) -> (String, Option<String>) {
 
 /// An exception of class `kind` with `message` and one attribute holding a Python object.
 pub fn raise_with(kind: &str, message: &str, name: &str, value: Py<PyAny>) -> PyErr {
-    Python::attach(|py| {
-        let make = || -> PyResult<PyErr> {
-            let exc = py.import("clamber.errors")?.getattr(kind)?.call1((message,))?;
-            exc.setattr(name, value)?;
-            Ok(PyErr::from_value(exc))
-        };
-        make().unwrap_or_else(|e| e)
-    })
+    exception(kind, message, |exc| exc.setattr(name, value))
 }
 
 /// An invalid plan: the broken rule in a word and the motion where it breaks.
 pub fn violation(v: &clamber::verify::Violation) -> PyErr {
-    Python::attach(|py| {
-        let make = || -> PyResult<PyErr> {
-            let exc = py.import("clamber.errors")?.getattr("VerificationError")?.call1((v.to_string(),))?;
-            exc.setattr("rule", v.kind())?;
-            exc.setattr("motion", v.motion())?;
-            Ok(PyErr::from_value(exc))
-        };
-        make().unwrap_or_else(|e| e)
+    exception("VerificationError", &v.to_string(), |exc| {
+        exc.setattr("rule", v.kind())?;
+        exc.setattr("motion", v.motion())
     })
 }

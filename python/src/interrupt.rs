@@ -57,6 +57,22 @@ pub enum Interruption {
     Declined,
 }
 
+/// Whether Ctrl-C interrupted the work (the caller then raises `Cancelled`); a progress callback's own error
+/// is raised as it was, and a callback that declined is no error.
+pub fn ctrl_c(py: Python<'_>, interruption: Option<Interruption>) -> PyResult<bool> {
+    match interruption {
+        Some(Interruption::Raised(e)) if e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) => Ok(true),
+        Some(Interruption::Raised(e)) => Err(e),
+        Some(Interruption::Declined) | None => Ok(false),
+    }
+}
+
+/// Whether a progress callback's answer asks to stop: `False` (not merely falsy: `None`, the answer of a
+/// callback that returns nothing, goes on).
+pub fn declined(py: Python<'_>, answer: &Py<PyAny>) -> bool {
+    answer.bind(py).is(pyo3::types::PyBool::new(py, false))
+}
+
 /// Runs `work` on a worker thread with the GIL released, calling `tick` about every [`POLL`] (with the GIL)
 /// until it ends. A signal, a `tick` that raises or one that returns `Ok(false)` raises `cancel`, which
 /// `work` is to watch; the work is always waited for, and its result comes back with what interrupted it.

@@ -118,6 +118,28 @@ impl Classifier {
     }
 }
 
+/// A `classifier` argument: a `Classifier` (its model), or a shipped classifier's name or a model file's
+/// path.
+pub enum ClassifierArg {
+    /// A classifier in memory.
+    Model(Box<ModelFile>),
+    /// A name or a path.
+    Named(String),
+}
+
+impl<'py> FromPyObject<'_, 'py> for ClassifierArg {
+    type Error = PyErr;
+    fn extract(obj: pyo3::Borrowed<'_, 'py, PyAny>) -> PyResult<ClassifierArg> {
+        if let Ok(c) = obj.cast::<Classifier>() {
+            return Ok(ClassifierArg::Model(Box::new(c.get().file.clone())));
+        }
+        match obj.extract::<PathBuf>() {
+            Ok(p) => Ok(ClassifierArg::Named(p.to_string_lossy().into_owned())),
+            Err(_) => Err(errors::argument("classifier", "must be a Classifier, a shipped name or a model file")),
+        }
+    }
+}
+
 /// One labels path or a list of them.
 pub struct LabelPaths(Vec<PathBuf>);
 
@@ -172,21 +194,19 @@ fn count_tick(progress: Option<Py<PyAny>>, counts: Arc<Counts>) -> impl FnMut(Py
             Some(cb) if now != last => {
                 last = now;
                 let answer = cb.call1(py, now)?;
-                Ok(!answer.bind(py).is(pyo3::types::PyBool::new(py, false)))
+                Ok(!crate::interrupt::declined(py, &answer))
             }
             _ => Ok(true),
         }
     }
 }
 
+/// `Cancelled` for a labelling that Ctrl-C interrupted.
 fn stopped(interruption: Option<Interruption>, py: Python<'_>) -> PyResult<()> {
-    match interruption {
-        Some(Interruption::Raised(e)) if e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) => {
-            Err(errors::raise("Cancelled", "cancelled by KeyboardInterrupt; the finished blocks are kept", &[]))
-        }
-        Some(Interruption::Raised(e)) => Err(e),
-        _ => Ok(()),
+    if crate::interrupt::ctrl_c(py, interruption)? {
+        return Err(errors::raise("Cancelled", "cancelled by KeyboardInterrupt; the finished blocks are kept", &[]));
     }
+    Ok(())
 }
 
 /// Labels `count` random transitions of `robot` on a wall of `incline_deg` and `friction` into the JSON
@@ -245,11 +265,10 @@ pub fn label(
 }
 
 fn seconds(name: &str, s: Option<f64>) -> PyResult<Option<std::time::Duration>> {
+    let s = crate::convert::seconds(name, s)?;
     s.map(|s| {
         std::time::Duration::try_from_secs_f64(s)
-            .ok()
-            .filter(|d| !d.is_zero())
-            .ok_or_else(|| errors::argument(name, format!("must be a positive number of seconds, got {s}")))
+            .map_err(|_| errors::argument(name, format!("must be a positive number of seconds, got {s}")))
     })
     .transpose()
 }

@@ -3,8 +3,7 @@
 
 use crate::convert::{array_f64, array_i64, merged, to_py};
 use crate::errors;
-use crate::interrupt::Interruption;
-use crate::learning::Classifier;
+use crate::learning::ClassifierArg;
 use crate::problem::{Problem, StanceTuple, stance_tuple};
 use clamber::model::{CONFIG_DIM, NUM_LIMBS};
 use clamber::prm::{Exhausted, Termination};
@@ -49,7 +48,7 @@ pub fn plan(
     py: Python<'_>,
     problem: &Bound<'_, PyAny>,
     planner: &str,
-    classifier: Option<&Bound<'_, PyAny>>,
+    classifier: Option<ClassifierArg>,
     posterior: &str,
     seed: u64,
     time_limit: Option<f64>,
@@ -70,10 +69,7 @@ pub fn plan(
         Some(d) => merged(&MspSettings::default(), d.as_any(), "", "settings")?,
         None => MspSettings::default(),
     };
-    if let Some(t) = time_limit {
-        if !(t.is_finite() && t > 0.0) {
-            return Err(errors::argument("time_limit", format!("must be a positive number of seconds, got {t}")));
-        }
+    if let Some(t) = crate::convert::seconds("time_limit", time_limit)? {
         msp.wall_clock_s = Some(t);
     }
     msp.validate().map_err(|e| errors::settings(&e))?;
@@ -84,20 +80,14 @@ pub fn plan(
     let mut known = Vec::new();
     let job = match classifier {
         None => PlanJob::new(&problem, &options),
-        Some(c) => match c.cast::<Classifier>() {
-            Ok(model) => {
-                let model = model.get();
-                known.push(model.file.name.clone());
-                PlanJob::with_model(&problem, &options, &model.file, &model.file.name)
-            }
-            Err(_) => {
-                let name: String = c.extract::<PathBuf>().map(|p| p.to_string_lossy().into_owned()).map_err(|_| {
-                    errors::argument("classifier", "must be a Classifier, a shipped name or a model file")
-                })?;
-                options.classifier = Some(name);
-                PlanJob::new(&problem, &options)
-            }
-        },
+        Some(ClassifierArg::Model(model)) => {
+            known.push(model.name.clone());
+            PlanJob::with_model(&problem, &options, &model, &model.name)
+        }
+        Some(ClassifierArg::Named(name)) => {
+            options.classifier = Some(name);
+            PlanJob::new(&problem, &options)
+        }
     }
     .map_err(errors::run)?;
     run_job(py, job, problem, progress, known)
@@ -133,7 +123,7 @@ fn run_job(
         event.set_item("plans", plans)?;
         event.set_item("best_motions", best)?;
         let answer = callback.call1(py, (event,))?;
-        Ok(!answer.bind(py).is(pyo3::types::PyBool::new(py, false)))
+        Ok(!crate::interrupt::declined(py, &answer))
     };
     let notes = job.notes.clone();
     let work = move || {
@@ -149,14 +139,11 @@ fn run_job(
         PlanStatus::NotFound(why) => Some(why),
     };
     let plan = Plan { file: planned.file, reason, notes, known };
-    match interruption {
-        Some(Interruption::Raised(e)) if e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) => {
-            let plan = Py::new(py, plan)?;
-            Err(errors::raise_with("Cancelled", "planning cancelled by KeyboardInterrupt", "plan", plan.into_any()))
-        }
-        Some(Interruption::Raised(e)) => Err(e),
-        Some(Interruption::Declined) | None => Ok(plan),
+    if crate::interrupt::ctrl_c(py, interruption)? {
+        let plan = Py::new(py, plan)?.into_any();
+        return Err(errors::raise_with("Cancelled", "planning cancelled by KeyboardInterrupt", "plan", plan));
     }
+    Ok(plan)
 }
 
 /// One one-step motion of a plan: the stance it goes through and its waypoints.
@@ -372,13 +359,11 @@ impl Plan {
         moved: Option<std::collections::BTreeMap<u32, (f64, f64)>>,
         seed: Option<u64>,
         time_limit: Option<f64>,
-        classifier: Option<&Bound<'_, PyAny>>,
+        classifier: Option<ClassifierArg>,
     ) -> PyResult<Plan> {
         use clamber::replan::{ReplanFileError, ReplanOptions};
         use clamber::search::{ReplanError, WallChange};
-        if let Some(t) = time_limit.filter(|t| !(t.is_finite() && *t > 0.0)) {
-            return Err(errors::argument("time_limit", format!("must be a positive number of seconds, got {t}")));
-        }
+        let time_limit = crate::convert::seconds("time_limit", time_limit)?;
         let moved: Vec<_> = moved
             .unwrap_or_default()
             .into_iter()
@@ -390,21 +375,16 @@ impl Plan {
         let change = WallChange { removed: without.into_iter().map(clamber::model::HoldId).collect(), moved };
         let cancel = Arc::new(AtomicBool::new(false));
         let stop = Termination::never().or_cancel(cancel.clone());
-        let (mut by_name, mut model) = (None, None);
-        match classifier {
-            None => {}
-            Some(c) => match c.cast::<Classifier>() {
-                Ok(m) => model = Some((m.get().file.clone(), m.get().file.name.clone())),
-                Err(_) => {
-                    let name = c.extract::<PathBuf>().map_err(|_| {
-                        errors::argument("classifier", "must be a Classifier, a shipped name or a model file")
-                    })?;
-                    by_name = Some(name.to_string_lossy().into_owned());
-                }
-            },
-        }
+        let (by_name, model) = match classifier {
+            None => (None, None),
+            Some(ClassifierArg::Named(name)) => (Some(name), None),
+            Some(ClassifierArg::Model(model)) => {
+                let name = model.name.clone();
+                (None, Some((*model, name)))
+            }
+        };
         let mut known = self.known.clone();
-        known.extend(model.as_ref().map(|(_, n): &(clamber::learn::ModelFile, String)| n.clone()));
+        known.extend(model.as_ref().map(|(_, name)| name.clone()));
         let options = ReplanOptions { at, change, seed, time_limit, classifier: by_name, model, stop };
         let file = self.file.clone();
         let work = move || clamber::replan::replan_file(&file, &options);
@@ -429,19 +409,11 @@ impl Plan {
         };
         let note = format!("replanned from motion {at}: {:?}, {} motions reused", r.how, r.reused);
         let plan = Plan { file: r.planned.file, reason, notes: vec![note], known };
-        match interruption {
-            Some(Interruption::Raised(e)) if e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) => {
-                let plan = Py::new(py, plan)?;
-                Err(errors::raise_with(
-                    "Cancelled",
-                    "replanning cancelled by KeyboardInterrupt",
-                    "plan",
-                    plan.into_any(),
-                ))
-            }
-            Some(Interruption::Raised(e)) => Err(e),
-            _ => Ok(plan),
+        if crate::interrupt::ctrl_c(py, interruption)? {
+            let plan = Py::new(py, plan)?.into_any();
+            return Err(errors::raise_with("Cancelled", "replanning cancelled by KeyboardInterrupt", "plan", plan));
         }
+        Ok(plan)
     }
 
     /// An SVG picture of the plan: the terrain, holds, goal and the robot at each stance.

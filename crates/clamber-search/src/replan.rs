@@ -496,16 +496,10 @@ fn substitute(
     stats: &mut MspStats,
     log: &mut Vec<MotionQuery>,
 ) -> Option<(Vec<Motion>, usize, HoldId)> {
-    let touched: Vec<HoldId> = rest[..clean]
-        .iter()
-        .flat_map(|m| (0..NUM_LIMBS).filter_map(|l| m.stance.hold(l)))
-        .filter(|h| change.touches(*h))
-        .fold(Vec::new(), |mut v, h| {
-            if !v.contains(&h) {
-                v.push(h);
-            }
-            v
-        });
+    let mut touched: Vec<HoldId> =
+        rest[..clean].iter().flat_map(|m| m.stance.0).flatten().filter(|h| change.touches(*h)).collect();
+    touched.sort_unstable();
+    touched.dedup();
     let [h] = touched[..] else { return None };
     let candidates: Vec<HoldId> = if change.removed.contains(&h) {
         let old = original.hold(h)?.pos;
