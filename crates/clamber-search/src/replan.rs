@@ -207,7 +207,9 @@ pub fn replan(
     stop: &Termination,
 ) -> Result<Replanned, ReplanError> {
     let t0 = Instant::now();
-    settings.validate().map_err(|e| ReplanError::Plan(e.into()))?;
+    // The wall clock, if any, bounds the whole replanning (every repair and the fallback), from now.
+    let (untimed, stop) = crate::msp::begin(settings, stop).map_err(ReplanError::Plan)?;
+    let (settings, stop) = (&untimed, &stop);
     if motions.is_empty() {
         return Err(ReplanError::NoPlan);
     }

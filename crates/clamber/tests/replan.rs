@@ -114,3 +114,23 @@ fn bad_requests_say_what_is_wrong() {
         ReplanFileError::Replan(ReplanError::PastTheEnd { .. })
     ));
 }
+
+/// The time limit is a deadline for the whole replanning, every repair tried and the fallback, not only for
+/// the fallback.
+#[test]
+fn the_time_limit_bounds_the_whole_replanning() {
+    let file = plan();
+    for at in [4, 9, 16, 23] {
+        let change = WallChange { removed: vec![next_hold(file, at)], moved: vec![] };
+        let t0 = std::time::Instant::now();
+        let options = ReplanOptions { at, change, time_limit: Some(0.01), ..Default::default() };
+        let r = replan_file(file, &options).unwrap();
+        let secs = t0.elapsed().as_secs_f64();
+        // Before the limit bounded the repairs too, at 4 took 0.13 s; now each takes 11 ms.
+        assert!(secs < 0.08, "at {at}: {secs} s for a 10 ms limit");
+        match r.planned.result.status {
+            clamber::search::PlanStatus::Found => clamber::verify::verify_plan(&r.planned.file).map(|_| ()).unwrap(),
+            clamber::search::PlanStatus::NotFound(why) => assert_eq!(why, clamber::prm::Exhausted::WallClock),
+        }
+    }
+}
