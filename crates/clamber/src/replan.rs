@@ -17,10 +17,12 @@
 //! clamber::verify::verify_plan(&replanned.planned.file).unwrap();
 //! ```
 
+use crate::classifier::ChoiceError;
 use crate::model::Problem;
 use crate::prm::Termination;
 use crate::search::{MspSettings, PlanFile, PlanFileStatus, PlannerInfo, PlannerKind, Repair, ReplanError, WallChange};
 use crate::{PlanJob, PlanOptions, Planned, RunError};
+use std::path::Path;
 
 /// What to replan.
 #[derive(Debug, Clone, Default)]
@@ -76,8 +78,8 @@ pub fn replan_file(file: &PlanFile, options: &ReplanOptions) -> Result<Replanned
     if file.status != PlanFileStatus::Found {
         return Err(ReplanFileError::NotFound(file.status));
     }
-    let problem = Problem::from_spec(&file.problem, std::path::Path::new("."), "plan.problem")
-        .map_err(ReplanFileError::Problem)?;
+    let problem =
+        Problem::from_spec(&file.problem, Path::new("."), "plan.problem").map_err(ReplanFileError::Problem)?;
     let recorded = &file.planner;
     let planner: PlannerKind = recorded
         .name
@@ -87,20 +89,28 @@ pub fn replan_file(file: &PlanFile, options: &ReplanOptions) -> Result<Replanned
     if options.time_limit.is_some() {
         settings.wall_clock_s = options.time_limit;
     }
-    // The classifier the plan records: the default choice when it is that one (a registered model is named
-    // by its model's name, not by a file), else by name or file.
-    let default = crate::classifier::default_for(&problem).ok().flatten();
-    let classifier = match (&options.classifier, &recorded.classifier, &default) {
-        (Some(given), _, _) => Some(given.clone()),
-        (None, Some(name), Some(d)) if d.classifier.name == *name => None,
-        (None, name, _) => name.clone(),
-    };
     let seed = options.seed.unwrap_or(recorded.seed);
     let posterior = recorded.settings.posterior.unwrap_or(crate::search::Posterior::Binary);
-    let plan_options = PlanOptions { planner, classifier, posterior, seed, settings, anytime: None };
-    let job = match &options.model {
-        Some((model, name)) => PlanJob::with_model(&problem, &plan_options, model, name),
-        None => PlanJob::new(&problem, &plan_options),
+    let plan_options = PlanOptions { planner, classifier: None, posterior, seed, settings, anytime: None };
+    let named =
+        |name: &str| PlanJob::new(&problem, &PlanOptions { classifier: Some(name.to_owned()), ..plan_options.clone() });
+    // The classifier given, else the one the plan records: by its name when that is a shipped classifier or a
+    // file, else the default choice when that is the one recorded (a registered model is recorded by its
+    // model's name, not by a file). Each loads the classifier once.
+    let job = match (&options.model, &options.classifier, &recorded.classifier) {
+        (Some((model, name)), _, _) => PlanJob::with_model(&problem, &plan_options, model, name),
+        (None, Some(given), _) => named(given),
+        (None, None, Some(name)) if crate::shipped::NAMES.contains(&name.as_str()) || Path::new(name).is_file() => {
+            named(name)
+        }
+        (None, None, name) => {
+            PlanJob::new(&problem, &plan_options).and_then(|job| match (name, job.planner().classifier()) {
+                (Some(name), chosen) if chosen != Some(name.as_str()) => {
+                    Err(RunError::Classifier(ChoiceError::Unknown(name.clone())))
+                }
+                _ => Ok(job),
+            })
+        }
     }
     .map_err(ReplanFileError::Run)?;
     let planner = job.planner();
