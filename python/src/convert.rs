@@ -1,20 +1,39 @@
-//! Conversions between Rust values and Python ones: NumPy arrays (through `numpy.asarray`, so that the
-//! bindings need no array crate of their own), and serde values as Python dicts and lists (through JSON).
+//! Conversions between Rust values and Python ones: NumPy arrays (through `numpy.frombuffer` and
+//! `numpy.asarray`, so that the bindings need no array crate of their own), and serde values as Python dicts and lists (through JSON).
 
 use pyo3::prelude::*;
 
-/// A float array of `rows`, each of `width` numbers: shape `(rows.len(), width)` even when empty.
-pub fn array_f64(py: Python<'_>, rows: &[Vec<f64>], width: usize) -> PyResult<Py<PyAny>> {
-    let np = py.import("numpy")?;
-    let a = np.call_method1("asarray", (rows.to_vec(), "float64"))?;
-    Ok(a.call_method1("reshape", ((rows.len(), width),))?.unbind())
+/// A number NumPy arrays of clamber hold: its dtype and its bytes.
+pub trait Element: Copy {
+    /// The NumPy dtype.
+    const DTYPE: &'static str;
+    /// The native-endian bytes.
+    fn ne_bytes(self) -> [u8; 8];
 }
 
-/// An integer array of `rows`, each of `width` numbers.
-pub fn array_i64(py: Python<'_>, rows: &[Vec<i64>], width: usize) -> PyResult<Py<PyAny>> {
-    let np = py.import("numpy")?;
-    let a = np.call_method1("asarray", (rows.to_vec(), "int64"))?;
-    Ok(a.call_method1("reshape", ((rows.len(), width),))?.unbind())
+impl Element for f64 {
+    const DTYPE: &'static str = "float64";
+    fn ne_bytes(self) -> [u8; 8] {
+        self.to_ne_bytes()
+    }
+}
+
+impl Element for i64 {
+    const DTYPE: &'static str = "int64";
+    fn ne_bytes(self) -> [u8; 8] {
+        self.to_ne_bytes()
+    }
+}
+
+/// A NumPy array of `shape` holding `values` (row-major), made from their bytes: one copy into a writable
+/// array, no Python object per number (as lists of lists, a 12 m plan's 22,700 configurations took 75 ms).
+pub fn array<T: Element>(py: Python<'_>, values: &[T], shape: &[usize]) -> PyResult<Py<PyAny>> {
+    let mut bytes = Vec::with_capacity(8 * values.len());
+    for v in values {
+        bytes.extend_from_slice(&v.ne_bytes());
+    }
+    let flat = py.import("numpy")?.call_method1("frombuffer", (pyo3::types::PyBytes::new(py, &bytes), T::DTYPE))?;
+    Ok(flat.call_method1("reshape", (shape.to_vec(),))?.call_method0("copy")?.unbind())
 }
 
 /// The rows of a 2-D array-like of floats (a NumPy array, a list of lists); `name` names it in errors.

@@ -1,7 +1,7 @@
 //! Planning from Python: `plan` (what `clamber plan` does, with every planner and the same default choice),
 //! and its result, `Plan`: status, counters, motions as NumPy arrays, files, verification and rendering.
 
-use crate::convert::{array_f64, array_i64, merged, to_py};
+use crate::convert::{array, merged, to_py};
 use crate::errors;
 use crate::learning::ClassifierArg;
 use crate::problem::{Problem, StanceTuple, stance_tuple};
@@ -162,8 +162,8 @@ impl Motion {
     /// The waypoints, shape `(k, 11)`: chassis `x, y, theta`, then hip and elbow angle per limb (radians).
     #[getter]
     fn waypoints(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        let rows: Vec<Vec<f64>> = self.motion.waypoints.iter().map(|c| c.0.to_vec()).collect();
-        array_f64(py, &rows, CONFIG_DIM)
+        let values: Vec<f64> = self.motion.waypoints.iter().flat_map(|c| c.0).collect();
+        array(py, &values, &[self.motion.waypoints.len(), CONFIG_DIM])
     }
     fn __len__(&self) -> usize {
         self.motion.waypoints.len()
@@ -271,28 +271,23 @@ impl Plan {
     /// The stance of each motion, shape `(motions, 4)`: hold numbers, -1 for the free limb.
     #[getter]
     fn stances(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        let rows: Vec<Vec<i64>> = self
-            .file
-            .motions
-            .iter()
-            .map(|m| m.stance.0.iter().map(|h| h.map_or(-1, |h| i64::from(h.0))).collect())
-            .collect();
-        array_i64(py, &rows, NUM_LIMBS)
+        let motions = &self.file.motions;
+        let values: Vec<i64> =
+            motions.iter().flat_map(|m| m.stance.0.map(|h| h.map_or(-1, |h| i64::from(h.0)))).collect();
+        array(py, &values, &[motions.len(), NUM_LIMBS])
     }
     /// Every waypoint of the plan in order, shape `(waypoints, 11)` (consecutive motions share their junction
     /// configuration, which appears at the end of one and the start of the next).
     #[getter]
     fn configurations(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        let rows: Vec<Vec<f64>> =
-            self.file.motions.iter().flat_map(|m| m.waypoints.iter().map(|c| c.0.to_vec())).collect();
-        array_f64(py, &rows, CONFIG_DIM)
+        let values: Vec<f64> = self.file.motions.iter().flat_map(|m| m.waypoints.iter().flat_map(|c| c.0)).collect();
+        array(py, &values, &[values.len() / CONFIG_DIM, CONFIG_DIM])
     }
     /// The configuration at the end of each motion, shape `(motions, 11)`: where the robot stands after it.
     #[getter]
     fn ends(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        let rows: Vec<Vec<f64>> =
-            self.file.motions.iter().filter_map(|m| m.waypoints.last()).map(|c| c.0.to_vec()).collect();
-        array_f64(py, &rows, CONFIG_DIM)
+        let values: Vec<f64> = self.file.motions.iter().filter_map(|m| m.waypoints.last()).flat_map(|c| c.0).collect();
+        array(py, &values, &[values.len() / CONFIG_DIM, CONFIG_DIM])
     }
     /// The 4-hold stance reached by grasping the goal hold, or None.
     #[getter]

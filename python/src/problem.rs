@@ -1,7 +1,7 @@
 //! Problems from Python: the robot, the terrain and the problem as immutable, dataclass-like objects (keyword
 //! constructors, `replace`, `to_dict`, equality), the shipped problems, and the terrain generators.
 
-use crate::convert::{array_f64, array_i64, merged, rows_f64, to_py};
+use crate::convert::{array, merged, rows_f64, to_py};
 use crate::errors;
 use clamber::model::problem::{Inline, ProblemSpec, StartSpec};
 use clamber::model::{CONFIG_DIM, HoldId, HoldSpec, NUM_LIMBS, RobotSpec, Stance, TerrainSpec};
@@ -215,14 +215,13 @@ impl Terrain {
     /// The holds, shape `(N, 3)`: `[x, y, normal_deg]` per row, in the order of `ids`.
     #[getter]
     fn holds(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        let rows: Vec<Vec<f64>> = self.spec.holds.iter().map(|h| vec![h.x, h.y, h.normal_deg]).collect();
-        array_f64(py, &rows, 3)
+        let values: Vec<f64> = self.spec.holds.iter().flat_map(|h| [h.x, h.y, h.normal_deg]).collect();
+        array(py, &values, &[self.spec.holds.len(), 3])
     }
     /// The holds' numbers, shape `(N,)`.
     #[getter]
     fn ids(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        let rows: Vec<Vec<i64>> = self.id_list().into_iter().map(|i| vec![i]).collect();
-        Ok(array_i64(py, &rows, 1)?.bind(py).call_method1("reshape", (self.spec.holds.len(),))?.unbind())
+        array(py, &self.id_list(), &[self.spec.holds.len()])
     }
     /// Incline from horizontal (degrees).
     #[getter]
@@ -408,15 +407,7 @@ impl Problem {
     /// (radians); None when the problem leaves it to the planner to sample.
     #[getter]
     fn start_config(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
-        self.problem
-            .start_config
-            .map(|c| {
-                Ok(array_f64(py, &[c.0.to_vec()], CONFIG_DIM)?
-                    .bind(py)
-                    .call_method1("reshape", (CONFIG_DIM,))?
-                    .unbind())
-            })
-            .transpose()
+        self.problem.start_config.map(|c| array(py, &c.0, &[CONFIG_DIM])).transpose()
     }
     /// The hold to reach.
     #[getter]
