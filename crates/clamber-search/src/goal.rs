@@ -215,7 +215,7 @@ mod tests {
         let dist = crate::route::holds::route_distances(
             &p.terrain,
             p.goal_hold,
-            p.robot.max_reach(),
+            crate::route::holds::RouteSteps::of(&p.robot),
             (-far, far),
             &clamber_prm::Termination::never(),
         )

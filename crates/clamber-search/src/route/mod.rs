@@ -7,9 +7,10 @@
 //!    itself, ordered by the goal-distance bound ([`RouteSettings::goal_heuristic_weight`]), with at most
 //!    [`RouteSettings::direct_expansions`] expansions and a graph of [`RouteSettings::direct_max_graph`]. The
 //!    paper's problems end here.
-//! 2. **The route.** ([`holds`]) Each hold's distance to the goal along a graph of the holds (edges between holds at most
-//!    the robot's reach apart; Dijkstra from the goal) measures progress, so dead ends and gaps cost what they
-//!    cost and "up" needs no definition.
+//! 2. **The route.** ([`holds`]) Each hold's distance to the goal along a graph of the holds (Dijkstra from the
+//!    goal) measures progress, so dead ends and gaps cost what they cost and "up" needs no definition. Its edges
+//!    are limb steps (holds at most one limb's reach apart) and, where those leave a hold unconnected, stance
+//!    steps (at most a stance's span apart, at twice the cost per metre).
 //! 3. **The relay.** (`relay.rs`) From the current stance, Fuzzy-MSP plans until a grasp brings the stance's holds, on
 //!    average, [`RouteSettings::segment_length`] further along the route (the mean keeps the lagging hands
 //!    coming: a lead hand far ahead is no progress), or grasps the goal, which ends the plan; once the lead hand
@@ -53,7 +54,7 @@ use crate::result::{Motion, MspStats, PlanResult, PlanStatus};
 use crate::settings::{MspSettings, RouteSettings};
 use clamber_model::{NUM_LIMBS, Problem, Stance, Vector2};
 use clamber_prm::{Exhausted, Termination};
-use holds::route_distances;
+use holds::{RouteSteps, route_distances};
 use relay::relay;
 use std::time::Instant;
 
@@ -175,7 +176,8 @@ fn plan_route(
         hi = hi.sup(&h.pos);
     }
     let margin = Vector2::repeat(2.0 * rs.segment_length.max(rs.second_segment_length) + 4.0 * reach);
-    let dist = match route_distances(terrain, problem.goal_hold, reach, (lo - margin, hi + margin), stop) {
+    let steps = RouteSteps::of(&problem.robot);
+    let dist = match route_distances(terrain, problem.goal_hold, steps, (lo - margin, hi + margin), stop) {
         Ok(dist) => dist,
         Err(why) => return finish(PlanResult::not_found(why), stats, log),
     };
