@@ -30,7 +30,10 @@ pub fn write_and_report(a: &Outputs<'_>, problem: &Problem, planned: &Planned) -
     let status = match result.status {
         PlanStatus::Found => "found".to_string(),
         PlanStatus::NotFound(clamber::prm::Exhausted::Cancelled) => "cancelled (Ctrl-C or SIGTERM)".to_string(),
-        PlanStatus::NotFound(r) => format!("not found within budget: {r}"),
+        PlanStatus::NotFound(r) => match &result.no_route {
+            Some(no_route) => format!("not found: {no_route}"),
+            None => format!("not found within budget: {r}"),
+        },
     };
     // Files first: a summary line to a reader that has gone (`clamber plan ... | head -1`) ends the program,
     // and must not cost the user the plan or the query log.
@@ -71,6 +74,17 @@ pub fn write_and_report(a: &Outputs<'_>, problem: &Problem, planned: &Planned) -
             s.components
         ),
     );
+    if let Some(p) = &result.partial {
+        crate::output::note(
+            sink,
+            format_args!(
+                "  best partial climb: {} motions, to hold {} at height {:.2} m (in the plan file as `partial`)",
+                p.motions.len(),
+                p.highest.0,
+                p.height
+            ),
+        );
+    }
     if let Some(out) = &a.out {
         let to = if a.json { dash.as_path() } else { out };
         crate::output::note(to, format_args!("  plan written to {}", out.display()));
@@ -84,14 +98,13 @@ pub fn write_and_report(a: &Outputs<'_>, problem: &Problem, planned: &Planned) -
     }
     if a.json {
         let status = clamber::search::PlanFileStatus::from(result.status).to_string();
-        let reason = match result.status {
-            PlanStatus::NotFound(r) if r != clamber::prm::Exhausted::Cancelled => Some(r.to_string()),
-            _ => None,
-        };
+        let partial = result.partial.as_ref().map(
+            |p| serde_json::json!({ "motions": p.motions.len(), "height_m": p.height, "highest_hold": p.highest }),
+        );
         let out = serde_json::json!({
             "problem": problem.name, "planner": planner, "classifier": file.planner.classifier,
-            "seed": a.seed, "status": status, "reason": reason, "path_length": s.path_length,
-            "plan_file": a.out, "stats": s,
+            "seed": a.seed, "status": status, "reason": result.reason(), "path_length": s.path_length,
+            "plan_file": a.out, "stats": s, "partial": partial, "no_route": result.no_route,
         });
         crate::say!("{out}");
     }

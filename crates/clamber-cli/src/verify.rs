@@ -36,16 +36,29 @@ struct Broken {
     motion: Option<usize>,
 }
 
-fn report(a: &Args, valid: bool, violation: Option<Broken>, counts: (usize, usize), warnings: &[String]) -> ExitCode {
+fn report(
+    a: &Args,
+    valid: bool,
+    violation: Option<Broken>,
+    counts: (usize, usize, bool),
+    warnings: &[String],
+) -> ExitCode {
     if a.json {
         let out = serde_json::json!({
             "plan": a.plan, "valid": valid,
             "violation": violation.as_ref().map(|v| &v.text),
             "rule": violation.as_ref().map(|v| v.kind),
             "motion": violation.as_ref().and_then(|v| v.motion),
-            "motions": counts.0, "waypoints": counts.1, "warnings": warnings,
+            "motions": counts.0, "waypoints": counts.1, "partial": counts.2, "warnings": warnings,
         });
         crate::say!("{out}");
+    } else if valid && counts.2 {
+        crate::say!(
+            "{}: valid partial climb ({} motions, {} waypoints checked; no plan to the goal)",
+            a.plan.display(),
+            counts.0,
+            counts.1
+        );
     } else if valid {
         crate::say!("{}: valid ({} motions, {} waypoints checked)", a.plan.display(), counts.0, counts.1);
     } else {
@@ -77,7 +90,13 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         Ok(f) => f,
         Err(PlanFileError::UnknownFields { fields, .. }) => {
             let text = format!("fields the clamber-plan/1 format does not define: {}", fields.join(", "));
-            return Ok(report(&a, false, Some(Broken { text, kind: "unknown_fields", motion: None }), (0, 0), &[]));
+            return Ok(report(
+                &a,
+                false,
+                Some(Broken { text, kind: "unknown_fields", motion: None }),
+                (0, 0, false),
+                &[],
+            ));
         }
         Err(e) => return Err(CliError::Usage(format!("not a plan file: {e}"))),
     };
@@ -100,10 +119,10 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     }
     .and_then(|r| clamber::verify::check_classifier(&file, &known).map(|()| r));
     Ok(match result {
-        Ok(r) => report(&a, true, None, (r.motions, r.waypoints), &warnings),
+        Ok(r) => report(&a, true, None, (r.motions, r.waypoints, r.partial), &warnings),
         Err(v) => {
             let broken = Broken { text: v.to_string(), kind: v.kind(), motion: v.motion() };
-            report(&a, false, Some(broken), (file.motions.len(), 0), &warnings)
+            report(&a, false, Some(broken), (file.motions.len(), 0, false), &warnings)
         }
     })
 }

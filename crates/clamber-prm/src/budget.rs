@@ -134,6 +134,10 @@ impl Termination {
         }
         None
     }
+    /// The deadline, if there is one (the earliest given).
+    pub fn deadline(&self) -> Option<Instant> {
+        self.deadline
+    }
     /// Whether this can ever stop anything.
     pub fn is_never(&self) -> bool {
         self.deadline.is_none() && self.cancel.is_none()

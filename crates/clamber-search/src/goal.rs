@@ -217,6 +217,7 @@ mod tests {
             p.goal_hold,
             crate::route::holds::RouteSteps::of(&p.robot),
             (-far, far),
+            &Default::default(),
             &clamber_prm::Termination::never(),
         )
         .unwrap();

@@ -66,6 +66,7 @@ pub mod planner_settings;
 mod policy;
 pub mod predictor;
 mod queries;
+pub mod reachability;
 pub mod replan;
 pub mod result;
 pub mod route;
@@ -85,8 +86,9 @@ pub use planner_settings::{
     BasicSettings, Checked, FuzzySettings, Limits, OneStepBudgets, PlannerSettings, PrunedSettings, RouteMspSettings,
 };
 pub use predictor::{ClassifierError, Posterior, TransitionClassifier, TransitionPredictor};
+pub use reachability::{NoRoute, diagnose};
 pub use replan::{Repair, ReplanError, Replanned, WallChange, replan};
-pub use result::{Motion, MspStats, PhaseTimes, PlanResult, PlanStatus};
+pub use result::{Motion, MspStats, PartialClimb, PhaseTimes, PlanResult, PlanStatus};
 pub use route::RouteMsp;
 pub use settings::{MAX_HEURISTIC_WEIGHT, MAX_WALL_CLOCK_S, MspSettings, RouteSettings, SettingsError};
 pub use transition::{NodeKey, Role, TransitionKey};

@@ -3,7 +3,8 @@
 
 use crate::msp::MultiStepPlanner;
 use crate::predictor::Posterior;
-use crate::result::{Motion, MspStats, PlanResult, PlanStatus};
+use crate::reachability::NoRoute;
+use crate::result::{Motion, MspStats, PartialClimb, PlanResult, PlanStatus};
 use crate::settings::MspSettings;
 use clamber_model::{ProblemSpec, Stance};
 use clamber_prm::Exhausted;
@@ -103,6 +104,14 @@ pub struct PlanFile {
     pub goal_stance: Option<Stance>,
     /// Counters.
     pub stats: MspStats,
+    /// Of a plan not found: the highest climb the run made, a valid prefix of a plan (docs/formats.md,
+    /// "Partial climbs"); absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub partial: Option<PartialClimb>,
+    /// Of a plan not found: why none can exist, when the wall has no route from the start to the goal; absent
+    /// otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub no_route: Option<NoRoute>,
 }
 
 impl PlanFile {
@@ -117,6 +126,8 @@ impl PlanFile {
             motions: result.motions.clone(),
             goal_stance: result.goal_stance,
             stats: result.stats,
+            partial: result.partial.clone(),
+            no_route: result.no_route.clone(),
         }
     }
 }
@@ -223,6 +234,21 @@ fn schema_reference() -> serde_json::Value {
         motions: vec![Motion { stance: Stance::new([Some(0); 4]), waypoints: Vec::new() }],
         goal_stance: None,
         stats: MspStats::default(),
+        partial: Some(PartialClimb {
+            motions: vec![Motion { stance: Stance::new([Some(0); 4]), waypoints: Vec::new() }],
+            stance: Stance::new([Some(0); 4]),
+            highest: clamber_model::HoldId(0),
+            height: 0.0,
+        }),
+        no_route: Some(NoRoute {
+            span: 0.0,
+            reached: Vec::new(),
+            highest: clamber_model::HoldId(0),
+            height: 0.0,
+            goal: clamber_model::HoldId(0),
+            goal_height: 0.0,
+            gap: Some((0.0, 0.0)),
+        }),
     };
     let mut v = serde_json::to_value(&file).unwrap_or(serde_json::Value::Null);
     // Optional fields that serialise only when set.

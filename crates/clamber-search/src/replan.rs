@@ -236,8 +236,7 @@ pub fn replan(
     let done = |motions: Vec<Motion>, mut stats: MspStats, log, reused, how| {
         stats.path_length = motions.len() as u64;
         stats.time_s.close(t0);
-        let status = PlanStatus::Found;
-        let result = PlanResult { status, motions, goal_stance: Some(goal_stance), stats, queries: log };
+        let result = PlanResult::found(motions, Some(goal_stance), stats, log);
         Replanned { problem: here.clone(), result, reused, how }
     };
     if clean == Some(0) {

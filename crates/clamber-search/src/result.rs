@@ -2,7 +2,8 @@
 //! [`MspStats`], [`PhaseTimes`]).
 
 use crate::connect::MotionQuery;
-use clamber_model::{Config, Stance};
+use crate::reachability::NoRoute;
+use clamber_model::{Config, HoldId, Stance};
 use clamber_prm::Exhausted;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -112,9 +113,50 @@ pub struct PlanResult {
     /// Every one-step query the run made, in order, when [`MspSettings::log_queries`](crate::MspSettings::log_queries) asked for them (empty
     /// otherwise).
     pub queries: Vec<MotionQuery>,
+    /// Of a run without a plan: the best climb it made, from the start to the highest stance it reached (Route-MSP
+    /// only; `None` when it did not leave the start, and always when a plan was found).
+    pub partial: Option<PartialClimb>,
+    /// Of a run without a plan: why no plan can exist at the model's resolution, when the wall has no route from
+    /// the start to the goal ([`crate::reachability`]; Route-MSP only).
+    pub no_route: Option<NoRoute>,
+}
+
+/// A climb that did not reach the goal: motions from the problem's start to a 4-hold stance, each valid, as a
+/// plan's first motions are. `clamber verify` checks it as a prefix of a plan.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PartialClimb {
+    /// The motions, from the start.
+    pub motions: Vec<Motion>,
+    /// The 4-hold stance they end in.
+    pub stance: Stance,
+    /// The highest hold of that stance.
+    pub highest: HoldId,
+    /// Its height along the wall (its `y`, m).
+    pub height: f64,
 }
 
 impl PlanResult {
+    /// A found plan.
+    pub(crate) fn found(
+        motions: Vec<Motion>,
+        goal_stance: Option<Stance>,
+        stats: MspStats,
+        queries: Vec<MotionQuery>,
+    ) -> PlanResult {
+        PlanResult { status: PlanStatus::Found, motions, goal_stance, stats, queries, partial: None, no_route: None }
+    }
+
+    /// Why there is no plan, in words: the [`NoRoute`] diagnosis (`no route: ...`) when there is one, else
+    /// the budget that ran out; `None` when a plan was found or the run was cancelled.
+    pub fn reason(&self) -> Option<String> {
+        match self.status {
+            PlanStatus::Found | PlanStatus::NotFound(Exhausted::Cancelled) => None,
+            PlanStatus::NotFound(why) => {
+                Some(self.no_route.as_ref().map_or_else(|| why.to_string(), |n| n.to_string()))
+            }
+        }
+    }
+
     /// A result without a plan, for `why`, with no work counted.
     pub(crate) fn not_found(why: Exhausted) -> PlanResult {
         PlanResult {
@@ -123,6 +165,8 @@ impl PlanResult {
             goal_stance: None,
             stats: MspStats::default(),
             queries: Vec::new(),
+            partial: None,
+            no_route: None,
         }
     }
 }

@@ -72,7 +72,7 @@ pub(crate) fn search<P: Policy>(
             let goal_stance = e.goal_stance(&path);
             let mut stats = e.queries.stats;
             stats.path_length = motions.len() as u64;
-            PlanResult { status: PlanStatus::Found, motions, goal_stance, stats, queries: e.queries.take_log() }
+            PlanResult::found(motions, goal_stance, stats, e.queries.take_log())
         }
         Err(reason) => {
             PlanResult { stats: e.queries.stats, queries: e.queries.take_log(), ..PlanResult::not_found(reason) }

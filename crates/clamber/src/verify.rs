@@ -70,6 +70,10 @@ pub enum Violation {
     /// There is no plan to verify (the run did not find one).
     #[error("status is `{0}`: there is no plan to verify")]
     NoPlan(PlanFileStatus),
+    /// The file's partial climb or no-route record breaks a rule of its own (present with a found plan, a
+    /// height or highest hold that is not its end stance's).
+    #[error("partial: {0}")]
+    Partial(String),
     /// An empty plan, though the start stance does not hold the goal.
     #[error("no motions, and the start stance does not hold the goal")]
     EmptyPlan,
@@ -224,7 +228,7 @@ pub enum StepViolation {
 
 impl Violation {
     /// The rule in a word, stable across versions: `problem`, `format`, `planner_name`, `classifier`,
-    /// `motions_without_plan`, `no_goal_stance`, `path_length`, `no_plan`, `empty_plan`, `start_stance`,
+    /// `motions_without_plan`, `no_goal_stance`, `path_length`, `no_plan`, `partial`, `empty_plan`, `start_stance`,
     /// `start_config`, `regrasp`, `alternation`, `stance`, `no_waypoints`, `not_adjacent`, `gap`, `statics`,
     /// `infeasible`, `step`, `junction`, `last_motion`, `goal_not_grasped`.
     pub fn kind(&self) -> &'static str {
@@ -240,6 +244,7 @@ impl Violation {
             Violation::NoGoalStance => "no_goal_stance",
             Violation::PathLength { .. } => "path_length",
             Violation::NoPlan(_) => "no_plan",
+            Violation::Partial(_) => "partial",
             Violation::EmptyPlan => "empty_plan",
             Violation::NotAtStartStance { .. } => "start_stance",
             Violation::NotAtStartConfig => "start_config",
@@ -281,6 +286,9 @@ pub struct Report {
     pub motions: usize,
     /// Waypoints checked.
     pub waypoints: usize,
+    /// Whether what was checked is the file's partial climb (a plan not found): a valid prefix of a plan, from
+    /// the start to its end stance, not to the goal.
+    pub partial: bool,
 }
 
 /// Chassis step bound (m) and angle step bound (rad) of docs/model.md section 6.
@@ -364,6 +372,9 @@ pub fn check_record(file: &PlanFile) -> Result<(), Violation> {
     if found && file.goal_stance.is_none() {
         return Err(Violation::NoGoalStance);
     }
+    if found && (file.partial.is_some() || file.no_route.is_some()) {
+        return Err(Violation::Partial("a found plan has no partial climb nor no-route diagnosis".into()));
+    }
     if file.stats.path_length != file.motions.len() as u64 {
         return Err(Violation::PathLength { recorded: file.stats.path_length, motions: file.motions.len() });
     }
@@ -396,7 +407,10 @@ pub fn verify_against(file: &PlanFile, problem: &Problem, solver: EquilibriumSol
     check_record(file)?;
     let problem = problem.clone();
     if file.status != PlanFileStatus::Found {
-        return Err(Violation::NoPlan(file.status));
+        return match &file.partial {
+            Some(partial) => verify_partial(file, partial, &problem, solver),
+            None => Err(Violation::NoPlan(file.status)),
+        };
     }
     let statics = Statics::new(problem.robot.clone(), problem.terrain.clone());
     let motions = &file.motions;
@@ -416,7 +430,7 @@ pub fn verify_against(file: &PlanFile, problem: &Problem, solver: EquilibriumSol
         return Err(Violation::NotAtStartConfig);
     }
     released_limbs_grasp_other_holds(file)?;
-    let mut report = Report { motions: motions.len(), waypoints: 0 };
+    let mut report = Report { motions: motions.len(), waypoints: 0, partial: false };
     for (k, m) in motions.iter().enumerate() {
         let want = if k % 2 == 0 { NUM_LIMBS } else { NUM_LIMBS - 1 };
         if m.stance.num_holds() != want {
@@ -473,6 +487,46 @@ pub fn verify_against(file: &PlanFile, problem: &Problem, solver: EquilibriumSol
     }
     junction(last.waypoints.last().expect("non-empty"), goal, last.stance, None)?;
     Ok(report)
+}
+
+/// A partial climb checked as a plan is: its motions, from the start, each valid and joined as a plan's are,
+/// the last one ending in the transition into its end stance (whose new hold stands in for the goal).
+fn verify_partial(
+    file: &PlanFile,
+    partial: &clamber_search::PartialClimb,
+    problem: &Problem,
+    solver: EquilibriumSolver,
+) -> Result<Report, Violation> {
+    let bad = |why: String| Err(Violation::Partial(why));
+    let Some(last) = partial.motions.last() else { return bad("a partial climb without motions".into()) };
+    let Some(took) = last.stance.free_limb().and_then(|l| partial.stance.hold(l)) else {
+        return bad(format!(
+            "the last motion's stance {} is not a 3-hold stance that its end stance completes",
+            last.stance
+        ));
+    };
+    let highest = (0..NUM_LIMBS).filter_map(|i| partial.stance.hold(i)).filter_map(|h| problem.terrain.hold(h));
+    match highest.max_by(|a, b| a.pos.y.total_cmp(&b.pos.y)) {
+        Some(h) if h.id == partial.highest && (h.pos.y - partial.height).abs() <= 1e-9 => {}
+        _ => {
+            return bad(format!(
+                "highest hold {} at height {} is not the highest hold of the end stance {}",
+                partial.highest.0, partial.height, partial.stance
+            ));
+        }
+    }
+    let prefix = PlanFile {
+        status: PlanFileStatus::Found,
+        motions: partial.motions.clone(),
+        goal_stance: Some(partial.stance),
+        stats: clamber_search::MspStats { path_length: partial.motions.len() as u64, ..file.stats },
+        partial: None,
+        no_route: None,
+        ..file.clone()
+    };
+    let to = Problem { goal_hold: took, ..problem.clone() };
+    let report = verify_against(&prefix, &to, solver)?;
+    Ok(Report { partial: true, ..report })
 }
 
 /// docs/model.md section 5: a 4-hold and a 3-hold stance are adjacent when the 4-hold one is the 3-hold one plus a

@@ -51,8 +51,9 @@ impl RouteSteps {
     }
 }
 
-/// Each hold's distance to `goal` along the route graph of `steps`, over the holds in `region`; holds the graph
-/// does not connect to the goal are absent. Stance steps are used only when limb steps leave a hold of the
+/// Each hold's distance to `goal` along the route graph of `steps`, over the holds in `region`, with
+/// `penalty[h]` (m) added to every edge into hold `h` (where the relay met dead ends: Route-MSP's later rounds);
+/// holds the graph does not connect to the goal are absent. Stance steps are used only when limb steps leave a hold of the
 /// region unconnected. On a dense wall this is the run's largest single piece of work (a hold of a wall of
 /// 28,000 holds per m^2 has 14,000 neighbours), so it asks `stop` before each hold it settles and ends with the
 /// reason when it must.
@@ -61,9 +62,10 @@ pub(crate) fn route_distances(
     goal: HoldId,
     steps: RouteSteps,
     region: (Vector2<f64>, Vector2<f64>),
+    penalty: &HashMap<HoldId, f64>,
     stop: &Termination,
 ) -> Result<HashMap<HoldId, f64>, Exhausted> {
-    let limb = distances(terrain, goal, RouteSteps::limb_only(steps.limb), region, stop)?;
+    let limb = distances(terrain, goal, RouteSteps::limb_only(steps.limb), region, penalty, stop)?;
     if steps.stance <= steps.limb {
         return Ok(limb);
     }
@@ -73,7 +75,7 @@ pub(crate) fn route_distances(
     if limb.len() >= in_region {
         return Ok(limb);
     }
-    distances(terrain, goal, steps, region, stop)
+    distances(terrain, goal, steps, region, penalty, stop)
 }
 
 /// Dijkstra from `goal` over the route graph of `steps` within `region`.
@@ -82,6 +84,7 @@ fn distances(
     goal: HoldId,
     steps: RouteSteps,
     region: (Vector2<f64>, Vector2<f64>),
+    penalty: &HashMap<HoldId, f64>,
     stop: &Termination,
 ) -> Result<HashMap<HoldId, f64>, Exhausted> {
     let mut dist: HashMap<HoldId, f64> = HashMap::default();
@@ -115,7 +118,7 @@ fn distances(
             } else {
                 continue;
             };
-            let nd = d + step;
+            let nd = d + step + penalty.get(&n.id).copied().unwrap_or(0.0);
             if dist.get(&n.id).is_none_or(|&e| nd < e) {
                 dist.insert(n.id, nd);
                 heap.push(Reverse((nd.to_bits(), n.id)));

@@ -47,12 +47,13 @@ pub(crate) mod seeds;
 pub(crate) mod shorten;
 
 use crate::error::PlanError;
+use crate::maps::HashMap;
 use crate::msp::{FuzzyMsp, FuzzySearch, MultiStepPlanner, PlannerKind, begin};
 use crate::oracles::OneStepOracles;
 use crate::predictor::{Posterior, TransitionPredictor};
-use crate::result::{Motion, MspStats, PlanResult, PlanStatus};
+use crate::result::{Motion, MspStats, PartialClimb, PlanResult, PlanStatus};
 use crate::settings::{MspSettings, RouteSettings};
-use clamber_model::{NUM_LIMBS, Problem, Stance, Vector2};
+use clamber_model::{HoldId, NUM_LIMBS, Problem, Stance, Vector2};
 use clamber_prm::{Exhausted, Termination};
 use holds::{RouteSteps, route_distances};
 use relay::relay;
@@ -143,6 +144,15 @@ fn plan_route(
     // Why no plan, if none: a budget that ran out in any search says so; the search space only if every
     // search emptied its frontier.
     let mut reason = Exhausted::SearchSpace;
+    // 0. A wall without a route from the start to the goal ends here, whatever the budgets.
+    match crate::reachability::diagnose(problem, stop) {
+        Ok(None) => {}
+        Ok(Some(no_route)) => {
+            let r = PlanResult { no_route: Some(no_route), ..PlanResult::not_found(Exhausted::SearchSpace) };
+            return finish(r, stats, log);
+        }
+        Err(why) => return finish(PlanResult::not_found(why), stats, log),
+    }
     // 1. Direct.
     let mut tried_direct_fully = false;
     if near(&problem.start_stance) <= rs.direct_distance {
@@ -176,66 +186,125 @@ fn plan_route(
         hi = hi.sup(&h.pos);
     }
     let margin = Vector2::repeat(2.0 * rs.segment_length.max(rs.second_segment_length) + 4.0 * reach);
+    let region = (lo - margin, hi + margin);
     let steps = RouteSteps::of(&problem.robot);
-    let dist = match route_distances(terrain, problem.goal_hold, steps, (lo - margin, hi + margin), stop) {
-        Ok(dist) => dist,
-        Err(why) => return finish(PlanResult::not_found(why), stats, log),
-    };
-    // 3. The relay, and 4. its shortening: one per segment length, side by side where a second thread is free.
-    let run = |segment_length: f64, seed: u64| {
-        let rs = RouteSettings { segment_length, ..rs };
-        relay(fuzzy, problem, &base, &rs, &dist, seed, stop)
-    };
-    let relays = if rs.second_segment_length > 0.0 {
-        // The second relay on a thread of its own, not on rayon's shared pool: a join there waits for a free
-        // pool thread, and while other work holds both (another run's relays, in the same process) a
-        // cancelled run could not even start to notice (seen as a 1.9 s stop under parallel tests).
-        let (a, b) = std::thread::scope(|scope| {
-            let second = scope.spawn(|| run(rs.second_segment_length, seed));
-            let a = run(rs.segment_length, seed);
-            (a, second.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
-        });
-        vec![a?, b?]
-    } else {
-        vec![run(rs.segment_length, seed)?]
-    };
-    let mut best: Option<(Vec<Motion>, Stance)> = None;
-    let mut stopped = None;
-    for mut r in relays {
-        stats.accumulate(&r.stats);
-        log.append(&mut r.log);
-        match r.outcome {
-            // The shorter plan; the first relay's of two as long.
-            Ok(plan) => {
-                if best.as_ref().is_none_or(|b| plan.0.len() < b.0.len()) {
-                    best = Some(plan);
+    let mut penalty: HashMap<HoldId, f64> = HashMap::default();
+    let mut best: Option<PartialClimb> = None;
+    let mut fallback_tried = tried_direct_fully;
+    for round in 0u32.. {
+        let dist = match route_distances(terrain, problem.goal_hold, steps, region, &penalty, stop) {
+            Ok(dist) => dist,
+            Err(why) => return finish(not_found(why, best), stats, log),
+        };
+        // 3. The relay, and 4. its shortening: one per segment length, side by side where a second thread is
+        // free; each round after the first with twice the budgets of the one before and other seeds.
+        let round_rs = grown(&rs, &base, round);
+        let round_seed = if round == 0 { seed } else { seeds::splitmix64(seed ^ u64::from(round) << 32) };
+        let run = |segment_length: f64| {
+            let rs = RouteSettings { segment_length, ..round_rs };
+            relay(fuzzy, problem, &base, &rs, &dist, round_seed, stop)
+        };
+        let relays = if rs.second_segment_length > 0.0 {
+            // The second relay on a thread of its own, not on rayon's shared pool: a join there waits for a free
+            // pool thread, and while other work holds both (another run's relays, in the same process) a
+            // cancelled run could not even start to notice (seen as a 1.9 s stop under parallel tests).
+            let (a, b) = std::thread::scope(|scope| {
+                let second = scope.spawn(|| run(rs.second_segment_length));
+                let a = run(rs.segment_length);
+                (a, second.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
+            });
+            vec![a?, b?]
+        } else {
+            vec![run(rs.segment_length)?]
+        };
+        let mut found: Option<(Vec<Motion>, Stance)> = None;
+        let mut stopped = None;
+        for mut r in relays {
+            stats.accumulate(&r.stats);
+            log.append(&mut r.log);
+            if let Some(b) = r.best.take().filter(|b| best.as_ref().is_none_or(|x| b.height > x.height)) {
+                best = Some(b);
+            }
+            // Where every leg failed, the route costs more next round: it goes round the holds of those stances.
+            for stance in &r.dead_ends {
+                for h in (0..NUM_LIMBS).filter_map(|i| stance.hold(i)) {
+                    *penalty.entry(h).or_default() += DEAD_END_PENALTY;
                 }
             }
-            Err(why @ (Exhausted::Cancelled | Exhausted::WallClock)) => stopped = stopped.or(Some(why)),
-            Err(Exhausted::SearchSpace) => {}
-            Err(why) => reason = why,
+            match r.outcome {
+                // The shorter plan; the first relay's of two as long.
+                Ok(plan) => {
+                    if found.as_ref().is_none_or(|b| plan.0.len() < b.0.len()) {
+                        found = Some(plan);
+                    }
+                }
+                Err(why @ (Exhausted::Cancelled | Exhausted::WallClock)) => stopped = stopped.or(Some(why)),
+                Err(Exhausted::SearchSpace) => {}
+                Err(why) => reason = why,
+            }
+        }
+        if let Some((motions, goal_stance)) = found {
+            return finish(PlanResult::found(motions, Some(goal_stance), MspStats::default(), Vec::new()), stats, log);
+        }
+        if let Some(why) = stopped {
+            return finish(not_found(why, best), stats, log);
+        }
+        // 5. Fallback, once: the whole problem at full budgets (unless the direct attempt already had them).
+        // Under a deadline it has a quarter of the time left, so that the rounds after it still run.
+        if !fallback_tried {
+            fallback_tried = true;
+            let whole = MspSettings { heuristic_weight: rs.goal_heuristic_weight, ..base };
+            let quarter = stop.deadline().map(|d| {
+                let now = Instant::now();
+                stop.clone().or_at(now + d.saturating_duration_since(now) / 4)
+            });
+            let mut r =
+                fuzzy.search_goal(problem, &whole, rs.goal_heuristic_weight, seed, quarter.as_ref().unwrap_or(stop))?;
+            stats.accumulate(&r.stats);
+            log.append(&mut r.queries);
+            match r.status {
+                PlanStatus::Found => return finish(r, stats, log),
+                PlanStatus::NotFound(Exhausted::Cancelled) => {
+                    return finish(not_found(Exhausted::Cancelled, best), stats, log);
+                }
+                PlanStatus::NotFound(Exhausted::WallClock) if stop.reason().is_some() => {
+                    return finish(not_found(Exhausted::WallClock, best), stats, log);
+                }
+                PlanStatus::NotFound(Exhausted::WallClock | Exhausted::SearchSpace) => {}
+                PlanStatus::NotFound(why) => reason = why,
+            }
+        }
+        // 6. Revisit: without a deadline the rounds end once a segment had the run's whole expansion budget
+        // ([`MspSettings::max_expansions`]); under one, they go on (at that budget, with new seeds and the route
+        // going round more dead ends) until it passes.
+        if round_rs.segment_expansions >= base.max_expansions && stop.deadline().is_none() {
+            break;
         }
     }
-    if let Some((motions, goal_stance)) = best {
-        let plan = PlanResult {
-            status: PlanStatus::Found,
-            motions,
-            goal_stance: Some(goal_stance),
-            stats: MspStats::default(),
-            queries: Vec::new(),
-        };
-        return finish(plan, stats, log);
+    finish(not_found(reason, best), stats, log)
+}
+
+/// Where a relay gave a stance up (every leg from it failed), the route graph's edges into each of its holds
+/// cost this much more (m) in the rounds after: about one segment, so the next route prefers other holds
+/// where there are any.
+const DEAD_END_PENALTY: f64 = 0.35;
+
+/// The route settings of round `round` (0: `rs` itself): segment expansions, PRM failures and the relay's total
+/// expansions doubled per round, the segment budget at most the run's [`MspSettings::max_expansions`].
+fn grown(rs: &RouteSettings, base: &MspSettings, round: u32) -> RouteSettings {
+    let grow = 1u64 << round.min(30);
+    RouteSettings {
+        segment_expansions: rs
+            .segment_expansions
+            .saturating_mul(grow)
+            .min(base.max_expansions.max(rs.segment_expansions)),
+        segment_prm_failures: rs.segment_prm_failures.saturating_mul(grow).min(1 << 20),
+        total_expansions: rs.total_expansions.saturating_mul(grow),
+        ..*rs
     }
-    if let Some(why) = stopped {
-        return finish(PlanResult::not_found(why), stats, log);
-    }
-    // 5. Fallback: the whole problem at full budgets (unless the direct attempt already had them).
-    if tried_direct_fully {
-        return finish(PlanResult::not_found(reason), stats, log);
-    }
-    let whole = MspSettings { heuristic_weight: rs.goal_heuristic_weight, ..base };
-    let mut r = fuzzy.search_goal(problem, &whole, rs.goal_heuristic_weight, seed, stop)?;
-    stats.accumulate(&r.stats);
-    log.append(&mut r.queries);
-    finish(r, stats, log)
+}
+
+/// No plan, for `why`, with the best partial climb.
+fn not_found(why: Exhausted, partial: Option<PartialClimb>) -> PlanResult {
+    PlanResult { partial, ..PlanResult::not_found(why) }
 }

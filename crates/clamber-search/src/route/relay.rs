@@ -10,10 +10,10 @@ use crate::goal::{GoalHold, RouteProgress, SearchGoal, mean_route_distance};
 use crate::maps::HashMap;
 use crate::msp::FuzzySearch;
 use crate::policy::Fuzzy;
-use crate::result::{Motion, MspStats, PlanStatus};
+use crate::result::{Motion, MspStats, PartialClimb, PlanStatus};
 use crate::search::search;
 use crate::settings::{MspSettings, RouteSettings};
-use clamber_model::{Config, HoldId, Problem, Stance};
+use clamber_model::{Config, HoldId, NUM_LIMBS, Problem, Stance};
 use clamber_prm::{Exhausted, Termination};
 
 /// What one segment of the relay plans to.
@@ -54,6 +54,27 @@ pub(crate) struct Relay {
     pub(crate) outcome: Result<(Vec<Motion>, Stance), Exhausted>,
     pub(crate) stats: MspStats,
     pub(crate) log: Vec<MotionQuery>,
+    /// The highest climb it made (none while it has not left the start).
+    pub(crate) best: Option<PartialClimb>,
+    /// The stances from which every leg failed, in the order they were given up.
+    pub(crate) dead_ends: Vec<Stance>,
+}
+
+/// The climb of `motions` to `stance` as a [`PartialClimb`], if it is higher than `best`.
+fn higher(problem: &Problem, motions: &[Motion], stance: Stance, best: &Option<PartialClimb>) -> Option<PartialClimb> {
+    let terrain = &problem.terrain;
+    let (highest, height) = (0..NUM_LIMBS)
+        .filter_map(|i| stance.hold(i))
+        .filter_map(|h| terrain.hold(h))
+        .map(|h| (h.id, h.pos.y))
+        .max_by(|a, b| a.1.total_cmp(&b.1))?;
+    let start = (0..NUM_LIMBS)
+        .filter_map(|i| problem.start_stance.hold(i))
+        .filter_map(|h| terrain.hold(h))
+        .map(|h| h.pos.y)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let bar = best.as_ref().map_or(start, |b| b.height);
+    (height > bar).then(|| PartialClimb { motions: motions.to_vec(), stance, highest, height })
 }
 
 /// Steps 3 and 4 of the [module documentation](super): the relay of segments of `rs.segment_length` from the
@@ -81,9 +102,11 @@ pub(crate) fn relay(
         next: 0,
     }];
     let mut relay_expansions = 0u64;
+    let (mut best, mut dead_ends) = (None, Vec::new());
     while let Some(depth) = stack.len().checked_sub(1) {
         let level = &mut stack[depth];
         if level.next >= level.legs.len() {
+            dead_ends.push(level.stance);
             stack.pop();
             if let Some(parent) = stack.last() {
                 motions.truncate(parent.motions);
@@ -91,7 +114,7 @@ pub(crate) fn relay(
             continue;
         }
         if let Some(r) = stop.reason() {
-            return Ok(Relay { outcome: Err(r), stats, log });
+            return Ok(Relay { outcome: Err(r), stats, log, best, dead_ends });
         }
         if relay_expansions >= rs.total_expansions {
             reason = Exhausted::Count;
@@ -143,17 +166,20 @@ pub(crate) fn relay(
                     let mut short = shorten(fuzzy, problem, motions, goal_stance, &base, seed, stop);
                     stats.accumulate(&short.stats);
                     log.append(&mut short.log);
-                    return Ok(Relay { outcome: Ok((short.motions, goal_stance)), stats, log });
+                    return Ok(Relay { outcome: Ok((short.motions, goal_stance)), stats, log, best: None, dead_ends });
+                }
+                if let Some(b) = higher(problem, &motions, goal_stance, &best) {
+                    best = Some(b);
                 }
                 let legs = legs(&goal_stance, dist, &rs);
                 stack.push(Level { stance: goal_stance, config: end, motions: motions.len(), legs, next: 0 });
             }
             PlanStatus::NotFound(r @ (Exhausted::Cancelled | Exhausted::WallClock)) => {
-                return Ok(Relay { outcome: Err(r), stats, log });
+                return Ok(Relay { outcome: Err(r), stats, log, best, dead_ends });
             }
             PlanStatus::NotFound(Exhausted::SearchSpace) => {}
             PlanStatus::NotFound(r) => reason = r,
         }
     }
-    Ok(Relay { outcome: Err(reason), stats, log })
+    Ok(Relay { outcome: Err(reason), stats, log, best, dead_ends })
 }
