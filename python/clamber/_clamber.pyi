@@ -224,7 +224,14 @@ class Plan:
     def found(self) -> bool: ...
     @property
     def reason(self) -> Optional[str]:
-        """Why no plan was found (a budget, never a proof), for a run of this session."""
+        """Why no plan was found, for a run of this session: a budget, or ``no route: ...`` when no chain of holds
+        within the robot's span joins the start to the goal."""
+    @property
+    def partial(self) -> Optional[dict[str, Any]]:
+        """Of a plan not found: the highest climb made (``motions``, ``stance``, ``highest``, ``height``)."""
+    @property
+    def no_route(self) -> Optional[dict[str, Any]]:
+        """Of a wall without a route: ``span``, ``reached``, ``highest``, ``height``, ``goal``, ``goal_height``, ``gap``."""
     @property
     def notes(self) -> list[str]: ...
     @property

@@ -6,8 +6,8 @@ use crate::errors;
 use crate::learning::ClassifierArg;
 use crate::problem::{Problem, StanceTuple, stance_tuple};
 use clamber::model::{CONFIG_DIM, NUM_LIMBS};
-use clamber::prm::{Exhausted, Termination};
-use clamber::search::{MspSettings, PlanFile, PlanFileStatus, PlanResult, PlanStatus, PlannerKind, Posterior};
+use clamber::prm::Termination;
+use clamber::search::{MspSettings, PlanFile, PlanFileStatus, PlanResult, PlannerKind, Posterior};
 use clamber::{PlanJob, PlanOptions};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -40,7 +40,8 @@ fn problem_of(obj: &Bound<'_, PyAny>) -> PyResult<clamber::model::Problem> {
 /// plans again with other seeds up to that many times, keeping the shortest plan; `settings` changes
 /// planner budgets by name (the keys of `default_settings()`). The interpreter is free while the plan runs;
 /// `progress`, if given, is called about every 0.2 s and at every anytime improvement with a dict
-/// (`elapsed_s`, `plans`, `best_motions`), and cancels the run by returning False. Ctrl-C cancels it too,
+/// (`elapsed_s`, `plans`, `best_motions`, and `height_m` and `climb_motions` of the best partial climb so far,
+/// None before there is one), and cancels the run by returning False. Ctrl-C cancels it too,
 /// and raises `Cancelled` (a KeyboardInterrupt) whose `plan` is the cancelled run's.
 #[pyfunction]
 #[pyo3(signature = (problem, planner = "route-msp", classifier = None, posterior = "binary", seed = 1, time_limit = None, anytime = None, settings = None, progress = None))]
@@ -102,7 +103,8 @@ fn run_job(
     known: Vec<String>,
 ) -> PyResult<Plan> {
     let cancel = Arc::new(AtomicBool::new(false));
-    let stop = Termination::never().or_cancel(cancel.clone());
+    let climbed = Arc::new(clamber::prm::ClimbProgress::default());
+    let stop = Termination::never().or_cancel(cancel.clone()).with_progress(climbed.clone());
     let (improved, improvements) = std::sync::mpsc::channel::<usize>();
     let t0 = Instant::now();
     let (mut plans, mut best, mut last) = (0usize, None::<usize>, Instant::now());
@@ -122,6 +124,8 @@ fn run_job(
         event.set_item("elapsed_s", t0.elapsed().as_secs_f64())?;
         event.set_item("plans", plans)?;
         event.set_item("best_motions", best)?;
+        event.set_item("height_m", climbed.height())?;
+        event.set_item("climb_motions", climbed.height().map(|_| climbed.motions()))?;
         let answer = callback.call1(py, (event,))?;
         Ok(!crate::interrupt::declined(py, &answer))
     };
@@ -134,10 +138,7 @@ fn run_job(
     };
     let (planned, interruption) = crate::interrupt::run(py, &cancel, work, &mut tick)?;
     let planned = planned.map_err(errors::plan)?;
-    let reason = match planned.result.status {
-        PlanStatus::Found => None,
-        PlanStatus::NotFound(why) => Some(why),
-    };
+    let reason = planned.result.reason();
     let plan = Plan { file: planned.file, reason, notes, known };
     if crate::interrupt::ctrl_c(py, interruption)? {
         let plan = Py::new(py, plan)?.into_any();
@@ -178,7 +179,7 @@ impl Motion {
 #[pyclass(module = "clamber", frozen)]
 pub struct Plan {
     pub(crate) file: PlanFile,
-    reason: Option<Exhausted>,
+    reason: Option<String>,
     notes: Vec<String>,
     known: Vec<String>,
 }
@@ -224,7 +225,19 @@ impl Plan {
     /// session; None for a found plan or one read from a file.
     #[getter]
     fn reason(&self) -> Option<String> {
-        self.reason.map(|r| r.to_string())
+        self.reason.clone()
+    }
+    /// Of a plan not found: the highest climb the run made, as a dict (`motions`, `stance`, `highest`,
+    /// `height`), a valid prefix of a plan that `verify` checks; else None.
+    #[getter]
+    fn partial(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+        self.file.partial.as_ref().map(|p| to_py(py, p)).transpose()
+    }
+    /// Of a plan not found on a wall without a route from the start to the goal: the diagnosis, as a dict
+    /// (`span`, `reached`, `highest`, `height`, `goal`, `goal_height`, `gap`); else None.
+    #[getter]
+    fn no_route(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+        self.file.no_route.as_ref().map(|n| to_py(py, n)).transpose()
     }
     /// What the run's choices were (the classifier for other physics, Basic-MSP for want of a classifier).
     #[getter]
@@ -398,10 +411,7 @@ impl Plan {
                 errors::argument(field, e)
             }
         })?;
-        let reason = match r.planned.result.status {
-            PlanStatus::Found => None,
-            PlanStatus::NotFound(why) => Some(why),
-        };
+        let reason = r.planned.result.reason();
         let note = format!("replanned from motion {at}: {:?}, {} motions reused", r.how, r.reused);
         let plan = Plan { file: r.planned.file, reason, notes: vec![note], known };
         if crate::interrupt::ctrl_c(py, interruption)? {

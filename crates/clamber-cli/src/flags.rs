@@ -39,3 +39,15 @@ pub fn classifier_error(e: &clamber::classifier::ChoiceError) -> CliError {
 pub fn load_classifier(name: &str) -> Result<clamber::learn::ModelFile, CliError> {
     clamber::classifier::load_model(name).map_err(|e| classifier_error(&e))
 }
+
+/// Parses `A,B` as two finite numbers (a `--gap FROM,TO`, say).
+pub fn pair(s: &str) -> Result<(f64, f64), String> {
+    let number = |t: &str| t.trim().parse::<f64>().ok().filter(|v| v.is_finite());
+    match s.split_once(',') {
+        Some((a, b)) => match (number(a), number(b)) {
+            (Some(a), Some(b)) => Ok((a, b)),
+            _ => Err(format!("`{s}` is not two finite numbers A,B")),
+        },
+        None => Err(format!("`{s}` is not two numbers A,B (a comma between them)")),
+    }
+}

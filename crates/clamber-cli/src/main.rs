@@ -20,6 +20,7 @@ mod steps;
 mod terrain;
 mod train;
 mod verify;
+mod wall;
 
 pub use flags::{classifier_error, heuristic_weight, load_classifier, time_limit};
 

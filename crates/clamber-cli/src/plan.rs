@@ -134,15 +134,19 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         crate::tell!("{note}");
     }
     let planner = job.planner();
-    let spin = crate::progress::spinner(&format!("{} on {}", planner.name(), problem.name));
+    let what = format!("{} on {}", planner.name(), problem.name);
+    let spin = crate::progress::spinner(&what);
     // Ctrl-C (or SIGTERM) cancels the run: it ends promptly with status `cancelled`.
-    let stop = clamber::prm::Termination::never().or_cancel(crate::interrupt::arm());
+    let climbed = std::sync::Arc::new(clamber::prm::ClimbProgress::default());
+    let stop = clamber::prm::Termination::never().or_cancel(crate::interrupt::arm()).with_progress(climbed.clone());
     let t0 = std::time::Instant::now();
     let mut report = |r: &clamber::search::PlanResult| {
         let secs = t0.elapsed().as_secs_f64();
         spin.suspend(|| crate::tell!("anytime: a plan of {} motions after {secs:.2} s", r.motions.len()))
     };
-    let planned = job.run(&problem, &stop, Some(&mut report)).map_err(|e| CliError::Usage(e.to_string()));
+    let planned = crate::progress::watch_climb(&spin, &what, &climbed, || {
+        job.run(&problem, &stop, Some(&mut report)).map_err(|e| CliError::Usage(e.to_string()))
+    });
     crate::interrupt::disarm();
     spin.finish_and_clear();
     let planned = planned?;

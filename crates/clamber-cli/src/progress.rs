@@ -48,3 +48,29 @@ impl clamber::learn::pipeline::Report for Lines {
 pub fn labelling() -> ProgressBar {
     bar(0, "labelling")
 }
+
+/// Runs `work` while the spinner `spin` (of `what`) shows how far the run has climbed: the height of its best
+/// partial climb, its motions and the round, refreshed four times a second.
+pub fn watch_climb<T>(
+    spin: &ProgressBar,
+    what: &str,
+    climbed: &clamber::prm::ClimbProgress,
+    work: impl FnOnce() -> T,
+) -> T {
+    let done = std::sync::atomic::AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        scope.spawn(|| {
+            while !done.load(std::sync::atomic::Ordering::Relaxed) {
+                std::thread::sleep(std::time::Duration::from_millis(50));
+                if let Some(h) = climbed.height() {
+                    let round = climbed.round();
+                    let round = if round > 0 { format!(", round {}", round + 1) } else { String::new() };
+                    spin.set_message(format!("{what}: climbed to {h:.2} m ({} motions){round}", climbed.motions()));
+                }
+            }
+        });
+        let out = work();
+        done.store(true, std::sync::atomic::Ordering::Relaxed);
+        out
+    })
+}

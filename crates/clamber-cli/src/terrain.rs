@@ -3,7 +3,7 @@
 
 use crate::CliError;
 use clamber::model::{Inline, Robot};
-use clamber::search::generate::{TerrainParams, WallParams, problem_with_steps, wall_problem};
+use clamber::search::generate::{TerrainParams, WallParams, problem_with_steps};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -13,60 +13,64 @@ use std::process::ExitCode;
 pub struct TerrainArgs {
     /// Number of holds.
     #[arg(long, default_value_t = 20)]
-    holds: usize,
+    pub(crate) holds: usize,
     /// Wanted step count m of the problem (its shortest plan's motions); the goal is a hold first graspable
     /// after exactly m motions. Seeds are tried from --seed on until one has such a hold.
     #[arg(long, required_unless_present = "wall")]
-    steps: Option<u32>,
+    pub(crate) steps: Option<u32>,
     /// A tall wall instead: random holds at --density per m^2 over --width x --height, the goal the highest
     /// hold, no step count prescribed (nor searched for).
     #[arg(long, conflicts_with_all = ["steps", "ladder_rung"])]
-    wall: bool,
+    pub(crate) wall: bool,
     /// --wall: random holds per square metre (the paper's problems have about 20).
     #[arg(long, default_value_t = WallParams::default().density, requires = "wall")]
-    density: f64,
+    pub(crate) density: f64,
     /// --wall: also a guaranteed route, two columns of up-facing holds at x = +-0.3 m every this many metres.
     #[arg(long, requires = "wall")]
-    route_rung: Option<f64>,
+    pub(crate) route_rung: Option<f64>,
+    /// --wall: no holds at heights in (FROM, TO) metres: a band without holds, which the planner diagnoses as
+    /// "no route" when it is wider than the robot's span.
+    #[arg(long, requires = "wall", value_name = "FROM,TO", value_parser = crate::flags::pair)]
+    pub(crate) gap: Option<(f64, f64)>,
     /// First seed to try.
     #[arg(long, default_value_t = 1)]
-    seed: u64,
+    pub(crate) seed: u64,
     /// Seeds to try.
     #[arg(long, default_value_t = 50)]
-    tries: u64,
+    pub(crate) tries: u64,
     /// Region of extra holds: width (m).
     #[arg(long, default_value_t = TerrainParams::default().width)]
-    width: f64,
+    pub(crate) width: f64,
     /// Region of extra holds: height above the start (m).
     #[arg(long, default_value_t = TerrainParams::default().height)]
-    height: f64,
+    pub(crate) height: f64,
     /// Smallest hold spacing (m).
     #[arg(long, default_value_t = TerrainParams::default().min_spacing)]
-    min_spacing: f64,
+    pub(crate) min_spacing: f64,
     /// Ladder layout: extra holds alternate sides, this many metres apart in height (default: uniform).
     #[arg(long)]
-    ladder_rung: Option<f64>,
+    pub(crate) ladder_rung: Option<f64>,
     /// Normals are 90 +- this (degrees).
     #[arg(long, default_value_t = TerrainParams::default().normal_spread_deg)]
-    normal_spread: f64,
+    pub(crate) normal_spread: f64,
     /// Sampler budget of the exhaustive search per transition.
     #[arg(long, default_value_t = 50_000)]
-    budget: u64,
+    pub(crate) budget: u64,
     /// Problem name.
     #[arg(long, default_value = "random")]
-    name: String,
+    pub(crate) name: String,
     /// Write the robot as this path (relative to the problem file) instead of inline.
     #[arg(long)]
-    robot_ref: Option<String>,
+    pub(crate) robot_ref: Option<String>,
     /// Output problem file (.ron or .json).
     #[arg(long)]
-    out: PathBuf,
+    pub(crate) out: PathBuf,
 }
 
 /// Runs `clamber terrain`.
 pub fn terrain(a: TerrainArgs) -> Result<ExitCode, CliError> {
     if a.wall {
-        return wall(&a);
+        return crate::wall::wall(&a);
     }
     let steps = a.steps.unwrap_or(0);
     let params = TerrainParams {
@@ -133,67 +137,5 @@ pub fn terrain(a: TerrainArgs) -> Result<ExitCode, CliError> {
     crate::output::write(&a.out, text.as_bytes())?;
     let (holds, out) = (a.holds, a.out.display());
     crate::say!("seed {seed}: {holds} holds, goal hold {goal} first graspable after {steps} motions -> {out}");
-    Ok(ExitCode::SUCCESS)
-}
-
-/// `clamber terrain --wall`: a tall wall at a hold density, its goal at the top.
-fn wall(a: &TerrainArgs) -> Result<ExitCode, CliError> {
-    let params = WallParams {
-        width: a.width,
-        height: a.height,
-        density: a.density,
-        min_spacing: a.min_spacing,
-        normal_spread_deg: a.normal_spread,
-        route_rung: a.route_rung,
-        ..WallParams::default()
-    };
-    if !params.is_valid() {
-        return Err(CliError::Usage(
-            "--wall needs --width in [0.5, 100] m, --height in [0.1, 200] m, --density in [0, 400] holds per m^2, \
-             --min-spacing in [0, 10] m, --normal-spread in [0, 360] degrees and --route-rung in [0.05, 0.5] m"
-                .into(),
-        ));
-    }
-    crate::output::prepare("--out", &a.out, &[], &["ron", "json"])?;
-    let robot = Robot::lemur2b();
-    let Some(problem) = wall_problem(&robot, &params, a.seed, &a.name) else {
-        crate::say!("seed {}: no wall with a feasible start for these parameters", a.seed);
-        return Ok(ExitCode::from(1));
-    };
-    let mut spec = problem.spec();
-    if let Some(r) = &a.robot_ref {
-        spec.robot = Inline::Path(r.clone());
-    }
-    let n = problem.terrain.holds().len();
-    let text = match a.out.extension().and_then(|e| e.to_str()) {
-        Some("json") => serde_json::to_string_pretty(&spec).map_err(|e| CliError::Usage(e.to_string()))?,
-        _ => {
-            let body = ron::ser::to_string_pretty(&spec, ron::ser::PrettyConfig::default())
-                .map_err(|e| CliError::Usage(e.to_string()))?;
-            format!(
-                "// Generated by `clamber terrain --wall --width {} --height {} --density {} --min-spacing {} \
-                 --normal-spread {}{} --seed {}`:\n// {n} holds, goal hold {} at the top; no step count prescribed.\n{body}",
-                a.width,
-                a.height,
-                a.density,
-                a.min_spacing,
-                a.normal_spread,
-                a.route_rung.map(|r| format!(" --route-rung {r}")).unwrap_or_default(),
-                a.seed,
-                problem.goal_hold
-            )
-        }
-    };
-    crate::output::write(&a.out, text.as_bytes())?;
-    let goal_y = problem.terrain.hold(problem.goal_hold).map(|h| h.pos.y).unwrap_or(0.0);
-    crate::output::note(
-        &a.out,
-        format_args!(
-            "seed {}: {n} holds, goal hold {} at y = {goal_y:.2} m -> {}",
-            a.seed,
-            problem.goal_hold,
-            a.out.display()
-        ),
-    );
     Ok(ExitCode::SUCCESS)
 }

@@ -86,6 +86,60 @@ pub struct Termination {
     deadline: Option<Instant>,
     /// The cancel flags, any of which stops the work (shared, so that a clone costs one reference count).
     cancel: Option<std::sync::Arc<[std::sync::Arc<std::sync::atomic::AtomicBool>]>>,
+    /// Where the run publishes how far it has climbed, if anyone watches.
+    progress: Option<std::sync::Arc<ClimbProgress>>,
+}
+
+/// How far a run has climbed so far: the height of its best partial climb and its motions, and the round it
+/// is in. The planner writes it (Route-MSP, as its climbs get higher); any thread may read it while the run
+/// goes on: a spinner, a notebook's callback. Give it to a run with [`Termination::with_progress`].
+///
+/// ```
+/// use clamber_prm::{ClimbProgress, Termination};
+/// let progress = std::sync::Arc::new(ClimbProgress::default());
+/// let stop = Termination::never().with_progress(progress.clone());
+/// stop.progress().unwrap().record(1.5, 12);
+/// stop.progress().unwrap().record(0.5, 4); // lower: kept as it was
+/// assert_eq!(progress.height(), Some(1.5));
+/// assert_eq!(progress.motions(), 12);
+/// ```
+#[derive(Debug, Default)]
+pub struct ClimbProgress {
+    /// The height's bits, 0 while none is recorded (with `recorded`).
+    height: std::sync::atomic::AtomicU64,
+    recorded: std::sync::atomic::AtomicBool,
+    motions: std::sync::atomic::AtomicU64,
+    round: std::sync::atomic::AtomicU64,
+}
+
+impl ClimbProgress {
+    /// Records a climb of `motions` to `height` (m), if it is higher than the best so far.
+    pub fn record(&self, height: f64, motions: usize) {
+        use std::sync::atomic::Ordering::SeqCst;
+        // Writers are a run's own threads; a lost race between two of them only delays a report.
+        if self.height().is_none_or(|h| height > h) {
+            self.height.store(height.to_bits(), SeqCst);
+            self.motions.store(motions as u64, SeqCst);
+            self.recorded.store(true, SeqCst);
+        }
+    }
+    /// The best climb's height (m), once there is one.
+    pub fn height(&self) -> Option<f64> {
+        use std::sync::atomic::Ordering::SeqCst;
+        self.recorded.load(SeqCst).then(|| f64::from_bits(self.height.load(SeqCst)))
+    }
+    /// The best climb's motions.
+    pub fn motions(&self) -> u64 {
+        self.motions.load(std::sync::atomic::Ordering::SeqCst)
+    }
+    /// Records the round the run is in (Route-MSP's rounds of grown budgets; 0 is the first).
+    pub fn set_round(&self, round: u64) {
+        self.round.store(round, std::sync::atomic::Ordering::SeqCst);
+    }
+    /// The round the run is in.
+    pub fn round(&self) -> u64 {
+        self.round.load(std::sync::atomic::Ordering::SeqCst)
+    }
 }
 
 impl Termination {
@@ -95,11 +149,11 @@ impl Termination {
     }
     /// Stops at `deadline`.
     pub fn at(deadline: Instant) -> Termination {
-        Termination { deadline: Some(deadline), cancel: None }
+        Termination { deadline: Some(deadline), cancel: None, progress: None }
     }
     /// Stops `d` from now (a `d` too large to represent never stops).
     pub fn after(d: Duration) -> Termination {
-        Termination { deadline: Instant::now().checked_add(d), cancel: None }
+        Termination { deadline: Instant::now().checked_add(d), cancel: None, progress: None }
     }
     /// Also stops at `deadline` (the earlier of the two deadlines counts).
     pub fn or_at(mut self, deadline: Instant) -> Termination {
@@ -133,6 +187,15 @@ impl Termination {
             return Some(Exhausted::WallClock);
         }
         None
+    }
+    /// Also publishes the run's progress to `progress` (see [`ClimbProgress`]); it does not stop anything.
+    pub fn with_progress(mut self, progress: std::sync::Arc<ClimbProgress>) -> Termination {
+        self.progress = Some(progress);
+        self
+    }
+    /// Where the run publishes its progress, if anyone watches.
+    pub fn progress(&self) -> Option<&ClimbProgress> {
+        self.progress.as_deref()
     }
     /// The deadline, if there is one (the earliest given).
     pub fn deadline(&self) -> Option<Instant> {

@@ -47,7 +47,7 @@ pub mod prm;
 pub mod sampler;
 pub mod space;
 
-pub use budget::{Budget, Exhausted, Termination};
+pub use budget::{Budget, ClimbProgress, Exhausted, Termination};
 pub use prm::{PrmError, PrmResult, PrmSettings, PrmStats, PrmStatus, Progress, Roadmap};
 pub use sampler::{SampleOutcome, StanceSampler, reach_annulus};
 pub use space::{Point, StanceSpace};

@@ -142,6 +142,10 @@ pub struct WallParams {
     /// `Some(rung)`: a guaranteed route as well, two columns of up-facing holds at `x = +-0.3` m every `rung`
     /// metres up to the top.
     pub route_rung: Option<f64>,
+    /// `Some((from, to))`: no hold at a height `y` in `(from, to)` (m): a band of the wall without holds, as a
+    /// test of the planners' "no route" diagnosis.
+    #[serde(default)]
+    pub gap: Option<(f64, f64)>,
 }
 
 impl Default for WallParams {
@@ -155,6 +159,7 @@ impl Default for WallParams {
             incline_deg: 60.0,
             friction: 0.5,
             route_rung: None,
+            gap: None,
         }
     }
 }
@@ -168,11 +173,14 @@ pub fn wall_problem(robot: &Robot, p: &WallParams, seed: u64, name: &str) -> Opt
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut holds = start_holds(robot, &q);
     let top_start = holds.iter().map(|h| h.y).fold(f64::NEG_INFINITY, f64::max);
+    let in_gap = |y: f64| p.gap.is_some_and(|(from, to)| y > from && y < to);
     if let Some(rung) = p.route_rung.filter(|r| *r > 0.0) {
         let mut y = top_start + rung;
         while y <= top_start + p.height + 1e-9 {
             for x in [-0.3, 0.3] {
-                holds.push(HoldSpec { id: HoldId(holds.len() as u32), x, y, normal_deg: 90.0 });
+                if !in_gap(y) {
+                    holds.push(HoldSpec { id: HoldId(holds.len() as u32), x, y, normal_deg: 90.0 });
+                }
             }
             y += rung;
         }
@@ -183,7 +191,7 @@ pub fn wall_problem(robot: &Robot, p: &WallParams, seed: u64, name: &str) -> Opt
     while holds.len() < target && tries < 200 * target {
         tries += 1;
         let (x, y) = (rng.random_range(-p.width / 2.0..p.width / 2.0), rng.random_range(y0..y1));
-        if holds.iter().all(|h| (h.x - x).hypot(h.y - y) >= p.min_spacing) {
+        if !in_gap(y) && holds.iter().all(|h| (h.x - x).hypot(h.y - y) >= p.min_spacing) {
             let n = 90.0 + rng.random_range(-p.normal_spread_deg..=p.normal_spread_deg);
             holds.push(HoldSpec { id: HoldId(holds.len() as u32), x, y, normal_deg: n });
         }
@@ -407,7 +415,7 @@ impl TerrainParams {
 impl WallParams {
     /// Whether every parameter is in its range: width in [0.5, 100] m, height in [0.1, 200] m, density in
     /// [0, 400] holds per m^2, spacing in [0, 10] m, normal spread in [0, 360] degrees, route rung in
-    /// [0.05, 0.5] m.
+    /// [0.05, 0.5] m, a gap of finite bounds, from below to.
     pub fn is_valid(&self) -> bool {
         let finite_in = |v: f64, lo: f64, hi: f64| v.is_finite() && v >= lo && v <= hi;
         finite_in(self.width, 0.5, 100.0)
@@ -416,6 +424,7 @@ impl WallParams {
             && finite_in(self.min_spacing, 0.0, 10.0)
             && finite_in(self.normal_spread_deg, 0.0, 360.0)
             && self.route_rung.is_none_or(|r| finite_in(r, 0.05, 0.5))
+            && self.gap.is_none_or(|(a, b)| finite_in(a, -1e3, 1e3) && finite_in(b, -1e3, 1e3) && a < b)
     }
 }
 

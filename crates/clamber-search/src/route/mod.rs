@@ -192,6 +192,9 @@ fn plan_route(
     let mut best: Option<PartialClimb> = None;
     let mut fallback_tried = tried_direct_fully;
     for round in 0u32.. {
+        if let Some(p) = stop.progress() {
+            p.set_round(u64::from(round));
+        }
         let dist = match route_distances(terrain, problem.goal_hold, steps, region, &penalty, stop) {
             Ok(dist) => dist,
             Err(why) => return finish(not_found(why, best), stats, log),

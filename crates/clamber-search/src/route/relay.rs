@@ -169,6 +169,9 @@ pub(crate) fn relay(
                     return Ok(Relay { outcome: Ok((short.motions, goal_stance)), stats, log, best: None, dead_ends });
                 }
                 if let Some(b) = higher(problem, &motions, goal_stance, &best) {
+                    if let Some(p) = stop.progress() {
+                        p.record(b.height, b.motions.len());
+                    }
                     best = Some(b);
                 }
                 let legs = legs(&goal_stance, dist, &rs);

@@ -65,22 +65,49 @@ pub struct Scene {
     pub title: String,
     /// The plan's counters (shown by the player), or null.
     pub stats: serde_json::Value,
+    /// A wall without a route: the part of it the start reaches and the gap, drawn over the terrain.
+    pub no_route: Option<crate::search::NoRoute>,
 }
 
 impl Scene {
     /// The scene of a plan file; `origin` names it in errors.
     pub fn of_plan(file: &PlanFile, origin: &str) -> Result<Scene, crate::model::ModelError> {
         let problem = Problem::from_spec(&file.problem, Path::new("."), origin)?;
-        let title =
-            format!("{}: {} ({}), {} motions", problem.name, file.planner.name, file.status, file.motions.len());
+        let (name, status) = (&file.planner.name, file.status);
+        // A plan not found shows its partial climb, when it has one.
+        let (motions, title) = match (&file.partial, &file.no_route) {
+            (_, Some(n)) => {
+                (Vec::new(), format!("{}: {name} ({status}), no route above {:.2} m", problem.name, n.height))
+            }
+            // The climb, then a pose in its end stance, so that its last grasp is drawn to the hold it took.
+            (Some(p), None) if file.motions.is_empty() => (
+                p.motions
+                    .iter()
+                    .cloned()
+                    .chain(
+                        p.motions
+                            .last()
+                            .and_then(|m| m.waypoints.last())
+                            .map(|&q| Motion { stance: p.stance, waypoints: vec![q] }),
+                    )
+                    .collect(),
+                format!(
+                    "{}: {name} ({status}), partial climb of {} motions to {:.2} m",
+                    problem.name,
+                    p.motions.len(),
+                    p.height
+                ),
+            ),
+            _ => (file.motions.clone(), format!("{}: {name} ({status}), {} motions", problem.name, file.motions.len())),
+        };
         let stats = serde_json::to_value(file.stats).unwrap_or_default();
-        Ok(Scene { problem, motions: file.motions.clone(), title, stats })
+        Ok(Scene { problem, motions, title, stats, no_route: file.no_route.clone() })
     }
 
     /// The scene of a bare problem: its terrain and start.
     pub fn of_problem(problem: &Problem) -> Scene {
         let title = format!("{} ({} holds)", problem.name, problem.terrain.holds().len());
-        Scene { problem: problem.clone(), motions: Vec::new(), title, stats: serde_json::Value::Null }
+        Scene { problem: problem.clone(), motions: Vec::new(), title, stats: serde_json::Value::Null, no_route: None }
     }
 
     /// The part of the wall drawn: every hold on a wall of at most [`MAX_HOLDS_DRAWN`] holds; on a larger
@@ -139,7 +166,12 @@ impl Scene {
     pub fn svg(&self) -> Result<String, RenderError> {
         let (v, _) = self.view()?;
         let (background, caption) = self.frame(&v);
-        Ok(picture::static_picture(&self.problem, &self.motions, &v, background, caption).to_string())
+        let picture = picture::static_picture(&self.problem, &self.motions, &v, background, caption);
+        Ok(match &self.no_route {
+            Some(n) => picture::no_route_overlay(picture, &self.problem, n, &v),
+            None => picture,
+        }
+        .to_string())
     }
 
     /// The animated picture (SVG) of `seconds`, and its number of key frames.
@@ -156,6 +188,6 @@ impl Scene {
 
     /// The interactive player: one self-contained HTML page.
     pub fn html(&self) -> String {
-        player::page(&self.problem, &self.motions, &self.title, self.stats.clone())
+        player::page(&self.problem, &self.motions, &self.title, self.stats.clone(), self.no_route.as_ref())
     }
 }

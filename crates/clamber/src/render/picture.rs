@@ -98,3 +98,45 @@ pub(crate) fn static_picture(
     }
     doc.add(caption).add(panel(problem, w, h, motions.len()))
 }
+
+/// The no-route diagnosis over a picture: the holds the start reaches ringed in green, the gap no hold bridges
+/// as a red band across the wall, and a line saying so.
+pub(crate) fn no_route_overlay(
+    mut doc: Document,
+    problem: &Problem,
+    no_route: &crate::search::NoRoute,
+    v: &View,
+) -> Document {
+    let (w, _) = v.size();
+    if let Some((lo, hi)) = no_route.gap {
+        let (top, bottom) = (v.y(hi), v.y(lo));
+        doc = doc
+            .add(
+                Rectangle::new()
+                    .set("x", 0)
+                    .set("y", top)
+                    .set("width", w)
+                    .set("height", (bottom - top).max(1.0))
+                    .set("fill", "#d62728")
+                    .set("fill-opacity", 0.15),
+            )
+            .add(text(
+                format!("no route: no hold within {:.2} m bridges {lo:.2}-{hi:.2} m", no_route.span),
+                10.0,
+                (top + bottom) / 2.0 + 5.0,
+                13.0,
+                "#a01c1c",
+            ));
+    }
+    for h in no_route.reached.iter().filter_map(|&id| problem.terrain.hold(id)) {
+        let ring = svg::node::element::Circle::new()
+            .set("cx", v.x(h.pos.x))
+            .set("cy", v.y(h.pos.y))
+            .set("r", 7)
+            .set("fill", "none")
+            .set("stroke", "#2ca02c")
+            .set("stroke-width", if h.id == no_route.highest { 3.0 } else { 1.5 });
+        doc = doc.add(ring);
+    }
+    doc
+}

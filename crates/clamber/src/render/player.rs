@@ -66,6 +66,16 @@ struct Page<'a> {
     motions: Vec<MotionInfo>,
     frames: Vec<Frame>,
     stats: serde_json::Value,
+    /// A wall without a route: the holds the start reaches, the highest, the gap (from, to) and the span.
+    no_route: Option<NoRouteInfo>,
+}
+
+#[derive(Serialize)]
+struct NoRouteInfo {
+    reached: Vec<u32>,
+    highest: u32,
+    gap: Option<[f64; 2]>,
+    span: f64,
 }
 
 fn round(v: f64) -> f64 {
@@ -89,7 +99,13 @@ fn frame(problem: &Problem, q: &Config, k: i64) -> Frame {
 }
 
 /// The page for `problem` and its `motions` (empty for a bare problem: the start pose only).
-pub(crate) fn page(problem: &Problem, motions: &[Motion], title: &str, stats: serde_json::Value) -> String {
+pub(crate) fn page(
+    problem: &Problem,
+    motions: &[Motion],
+    title: &str,
+    stats: serde_json::Value,
+    no_route: Option<&crate::search::NoRoute>,
+) -> String {
     let statics = Statics::new(problem.robot.clone(), problem.terrain.clone());
     let mut frames = Vec::new();
     let mut infos = Vec::new();
@@ -136,6 +152,12 @@ pub(crate) fn page(problem: &Problem, motions: &[Motion], title: &str, stats: se
         motions: infos,
         frames,
         stats,
+        no_route: no_route.map(|n| NoRouteInfo {
+            reached: n.reached.iter().map(|h| h.0).collect(),
+            highest: n.highest.0,
+            gap: n.gap.map(|(lo, hi)| [round(lo), round(hi)]),
+            span: n.span,
+        }),
     };
     // `</` cannot end the script element early once escaped.
     let json = serde_json::to_string(&data).unwrap_or_else(|_| "null".into()).replace("</", "<\\/");
