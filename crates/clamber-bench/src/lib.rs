@@ -36,6 +36,7 @@
 //! | `experiment.rs` | [`Experiment`], [`Run`], [`Report`]: the paper's experiments and their tables and chart |
 //! | `scaling.rs` | [`Scaling`], [`ScalingRun`], [`ScalingReport`]: time and memory against wall height |
 //! | `replanning.rs` | [`Replanning`], [`ReplanRun`], [`ReplanReport`]: replanning after a hold ahead is gone |
+//! | `sparse.rs` | [`Sparse`], [`SparseRun`], [`SparseReport`]: ladder-free walls, success and how failures end |
 
 mod contender;
 mod experiment;
@@ -43,6 +44,7 @@ mod measure;
 mod oracle;
 mod replanning;
 mod scaling;
+mod sparse;
 
 pub use contender::{Contender, contenders};
 pub use experiment::{Experiment, Report, Run};
@@ -50,6 +52,7 @@ pub use measure::{Measured, measure, measure_then};
 pub use oracle::{Oracle, oracle};
 pub use replanning::{AHEAD, ReplanReport, ReplanRun, Replanning};
 pub use scaling::{Scaling, ScalingReport, ScalingRun, scaling_wall};
+pub use sparse::{SPARSE_CELLS, Sparse, SparseReport, SparseRun, sparse_wall};
 
 use std::path::PathBuf;
 

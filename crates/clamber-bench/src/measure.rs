@@ -17,6 +17,13 @@ pub struct Measured {
     pub stats: MspStats,
     /// The oracle's total time (s), when asked for and a plan was found.
     pub oracle_s: Option<f64>,
+    /// Why no plan, when none ([`PlanResult::reason`](clamber::search::PlanResult::reason): a budget, or the
+    /// no-route diagnosis).
+    pub reason: Option<String>,
+    /// Whether the run diagnosed the wall as having no route.
+    pub no_route: bool,
+    /// The height (m) of the run's best partial climb, when it found no plan.
+    pub partial_height: Option<f64>,
 }
 
 /// Plans `problem` with `planner`, verifies the plan file, and with `with_oracle` measures the plan's oracle
@@ -56,9 +63,19 @@ pub fn measure_then(
                 .filter(|_| found && with_oracle)
                 .and_then(|g| oracle(problem, &r.motions, g, settings, seed).ok())
                 .map(|o| o.total_s());
-            Measured { found, verified, stats: r.stats, oracle_s }
+            let (reason, no_route, partial_height) =
+                (r.reason(), r.no_route.is_some(), r.partial.as_ref().map(|p| p.height));
+            Measured { found, verified, stats: r.stats, oracle_s, reason, no_route, partial_height }
         }
-        Err(_) => Measured { found: false, verified: false, stats: MspStats::default(), oracle_s: None },
+        Err(e) => Measured {
+            found: false,
+            verified: false,
+            stats: MspStats::default(),
+            oracle_s: None,
+            reason: Some(e.to_string()),
+            no_route: false,
+            partial_height: None,
+        },
     }
 }
 

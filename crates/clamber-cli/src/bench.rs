@@ -4,7 +4,7 @@
 use crate::CliError;
 use clamber::model::Problem;
 use clamber::search::{MspSettings, TransitionClassifier};
-use clamber_bench::{Experiment, contenders, paper_problem_paths};
+use clamber_bench::{Experiment, SPARSE_CELLS, contenders, paper_problem_paths};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -44,6 +44,14 @@ pub struct Args {
     /// replan.md.
     #[arg(long, conflicts_with = "scaling")]
     replan: bool,
+    /// With --scaling: the sparse suite instead, ladder-free walls (no route) of the --densities at each height
+    /// (default: 10-30 per m^2 at 3 and 6 m, and the 12 m walls at 20), --planners' first (default route);
+    /// writes sparse.json and sparse.md. Its targets are set for --time-limit 120.
+    #[arg(long, requires = "scaling")]
+    sparse: bool,
+    /// Hold densities of the sparse suite (per m^2).
+    #[arg(long, value_delimiter = ',', requires = "sparse")]
+    densities: Option<Vec<f64>>,
     /// Wall heights of the scaling and replanning suites (m).
     #[arg(long, value_delimiter = ',', default_value = "1.5,3,6,12,24")]
     heights: Vec<f64>,
@@ -89,6 +97,19 @@ pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
         return Err(CliError::Usage(format!("--jobs must be in 1..=1024, got {}", a.jobs)));
     }
     let settings = settings(&a)?;
+    if a.sparse {
+        let default =
+            (a.densities.is_none() && a.heights == [1.5, 3.0, 6.0, 12.0, 24.0]).then(|| SPARSE_CELLS.to_vec());
+        let (densities, heights) = (a.densities.clone().unwrap_or(vec![10.0, 15.0, 20.0, 25.0, 30.0]), &a.heights);
+        let cells =
+            default.unwrap_or_else(|| heights.iter().flat_map(|&h| densities.iter().map(move |&d| (d, h))).collect());
+        let planners = if a.planners == ["basic", "pruned:nn", "fuzzy", "fuzzy-calibrated:nn"] {
+            vec!["route".into()]
+        } else {
+            a.planners
+        };
+        return crate::bench_sparse::sparse(cells, a.seeds, &planners, &a.classifiers, settings, &a.out_dir);
+    }
     if a.scaling {
         return scaling(a, settings);
     }

@@ -4,6 +4,7 @@
 //! or usage.
 
 mod bench;
+mod bench_sparse;
 mod check;
 mod data;
 mod flags;
@@ -153,6 +154,7 @@ fn main() -> ExitCode {
         Command::Verify(args) => verify::run(args),
         Command::Render(args) => render::run(args),
         Command::Replan(args) => replan::run(args),
+        Command::Terrain(args) if args.wall => wall::wall(&args),
         Command::Terrain(args) => terrain::terrain(args),
         Command::Steps(args) => steps::steps(args),
         Command::Data(args) => data::run(args),

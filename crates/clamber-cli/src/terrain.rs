@@ -67,11 +67,8 @@ pub struct TerrainArgs {
     pub(crate) out: PathBuf,
 }
 
-/// Runs `clamber terrain`.
+/// Runs `clamber terrain` (without `--wall`, which `wall.rs` runs).
 pub fn terrain(a: TerrainArgs) -> Result<ExitCode, CliError> {
-    if a.wall {
-        return crate::wall::wall(&a);
-    }
     let steps = a.steps.unwrap_or(0);
     let params = TerrainParams {
         holds: a.holds,
