@@ -93,10 +93,12 @@ fn an_unreachable_goal_exits_1_with_not_found() {
     let out = dir.join("plan.json");
     let (code, stdout, stderr) = clamber(&["plan", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert_eq!(code, 1, "{stdout}{stderr}");
-    assert!(stdout.contains("not found within budget"), "{stdout}");
+    // No hold within the robot's span bridges the 18 m to the goal: diagnosed, not searched for.
+    assert!(stdout.contains("not found: no route: the goal (hold 99, at height 20.00 m)"), "{stdout}");
     let plan: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(plan["status"], "not_found");
     assert_eq!(plan["motions"].as_array().unwrap().len(), 0);
+    assert_eq!(plan["no_route"]["goal"], 99);
     std::fs::remove_dir_all(&dir).ok();
 }
 

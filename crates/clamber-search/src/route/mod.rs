@@ -29,7 +29,16 @@
 //!    Steps 3 and 4 run twice, beside each other (the second on a thread of its own), for segments of [`RouteSettings::segment_length`] and
 //!    [`RouteSettings::second_segment_length`], and the shorter plan is kept (the first's, of two as long).
 //! 5. **Fallback.** If the relay runs out of legs, Fuzzy-MSP plans the whole problem with the run's full
-//!    budgets, so that the relay never turns a problem Fuzzy-MSP solves into a failure.
+//!    budgets, so that the relay never turns a problem Fuzzy-MSP solves into a failure (once; under a deadline
+//!    with a quarter of the time left).
+//! 6. **Rounds.** Then steps 2-4 again, each round with the holds of stances where the relay gave up costing
+//!    [`DEAD_END_PENALTY`] more on the route, twice the segment and relay budgets, and new seeds. Without a
+//!    deadline the rounds end once a segment had [`MspSettings::max_expansions`]; with one they go on until it.
+//!
+//! Before all of it, a wall whose goal no chain of holds within the robot's span joins to the start ends the
+//! run with [`PlanResult::no_route`] ([`crate::reachability`]). A run without a plan returns its highest climb
+//! as [`PlanResult::partial`], and publishes it while it runs to the [`Termination`]'s
+//! [`ClimbProgress`](clamber_prm::ClimbProgress), if it has one (docs/architecture.md, "Sparse walls").
 //!
 //! Every segment is Fuzzy-MSP, so a classifier mistake costs time, never success; a segment's "not found" is
 //! only ever "not found within its budget", and the run's [`Termination`] (deadline, cancel flag) reaches
@@ -290,7 +299,7 @@ fn plan_route(
 /// Where a relay gave a stance up (every leg from it failed), the route graph's edges into each of its holds
 /// cost this much more (m) in the rounds after: about one segment, so the next route prefers other holds
 /// where there are any.
-const DEAD_END_PENALTY: f64 = 0.35;
+pub const DEAD_END_PENALTY: f64 = 0.35;
 
 /// The route settings of round `round` (0: `rs` itself): segment expansions, PRM failures and the relay's total
 /// expansions doubled per round, the segment budget at most the run's [`MspSettings::max_expansions`].
