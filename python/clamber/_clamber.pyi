@@ -194,6 +194,7 @@ def wall_problem(
     incline_deg: float = ...,
     friction: float = ...,
     route_rung: Optional[float] = ...,
+    gap: Optional[tuple[float, float]] = ...,
 ) -> Problem:
     """A tall wall of random holds (``clamber terrain --wall``), optionally with a guaranteed route."""
 
@@ -224,8 +225,8 @@ class Plan:
     def found(self) -> bool: ...
     @property
     def reason(self) -> Optional[str]:
-        """Why no plan was found, for a run of this session: a budget, or ``no route: ...`` when no chain of holds
-        within the robot's span joins the start to the goal."""
+        """Why no plan was found, for a run of this session: a budget, or ``no route: ...`` when the goal cannot be grasped from any
+        hold a climb from the start could reach."""
     @property
     def partial(self) -> Optional[dict[str, Any]]:
         """Of a plan not found: the highest climb made (``motions``, ``stance``, ``highest``, ``height``)."""
@@ -264,8 +265,10 @@ class Plan:
         problem: Optional[Problem] = None,
         classifiers: Sequence[PathLike] = (),
         reference: bool = False,
-    ) -> dict[str, int]:
-        """Checks every rule of the model; raises ``VerificationError`` naming the broken rule."""
+    ) -> dict[str, Any]:
+        """Checks every rule of the model; raises ``VerificationError`` naming the broken rule. Returns
+        ``motions``, ``waypoints`` and ``partial`` (True when what was checked is the partial climb of a plan
+        not found)."""
     def replan(
         self,
         at: int,

@@ -94,6 +94,15 @@ pub fn plan(
     run_job(py, job, problem, progress, known)
 }
 
+/// Why a run has no plan, as `Plan.reason` says it: the library's reason (a budget, or `no route: ...`), and
+/// `cancelled` for a cancelled run.
+fn reason_of(r: &PlanResult) -> Option<String> {
+    match r.status {
+        clamber::search::PlanStatus::NotFound(clamber::prm::Exhausted::Cancelled) => Some("cancelled".into()),
+        _ => r.reason(),
+    }
+}
+
 /// Runs `job` off the interpreter, with Ctrl-C and the progress callback watched.
 fn run_job(
     py: Python<'_>,
@@ -138,7 +147,7 @@ fn run_job(
     };
     let (planned, interruption) = crate::interrupt::run(py, &cancel, work, &mut tick)?;
     let planned = planned.map_err(errors::plan)?;
-    let reason = planned.result.reason();
+    let reason = reason_of(&planned.result);
     let plan = Plan { file: planned.file, reason, notes, known };
     if crate::interrupt::ctrl_c(py, interruption)? {
         let plan = Py::new(py, plan)?.into_any();
@@ -346,6 +355,7 @@ impl Plan {
                 let d = PyDict::new(py);
                 d.set_item("motions", r.motions)?;
                 d.set_item("waypoints", r.waypoints)?;
+                d.set_item("partial", r.partial)?;
                 Ok(d.into_any().unbind())
             }
             Err(v) => Err(errors::violation(&v)),
@@ -411,7 +421,7 @@ impl Plan {
                 errors::argument(field, e)
             }
         })?;
-        let reason = r.planned.result.reason();
+        let reason = reason_of(&r.planned.result);
         let note = format!("replanned from motion {at}: {:?}, {} motions reused", r.how, r.reused);
         let plan = Plan { file: r.planned.file, reason, notes: vec![note], known };
         if crate::interrupt::ctrl_c(py, interruption)? {

@@ -504,7 +504,7 @@ pub fn random_problem(
 /// A tall wall (`clamber terrain --wall`): random holds at `density` per square metre over a `width` x
 /// `height` wall above the start, at least `min_spacing` apart, and with `route_rung` a guaranteed
 /// two-column route; the goal is the highest hold (keywords: width, height, density, min_spacing,
-/// normal_spread_deg, incline_deg, friction, route_rung).
+/// normal_spread_deg, incline_deg, friction, route_rung, and gap: a (from, to) band of heights without holds).
 #[pyfunction]
 #[pyo3(signature = (seed = 1, robot = None, name = None, **params))]
 pub fn wall_problem(
@@ -521,7 +521,8 @@ pub fn wall_problem(
         return Err(errors::argument(
             "params",
             "out of range: width in [0.5, 100] m, height in [0.1, 200] m, density in [0, 400] per m^2, \
-             min_spacing in [0, 10] m, normal_spread_deg in [0, 360], route_rung in [0.05, 0.5] m",
+             min_spacing in [0, 10] m, normal_spread_deg in [0, 360], route_rung in [0.05, 0.5] m, gap (from, to) \
+             with from < to",
         ));
     }
     let robot = robot.map_or_else(clamber::shipped::robot, |r| r.robot);

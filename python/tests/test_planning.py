@@ -122,6 +122,33 @@ def test_not_found_within_budget_is_not_infeasible():
     assert e.value.rule == "no_plan"
 
 
+def test_a_wall_without_a_route_is_diagnosed_and_drawn():
+    plan = clamber.plan(str(FIXTURES / "problems" / "gap-6m.ron"))
+    assert plan.status == "not_found" and plan.reason.startswith("no route: ")
+    assert plan.partial is None
+    no_route = plan.no_route
+    assert abs(no_route["span"] - 1.1) < 1e-9 and no_route["gap"][0] < 2.0 < 3.5 <= no_route["gap"][1]
+    assert no_route["goal"] == plan.problem.goal_hold and len(no_route["reached"]) > 10
+    assert "no route: no hold above 1.99 m can be grasped" in plan.svg()
+    with pytest.raises(errors.VerificationError) as e:
+        plan.verify()
+    assert e.value.rule == "no_plan"
+
+
+def test_a_failed_run_keeps_its_partial_climb_and_reports_its_height(tmp_path):
+    wall = clamber.wall_problem(height=3.0, density=7.0, min_spacing=0.12, seed=5)
+    events = []
+    plan = clamber.plan(wall, settings={"max_expansions": 50000}, progress=events.append)
+    assert plan.status == "not_found" and plan.no_route is None
+    partial = plan.partial
+    assert partial is not None and len(partial["motions"]) >= 2 and partial["height"] > 0.3
+    assert plan.verify()["partial"] is True
+    heights = [e["height_m"] for e in events if e["height_m"] is not None]
+    assert all(h <= partial["height"] + 1e-12 for h in heights)
+    plan.save(tmp_path / "partial.json")
+    assert clamber.Plan.load(tmp_path / "partial.json").partial == partial
+
+
 def test_arrays_of_a_wall_plan(wall3m_plan):
     plan = wall3m_plan
     m = len(plan)
@@ -209,7 +236,7 @@ def test_progress_callback_hears_of_the_run_and_can_cancel_it():
     plan = clamber.plan("wall-3m", progress=events.append)
     assert plan.found
     if events:
-        assert set(events[0]) == {"elapsed_s", "plans", "best_motions"}
+        assert set(events[0]) == {"elapsed_s", "plans", "best_motions", "height_m", "climb_motions"}
     started = time.monotonic()
     cancelled = clamber.plan("wall-12m", progress=lambda e: e["elapsed_s"] < 0.3)
     assert cancelled.status == "cancelled" and cancelled.reason == "cancelled"

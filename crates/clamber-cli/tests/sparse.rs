@@ -39,7 +39,7 @@ fn a_band_wider_than_the_span_is_no_route_and_is_drawn() {
     assert_eq!(run["status"], "not_found");
     let reason = run["reason"].as_str().unwrap();
     assert!(reason.starts_with("no route: "), "{reason}");
-    assert!(reason.contains("the gap from 1.99 m to 3.51 m"), "{reason}");
+    assert!(reason.contains("the next hold above is at 3.51 m (a gap from 1.99 m)"), "{reason}");
     assert_eq!(run["stats"]["expansions"], 0, "diagnosed before any search");
     let no_route = &run["no_route"];
     assert!((no_route["span"].as_f64().unwrap() - 1.1).abs() < 1e-9, "{no_route}");
@@ -55,7 +55,7 @@ fn a_band_wider_than_the_span_is_no_route_and_is_drawn() {
         clamber(&["render", plan.to_str().unwrap(), "--out", svg.to_str().unwrap(), "--html", html.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     let svg = std::fs::read_to_string(svg).unwrap();
-    assert!(svg.contains("no route: no hold within 1.10 m bridges 1.99-3.51 m"), "the gap's label");
+    assert!(svg.contains("no route: no hold above 1.99 m can be grasped (the next is at 3.51 m)"), "the gap's label");
     assert!(svg.matches("stroke=\"#2ca02c\"").count() >= 70, "the 71 reached holds ringed");
     let html = std::fs::read_to_string(html).unwrap();
     assert!(html.contains("\"no_route\":{\"reached\":["), "the player's data carry the diagnosis");

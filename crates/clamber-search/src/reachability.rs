@@ -1,24 +1,25 @@
-//! Whether a wall can be climbed at all, at the model's resolution: the hold reachability graph, and the
+//! Whether a wall can be climbed at all, at the model's resolution: the hold reachability closure, and the
 //! "no route" diagnosis of a wall where the goal lies outside the start's part of it.
 //!
-//! Two holds of one stance are never further apart than the robot's span, the largest hand distance of any
-//! two limbs (`transition::hand_distance_bound`: hip distance plus two limb reaches; 1.1 m for LEMUR IIb).
-//! A limb grasps a new hold only while the other limbs hold theirs, so every hold a climb ever touches is
-//! joined to a start hold by a chain of holds at most one span apart. The holds that no such chain reaches
-//! cannot be touched by any plan, whatever the budgets: when the goal is among them, [`diagnose`] says so
-//! ([`NoRoute`]), and Route-MSP reports it instead of searching. This is a proof from geometry alone (a
-//! necessary condition, as the planners' reach prefilter is), never from a budget running out; a wall it
-//! passes may still be unclimbable for reasons of statics or collision, which only search can find.
+//! A limb grasps a new hold only from a 3-hold stance: the three other limbs hold three distinct holds, each no
+//! further from the new one than that pair of hands can be apart (`transition::hand_distance_bound`: hip
+//! distance plus two limb reaches; for LEMUR IIb 1.10 m for the opposite limb and 1.01 m for the two adjacent
+//! ones). So a hold can be grasped only if three holds a climb reached before support it, at those distances
+//! ([`support_reach`]). The closure of that rule from the start holds is every hold a plan could ever touch,
+//! whatever the budgets: when the goal is outside it, [`diagnose`] says so ([`NoRoute`]), and Route-MSP reports
+//! it instead of searching. This is a proof from geometry alone (a necessary condition, as the planners' reach
+//! prefilter is), never from a budget running out; a wall it passes may still be unclimbable for reasons of
+//! statics or collision, which only search can find.
 
-use crate::route::holds::RouteSteps;
+use crate::transition::hand_distance_bound;
 use clamber_model::{HoldId, NUM_LIMBS, Problem, Vector2};
 use clamber_prm::{Exhausted, Termination};
 use serde::{Deserialize, Serialize};
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashSet};
+use std::collections::{BinaryHeap, HashMap, HashSet};
 
-/// A wall whose goal no chain of holds within the robot's span joins to the start: it cannot be climbed at the
-/// model's resolution. Heights are the `y` coordinate along the wall.
+/// A wall whose goal cannot be grasped from any hold a climb from the start can reach: it cannot be climbed at
+/// the model's resolution. Heights are the `y` coordinate along the wall.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct NoRoute {
     /// The robot's span (m): the largest distance between two holds of one stance.
@@ -34,8 +35,8 @@ pub struct NoRoute {
     pub goal: HoldId,
     /// The goal's height (m).
     pub goal_height: f64,
-    /// The band of the wall (from, to; m) that no hold of the reached part bridges: from the highest hold
-    /// reached to the lowest hold above it that cannot be reached, if there is one.
+    /// The band of the wall (from, to; m) above the reached part: from the highest hold reached to the lowest
+    /// hold above it that cannot be reached, if there is one.
     pub gap: Option<(f64, f64)>,
 }
 
@@ -43,8 +44,9 @@ impl std::fmt::Display for NoRoute {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "no route: the goal (hold {}, at height {:.2} m) is not joined to the start by holds within the robot's \
-             span ({:.2} m) of each other; {} holds can be reached, the highest hold {} at height {:.2} m",
+            "no route: the goal (hold {}, at height {:.2} m) cannot be grasped from the holds the start reaches \
+             (a grasp needs three held holds within the robot's span of {:.2} m); {} holds can be reached, the \
+             highest hold {} at height {:.2} m",
             self.goal.0,
             self.goal_height,
             self.span,
@@ -53,22 +55,44 @@ impl std::fmt::Display for NoRoute {
             self.height
         )?;
         if let Some((lo, hi)) = self.gap {
-            write!(f, ", and no hold bridges the gap from {lo:.2} m to {hi:.2} m")?;
+            write!(f, "; the next hold above is at {hi:.2} m (a gap from {lo:.2} m)")?;
         }
         Ok(())
     }
 }
 
-/// The [`NoRoute`] diagnosis of `problem`, or `None` when the goal is joined to the start by holds within the
-/// robot's span (which does not make the wall climbable: statics and collisions decide that). The search is
-/// best-first towards the goal, so on a wall where holds are many it touches few of them before it reaches the
-/// goal; on a wall without a route it visits the start's whole part. It asks `stop` before each hold it takes.
+/// The reach a grasp needs from the holds already held: a limb grasps a new hold from a 3-hold stance, so the
+/// three other limbs hold three distinct holds, each within that limb pair's hand distance bound
+/// (`transition::hand_distance_bound`). Sorted from the largest: `[span, second, third]`, each the largest over
+/// the grasping limbs, so that a hold with fewer than three holds within `span`, two within `second` or one
+/// within `third` can be grasped by no limb (for LEMUR IIb: 1.10, 1.01 and 1.01 m).
+pub fn support_reach(robot: &clamber_model::Robot) -> [f64; 3] {
+    let mut out = [0.0f64; 3];
+    for l in 0..NUM_LIMBS {
+        let mut b: Vec<f64> = (0..NUM_LIMBS).filter(|&k| k != l).map(|k| hand_distance_bound(robot, l, k)).collect();
+        b.sort_by(|x, y| y.total_cmp(x));
+        for (o, v) in out.iter_mut().zip(b) {
+            *o = o.max(v);
+        }
+    }
+    out
+}
+
+/// The [`NoRoute`] diagnosis of `problem`, or `None` when the goal can be grasped from the holds the start
+/// reaches (which does not make the wall climbable: statics and collisions decide that). A hold is reached
+/// when it is a start hold, or when reached holds support a grasp of it: three within the robot's span, two of
+/// them within the second and one within the third of [`support_reach`]. The closure grows best-first towards
+/// the goal, so on a wall where holds are many it touches few of them before it reaches the goal; on a wall
+/// without a route it visits the start's whole part. It asks `stop` before each hold it takes.
 pub fn diagnose(problem: &Problem, stop: &Termination) -> Result<Option<NoRoute>, Exhausted> {
     let terrain = &problem.terrain;
     let Some(goal) = terrain.hold(problem.goal_hold).map(|h| h.pos) else { return Ok(None) };
-    let span = RouteSteps::of(&problem.robot).stance;
+    let reach = support_reach(&problem.robot);
+    let span = reach[0];
     let far = |p: Vector2<f64>| (p - goal).norm().to_bits();
+    // Holds known reachable (queued or taken), and for the others how many reached holds lie within each reach.
     let mut seen: HashSet<HoldId> = HashSet::new();
+    let mut support: HashMap<HoldId, [u8; 3]> = HashMap::new();
     let mut reached = Vec::new();
     let mut heap = BinaryHeap::new();
     for h in (0..NUM_LIMBS).filter_map(|i| problem.start_stance.hold(i)).filter_map(|h| terrain.hold(h)) {
@@ -87,7 +111,18 @@ pub fn diagnose(problem: &Problem, stop: &Termination) -> Result<Option<NoRoute>
         let p = terrain.hold(id).expect("a hold of the terrain").pos;
         let r = Vector2::repeat(span);
         for n in terrain.holds_in_box(p - r, p + r) {
-            if (n.pos - p).norm() <= span && seen.insert(n.id) {
+            let d = (n.pos - p).norm();
+            if d > span || seen.contains(&n.id) {
+                continue;
+            }
+            let c = support.entry(n.id).or_default();
+            for (k, &b) in reach.iter().enumerate() {
+                if d <= b {
+                    c[k] = c[k].saturating_add(1);
+                }
+            }
+            if c[0] >= 3 && c[1] >= 2 && c[2] >= 1 {
+                seen.insert(n.id);
                 heap.push(Reverse((far(n.pos), n.id)));
             }
         }
@@ -150,13 +185,23 @@ mod tests {
         assert_eq!(d.gap, Some((1.0, 2.5)));
         assert_eq!(d.reached.len(), 10, "y = 0, 0.25, .., 1.0 on both sides");
         assert!(d.to_string().starts_with("no route: "), "{d}");
-        assert!(d.to_string().contains("from 1.00 m to 2.50 m"), "{d}");
+        assert!(d.to_string().contains("the next hold above is at 2.50 m (a gap from 1.00 m)"), "{d}");
     }
 
     #[test]
-    fn a_band_narrower_than_the_span_is_no_diagnosis() {
-        let p = wall(0.25, 4.0, (1.0, 2.0));
+    fn a_band_the_robot_spans_is_no_diagnosis() {
+        let p = wall(0.25, 4.0, (1.0, 1.75));
         assert_eq!(diagnose(&p, &Termination::never()).unwrap(), None);
+    }
+
+    /// A band of 1 m is within the span of two holds, but a grasp above it has one hold within 1.1 m, not the
+    /// three a 3-hold stance holds: no limb can take it.
+    #[test]
+    fn a_hold_without_three_supports_cannot_be_grasped() {
+        let p = wall(0.25, 4.0, (1.0, 2.0));
+        let d = diagnose(&p, &Termination::never()).unwrap().expect("no route");
+        assert_eq!(d.gap, Some((1.0, 2.0)));
+        assert_eq!(support_reach(&p.robot).map(|r| (r * 1000.0).round() / 1000.0), [1.1, 1.012, 1.012]);
     }
 
     #[test]

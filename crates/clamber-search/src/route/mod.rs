@@ -35,7 +35,7 @@
 //!    [`DEAD_END_PENALTY`] more on the route, twice the segment and relay budgets, and new seeds. Without a
 //!    deadline the rounds end once a segment had [`MspSettings::max_expansions`]; with one they go on until it.
 //!
-//! Before all of it, a wall whose goal no chain of holds within the robot's span joins to the start ends the
+//! Before all of it, a wall whose goal cannot be grasped from any hold a climb from the start reaches ends the
 //! run with [`PlanResult::no_route`] ([`crate::reachability`]). A run without a plan returns its highest climb
 //! as [`PlanResult::partial`], and publishes it while it runs to the [`Termination`]'s
 //! [`ClimbProgress`](clamber_prm::ClimbProgress), if it has one (docs/architecture.md, "Sparse walls").

@@ -99,8 +99,8 @@ pub(crate) fn static_picture(
     doc.add(caption).add(panel(problem, w, h, motions.len()))
 }
 
-/// The no-route diagnosis over a picture: the holds the start reaches ringed in green, the gap no hold bridges
-/// as a red band across the wall, and a line saying so.
+/// The no-route diagnosis over a picture: the holds the start reaches ringed in green, the band above them up
+/// to the next hold as a red band across the wall, and a line saying so.
 pub(crate) fn no_route_overlay(
     mut doc: Document,
     problem: &Problem,
@@ -121,7 +121,7 @@ pub(crate) fn no_route_overlay(
                     .set("fill-opacity", 0.15),
             )
             .add(text(
-                format!("no route: no hold within {:.2} m bridges {lo:.2}-{hi:.2} m", no_route.span),
+                format!("no route: no hold above {lo:.2} m can be grasped (the next is at {hi:.2} m)"),
                 10.0,
                 (top + bottom) / 2.0 + 5.0,
                 13.0,
