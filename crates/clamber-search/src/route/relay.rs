@@ -60,21 +60,50 @@ pub(crate) struct Relay {
     pub(crate) dead_ends: Vec<Stance>,
 }
 
-/// The climb of `motions` to `stance` as a [`PartialClimb`], if it is higher than `best`.
-fn higher(problem: &Problem, motions: &[Motion], stance: Stance, best: &Option<PartialClimb>) -> Option<PartialClimb> {
-    let terrain = &problem.terrain;
-    let (highest, height) = (0..NUM_LIMBS)
-        .filter_map(|i| stance.hold(i))
-        .filter_map(|h| terrain.hold(h))
-        .map(|h| (h.id, h.pos.y))
-        .max_by(|a, b| a.1.total_cmp(&b.1))?;
-    let start = (0..NUM_LIMBS)
-        .filter_map(|i| problem.start_stance.hold(i))
-        .filter_map(|h| terrain.hold(h))
-        .map(|h| h.pos.y)
-        .fold(f64::NEG_INFINITY, f64::max);
-    let bar = best.as_ref().map_or(start, |b| b.height);
-    (height > bar).then(|| PartialClimb { motions: motions.to_vec(), stance, highest, height })
+/// The relay's highest climb so far. While the relay's motions still begin with it, only its length is kept;
+/// its motions are copied when a backtrack is about to cut them, or when the relay ends without a plan. A relay
+/// that succeeds without backtracking below its highest climb copies nothing.
+#[derive(Default)]
+struct Highest {
+    climb: Option<PartialClimb>,
+    /// Its motions: the first `len` of the relay's, until `kept`.
+    len: usize,
+    kept: bool,
+}
+
+impl Highest {
+    /// Records the climb of `motions` to `stance` if it is higher than the best so far (and than the start),
+    /// and publishes it to `stop`'s progress.
+    fn offer(&mut self, problem: &Problem, motions: &[Motion], stance: Stance, stop: &Termination) {
+        let terrain = &problem.terrain;
+        let holds = |s: Stance| (0..NUM_LIMBS).filter_map(move |i| s.hold(i)).filter_map(|h| terrain.hold(h));
+        let Some((highest, height)) = holds(stance).map(|h| (h.id, h.pos.y)).max_by(|a, b| a.1.total_cmp(&b.1)) else {
+            return;
+        };
+        let start = holds(problem.start_stance).map(|h| h.pos.y).fold(f64::NEG_INFINITY, f64::max);
+        if height <= self.climb.as_ref().map_or(start, |b| b.height) {
+            return;
+        }
+        if let Some(p) = stop.progress() {
+            p.record(height, motions.len());
+        }
+        self.climb = Some(PartialClimb { motions: Vec::new(), stance, highest, height });
+        (self.len, self.kept) = (motions.len(), false);
+    }
+
+    /// Called before the relay's motions are cut to `to`: keeps a copy of the climb's if the cut reaches them.
+    fn before_cut(&mut self, motions: &[Motion], to: usize) {
+        if let Some(c) = self.climb.as_mut().filter(|_| !self.kept && to < self.len) {
+            c.motions = motions[..self.len].to_vec();
+            self.kept = true;
+        }
+    }
+
+    /// The climb, its motions copied from the relay's if they were not yet.
+    fn take(mut self, motions: &[Motion]) -> Option<PartialClimb> {
+        self.before_cut(motions, 0);
+        self.climb
+    }
 }
 
 /// Steps 3 and 4 of the [module documentation](super): the relay of segments of `rs.segment_length` from the
@@ -102,19 +131,20 @@ pub(crate) fn relay(
         next: 0,
     }];
     let mut relay_expansions = 0u64;
-    let (mut best, mut dead_ends) = (None, Vec::new());
+    let (mut best, mut dead_ends) = (Highest::default(), Vec::new());
     while let Some(depth) = stack.len().checked_sub(1) {
         let level = &mut stack[depth];
         if level.next >= level.legs.len() {
             dead_ends.push(level.stance);
             stack.pop();
             if let Some(parent) = stack.last() {
+                best.before_cut(&motions, parent.motions);
                 motions.truncate(parent.motions);
             }
             continue;
         }
         if let Some(r) = stop.reason() {
-            return Ok(Relay { outcome: Err(r), stats, log, best, dead_ends });
+            return Ok(Relay { outcome: Err(r), stats, log, best: best.take(&motions), dead_ends });
         }
         if relay_expansions >= rs.total_expansions {
             reason = Exhausted::Count;
@@ -168,21 +198,16 @@ pub(crate) fn relay(
                     log.append(&mut short.log);
                     return Ok(Relay { outcome: Ok((short.motions, goal_stance)), stats, log, best: None, dead_ends });
                 }
-                if let Some(b) = higher(problem, &motions, goal_stance, &best) {
-                    if let Some(p) = stop.progress() {
-                        p.record(b.height, b.motions.len());
-                    }
-                    best = Some(b);
-                }
+                best.offer(problem, &motions, goal_stance, stop);
                 let legs = legs(&goal_stance, dist, &rs);
                 stack.push(Level { stance: goal_stance, config: end, motions: motions.len(), legs, next: 0 });
             }
             PlanStatus::NotFound(r @ (Exhausted::Cancelled | Exhausted::WallClock)) => {
-                return Ok(Relay { outcome: Err(r), stats, log, best, dead_ends });
+                return Ok(Relay { outcome: Err(r), stats, log, best: best.take(&motions), dead_ends });
             }
             PlanStatus::NotFound(Exhausted::SearchSpace) => {}
             PlanStatus::NotFound(r) => reason = r,
         }
     }
-    Ok(Relay { outcome: Err(reason), stats, log, best, dead_ends })
+    Ok(Relay { outcome: Err(reason), stats, log, best: best.take(&motions), dead_ends })
 }
