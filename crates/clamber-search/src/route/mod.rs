@@ -32,7 +32,7 @@
 //!    budgets, so that the relay never turns a problem Fuzzy-MSP solves into a failure (once; under a deadline
 //!    with a quarter of the time left).
 //! 6. **Rounds.** Then steps 2-4 again, each round with the holds of stances where the relay gave up costing
-//!    [`DEAD_END_PENALTY`] more on the route, twice the segment and relay budgets, and new seeds. Without a
+//!    [`DEAD_END_PENALTY`] more on the route, twice the segment budgets, and new seeds. Without a
 //!    deadline the rounds end once a segment had [`MspSettings::max_expansions`]; with one they go on until it.
 //!
 //! Before all of it, a wall whose goal cannot be grasped from any hold a climb from the start reaches ends the
@@ -301,8 +301,9 @@ fn plan_route(
 /// where there are any.
 pub const DEAD_END_PENALTY: f64 = 0.35;
 
-/// The route settings of round `round` (0: `rs` itself): segment expansions, PRM failures and the relay's total
-/// expansions doubled per round, the segment budget at most the run's [`MspSettings::max_expansions`].
+/// The route settings of round `round` (0: `rs` itself): segment expansions and PRM failures doubled per round,
+/// the segment budget at most the run's [`MspSettings::max_expansions`]. The relay's total stays
+/// [`RouteSettings::total_expansions`], so that a run without a deadline is bounded by its rounds times that.
 fn grown(rs: &RouteSettings, base: &MspSettings, round: u32) -> RouteSettings {
     let grow = 1u64 << round.min(30);
     RouteSettings {
@@ -311,7 +312,6 @@ fn grown(rs: &RouteSettings, base: &MspSettings, round: u32) -> RouteSettings {
             .saturating_mul(grow)
             .min(base.max_expansions.max(rs.segment_expansions)),
         segment_prm_failures: rs.segment_prm_failures.saturating_mul(grow).min(1 << 20),
-        total_expansions: rs.total_expansions.saturating_mul(grow),
         ..*rs
     }
 }
