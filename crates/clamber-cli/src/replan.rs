@@ -49,12 +49,8 @@ pub struct Args {
 fn moved(s: &str) -> Result<(HoldId, Vector2<f64>), String> {
     let bad = || format!("`{s}` is not HOLD=X,Y (a hold id and a position in metres, e.g. 17=0.25,1.40)");
     let (hold, at) = s.split_once('=').ok_or_else(bad)?;
-    let (x, y) = at.split_once(',').ok_or_else(bad)?;
     let hold = hold.trim().parse::<u32>().map_err(|_| bad())?;
-    let (x, y) = (x.trim().parse::<f64>().map_err(|_| bad())?, y.trim().parse::<f64>().map_err(|_| bad())?);
-    if !(x.is_finite() && y.is_finite()) {
-        return Err(bad());
-    }
+    let (x, y) = crate::flags::pair(at).map_err(|_| bad())?;
     Ok((HoldId(hold), Vector2::new(x, y)))
 }
 

@@ -69,10 +69,7 @@ pub(crate) fn route_distances(
     if steps.stance <= steps.limb {
         return Ok(limb);
     }
-    let inside = |p: Vector2<f64>| p.x >= region.0.x && p.y >= region.0.y && p.x <= region.1.x && p.y <= region.1.y;
-    let (lo, hi) = region;
-    let in_region = terrain.holds_in_box(lo, hi).into_iter().filter(|h| inside(h.pos)).count();
-    if limb.len() >= in_region {
+    if limb.len() >= terrain.holds_in_box(region.0, region.1).len() {
         return Ok(limb);
     }
     distances(terrain, goal, steps, region, penalty, stop)

@@ -200,13 +200,19 @@ fn plan_route(
     let mut penalty: HashMap<HoldId, f64> = HashMap::default();
     let mut best: Option<PartialClimb> = None;
     let mut fallback_tried = tried_direct_fully;
+    // The route, made again only after a round met new dead ends (on a dense wall it is the largest single
+    // piece of a round's work).
+    let mut kept = None;
     for round in 0u32.. {
         if let Some(p) = stop.progress() {
             p.set_round(u64::from(round));
         }
-        let dist = match route_distances(terrain, problem.goal_hold, steps, region, &penalty, stop) {
-            Ok(dist) => dist,
-            Err(why) => return finish(not_found(why, best), stats, log),
+        let dist = match kept.take() {
+            Some(dist) => dist,
+            None => match route_distances(terrain, problem.goal_hold, steps, region, &penalty, stop) {
+                Ok(dist) => dist,
+                Err(why) => return finish(not_found(why, best), stats, log),
+            },
         };
         // 3. The relay, and 4. its shortening: one per segment length, side by side where a second thread is
         // free; each round after the first with twice the budgets of the one before and other seeds.
@@ -231,6 +237,7 @@ fn plan_route(
         };
         let mut found: Option<(Vec<Motion>, Stance)> = None;
         let mut stopped = None;
+        let mut dead_ends = false;
         for mut r in relays {
             stats.accumulate(&r.stats);
             log.append(&mut r.log);
@@ -239,6 +246,7 @@ fn plan_route(
             }
             // Where every leg failed, the route costs more next round: it goes round the holds of those stances.
             for stance in &r.dead_ends {
+                dead_ends = true;
                 for h in (0..NUM_LIMBS).filter_map(|i| stance.hold(i)) {
                     *penalty.entry(h).or_default() += DEAD_END_PENALTY;
                 }
@@ -291,6 +299,9 @@ fn plan_route(
         // going round more dead ends) until it passes.
         if round_rs.segment_expansions >= base.max_expansions && stop.deadline().is_none() {
             break;
+        }
+        if !dead_ends {
+            kept = Some(dist);
         }
     }
     finish(not_found(reason, best), stats, log)
