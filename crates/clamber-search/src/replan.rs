@@ -59,8 +59,12 @@ pub const FOLLOW_MOTIONS: usize = 12;
 /// one in fewer expansions.
 const REPAIR_WEIGHT: f64 = 4.0;
 
-/// A motion's price in a repair's search, in units of `-ln P(T)`, as in a shortening window.
-const MOTION: f64 = 10.0;
+/// A motion's price in a repair's search, in units of `-ln P(T)`. At 1, a transition predicted empty (about 2.2
+/// with the shipped `nn`) costs as much as two motions, so the detour goes round it where a short way round
+/// exists. At 10, a shortening window's price, the classifier hardly counted: on the 12 m walls of the
+/// replanning suite 57% of a slow detour's sampled transitions were empty, and the median detour took 0.31 s
+/// against 0.14 s at 1 (docs/performance.md, "Replanning").
+const MOTION: f64 = 1.0;
 
 /// What turned out different on the wall.
 #[derive(Debug, Clone, Default, PartialEq)]
