@@ -56,6 +56,10 @@ pub struct SearchArgs {
     /// the route's progress.
     #[arg(long)]
     no_segment_tie_break: bool,
+    /// Route-MSP: sample each transition of a segment's candidate path with the whole --path-budget at once,
+    /// instead of a fifth first and the rest only if the search comes back to it.
+    #[arg(long)]
+    no_staged_sampling: bool,
     /// Plan every motion of a candidate path as it comes, with the full budget, as the paper does, instead of
     /// giving motions predicted hard (elbow-branch switches, long chassis moves) the short re-query budget
     /// (every planner) and first weighing them against other paths (Fuzzy-MSP).
@@ -70,6 +74,7 @@ pub fn flag_of(field: &str) -> String {
         "wall_clock_s" => "--time-limit".into(),
         "goal_heuristic_weight" => "--heuristic-weight".into(),
         "segment_tie_break" => "--no-segment-tie-break".into(),
+        "staged_sampling" => "--no-staged-sampling".into(),
         "predict_connectability" => "--no-connectability".into(),
         name => format!("--{}", name.replace('_', "-")),
     }
@@ -113,6 +118,7 @@ impl SearchArgs {
                 shorten_window: self.shorten_window,
                 shorten_expansions: self.shorten_expansions,
                 segment_tie_break: !self.no_segment_tie_break,
+                staged_sampling: !self.no_staged_sampling,
                 goal_heuristic_weight: route_weight,
                 ..d.route
             },
@@ -144,6 +150,7 @@ impl SearchArgs {
             ("route.shorten_window", s.route.shorten_window != d.route.shorten_window),
             ("route.shorten_expansions", s.route.shorten_expansions != d.route.shorten_expansions),
             ("route.segment_tie_break", s.route.segment_tie_break != d.route.segment_tie_break),
+            ("route.staged_sampling", s.route.staged_sampling != d.route.staged_sampling),
             ("predict_connectability", s.predict_connectability != d.predict_connectability),
         ];
         set.iter().filter(|(f, changed)| *changed && !planner.reads(f)).map(|(f, _)| flag_of(f)).collect()
@@ -151,48 +158,4 @@ impl SearchArgs {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use clap::Parser;
-
-    #[derive(clap::Parser)]
-    struct Cli {
-        #[command(flatten)]
-        search: SearchArgs,
-    }
-
-    fn ignored(args: &[&str], planner: PlannerKind) -> Vec<String> {
-        Cli::parse_from(std::iter::once("clamber").chain(args.iter().copied())).search.ignored(planner)
-    }
-
-    #[test]
-    fn ignored_flags_follow_the_planners_settings_types() {
-        assert_eq!(
-            ignored(&["--prior", "0.2", "--segment-length", "0.4"], PlannerKind::Basic),
-            ["--prior", "--segment-length"]
-        );
-        assert!(ignored(&["--prior", "0.2", "--segment-length", "0.4"], PlannerKind::Route).is_empty());
-        assert_eq!(ignored(&["--explore-budget", "5"], PlannerKind::Pruned), ["--explore-budget"]);
-        // Fuzzy-MSP's further witnesses use the low budget; every planner sizes hard motions' PRM budgets.
-        assert!(ignored(&["--explore-budget", "5", "--no-connectability"], PlannerKind::Fuzzy).is_empty());
-        assert!(ignored(&["--no-connectability"], PlannerKind::Basic).is_empty());
-        assert_eq!(ignored(&["--heuristic-weight", "1"], PlannerKind::Pruned), ["--heuristic-weight"]);
-    }
-
-    #[test]
-    fn settings_errors_name_the_flags() {
-        let message = |s: MspSettings| settings_message(&s.validate().unwrap_err());
-        let d = MspSettings::default();
-        let route = |r: RouteSettings| MspSettings { route: r, ..d };
-        assert_eq!(
-            message(route(RouteSettings { second_segment_length: -1.0, ..d.route })),
-            "invalid settings: --second-segment-length must be finite and non-negative (0: one relay), got -1"
-        );
-        assert_eq!(message(MspSettings { max_graph: 0, ..d }), "invalid settings: --max-graph must be positive, got 0");
-        assert_eq!(message(MspSettings { prior: 7.0, ..d }), "invalid settings: --prior must be in (0, 1), got 7");
-        assert_eq!(
-            message(MspSettings { wall_clock_s: Some(-1.0), ..d }),
-            "invalid settings: --time-limit must be in (0, 10000000] s (about 115 days), got -1"
-        );
-    }
-}
+mod tests;

@@ -15,7 +15,7 @@ use crate::graph::{NodeId, StanceGraph};
 use crate::maps::HashMap;
 use crate::nodes::NodeTable;
 use crate::policy::Policy;
-use crate::queries::{MotionOutcome, Queries, Sample};
+use crate::queries::{MotionOutcome, Queries, Staged};
 use crate::result::Motion;
 use crate::settings::MspSettings;
 use crate::successors::SuccessorCache;
@@ -148,9 +148,21 @@ impl<'a, P: Policy> Engine<'a, P> {
                     return Err(reason);
                 }
                 let near = self.config_of(path[k - 1]).map(|q| (q, self.motion_stance(n).limbs()));
-                match self.queries.sample(t, settings.path_budget, near) {
-                    Sample::Feasible(_) => found.push(t),
-                    Sample::Infeasible => {
+                let budget = settings.path_budget;
+                let stage = self.policy.first_stage(settings).unwrap_or(budget);
+                match self.queries.sample_stage(t, stage, budget, near) {
+                    Staged::Feasible(_) => found.push(t),
+                    Staged::Doubtful => {
+                        self.witnessed(&found);
+                        if let Some(reason) = self.queries.stopped {
+                            return Err(reason);
+                        }
+                        let cost = self.policy.doubtful_cost(self.graph.cost(n));
+                        let ids: Vec<NodeId> = self.nodes.nodes_of(t).collect();
+                        self.graph.raise_costs(&ids, cost);
+                        return Ok(false);
+                    }
+                    Staged::Infeasible => {
                         self.witnessed(&found);
                         if let Some(reason) = self.queries.stopped {
                             return Err(reason);

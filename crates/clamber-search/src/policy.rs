@@ -24,6 +24,17 @@ use crate::settings::MspSettings;
 use crate::transition::TransitionKey;
 use clamber_model::{Config, LimbSet};
 
+/// The first stage of a staged sampling, as a share of the path budget (6,000 of the default 30,000 samples).
+/// On the 12 m walls of seeds 1-3, shares of 0.05, 0.1 and 0.2 took the runs from 21.6 s in all (whole
+/// budgets) to 13.2, 15.9 and 15.3 s, with plans of 450, 456 and 436 motions against 424 (docs/performance.md,
+/// "Staged sampling"); 0.2 keeps the plans nearest.
+pub(crate) const FIRST_STAGE: f64 = 0.2;
+
+/// The share of feasible transitions a first stage finds, of those the whole budget finds. The sampler finds
+/// 77.0% of its fixed set of feasible transitions at 3,000 samples, 86.0% at 10,000 and 89.9% at 30,000
+/// (docs/performance.md, "Transition sampler: success rate against budget"); at 6,000, about 82%, so 0.9.
+pub(crate) const STAGE_SUCCESS: f64 = 0.9;
+
 /// How a transition met for the first time enters the graph.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Admission {
@@ -57,6 +68,17 @@ pub(crate) trait Policy {
     /// plan it without one (Basic and Pruned: the paper's breadth-first order stays as it is).
     fn motion_surcharge(&self, _p: f64) -> Option<f64> {
         None
+    }
+
+    /// The samples of a transition's first stage on a candidate path, or `None` to spend the whole path budget
+    /// at once, as the paper's planners do ([`Queries::sample_stage`]).
+    fn first_stage(&self, _settings: &MspSettings) -> Option<u64> {
+        None
+    }
+
+    /// The cost of a node whose transition's first stage found no witness, from its cost `cost` now.
+    fn doubtful_cost(&self, cost: f64) -> f64 {
+        cost
     }
 
     /// Whether a one-step motion predicted hard is first offered another witness of its head's transition,
@@ -138,6 +160,8 @@ pub(crate) struct Fuzzy<'a> {
     motion_cost: f64,
     /// Whether motions predicted hard are first offered an easier component ([`MspSettings::predict_connectability`]).
     components: bool,
+    /// Whether transitions on a candidate path are sampled in stages ([`Fuzzy::staged`]).
+    staged: bool,
 }
 
 impl<'a> Fuzzy<'a> {
@@ -151,7 +175,24 @@ impl<'a> Fuzzy<'a> {
         motion_cost: f64,
     ) -> Fuzzy<'a> {
         let on = settings.predict_connectability && surcharges;
-        Fuzzy { predictor, posterior, prior: settings.prior, motion_cost, connectability: on, components: on }
+        Fuzzy {
+            predictor,
+            posterior,
+            prior: settings.prior,
+            motion_cost,
+            connectability: on,
+            components: on,
+            staged: false,
+        }
+    }
+
+    /// The policy sampling each transition of a candidate path in two stages: a fifth of the path budget
+    /// first ([`FIRST_STAGE`]), the rest only if the search comes back to it. A transition whose first stage
+    /// finds nothing is not removed but made less likely by Bayes' rule ([`STAGE_SUCCESS`]), so that the search
+    /// weighs other paths first; it is removed only once the whole budget found nothing, as before. Route-MSP's
+    /// searches use it (docs/architecture.md, "Staged sampling"); Fuzzy-MSP stays the paper's.
+    pub(crate) fn staged(self) -> Fuzzy<'a> {
+        Fuzzy { staged: true, ..self }
     }
 
     /// The cost of a predicted-feasible transition, `-ln P(T)` at probability 1: the goal-distance term's unit.
@@ -192,8 +233,65 @@ impl Policy for Fuzzy<'_> {
         self.components
     }
 
+    fn first_stage(&self, settings: &MspSettings) -> Option<u64> {
+        self.staged.then(|| (settings.path_budget as f64 * FIRST_STAGE).ceil() as u64)
+    }
+
+    /// `P` from the cost (`motion - ln P`), updated by a first stage without a witness:
+    /// `P' = P (1 - s) / (P (1 - s) + 1 - P)` for the stage's success rate `s` on feasible transitions.
+    fn doubtful_cost(&self, cost: f64) -> f64 {
+        let p = (-(cost - self.motion_cost)).exp().clamp(1e-9, 1.0);
+        let miss = 1.0 - STAGE_SUCCESS;
+        let updated = p * miss / (p * miss + 1.0 - p);
+        self.motion_cost - updated.max(1e-9).ln()
+    }
+
     /// `-ln p`, in the units of the transitions' `-ln P(T)`, for a motion less likely than 1/2 to be planned.
     fn motion_surcharge(&self, p: f64) -> Option<f64> {
         (self.connectability && p < HARD_MOTION).then(|| -p.max(1e-9).ln())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clamber_learn::Transition;
+
+    /// A predictor that says "feasible" with 90% accuracy on both classes.
+    struct Fixed;
+
+    impl TransitionPredictor for Fixed {
+        fn name(&self) -> &str {
+            "fixed"
+        }
+        fn probability(&self, _: &Transition) -> f64 {
+            1.0
+        }
+        fn eps_plus(&self) -> f64 {
+            0.9
+        }
+        fn eps_minus(&self) -> f64 {
+            0.9
+        }
+    }
+
+    #[test]
+    fn a_first_stage_without_a_witness_makes_a_transition_less_likely_by_bayes_rule() {
+        let settings = MspSettings::default();
+        let plain = Fuzzy::new(&Fixed, Posterior::Binary, &settings, false, 1.0);
+        assert_eq!(plain.first_stage(&settings), None, "Fuzzy-MSP spends the whole budget at once");
+        let staged = plain.staged();
+        assert_eq!(staged.first_stage(&settings), Some(6_000));
+        for p in [0.95, 0.87, 0.5, 0.1] {
+            let cost = 1.0 - f64::ln(p);
+            let raised = staged.doubtful_cost(cost);
+            let expected = p * 0.1 / (p * 0.1 + 1.0 - p);
+            assert!((raised - (1.0 - expected.ln())).abs() < 1e-12, "p = {p}");
+            assert!(raised > cost, "a doubt never makes a transition cheaper");
+            // A second doubt lowers it again, and costs stay finite.
+            assert!(staged.doubtful_cost(raised) > raised && staged.doubtful_cost(raised).is_finite());
+        }
+        // A node already at the motion's price (probability 1) stays finite too.
+        assert!(staged.doubtful_cost(1.0).is_finite());
     }
 }

@@ -32,6 +32,17 @@ pub(crate) enum Sample {
     Infeasible,
 }
 
+/// What one stage of a transition's sampling found ([`Queries::sample_stage`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Staged {
+    /// A witness.
+    Feasible(Config),
+    /// None within this stage, with budget left: less likely now, not taken as empty.
+    Doubtful,
+    /// None within the whole budget (for this run, the transition is taken as empty).
+    Infeasible,
+}
+
 /// The outcome of a one-step query.
 #[derive(Debug)]
 pub(crate) enum MotionOutcome {
@@ -53,6 +64,8 @@ pub(crate) struct Queries<'a> {
     /// The run's one random stream: sampler and PRM draw from it in the order the search asks.
     rng: ChaCha8Rng,
     samples: HashMap<TransitionKey, Sample>,
+    /// Samples spent without a witness on transitions sampled in stages and not yet decided.
+    spent: HashMap<TransitionKey, u64>,
     /// One-step roadmaps per stance, with the milestone attempts spent on them.
     roadmaps: HashMap<Stance, (Roadmap, u64)>,
     /// How likely a one-step query is to succeed, learned from this run's queries.
@@ -87,6 +100,7 @@ impl<'a> Queries<'a> {
             settings,
             rng,
             samples: HashMap::default(),
+            spent: HashMap::default(),
             roadmaps: HashMap::default(),
             connect: Connectability::new(),
             log: Vec::new(),
@@ -150,6 +164,59 @@ impl<'a> Queries<'a> {
         }
         self.samples.insert(t, s);
         s
+    }
+
+    /// Samples transition `t` in stages: at most `stage` more samples now, `budget` in all over its stages. A
+    /// stage that finds no witness while budget is left is [`Staged::Doubtful`] and records nothing but the
+    /// samples spent; the stage that spends the rest decides, as [`sample`](Self::sample) does with the whole
+    /// budget at once. Each stage is one sampler run in the statistics.
+    pub(crate) fn sample_stage(
+        &mut self,
+        t: TransitionKey,
+        stage: u64,
+        budget: u64,
+        near: Option<(Config, LimbSet)>,
+    ) -> Staged {
+        let decided = |s: Sample| match s {
+            Sample::Feasible(q) => Staged::Feasible(q),
+            Sample::Infeasible => Staged::Infeasible,
+        };
+        if let Some(s) = self.samples.get(&t) {
+            return decided(*s);
+        }
+        let spent = self.spent.get(&t).copied().unwrap_or(0);
+        let left = budget.saturating_sub(spent).max(1);
+        if stage >= left {
+            // The last stage (or the only one) decides, and is cached.
+            self.spent.remove(&t);
+            return decided(self.sample(t, left, near));
+        }
+        let this = stage;
+        if self.stopped.is_some() {
+            return Staged::Infeasible;
+        }
+        let t0 = Instant::now();
+        let found = self.oracles.witness(&self.statics, t, this, near, &mut self.rng, &self.stop);
+        self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
+        match found {
+            Witness::Found(q) => {
+                self.spent.remove(&t);
+                self.stats.transitions_sampled += 1;
+                self.stats.transitions_sampled_feasible += 1;
+                self.samples.insert(t, Sample::Feasible(q));
+                Staged::Feasible(q)
+            }
+            Witness::NotFound => {
+                self.stats.transitions_sampled += 1;
+                self.stats.sampling_failures += 1;
+                self.spent.insert(t, spent + this);
+                Staged::Doubtful
+            }
+            Witness::Stopped(reason) => {
+                self.stopped = Some(reason);
+                Staged::Infeasible
+            }
+        }
     }
 
     /// Looks for another witness of `t` (not cached: the transition's first witness stays) from which a

@@ -258,6 +258,13 @@ pub struct RouteSettings {
     /// on 27 and the 0.3 m one on 24 (docs/results.md, "Path length"). It doubles the relay's work and, when
     /// both run at once, its memory.
     pub second_segment_length: f64,
+    /// Whether a segment samples each transition of a candidate path in two stages, a fifth of
+    /// [`MspSettings::path_budget`] first and the rest only when the search comes back to it (`policy.rs`,
+    /// `Fuzzy::staged`). A transition is still taken as empty only once the whole budget found nothing; in
+    /// between, a first stage without a witness makes it less likely, and the search tries other paths first.
+    /// On the scaling suite's 12 m and 24 m walls it cut the mean sampling time from 4.37 s to 1.91 s and from
+    /// 8.97 s to 3.51 s, and the median run by a fifth and a third (docs/performance.md, "Staged sampling"). `false`: the whole budget at once, as Fuzzy-MSP does.
+    pub staged_sampling: bool,
 }
 
 impl Default for RouteSettings {
@@ -277,6 +284,7 @@ impl Default for RouteSettings {
             shorten_expansions: 20_000,
             segment_tie_break: true,
             second_segment_length: 0.3,
+            staged_sampling: true,
         }
     }
 }

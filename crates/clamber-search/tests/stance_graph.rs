@@ -1,5 +1,5 @@
 //! The stance graph's incremental shortest paths against a from-scratch Dijkstra, on random graphs under random
-//! edits: growth (nodes, expansions, edges added later), cost decreases, edge surcharges, node and edge removals. After every operation each alive
+//! edits: growth (nodes, expansions, edges added later), cost decreases and rises, edge surcharges, node and edge removals. After every operation each alive
 //! node's distance must equal Dijkstra's over the alive nodes and edges, its predecessor must lie on a shortest
 //! path, and the frontier must hold exactly the reachable unexpanded nodes, in `g + h` order.
 //!
@@ -147,6 +147,17 @@ fn random_run(seed: u64, ops: usize) {
                 }
             }
             context = format!("seed {seed}, op {op}: expand {u} -> {targets:?}");
+        } else if what < 70 {
+            // A transition's first sampling failed: its nodes cost more, and stay.
+            let picked: Vec<usize> = (0..n).filter(|_| rng.random_bool(0.2)).collect();
+            let cost = rng.random_range(2..8) as f64;
+            g.raise_costs(&picked.iter().map(|&v| ids[v]).collect::<Vec<_>>(), cost);
+            for &v in &picked {
+                if r.alive[v] && r.cost[v] < cost {
+                    r.cost[v] = cost;
+                }
+            }
+            context = format!("seed {seed}, op {op}: raise {picked:?} to {cost}");
         } else if what < 75 {
             let picked: Vec<usize> = (0..n).filter(|_| rng.random_bool(0.2)).collect();
             let cost = rng.random_range(0..3) as f64;

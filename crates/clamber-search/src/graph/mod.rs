@@ -356,6 +356,30 @@ impl StanceGraph {
         self.propagate(lowered);
     }
 
+    /// Raises the cost of each alive node of `ns` whose cost is below `cost` to `cost` (finite, non-negative) and
+    /// repairs the distances below them in one pass. The planners use it for a transition whose first, short
+    /// sampling found no witness: less likely now, but not proved empty, so it stays in the graph.
+    ///
+    /// # Panics
+    /// When `cost` is negative or not finite.
+    pub fn raise_costs(&mut self, ns: &[NodeId], cost: f64) {
+        assert!(cost >= 0.0 && cost.is_finite(), "costs are finite and non-negative");
+        let mut roots = Vec::new();
+        for &m in ns {
+            let node = &mut self.nodes[m.index()];
+            if node.alive && node.cost < cost {
+                node.cost = cost;
+                // The source's distance is 0 whatever its cost: nothing below it changes.
+                if !(node.pred == NONE && node.g == 0.0) {
+                    roots.push(m.index());
+                }
+            }
+        }
+        if !roots.is_empty() {
+            self.repair_subtrees(&roots);
+        }
+    }
+
     /// Removes node `n` (and so every edge into or out of it) and repairs the distances that went through it.
     pub fn remove_node(&mut self, n: NodeId) {
         self.remove_nodes(&[n]);
