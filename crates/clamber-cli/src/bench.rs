@@ -35,8 +35,8 @@ pub struct Args {
     #[arg(long)]
     quick: bool,
     /// The scaling suite instead: generated walls of the --heights (1.2 m wide, 20 holds per m^2, a two-column
-    /// route), --seeds walls per height, with --planners (default here: route, fuzzy) and the first classifier;
-    /// writes scaling.json, scaling.md and scaling.svg.
+    /// route), --seeds walls per height, with --planners (default here: route, fuzzy) and the first classifier
+    /// (every one given, with --classifiers); writes scaling.json, scaling.md and scaling.svg.
     #[arg(long)]
     scaling: bool,
     /// The replanning suite instead: walls of the --heights with a route, --seeds per height, each planned,
@@ -170,7 +170,9 @@ fn scaling(mut a: Args, settings: MspSettings) -> Result<ExitCode, CliError> {
     if a.planners == ["basic", "pruned:nn", "fuzzy", "fuzzy-calibrated:nn"] {
         a.planners = vec!["route".into(), "fuzzy".into()];
     }
-    a.classifiers.truncate(1);
+    if a.classifiers == ["nn", "nn-large", "svm", "nn-wall"] {
+        a.classifiers.truncate(1);
+    }
     let robot = clamber::model::Robot::load(clamber_bench::fixture("robots/lemur2b.ron"))?;
     // Every wall of the suite has the generator's default physics; the first one stands for all.
     let wall = clamber_bench::scaling_wall(&robot, a.heights.first().copied().unwrap_or(1.5), 1)

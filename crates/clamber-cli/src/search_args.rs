@@ -46,6 +46,10 @@ pub struct SearchArgs {
     /// paper's Fuzzy-MSP cost).
     #[arg(long, default_value_t = RouteSettings::default().segment_motion_cost)]
     segment_motion_cost: f64,
+    /// Route-MSP: how far (m) one grasp is taken to move a hold along the route, in a segment's estimate of
+    /// the motions left (0: no estimate).
+    #[arg(long, default_value_t = RouteSettings::default().segment_grasp_advance)]
+    segment_grasp_advance: f64,
     /// Route-MSP: shorten the relay's plan in windows of at most this many motions (0: do not shorten).
     #[arg(long, default_value_t = RouteSettings::default().shorten_window)]
     shorten_window: usize,
@@ -115,6 +119,7 @@ impl SearchArgs {
                 second_segment_length: self.second_segment_length,
                 segment_expansions: self.segment_expansions,
                 segment_motion_cost: self.segment_motion_cost,
+                segment_grasp_advance: self.segment_grasp_advance,
                 shorten_window: self.shorten_window,
                 shorten_expansions: self.shorten_expansions,
                 segment_tie_break: !self.no_segment_tie_break,
@@ -147,6 +152,7 @@ impl SearchArgs {
             ("route.second_segment_length", s.route.second_segment_length != d.route.second_segment_length),
             ("route.segment_expansions", s.route.segment_expansions != d.route.segment_expansions),
             ("route.segment_motion_cost", s.route.segment_motion_cost != d.route.segment_motion_cost),
+            ("route.segment_grasp_advance", s.route.segment_grasp_advance != d.route.segment_grasp_advance),
             ("route.shorten_window", s.route.shorten_window != d.route.shorten_window),
             ("route.shorten_expansions", s.route.shorten_expansions != d.route.shorten_expansions),
             ("route.segment_tie_break", s.route.segment_tie_break != d.route.segment_tie_break),

@@ -104,7 +104,14 @@ pub(crate) struct RouteProgress<'a> {
     pub(crate) goal: HoldId,
     /// With the progress tie-break, one motion's price (`RouteSettings::segment_tie_break`).
     pub(crate) tie_break: Option<f64>,
+    /// With the progress estimate, one motion's price and how far one grasp moves a hold along the route (m;
+    /// `RouteSettings::segment_grasp_advance`).
+    pub(crate) estimate: Option<(f64, f64)>,
 }
+
+/// How far past its target (m) a stance's mean route distance counts in the progress estimate: a stance with
+/// a hold off the route (infinitely far) counts as this far, so that every estimate stays finite.
+const ESTIMATE_DISTANCE: f64 = 10.0;
 
 impl SearchGoal for RouteProgress<'_> {
     fn accepts(&self, key: NodeKey) -> bool {
@@ -116,11 +123,21 @@ impl SearchGoal for RouteProgress<'_> {
         }
     }
 
-    /// `motion_cost * TIE_WEIGHT` per metre of the stance's mean route distance, clamped at [`TIE_DISTANCE`].
+    /// The progress estimate plus the tie-break. The estimate prices the mean route distance left to the
+    /// target as motions: each grasp moves one of four holds `advance` along the route, so the mean falls by
+    /// `advance / 4` per grasp, two motions. It is an estimate, not a bound, calibrated on the scaling suite's
+    /// walls (`RouteSettings::segment_grasp_advance`). The tie-break is `motion_cost * TIE_WEIGHT` per metre
+    /// of the stance's mean route distance, clamped at [`TIE_DISTANCE`].
     fn heuristic(&self, _problem: &Problem, key: NodeKey) -> f64 {
-        let (Some(motion_cost), NodeKey::At(t, _)) = (self.tie_break, key) else { return 0.0 };
+        let NodeKey::At(t, _) = key else { return 0.0 };
+        let mean = mean_route_distance(&t.stance, self.dist);
         // Infinite (a hold off the route) clamps to the far end.
-        motion_cost * TIE_WEIGHT * mean_route_distance(&t.stance, self.dist).min(TIE_DISTANCE)
+        let tie = self.tie_break.map_or(0.0, |motion_cost| motion_cost * TIE_WEIGHT * mean.min(TIE_DISTANCE));
+        let estimate = self.estimate.map_or(0.0, |(motion_cost, advance)| {
+            let left = (mean - self.target).clamp(0.0, ESTIMATE_DISTANCE);
+            motion_cost * 2.0 * 4.0 * left / advance
+        });
+        tie + estimate
     }
 }
 
@@ -222,7 +239,7 @@ mod tests {
         )
         .unwrap();
         let motion = 1.0;
-        let on = RouteProgress { dist: &dist, target: 0.5, goal: p.goal_hold, tie_break: Some(motion) };
+        let on = RouteProgress { dist: &dist, target: 0.5, goal: p.goal_hold, tie_break: Some(motion), estimate: None };
         let off = RouteProgress { tie_break: None, ..on };
         let whole = GoalHold::guided(&p, p.goal_hold, 0.0, 1.0);
         let (mut layer, mut seen, mut edges) =

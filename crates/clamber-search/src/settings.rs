@@ -265,6 +265,13 @@ pub struct RouteSettings {
     /// On the scaling suite's 12 m and 24 m walls it cut the mean sampling time from 4.37 s to 1.91 s and from
     /// 8.97 s to 3.51 s, and the median run by a fifth and a third (docs/performance.md, "Staged sampling"). `false`: the whole budget at once, as Fuzzy-MSP does.
     pub staged_sampling: bool,
+    /// How far (m) one grasp is taken to move a hold along the route in a segment's estimate of the motions
+    /// left: the mean route distance a stance has still to cover to the segment's target, times `8 /
+    /// segment_grasp_advance`, at [`segment_motion_cost`](Self::segment_motion_cost) each, orders the segment's
+    /// search (`goal.rs`, `RouteProgress`). It is an estimate, not a bound: at 0.35 m the 12 m walls of seeds
+    /// 3-6 planned in 1.8-2.7 s against 4.7-5.7 s without it, with plans as long (docs/performance.md, "A
+    /// segment's estimate of the motions left"). 0: no estimate, uniform-cost segments (with the tie-break).
+    pub segment_grasp_advance: f64,
 }
 
 impl Default for RouteSettings {
@@ -285,6 +292,7 @@ impl Default for RouteSettings {
             segment_tie_break: true,
             second_segment_length: 0.3,
             staged_sampling: true,
+            segment_grasp_advance: 0.35,
         }
     }
 }
@@ -319,6 +327,10 @@ impl RouteSettings {
             return Err(SettingsError::new("route.candidates", "in 1..=64", self.candidates));
         }
         within("route.segment_motion_cost", self.segment_motion_cost, 1000.0)?;
+        let advance = self.segment_grasp_advance;
+        if !(advance == 0.0 || (0.01..=100.0).contains(&advance)) {
+            return bad("route.segment_grasp_advance", "0 (no estimate) or in [0.01, 100] m", advance);
+        }
         if self.shorten_window > 1000 {
             return Err(SettingsError::new("route.shorten_window", "in 0..=1000", self.shorten_window));
         }

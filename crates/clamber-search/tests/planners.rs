@@ -90,7 +90,7 @@ fn each_budget_ends_a_run_with_its_own_reason() {
         let r = plan(&p, planner, &MspSettings { max_expansions: 2, ..MspSettings::default() }, 1).unwrap();
         assert_eq!(r.status, PlanStatus::NotFound(Exhausted::Count), "{name}");
         assert!(r.motions.is_empty() && r.goal_stance.is_none(), "{name}: no plan without success");
-        let r = plan(&p, planner, &MspSettings { max_graph: 50, ..MspSettings::default() }, 1).unwrap();
+        let r = plan(&p, planner, &MspSettings { max_graph: 10, ..MspSettings::default() }, 1).unwrap();
         assert_eq!(r.status, PlanStatus::NotFound(Exhausted::Memory), "{name}");
         let r = plan(&p, planner, &MspSettings { wall_clock_s: Some(1e-9), ..MspSettings::default() }, 1).unwrap();
         assert_eq!(r.status, PlanStatus::NotFound(Exhausted::WallClock), "{name}");

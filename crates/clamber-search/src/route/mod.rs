@@ -19,9 +19,12 @@
 //!    one-step queries and starts from the configuration where the previous one ended. A segment's nodes cost
 //!    [`RouteSettings::segment_motion_cost`] on top of their `-ln P(T)`: the paper's cost leaves transitions
 //!    already witnessed free, and segments used to wander through them (on the 3 m walls of seeds 1-10 the
-//!    median plan had 45 motions at cost 0 and 41 at 1, docs/results.md). Paths of equal cost are many; among
+//!    median plan had 45 motions at cost 0 and 41 at 1, docs/results.md). A segment's search is ordered by an
+//!    estimate of the motions left to its target, each grasp taken to move one hold
+//!    [`RouteSettings::segment_grasp_advance`] along the route. Paths of equal cost are many; among
 //!    them a segment's search prefers those whose stances lie further along the route
-//!    ([`RouteSettings::segment_tie_break`]). A segment that fails
+//!    ([`RouteSettings::segment_tie_break`]). Each transition of a candidate path is sampled in two stages
+//!    ([`RouteSettings::staged_sampling`]). A segment that fails
 //!    tries half and a quarter of the advance; when all of its [`RouteSettings::candidates`] legs fail, the relay
 //!    backtracks to the previous segment's next leg.
 //! 4. **Shortening.** The relay's plan is shortened window by window (`shorten.rs`): each window of at most

@@ -171,7 +171,9 @@ pub(crate) fn relay(
             }
             Leg::Advance(by) => {
                 let tie_break = rs.segment_tie_break.then_some(rs.segment_motion_cost);
-                progress = RouteProgress { dist, target: here - by, goal: problem.goal_hold, tie_break };
+                let advance = rs.segment_grasp_advance;
+                let estimate = (advance > 0.0).then_some((rs.segment_motion_cost, advance));
+                progress = RouteProgress { dist, target: here - by, goal: problem.goal_hold, tie_break, estimate };
                 &progress
             }
         };
