@@ -114,12 +114,16 @@ def test_same_seed_same_plan_other_seed_other_run():
 
 
 def test_not_found_within_budget_is_not_infeasible():
-    plan = clamber.plan("paper-1", settings={"max_expansions": 3})
+    plan = clamber.plan("paper-1", settings={"max_expansions": 1})
     assert not plan.found and plan.status == "not_found"
-    assert "ran out" in plan.reason and len(plan) == 0
+    assert "ran out" in plan.reason and len(plan) == 0 and plan.partial is None
     with pytest.raises(errors.VerificationError) as e:
         plan.verify()
     assert e.value.rule == "no_plan"
+    # With a little more budget the relay climbs a little: not a plan, but a partial climb that verifies.
+    plan = clamber.plan("paper-1", settings={"max_expansions": 3})
+    assert not plan.found and "ran out" in plan.reason and len(plan) == 0
+    assert plan.partial is not None and plan.verify()["partial"]
 
 
 def test_a_wall_without_a_route_is_diagnosed_and_drawn():
