@@ -160,7 +160,7 @@ pub fn phase_chart(problems: &[String], names: &[String], runs: &[ChartRun]) -> 
 pub fn scaling_chart(heights: &[f64], planners: &[String], runs: &[ScalingPoint]) -> String {
     let colours = ["#4e79a7", "#e15759", "#59a14f", "#f28e2b", "#76b7b2", "#af7aa1"];
     let (left, top, w, h, gap) = (70.0, 40.0, 420.0, 240.0, 90.0);
-    let width = left + 2.0 * w + gap + 200.0;
+    let width = left + 2.0 * w + gap + 240.0;
     let height = top + h + 70.0;
     let hmax = heights.iter().copied().fold(1.0, f64::max) * 1.05;
     let x = |panel: usize, v: f64| left + panel as f64 * (w + gap) + w * v / hmax;
