@@ -8,6 +8,8 @@ use clamber_bench::{Experiment, SPARSE_CELLS, contenders, paper_problem_paths};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// `--classifiers` when not given: the paper's experiments run each; the scaling suite the first.
+const CLASSIFIERS: &str = "nn,nn-large,svm,nn-wall";
 /// Arguments of `clamber bench`.
 #[derive(clap::Args)]
 #[command(allow_negative_numbers = true)]
@@ -22,7 +24,7 @@ pub struct Args {
     #[arg(long, value_delimiter = ',', default_value = "basic,pruned:nn,fuzzy,fuzzy-calibrated:nn")]
     planners: Vec<String>,
     /// Classifiers for the classifier planners: shipped names or model files.
-    #[arg(long, value_delimiter = ',', default_value = "nn,nn-large,svm,nn-wall")]
+    #[arg(long, value_delimiter = ',', default_value = CLASSIFIERS)]
     classifiers: Vec<String>,
     /// Runs at a time (1 keeps timings honest).
     #[arg(long, default_value_t = 1)]
@@ -39,9 +41,8 @@ pub struct Args {
     /// (every one given, with --classifiers); writes scaling.json, scaling.md and scaling.svg.
     #[arg(long)]
     scaling: bool,
-    /// The replanning suite instead: walls of the --heights with a route, --seeds per height, each planned,
-    /// then replanned at 5 motions of the plan without a hold of the next five motions; writes replan.json and
-    /// replan.md.
+    /// The replanning suite instead: walls of the --heights with a route, --seeds per height, each planned, then
+    /// replanned at 5 of its motions without a hold of the next five motions; writes replan.json and replan.md.
     #[arg(long, conflicts_with = "scaling")]
     replan: bool,
     /// With --scaling: the sparse suite instead, ladder-free walls (no route) of the --densities at each height
@@ -170,7 +171,7 @@ fn scaling(mut a: Args, settings: MspSettings) -> Result<ExitCode, CliError> {
     if a.planners == ["basic", "pruned:nn", "fuzzy", "fuzzy-calibrated:nn"] {
         a.planners = vec!["route".into(), "fuzzy".into()];
     }
-    if a.classifiers == ["nn", "nn-large", "svm", "nn-wall"] {
+    if a.classifiers.join(",") == CLASSIFIERS {
         a.classifiers.truncate(1);
     }
     let robot = clamber::model::Robot::load(clamber_bench::fixture("robots/lemur2b.ron"))?;

@@ -155,7 +155,6 @@ impl FuzzySearch<'_> {
         problem: &Problem,
         s: &MspSettings,
         weight: f64,
-        staged: bool,
         seed: u64,
         stop: &Termination,
     ) -> Result<PlanResult, PlanError> {
@@ -163,7 +162,6 @@ impl FuzzySearch<'_> {
         let step = Fuzzy::step_cost(predictor, posterior, s.prior);
         let goal = GoalHold::guided(problem, problem.goal_hold, weight, step);
         let policy = Fuzzy::new(predictor, posterior, s, true, 0.0);
-        let policy = if staged { policy.staged() } else { policy };
         search(problem, &goal, policy, self.oracles, s, seed, stop)
     }
 }
@@ -190,7 +188,7 @@ impl MultiStepPlanner for FuzzyMsp<'_> {
         oracles: &dyn OneStepOracles,
     ) -> Result<PlanResult, PlanError> {
         let (s, stop) = begin(s, stop)?;
-        self.with(oracles).search_goal(problem, &s, s.heuristic_weight, false, seed, &stop)
+        self.with(oracles).search_goal(problem, &s, s.heuristic_weight, seed, &stop)
     }
 }
 

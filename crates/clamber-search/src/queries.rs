@@ -142,26 +142,12 @@ impl<'a> Queries<'a> {
         if let Some(s) = self.samples.get(&t) {
             return *s;
         }
-        // A stopped run samples nothing more; its callers see `stopped` and end (nothing is recorded).
-        if self.stopped.is_some() {
-            return Sample::Infeasible;
-        }
-        let t0 = Instant::now();
-        let s = match self.oracles.witness(&self.statics, t, budget, near, &mut self.rng, &self.stop) {
-            Witness::Found(q) => Sample::Feasible(q),
-            Witness::NotFound => Sample::Infeasible,
-            Witness::Stopped(reason) => {
-                self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
-                self.stopped = Some(reason);
-                return Sample::Infeasible;
-            }
+        let s = match self.draw(t, budget, near) {
+            Some(Some(q)) => Sample::Feasible(q),
+            Some(None) => Sample::Infeasible,
+            // Stopped: nothing is recorded.
+            None => return Sample::Infeasible,
         };
-        self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
-        self.stats.transitions_sampled += 1;
-        match s {
-            Sample::Feasible(_) => self.stats.transitions_sampled_feasible += 1,
-            Sample::Infeasible => self.stats.sampling_failures += 1,
-        }
         self.samples.insert(t, s);
         s
     }
@@ -177,46 +163,54 @@ impl<'a> Queries<'a> {
         budget: u64,
         near: Option<(Config, LimbSet)>,
     ) -> Staged {
-        let decided = |s: Sample| match s {
-            Sample::Feasible(q) => Staged::Feasible(q),
-            Sample::Infeasible => Staged::Infeasible,
-        };
-        if let Some(s) = self.samples.get(&t) {
-            return decided(*s);
-        }
         let spent = self.spent.get(&t).copied().unwrap_or(0);
         let left = budget.saturating_sub(spent).max(1);
-        if stage >= left {
+        if stage >= left || self.samples.contains_key(&t) {
             // The last stage (or the only one) decides, and is cached.
             self.spent.remove(&t);
-            return decided(self.sample(t, left, near));
+            return match self.sample(t, left, near) {
+                Sample::Feasible(q) => Staged::Feasible(q),
+                Sample::Infeasible => Staged::Infeasible,
+            };
         }
-        let this = stage;
-        if self.stopped.is_some() {
-            return Staged::Infeasible;
-        }
-        let t0 = Instant::now();
-        let found = self.oracles.witness(&self.statics, t, this, near, &mut self.rng, &self.stop);
-        self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
-        match found {
-            Witness::Found(q) => {
+        match self.draw(t, stage, near) {
+            Some(Some(q)) => {
                 self.spent.remove(&t);
-                self.stats.transitions_sampled += 1;
-                self.stats.transitions_sampled_feasible += 1;
                 self.samples.insert(t, Sample::Feasible(q));
                 Staged::Feasible(q)
             }
-            Witness::NotFound => {
-                self.stats.transitions_sampled += 1;
-                self.stats.sampling_failures += 1;
-                self.spent.insert(t, spent + this);
+            Some(None) => {
+                self.spent.insert(t, spent + stage);
                 Staged::Doubtful
             }
+            None => Staged::Infeasible,
+        }
+    }
+
+    /// One sampler run on `t` with `budget`, timed and counted: the witness found, if any, or `None` when the
+    /// run has been stopped (then [`stopped`](Self::stopped) says why, and the run is not counted). A stopped run
+    /// samples nothing more; its callers see `stopped` and end.
+    fn draw(&mut self, t: TransitionKey, budget: u64, near: Option<(Config, LimbSet)>) -> Option<Option<Config>> {
+        if self.stopped.is_some() {
+            return None;
+        }
+        let t0 = Instant::now();
+        let found = self.oracles.witness(&self.statics, t, budget, near, &mut self.rng, &self.stop);
+        self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
+        let found = match found {
+            Witness::Found(q) => Some(q),
+            Witness::NotFound => None,
             Witness::Stopped(reason) => {
                 self.stopped = Some(reason);
-                Staged::Infeasible
+                return None;
             }
+        };
+        self.stats.transitions_sampled += 1;
+        match found {
+            Some(_) => self.stats.transitions_sampled_feasible += 1,
+            None => self.stats.sampling_failures += 1,
         }
+        Some(found)
     }
 
     /// Looks for another witness of `t` (not cached: the transition's first witness stays) from which a
