@@ -135,6 +135,28 @@ impl Robot {
         target: Vector2<f64>,
         branch: Branch,
     ) -> Result<(f64, f64), IkError> {
+        let ik = self.limb_ik_parts(x, y, theta, i, target)?;
+        Ok(ik.solution(self, branch.sign()))
+    }
+
+    /// [`limb_ik`](Self::limb_ik) on both elbow branches, `[Positive, Negative]`, at the cost of about one:
+    /// the hip, the hand's direction and the elbow angle are shared. The answers are bit for bit those of
+    /// two `limb_ik` calls (the sampler's completion of a configuration asks for both of every contact limb).
+    pub fn limb_ik_both(
+        &self,
+        x: f64,
+        y: f64,
+        theta: f64,
+        i: usize,
+        target: Vector2<f64>,
+    ) -> Result<[(f64, f64); 2], IkError> {
+        let ik = self.limb_ik_parts(x, y, theta, i, target)?;
+        Ok([ik.solution(self, 1.0), ik.solution(self, -1.0)])
+    }
+
+    /// What both elbow branches' IK share, or why the target is out of reach.
+    #[inline]
+    fn limb_ik_parts(&self, x: f64, y: f64, theta: f64, i: usize, target: Vector2<f64>) -> Result<IkParts, IkError> {
         let [l1, l2] = self.link_lengths();
         let base = theta + self.hip_angles()[i];
         let hip = Vector2::new(x, y) + self.chassis_radius() * unit(base);
@@ -150,10 +172,32 @@ impl Robot {
             return Err(IkError::TooClose { distance: dist, reach: (l1 - l2).abs() });
         }
         let cos_b = ((dist2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
-        let b = branch.sign() * cos_b.acos();
+        let b = cos_b.acos();
+        // sin and cos of `-b` are `-sin b` and `cos b` exactly (both functions are correctly symmetric).
         let (sb, cb) = b.sin_cos();
-        let a = d.y.atan2(d.x) - base - (l2 * sb).atan2(l1 + l2 * cb);
-        Ok((wrap_angle(a), b))
+        Ok(IkParts { heading: d.y.atan2(d.x) - base, b, sb, cb })
+    }
+}
+
+/// The parts of a limb's closed-form IK that its two elbow branches share ([`Robot::limb_ik_both`]).
+#[derive(Debug, Clone, Copy)]
+struct IkParts {
+    /// Direction from hip to hand, relative to the hip's direction on the chassis.
+    heading: f64,
+    /// The elbow angle's magnitude, with its sine and cosine.
+    b: f64,
+    sb: f64,
+    cb: f64,
+}
+
+impl IkParts {
+    /// The joint angles on the branch of `sign` (+1 or -1).
+    #[inline]
+    fn solution(&self, robot: &Robot, sign: f64) -> (f64, f64) {
+        let [l1, l2] = robot.link_lengths();
+        let (b, sb) = (sign * self.b, sign * self.sb);
+        let a = self.heading - (l2 * sb).atan2(l1 + l2 * self.cb);
+        (wrap_angle(a), b)
     }
 }
 

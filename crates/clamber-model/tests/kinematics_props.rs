@@ -61,4 +61,35 @@ proptest! {
             prop_assert!((robot.hand_position(&q, limb) - target).norm() < 1e-9);
         }
     }
+
+    /// Both branches at once are bit for bit the direct closed form on each branch (the elbow angle's sine
+    /// and cosine taken of the signed angle), so that the sampler's faster completion changes no plan.
+    #[test]
+    fn both_branches_at_once_match_the_closed_form_bit_for_bit(
+        robot in robots(),
+        x in -1.0f64..1.0, y in -1.0f64..1.0, theta in -4.0f64..4.0,
+        limb in 0usize..4, ang in -4.0f64..4.0, frac in -0.1f64..1.1,
+    ) {
+        let [l1, l2] = robot.link_lengths();
+        let (lo, hi) = ((l1 - l2).abs(), l1 + l2);
+        let hip = robot.hip_position(x, y, theta, limb);
+        let target = hip + (lo + frac * (hi - lo)) * Vector2::new(ang.cos(), ang.sin());
+        let both = robot.limb_ik_both(x, y, theta, limb, target);
+        for (k, branch) in Branch::BOTH.into_iter().enumerate() {
+            let one = robot.limb_ik(x, y, theta, limb, target, branch);
+            prop_assert_eq!(one.is_ok(), both.is_ok());
+            let (Ok(one), Ok(both)) = (one, &both) else { continue };
+            prop_assert_eq!(one, both[k]);
+            // The closed form as written before the shared parts: sin_cos of the signed elbow angle.
+            let d = target - hip;
+            let dist2 = d.norm_squared();
+            let cos_b = ((dist2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
+            let b = branch.sign() * cos_b.acos();
+            let (sb, cb) = b.sin_cos();
+            let base = theta + robot.hip_angles()[limb];
+            let a = wrap_angle(d.y.atan2(d.x) - base - (l2 * sb).atan2(l1 + l2 * cb));
+            prop_assert_eq!(one.0.to_bits(), a.to_bits());
+            prop_assert_eq!(one.1.to_bits(), b.to_bits());
+        }
+    }
 }

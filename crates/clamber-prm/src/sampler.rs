@@ -68,6 +68,9 @@ pub struct StanceSampler<'a> {
     free: Option<usize>,
     r_min: f64,
     r_max: f64,
+    /// The chassis-frame directions of the hips, `unit(psi_i)`: a sample turns them by its `theta` with one
+    /// `sin_cos` instead of one per contact limb (the trigonometry was a quarter of a tall wall's run).
+    hip_dirs: [Vector2<f64>; NUM_LIMBS],
     /// Outcome counts of every feasibility check made (for statistics).
     pub counts: FailureCounts,
     /// Elbow branches to try first, per limb (`None`: start from a random combination).
@@ -89,8 +92,10 @@ impl<'a> StanceSampler<'a> {
             contacts[n] = l;
             n += 1;
         }
+        let hip_dirs = std::array::from_fn(|l| unit(checker.robot().hip_angles()[l]));
         StanceSampler {
             free: stance.free_limb(),
+            hip_dirs,
             checker,
             contacts,
             num_contacts: n,
@@ -214,12 +219,14 @@ impl<'a> StanceSampler<'a> {
     pub fn try_once<R: Rng + ?Sized>(&mut self, rng: &mut R) -> Option<Config> {
         let robot = self.checker.robot();
         let theta = rng.random_range(-PI..PI);
+        let (sin, cos) = theta.sin_cos();
         // Chassis centre: hip_i = c + R u(theta + psi_i) must lie within [r_min, r_max] of hold_i.
         let mut centers = [Vector2::zeros(); NUM_LIMBS];
         let (mut lo, mut hi) = (Vector2::repeat(f64::NEG_INFINITY), Vector2::repeat(f64::INFINITY));
         for (center, &l) in centers.iter_mut().zip(&self.contacts[..self.num_contacts]) {
             let p = self.checker.hold_position(l).expect("contact limbs have holds");
-            let c = p - robot.chassis_radius() * unit(theta + robot.hip_angles()[l]);
+            let d = self.hip_dirs[l];
+            let c = p - robot.chassis_radius() * Vector2::new(cos * d.x - sin * d.y, sin * d.x + cos * d.y);
             *center = c;
             lo = lo.sup(&(c - Vector2::repeat(self.r_max)));
             hi = hi.inf(&(c + Vector2::repeat(self.r_max)));
@@ -263,14 +270,13 @@ impl<'a> StanceSampler<'a> {
             }
             let p = self.checker.hold_position(l).expect("contact limbs have holds");
             let required = self.preferred.filter(|_| self.strict.contains(l)).map(|pref| pref[l]);
-            for branch in Branch::BOTH {
-                if required.is_some_and(|r| r != branch) {
-                    continue;
-                }
-                if let Ok((a, b)) = robot.limb_ik(q.x(), q.y(), q.theta(), l, p, branch)
-                    && (hlo..=hhi).contains(&a)
-                    && (elo..=ehi).contains(&b)
-                {
+            // Both branches' IK at once, unless one is required.
+            let solutions = match required {
+                Some(branch) => robot.limb_ik(q.x(), q.y(), q.theta(), l, p, branch).map(|ab| [Some(ab), None]),
+                None => robot.limb_ik_both(q.x(), q.y(), q.theta(), l, p).map(|[pos, neg]| [Some(pos), Some(neg)]),
+            };
+            for (a, b) in solutions.into_iter().flatten().flatten() {
+                if (hlo..=hhi).contains(&a) && (elo..=ehi).contains(&b) {
                     options[n][n_opt[n]] = (a, b);
                     n_opt[n] += 1;
                 }
