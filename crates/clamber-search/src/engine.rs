@@ -97,6 +97,10 @@ impl<'a, P: Policy> Engine<'a, P> {
                 // Nothing left below the bound (the heuristic never overestimates).
                 return Err(Exhausted::SearchSpace);
             }
+            if self.settle(n) {
+                // Its transition was predicted less likely than its lower bound assumed: back on the frontier.
+                continue;
+            }
             if self.task.goal.accepts(self.nodes.key(n)) {
                 let path = self.graph.path_to(n);
                 if self.validate(&path)? {

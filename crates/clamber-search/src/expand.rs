@@ -27,7 +27,28 @@ impl<P: Policy> Engine<'_, P> {
         if let Some(p) = admission.probability {
             self.nodes.set_probability(t, p);
         }
+        if admission.deferred {
+            self.nodes.defer(t);
+        }
         admission.cost.map(|cost| self.new_node(key, cost))
+    }
+
+    /// For a node `n` just off the frontier whose transition was admitted deferred: asks the policy for its
+    /// probability and cost now. Returns whether its cost rose (then its nodes are back on the frontier at
+    /// their real cost, and `n` must not be used yet).
+    pub(crate) fn settle(&mut self, n: NodeId) -> bool {
+        let Some(t) = self.nodes.key(n).transition() else { return false };
+        if !self.nodes.transition(&t).is_some_and(|x| x.deferred) {
+            return false;
+        }
+        let (p, cost) = self.policy.settle(&mut self.queries, t);
+        self.nodes.set_probability(t, p);
+        if cost <= self.graph.cost(n) {
+            return false;
+        }
+        let ids: Vec<NodeId> = self.nodes.nodes_of(t).collect();
+        self.graph.raise_costs(&ids, cost);
+        true
     }
 
     /// Expands `n`: makes its out-edges to every successor that is or becomes a node.

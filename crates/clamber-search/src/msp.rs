@@ -149,12 +149,15 @@ pub(crate) struct FuzzySearch<'a> {
 }
 
 impl FuzzySearch<'_> {
-    /// One Fuzzy-MSP search for the goal hold with goal-distance weight `weight` (settings checked, untimed).
+    /// One Fuzzy-MSP search for the goal hold with goal-distance weight `weight` (settings checked, untimed);
+    /// `deferred`: the predictor asked only about transitions taken off the frontier ([`Fuzzy::deferring`],
+    /// Route-MSP's), not about every one met (Fuzzy-MSP's, the paper's).
     pub(crate) fn search_goal(
         &self,
         problem: &Problem,
         s: &MspSettings,
         weight: f64,
+        deferred: bool,
         seed: u64,
         stop: &Termination,
     ) -> Result<PlanResult, PlanError> {
@@ -162,6 +165,9 @@ impl FuzzySearch<'_> {
         let step = Fuzzy::step_cost(predictor, posterior, s.prior);
         let goal = GoalHold::guided(problem, problem.goal_hold, weight, step);
         let policy = Fuzzy::new(predictor, posterior, s, true, 0.0);
+        if deferred {
+            return search(problem, &goal, policy.deferring(), self.oracles, s, seed, stop);
+        }
         search(problem, &goal, policy, self.oracles, s, seed, stop)
     }
 }
@@ -188,7 +194,7 @@ impl MultiStepPlanner for FuzzyMsp<'_> {
         oracles: &dyn OneStepOracles,
     ) -> Result<PlanResult, PlanError> {
         let (s, stop) = begin(s, stop)?;
-        self.with(oracles).search_goal(problem, &s, s.heuristic_weight, seed, &stop)
+        self.with(oracles).search_goal(problem, &s, s.heuristic_weight, false, seed, &stop)
     }
 }
 

@@ -17,6 +17,8 @@ pub(crate) struct Trans {
     pub(crate) nodes: [Option<NodeId>; 2],
     /// The predictor's probability, once classified.
     pub(crate) prob: Option<f64>,
+    /// Admitted without the predictor asked: its nodes cost a lower bound until one comes off the frontier.
+    pub(crate) deferred: bool,
 }
 
 /// The index of a role in [`Trans::nodes`].
@@ -98,9 +100,16 @@ impl NodeTable {
         self.trans.get(t).copied()
     }
 
-    /// Records the predictor's probability for `t`.
+    /// Records the predictor's probability for `t` (no longer deferred, if it was).
     pub(crate) fn set_probability(&mut self, t: TransitionKey, p: f64) {
-        self.trans.entry(t).or_default().prob = Some(p);
+        let x = self.trans.entry(t).or_default();
+        x.prob = Some(p);
+        x.deferred = false;
+    }
+
+    /// Records that `t` was admitted without the predictor asked.
+    pub(crate) fn defer(&mut self, t: TransitionKey) {
+        self.trans.entry(t).or_default().deferred = true;
     }
 
     /// What node `n` means.

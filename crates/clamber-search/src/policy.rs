@@ -42,6 +42,16 @@ pub(crate) struct Admission {
     pub(crate) cost: Option<f64>,
     /// The predictor's probability, when the policy has one (asked now, or known from an earlier meeting).
     pub(crate) probability: Option<f64>,
+    /// Whether `cost` is only a lower bound, the predictor not asked yet: it is asked when a node of the
+    /// transition first comes off the frontier ([`Policy::settle`]).
+    pub(crate) deferred: bool,
+}
+
+impl Admission {
+    /// An admission at `cost` (or none), with the probability if known.
+    pub(crate) fn at(cost: Option<f64>, probability: Option<f64>) -> Admission {
+        Admission { cost, probability, deferred: false }
+    }
 }
 
 /// How one multi-step planner treats transitions; see the [module documentation](self).
@@ -81,6 +91,12 @@ pub(crate) trait Policy {
         cost
     }
 
+    /// The predictor's probability of `t`, admitted deferred, and its nodes' cost by it. Only a policy that
+    /// defers is asked.
+    fn settle(&self, _q: &mut Queries<'_>, _t: TransitionKey) -> (f64, f64) {
+        unreachable!("only a deferring policy admits transitions deferred")
+    }
+
     /// Whether a one-step motion predicted hard is first offered another witness of its head's transition,
     /// one it is predicted to reach (`components.rs`); Basic and Pruned keep the paper's order.
     fn links_components(&self) -> bool {
@@ -106,7 +122,7 @@ impl Policy for Basic<'_> {
             Sample::Feasible(_) => Some(1.0),
             Sample::Infeasible => None,
         };
-        Admission { cost, probability: known }
+        Admission::at(cost, known)
     }
 
     fn witnessed_cost(&self) -> Option<f64> {
@@ -133,10 +149,10 @@ impl Policy for Pruned<'_> {
         witnessed: bool,
     ) -> Admission {
         if witnessed {
-            return Admission { cost: Some(1.0), probability: known };
+            return Admission::at(Some(1.0), known);
         }
         let p = q.classify(self.predictor, t, known);
-        Admission { cost: (p >= self.predictor.threshold()).then_some(1.0), probability: Some(p) }
+        Admission::at((p >= self.predictor.threshold()).then_some(1.0), Some(p))
     }
 
     fn witnessed_cost(&self) -> Option<f64> {
@@ -162,6 +178,9 @@ pub(crate) struct Fuzzy<'a> {
     components: bool,
     /// Whether transitions on a candidate path are sampled in stages ([`Fuzzy::staged`]).
     staged: bool,
+    /// Whether the predictor is asked about a transition only when its node comes off the frontier
+    /// ([`Fuzzy::deferring`]).
+    deferred: bool,
 }
 
 impl<'a> Fuzzy<'a> {
@@ -183,7 +202,26 @@ impl<'a> Fuzzy<'a> {
             connectability: on,
             components: on,
             staged: false,
+            deferred: false,
         }
+    }
+
+    /// The policy asking the predictor about a transition only when one of its nodes first comes off the
+    /// frontier, not when the transition is met: until then its nodes cost the least any probability could
+    /// give ([`Fuzzy::least_cost`]), a lower bound, so the search expands the same nodes in the same order of
+    /// cost (ties among transitions predicted infeasible aside), and most of the transitions met, never taken
+    /// off the frontier, are never classified. Route-MSP's searches use it (docs/architecture.md, "Deferred
+    /// classification"); Fuzzy-MSP stays the paper's, which classifies every transition it meets.
+    pub(crate) fn deferring(self) -> Fuzzy<'a> {
+        Fuzzy { deferred: true, ..self }
+    }
+
+    /// The least cost a node can have before a witness: one motion plus `-ln` of the highest posterior any
+    /// probability gives. Both posteriors are highest at one end: the binary one takes one value on each
+    /// side of the threshold, the calibrated one rises with `p`.
+    fn least_cost(&self) -> f64 {
+        let best = [0.0, 1.0].map(|p| self.posterior.probability(p, self.predictor, self.prior));
+        self.motion_cost - best[0].max(best[1]).ln()
     }
 
     /// The policy sampling each transition of a candidate path in two stages: a fifth of the path budget
@@ -212,13 +250,18 @@ impl Policy for Fuzzy<'_> {
     ) -> Admission {
         let motion = self.motion_cost;
         if witnessed {
-            return Admission { cost: Some(motion), probability: known };
+            return Admission::at(Some(motion), known);
+        }
+        if self.deferred && known.is_none() {
+            return Admission { cost: Some(self.least_cost()), probability: None, deferred: true };
         }
         let p = q.classify(self.predictor, t, known);
-        Admission {
-            cost: Some(motion - self.posterior.probability(p, self.predictor, self.prior).ln()),
-            probability: Some(p),
-        }
+        Admission::at(Some(motion - self.posterior.probability(p, self.predictor, self.prior).ln()), Some(p))
+    }
+
+    fn settle(&self, q: &mut Queries<'_>, t: TransitionKey) -> (f64, f64) {
+        let p = q.classify(self.predictor, t, None);
+        (p, self.motion_cost - self.posterior.probability(p, self.predictor, self.prior).ln())
     }
 
     fn witnessed_cost(&self) -> Option<f64> {
@@ -293,5 +336,43 @@ mod tests {
         }
         // A node already at the motion's price (probability 1) stays finite too.
         assert!(staged.doubtful_cost(1.0).is_finite());
+    }
+
+    /// Deferring the predictor to the frontier changes what the search finds on none of the paper problems
+    /// (their costs are a lower bound until then) and classifies fewer transitions: on paper-3, most of those
+    /// met never come off the frontier.
+    #[test]
+    fn deferred_classification_finds_the_same_plans_with_fewer_classifications() {
+        use crate::goal::GoalHold;
+        use crate::oracles::PrmOracles;
+        use crate::predictor::TransitionClassifier;
+        use crate::search::search;
+        use clamber_learn::ModelFile;
+        use clamber_model::Problem;
+        use clamber_prm::Termination;
+
+        let fixture = |p: &str| format!("{}/../../fixtures/{p}", env!("CARGO_MANIFEST_DIR"));
+        let file = ModelFile::load(std::path::Path::new(&fixture("models/nn.json"))).unwrap();
+        let settings = MspSettings::default();
+        for name in ["paper-1", "paper-3", "paper-4"] {
+            let problem = Problem::load(fixture(&format!("problems/{name}.ron"))).unwrap();
+            let nn = TransitionClassifier::from_file(&file, &problem.robot, &problem.terrain).unwrap();
+            let step = Fuzzy::step_cost(&nn, Posterior::Binary, settings.prior);
+            let goal = GoalHold::guided(&problem, problem.goal_hold, 1.0, step);
+            let run = |deferred: bool| {
+                let policy = Fuzzy::new(&nn, Posterior::Binary, &settings, true, 0.0);
+                let policy = if deferred { policy.deferring() } else { policy };
+                search(&problem, &goal, policy, &PrmOracles, &settings, 1, &Termination::never()).unwrap()
+            };
+            let (eager, deferred) = (run(false), run(true));
+            assert_eq!(deferred.status, eager.status, "{name}");
+            assert_eq!(deferred.motions, eager.motions, "{name}: the same plan");
+            assert_eq!(deferred.stats.expansions, eager.stats.expansions, "{name}: the same nodes expanded");
+            let (d, e) = (deferred.stats.transitions_classified, eager.stats.transitions_classified);
+            assert!(d < e, "{name}: {d} classified deferred, {e} eager");
+            if name == "paper-3" {
+                assert!(10 * d < 7 * e, "paper-3: {d} classified deferred, {e} eager");
+            }
+        }
     }
 }

@@ -177,7 +177,7 @@ fn plan_route(
             heuristic_weight: rs.goal_heuristic_weight,
             ..base
         };
-        let mut r = fuzzy.search_goal(problem, &direct, rs.goal_heuristic_weight, seed, stop)?;
+        let mut r = fuzzy.search_goal(problem, &direct, rs.goal_heuristic_weight, true, seed, stop)?;
         stats.accumulate(&r.stats);
         log.append(&mut r.queries);
         match r.status {
@@ -281,8 +281,14 @@ fn plan_route(
                 let now = Instant::now();
                 stop.clone().or_at(now + d.saturating_duration_since(now) / 4)
             });
-            let mut r =
-                fuzzy.search_goal(problem, &whole, rs.goal_heuristic_weight, seed, quarter.as_ref().unwrap_or(stop))?;
+            let mut r = fuzzy.search_goal(
+                problem,
+                &whole,
+                rs.goal_heuristic_weight,
+                true,
+                seed,
+                quarter.as_ref().unwrap_or(stop),
+            )?;
             stats.accumulate(&r.stats);
             log.append(&mut r.queries);
             match r.status {
