@@ -172,13 +172,25 @@ impl<'a> StanceSpace<'a> {
         let dxy = ((e[0] - d[0]).powi(2) + (e[1] - d[1]).powi(2)).sqrt();
         let dang = (2..5).map(|i| (e[i] - d[i]).abs()).fold(0.0, f64::max);
         let n = ((dxy / MAX_STEP_XY).max(dang / MAX_STEP_ANGLE).ceil() as usize).max(1);
+        // The interior points are checked in bisection order (the middle, then the quarters, ...): an edge that
+        // fails is mostly told after a few checks, not after every point up to its first infeasible one. The
+        // points, and so the path or its absence, are the same in any order.
+        let mut points = vec![b.config; n + 1];
+        points[0] = a.config;
+        let mut stride = 1;
+        while 2 * stride < n {
+            stride *= 2;
+        }
+        while stride >= 1 {
+            for k in (stride..n).step_by(2 * stride) {
+                points[k] = self.feasible_at(a, b, key, k as f64 / n as f64, counts)?;
+            }
+            stride /= 2;
+        }
         let mut out = Vec::with_capacity(n);
-        let mut prev = (0.0, a.config);
         for k in 1..=n {
-            let t = k as f64 / n as f64;
-            let q = if k == n { b.config } else { self.feasible_at(a, b, key, t, counts)? };
-            self.refine(a, b, key, prev, (t, q), 0, &mut out, counts)?;
-            prev = (t, q);
+            let from = ((k - 1) as f64 / n as f64, points[k - 1]);
+            self.refine(a, b, key, from, (k as f64 / n as f64, points[k]), 0, &mut out, counts)?;
         }
         Some(out)
     }
