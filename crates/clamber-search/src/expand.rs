@@ -27,20 +27,23 @@ impl<P: Policy> Engine<'_, P> {
         if let Some(p) = admission.probability {
             self.nodes.set_probability(t, p);
         }
-        if admission.deferred {
-            self.nodes.defer(t);
+        let id = admission.cost.map(|cost| self.new_node(key, cost));
+        if admission.deferred
+            && let Some(id) = id
+        {
+            self.nodes.defer(id);
         }
-        admission.cost.map(|cost| self.new_node(key, cost))
+        id
     }
 
     /// For a node `n` just off the frontier whose transition was admitted deferred: asks the policy for its
     /// probability and cost now. Returns whether its cost rose (then its nodes are back on the frontier at
     /// their real cost, and `n` must not be used yet).
     pub(crate) fn settle(&mut self, n: NodeId) -> bool {
-        let Some(t) = self.nodes.key(n).transition() else { return false };
-        if !self.nodes.transition(&t).is_some_and(|x| x.deferred) {
+        if !self.nodes.is_deferred(n) {
             return false;
         }
+        let Some(t) = self.nodes.key(n).transition() else { return false };
         let (p, cost) = self.policy.settle(&mut self.queries, t);
         self.nodes.set_probability(t, p);
         if cost <= self.graph.cost(n) {

@@ -17,8 +17,6 @@ pub(crate) struct Trans {
     pub(crate) nodes: [Option<NodeId>; 2],
     /// The predictor's probability, once classified.
     pub(crate) prob: Option<f64>,
-    /// Admitted without the predictor asked: its nodes cost a lower bound until one comes off the frontier.
-    pub(crate) deferred: bool,
 }
 
 /// The index of a role in [`Trans::nodes`].
@@ -36,6 +34,8 @@ pub(crate) struct NodeTable {
     /// Per node: for a Release node, the Grasp node of the same transition, if made. An array read instead of a
     /// map lookup per expansion.
     twin: Vec<Option<NodeId>>,
+    /// Per node: whether its transition awaits the predictor (an array read per node off the frontier).
+    deferred: Vec<bool>,
     /// Per transition met: its nodes (by role) and its probability. One map, so that meeting a transition costs
     /// one lookup.
     trans: HashMap<TransitionKey, Trans>,
@@ -46,7 +46,7 @@ pub(crate) struct NodeTable {
 impl NodeTable {
     /// An empty table for a search from `start_config`.
     pub(crate) fn new(start_config: Config) -> NodeTable {
-        NodeTable { keys: Vec::new(), twin: Vec::new(), trans: HashMap::default(), start_config }
+        NodeTable { keys: Vec::new(), twin: Vec::new(), deferred: Vec::new(), trans: HashMap::default(), start_config }
     }
 
     /// Records node `id` (just made) as the first witness's node of `key`; `other_releases` are the Release
@@ -54,6 +54,7 @@ impl NodeTable {
     pub(crate) fn insert(&mut self, id: NodeId, key: NodeKey, other_releases: impl Iterator<Item = NodeId>) {
         self.keys.push(key);
         self.twin.push(None);
+        self.deferred.push(false);
         if let NodeKey::At(t, role) = key {
             let nodes = &mut self.trans.entry(t).or_default().nodes;
             nodes[role_index(role)] = Some(id);
@@ -80,6 +81,7 @@ impl NodeTable {
         };
         self.keys.push(key);
         self.twin.push(twin);
+        self.deferred.push(false);
     }
 
     /// The node of `key`'s first witness, if it has been made (the start is node 0).
@@ -100,16 +102,24 @@ impl NodeTable {
         self.trans.get(t).copied()
     }
 
-    /// Records the predictor's probability for `t` (no longer deferred, if it was).
+    /// Records the predictor's probability for `t`; its nodes are no longer deferred.
     pub(crate) fn set_probability(&mut self, t: TransitionKey, p: f64) {
         let x = self.trans.entry(t).or_default();
         x.prob = Some(p);
-        x.deferred = false;
+        for n in x.nodes.into_iter().flatten() {
+            self.deferred[n.index()] = false;
+        }
     }
 
-    /// Records that `t` was admitted without the predictor asked.
-    pub(crate) fn defer(&mut self, t: TransitionKey) {
-        self.trans.entry(t).or_default().deferred = true;
+    /// Records that node `n`'s transition was admitted without the predictor asked: `n` costs a lower bound
+    /// until it comes off the frontier.
+    pub(crate) fn defer(&mut self, n: NodeId) {
+        self.deferred[n.index()] = true;
+    }
+
+    /// Whether node `n`'s transition awaits the predictor ([`defer`](Self::defer)).
+    pub(crate) fn is_deferred(&self, n: NodeId) -> bool {
+        self.deferred[n.index()]
     }
 
     /// What node `n` means.

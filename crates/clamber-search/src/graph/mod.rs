@@ -43,6 +43,8 @@
 //! assert_eq!(g.path_to(b), vec![s, a, b]);
 //! ```
 
+mod repair;
+
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -370,13 +372,26 @@ impl StanceGraph {
             if node.alive && node.cost < cost {
                 node.cost = cost;
                 // The source's distance is 0 whatever its cost: nothing below it changes.
-                if !(node.pred == NONE && node.g == 0.0) {
+                if node.pred == NONE && node.g == 0.0 {
+                    continue;
+                }
+                if node.expanded || !node.g.is_finite() {
+                    roots.push(m.index());
+                } else if let Some((g, p)) = self.best_pred(m.index()) {
+                    // Nothing lies below an unexpanded node: its own distance is repaired in place, from the
+                    // same predecessors a repair would weigh (a deferred transition's nodes, on the frontier).
+                    let node = &mut self.nodes[m.index()];
+                    (node.g, node.pred) = (g + cost, p as u32);
+                    self.push(m);
+                } else {
                     roots.push(m.index());
                 }
             }
         }
         if !roots.is_empty() {
             self.repair_subtrees(&roots);
+        } else {
+            self.compact_frontier();
         }
     }
 
@@ -478,120 +493,6 @@ impl StanceGraph {
     fn out_edges(&self, n: usize) -> OutEdges {
         let (start, len) = self.nodes[n].out;
         OutEdges { made: start as usize..(start + len) as usize, link: self.nodes[n].added_out }
-    }
-
-    /// The alive predecessor of `u` with the lowest finite `g` plus its edge's surcharge, with that sum. Ties
-    /// go to the oldest edge.
-    fn best_pred(&self, u: usize) -> Option<(f64, usize)> {
-        let mut best: Option<(f64, usize)> = None;
-        let mut e = self.nodes[u].first_in;
-        while e != NONE {
-            let edge = self.edges[e as usize];
-            let p = edge.from as usize;
-            let g = self.nodes[p].g + self.surcharge(e as usize);
-            if edge.alive && self.nodes[p].alive && g.is_finite() && best.is_none_or(|(b, _)| g <= b) {
-                best = Some((g, p));
-            }
-            e = edge.next_in;
-        }
-        best
-    }
-
-    /// Forward propagation of lowered `g` values from `seeds` (whose `g` and `pred` are already set): expanded
-    /// nodes pass the decrease on to their successors; every touched unexpanded node re-enters the frontier.
-    fn propagate(&mut self, seeds: Vec<usize>) {
-        let mut heap: BinaryHeap<Reverse<u128>> =
-            seeds.iter().map(|&s| Reverse(heap_key(self.nodes[s].g, s as u64))).collect();
-        while let Some(Reverse(key)) = heap.pop() {
-            let (g, u) = (heap_cost(key), key as u32 as usize);
-            if g != self.nodes[u].g || !self.nodes[u].alive {
-                continue;
-            }
-            if !self.nodes[u].expanded {
-                self.push(NodeId(u as u32));
-                continue;
-            }
-            let mut out = self.out_edges(u);
-            while let Some(e) = out.next(&self.links) {
-                let edge = self.edges[e];
-                let v = edge.to as usize;
-                let cand = g + self.nodes[v].cost + self.surcharge(e);
-                if edge.alive && self.nodes[v].alive && cand < self.nodes[v].g {
-                    self.nodes[v].g = cand;
-                    self.nodes[v].pred = u as u32;
-                    heap.push(Reverse(heap_key(cand, v as u64)));
-                }
-            }
-        }
-    }
-
-    /// Invalidates the shortest-path subtrees rooted at `roots` and re-seeds them from surviving predecessors.
-    fn repair_subtrees(&mut self, roots: &[usize]) {
-        self.marks.resize(self.nodes.len(), 0);
-        self.repairs = self.repairs.wrapping_add(1);
-        if self.repairs == 0 {
-            // After 2^32 repairs: clear the marks once and start again.
-            self.marks.fill(0);
-            self.repairs = 1;
-        }
-        let stamp = self.repairs;
-        let mut subtree = Vec::with_capacity(roots.len());
-        for &r in roots {
-            if self.marks[r] != stamp {
-                self.marks[r] = stamp;
-                subtree.push(r);
-            }
-        }
-        let mut k = 0;
-        while k < subtree.len() {
-            let u = subtree[k];
-            let mut out = self.out_edges(u);
-            while let Some(e) = out.next(&self.links) {
-                let v = self.edges[e].to as usize;
-                if self.edges[e].alive && self.nodes[v].pred == u as u32 && self.marks[v] != stamp {
-                    self.marks[v] = stamp;
-                    subtree.push(v);
-                }
-            }
-            k += 1;
-        }
-        for &u in &subtree {
-            self.nodes[u].g = f64::INFINITY;
-            self.nodes[u].pred = NONE;
-        }
-        let mut seeds = Vec::new();
-        for &u in &subtree {
-            if !self.nodes[u].alive {
-                continue;
-            }
-            if let Some((g, p)) = self.best_pred(u) {
-                self.nodes[u].g = g + self.nodes[u].cost;
-                self.nodes[u].pred = p as u32;
-                seeds.push(u);
-            }
-        }
-        self.propagate(seeds);
-        self.compact_frontier();
-    }
-
-    /// Drops the frontier's outdated entries (left by repairs, which push every node they touch again) when
-    /// the frontier holds more than four entries per node: bounds its memory.
-    fn compact_frontier(&mut self) {
-        #[cfg(test)]
-        if self.no_compaction {
-            return;
-        }
-        if self.frontier.len() <= 4 * self.nodes.len() + 1024 {
-            return;
-        }
-        let mut entries = std::mem::take(&mut self.frontier).into_vec();
-        entries.retain(|&Reverse(key)| {
-            let (f, n) = (heap_cost(key), key as u32 as usize);
-            let node = &self.nodes[n];
-            node.alive && !node.expanded && node.g.is_finite() && f == node.g + node.h
-        });
-        // Only entries `pop` would skip are dropped, so the pop order is unchanged.
-        self.frontier = BinaryHeap::from(entries);
     }
 }
 
