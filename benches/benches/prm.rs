@@ -56,6 +56,9 @@ fn one_step(c: &mut Criterion) {
     c.bench_function("prm/transition_sampler/witness_demo_limb0", |b| {
         b.iter(|| sampler.sample(&mut rng, &Budget::count(100_000)))
     });
+    // One try, feasible or not: what a draw that finds nothing (most of a tall wall's sampling) costs per
+    // sample. Most tries fail the reach test before any IK.
+    c.bench_function("prm/transition_sampler/try_once_demo_limb0", |b| b.iter(|| sampler.try_once(&mut rng)));
 }
 
 criterion_group!(benches, one_step);
