@@ -13,7 +13,10 @@
 //!   unexpanded node it lowers re-enters the frontier;
 //! - a **removal** invalidates only the shortest-path subtree below the removed node or edge, re-seeds each
 //!   invalidated node from its best surviving predecessor, and propagates from there; an edge's **surcharge**
-//!   (an increase of one edge's cost above its head's) is repaired the same way.
+//!   (an increase of one edge's cost above its head's) is repaired the same way, and so is a node's cost
+//!   increase, except that an unexpanded node, with nothing below it, is repaired in place.
+//!
+//! The repairs themselves (propagation, subtree repair, the frontier's compaction) are in `repair.rs`.
 //!
 //! After every operation, each alive node's `g` is its exact distance from the source over the alive nodes and
 //! edges made so far (infinite when unreachable), and its predecessor lies on such a shortest path. The tests
@@ -360,7 +363,9 @@ impl StanceGraph {
 
     /// Raises the cost of each alive node of `ns` whose cost is below `cost` to `cost` (finite, non-negative) and
     /// repairs the distances below them in one pass. The planners use it for a transition whose first, short
-    /// sampling found no witness: less likely now, but not proved empty, so it stays in the graph.
+    /// sampling found no witness (less likely now, but not proved empty, so it stays in the graph), and for a
+    /// transition admitted at a lower bound whose classification, asked when it came off the frontier, costs
+    /// more.
     ///
     /// # Panics
     /// When `cost` is negative or not finite.
