@@ -9,7 +9,7 @@ use crate::policy::{Basic, Fuzzy, Pruned};
 use crate::predictor::{Posterior, TransitionPredictor};
 use crate::result::PlanResult;
 use crate::search::search;
-use crate::settings::{MspSettings, SettingsError};
+use crate::settings::{MspSettings, RouteSettings, SettingsError};
 use clamber_model::Problem;
 use clamber_prm::Termination;
 use std::time::Instant;
@@ -149,15 +149,17 @@ pub(crate) struct FuzzySearch<'a> {
 }
 
 impl FuzzySearch<'_> {
-    /// One Fuzzy-MSP search for the goal hold with goal-distance weight `weight` (settings checked, untimed);
-    /// `deferred`: the predictor asked only about transitions taken off the frontier ([`Fuzzy::deferring`],
-    /// Route-MSP's), not about every one met (Fuzzy-MSP's, the paper's).
+    /// One Fuzzy-MSP search for the goal hold with goal-distance weight `weight` (settings checked, untimed).
+    /// With `route` (Route-MSP's direct attempt and fallback), the predictor is asked only about transitions
+    /// taken off the frontier ([`Fuzzy::deferring`]) and, with [`RouteSettings::staged_sampling`], a candidate
+    /// path's transitions are sampled in two stages ([`Fuzzy::staged`]); without it (Fuzzy-MSP, the paper's),
+    /// every transition met is classified and sampled with the whole budget at once.
     pub(crate) fn search_goal(
         &self,
         problem: &Problem,
         s: &MspSettings,
         weight: f64,
-        deferred: bool,
+        route: Option<&RouteSettings>,
         seed: u64,
         stop: &Termination,
     ) -> Result<PlanResult, PlanError> {
@@ -165,10 +167,13 @@ impl FuzzySearch<'_> {
         let step = Fuzzy::step_cost(predictor, posterior, s.prior);
         let goal = GoalHold::guided(problem, problem.goal_hold, weight, step);
         let policy = Fuzzy::new(predictor, posterior, s, true, 0.0);
-        if deferred {
-            return search(problem, &goal, policy.deferring(), self.oracles, s, seed, stop);
+        match route {
+            Some(rs) if rs.staged_sampling => {
+                search(problem, &goal, policy.deferring().staged(), self.oracles, s, seed, stop)
+            }
+            Some(_) => search(problem, &goal, policy.deferring(), self.oracles, s, seed, stop),
+            None => search(problem, &goal, policy, self.oracles, s, seed, stop),
         }
-        search(problem, &goal, policy, self.oracles, s, seed, stop)
     }
 }
 
@@ -194,7 +199,7 @@ impl MultiStepPlanner for FuzzyMsp<'_> {
         oracles: &dyn OneStepOracles,
     ) -> Result<PlanResult, PlanError> {
         let (s, stop) = begin(s, stop)?;
-        self.with(oracles).search_goal(problem, &s, s.heuristic_weight, false, seed, &stop)
+        self.with(oracles).search_goal(problem, &s, s.heuristic_weight, None, seed, &stop)
     }
 }
 

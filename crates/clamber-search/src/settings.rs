@@ -258,12 +258,15 @@ pub struct RouteSettings {
     /// on 27 and the 0.3 m one on 24 (docs/results.md, "Path length"). It doubles the relay's work and, when
     /// both run at once, its memory.
     pub second_segment_length: f64,
-    /// Whether a segment samples each transition of a candidate path in two stages, a fifth of
-    /// [`MspSettings::path_budget`] first and the rest only when the search comes back to it (`policy.rs`,
-    /// `Fuzzy::staged`). A transition is still taken as empty only once the whole budget found nothing; in
-    /// between, a first stage without a witness makes it less likely, and the search tries other paths first.
-    /// On the scaling suite's 12 m and 24 m walls it cut the mean sampling time from 4.37 s to 1.91 s and from
-    /// 8.97 s to 3.51 s, and the median run by a fifth and a third (docs/performance.md, "Staged sampling"). `false`: the whole budget at once, as Fuzzy-MSP does.
+    /// Whether Route-MSP's searches (its segments, its direct attempt and its fallback) sample each transition
+    /// of a candidate path in two stages, a fifth of [`MspSettings::path_budget`] first and the rest only when
+    /// the search comes back to it (`policy.rs`, `Fuzzy::staged`). A transition is still taken as empty only
+    /// once the whole budget found nothing; in between, a first stage without a witness makes it less likely,
+    /// and the search tries other paths first. On the scaling suite's 12 m and 24 m walls it cut the mean
+    /// sampling time from 4.37 s to 1.91 s and from 8.97 s to 3.51 s, and the median run by a fifth and a third
+    /// (docs/performance.md, "Staged sampling"); in the direct attempt it cut the paper problems' medians summed
+    /// over nn, nn-large and nn-wall by 15% (docs/performance.md, "Cheaper physics, deferred classification").
+    /// `false`: the whole budget at once, as Fuzzy-MSP does.
     pub staged_sampling: bool,
     /// How far (m) one grasp is taken to move a hold along the route in a segment's estimate of the motions
     /// left: the mean route distance a stance has still to cover to the segment's target, times `8 /

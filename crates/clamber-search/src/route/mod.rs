@@ -24,7 +24,7 @@
 //!    [`RouteSettings::segment_grasp_advance`] along the route. Paths of equal cost are many; among
 //!    them a segment's search prefers those whose stances lie further along the route
 //!    ([`RouteSettings::segment_tie_break`]). Each transition of a candidate path is sampled in two stages
-//!    ([`RouteSettings::staged_sampling`]). A segment that fails
+//!    ([`RouteSettings::staged_sampling`], as in the direct attempt and the fallback). A segment that fails
 //!    tries half and a quarter of the advance; when all of its [`RouteSettings::candidates`] legs fail, the relay
 //!    backtracks to the previous segment's next leg.
 //! 4. **Shortening.** The relay's plan is shortened window by window (`shorten.rs`): each window of at most
@@ -177,7 +177,7 @@ fn plan_route(
             heuristic_weight: rs.goal_heuristic_weight,
             ..base
         };
-        let mut r = fuzzy.search_goal(problem, &direct, rs.goal_heuristic_weight, true, seed, stop)?;
+        let mut r = fuzzy.search_goal(problem, &direct, rs.goal_heuristic_weight, Some(&rs), seed, stop)?;
         stats.accumulate(&r.stats);
         log.append(&mut r.queries);
         match r.status {
@@ -285,7 +285,7 @@ fn plan_route(
                 problem,
                 &whole,
                 rs.goal_heuristic_weight,
-                true,
+                Some(&rs),
                 seed,
                 quarter.as_ref().unwrap_or(stop),
             )?;
