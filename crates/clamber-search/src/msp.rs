@@ -167,13 +167,12 @@ impl FuzzySearch<'_> {
         let step = Fuzzy::step_cost(predictor, posterior, s.prior);
         let goal = GoalHold::guided(problem, problem.goal_hold, weight, step);
         let policy = Fuzzy::new(predictor, posterior, s, true, 0.0);
-        match route {
-            Some(rs) if rs.staged_sampling => {
-                search(problem, &goal, policy.deferring().staged(), self.oracles, s, seed, stop)
-            }
-            Some(_) => search(problem, &goal, policy.deferring(), self.oracles, s, seed, stop),
-            None => search(problem, &goal, policy, self.oracles, s, seed, stop),
-        }
+        let policy = match route {
+            Some(rs) if rs.staged_sampling => policy.deferring().staged(),
+            Some(_) => policy.deferring(),
+            None => policy,
+        };
+        search(problem, &goal, policy, self.oracles, s, seed, stop)
     }
 }
 

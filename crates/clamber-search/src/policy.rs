@@ -178,9 +178,9 @@ pub(crate) struct Fuzzy<'a> {
     components: bool,
     /// Whether transitions on a candidate path are sampled in stages ([`Fuzzy::staged`]).
     staged: bool,
-    /// Whether the predictor is asked about a transition only when its node comes off the frontier
-    /// ([`Fuzzy::deferring`]).
-    deferred: bool,
+    /// When the predictor is asked about a transition only as its node comes off the frontier
+    /// ([`Fuzzy::deferring`]): the least cost a node can have until then, worked out once.
+    deferred: Option<f64>,
 }
 
 impl<'a> Fuzzy<'a> {
@@ -202,7 +202,7 @@ impl<'a> Fuzzy<'a> {
             connectability: on,
             components: on,
             staged: false,
-            deferred: false,
+            deferred: None,
         }
     }
 
@@ -213,7 +213,7 @@ impl<'a> Fuzzy<'a> {
     /// off the frontier, are never classified. Route-MSP's searches use it (docs/architecture.md, "Deferred
     /// classification"); Fuzzy-MSP stays the paper's, which classifies every transition it meets.
     pub(crate) fn deferring(self) -> Fuzzy<'a> {
-        Fuzzy { deferred: true, ..self }
+        Fuzzy { deferred: Some(self.least_cost()), ..self }
     }
 
     /// The least cost a node can have before a witness: one motion plus `-ln` of the highest posterior any
@@ -252,8 +252,8 @@ impl Policy for Fuzzy<'_> {
         if witnessed {
             return Admission::at(Some(motion), known);
         }
-        if self.deferred && known.is_none() {
-            return Admission { cost: Some(self.least_cost()), probability: None, deferred: true };
+        if let (Some(least), None) = (self.deferred, known) {
+            return Admission { cost: Some(least), probability: None, deferred: true };
         }
         let p = q.classify(self.predictor, t, known);
         Admission::at(Some(motion - self.posterior.probability(p, self.predictor, self.prior).ln()), Some(p))
