@@ -10,7 +10,8 @@ pub struct SearchArgs {
     /// Cap on the search graph (nodes plus edges): bounds the run's memory (the default peaked at 0.5-1.3 GB).
     #[arg(long, default_value_t = MspSettings::default().max_graph)]
     max_graph: u64,
-    /// Sampler budget per transition of Basic-MSP, and of the further witnesses Fuzzy- and Route-MSP look for.
+    /// Sampler budget per transition of Basic-MSP, of the further witnesses Fuzzy-MSP looks for before planning a
+    /// hard motion, and of every further witness Route-MSP looks for (after a failed motion too).
     #[arg(long, default_value_t = MspSettings::default().explore_budget)]
     explore_budget: u64,
     /// Pruned/Fuzzy-MSP's sampler budget per transition on a candidate path.

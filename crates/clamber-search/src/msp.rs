@@ -168,8 +168,8 @@ impl FuzzySearch<'_> {
         let goal = GoalHold::guided(problem, problem.goal_hold, weight, step);
         let policy = Fuzzy::new(predictor, posterior, s, true, 0.0);
         let policy = match route {
-            Some(rs) if rs.staged_sampling => policy.deferring().staged(),
-            Some(_) => policy.deferring(),
+            Some(rs) if rs.staged_sampling => policy.deferring().staged().cheap_redraws(),
+            Some(_) => policy.deferring().cheap_redraws(),
             None => policy,
         };
         search(problem, &goal, policy, self.oracles, s, seed, stop)

@@ -181,6 +181,8 @@ pub(crate) struct Fuzzy<'a> {
     /// When the predictor is asked about a transition only as its node comes off the frontier
     /// ([`Fuzzy::deferring`]): the least cost a node can have until then, worked out once.
     deferred: Option<f64>,
+    /// Whether a failed motion's other witness is drawn with the explore budget ([`Fuzzy::cheap_redraws`]).
+    cheap_redraws: bool,
 }
 
 impl<'a> Fuzzy<'a> {
@@ -203,6 +205,7 @@ impl<'a> Fuzzy<'a> {
             components: on,
             staged: false,
             deferred: None,
+            cheap_redraws: false,
         }
     }
 
@@ -231,6 +234,16 @@ impl<'a> Fuzzy<'a> {
     /// searches use it (docs/architecture.md, "Staged sampling"); Fuzzy-MSP stays the paper's.
     pub(crate) fn staged(self) -> Fuzzy<'a> {
         Fuzzy { staged: true, ..self }
+    }
+
+    /// The policy drawing a failed motion's other witness (`Engine::link_component`, on the elbow branches of
+    /// the motion's start) with [`MspSettings::explore_budget`] instead of the whole path budget, the budget it
+    /// already gives the easier components it looks for before planning. Of the redraws at the path budget on
+    /// a 12 m wall, the 55% that found nothing spent the budget to the end, and the motions into the ones found
+    /// late failed as often as any. Route-MSP's searches use it (docs/performance.md, "Cheaper redraws", has
+    /// the measurements); Fuzzy-MSP keeps the path budget.
+    pub(crate) fn cheap_redraws(self) -> Fuzzy<'a> {
+        Fuzzy { cheap_redraws: true, ..self }
     }
 
     /// The cost of a predicted-feasible transition, `-ln P(T)` at probability 1: the goal-distance term's unit.
@@ -269,7 +282,7 @@ impl Policy for Fuzzy<'_> {
     }
 
     fn redraw_budget(&self, settings: &MspSettings) -> u64 {
-        settings.path_budget
+        if self.cheap_redraws { settings.explore_budget } else { settings.path_budget }
     }
 
     fn links_components(&self) -> bool {
@@ -336,6 +349,18 @@ mod tests {
         }
         // A node already at the motion's price (probability 1) stays finite too.
         assert!(staged.doubtful_cost(1.0).is_finite());
+    }
+
+    /// Fuzzy-MSP redraws a failed motion's witness with the whole path budget; the policy of Route-MSP's
+    /// searches with the explore budget, whatever the other settings.
+    #[test]
+    fn cheap_redraws_use_the_explore_budget() {
+        let settings = MspSettings { explore_budget: 700, path_budget: 9_000, ..MspSettings::default() };
+        let plain = Fuzzy::new(&Fixed, Posterior::Binary, &settings, true, 0.0);
+        assert_eq!(plain.redraw_budget(&settings), 9_000, "Fuzzy-MSP keeps the path budget");
+        let route = Fuzzy::new(&Fixed, Posterior::Binary, &settings, false, 1.0).staged().deferring().cheap_redraws();
+        assert_eq!(route.redraw_budget(&settings), 700);
+        assert_eq!(route.first_stage(&settings), Some(1_800), "the other parts of the policy stay");
     }
 
     /// Deferring the predictor to the frontier changes what the search finds on none of the paper problems

@@ -54,7 +54,9 @@ fn within(field: &'static str, value: f64, max: f64) -> Result<(), SettingsError
 /// Budgets and parameters of the multi-step planners.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MspSettings {
-    /// Basic-MSP: sampler budget per transition met (the paper's low "time limit").
+    /// Basic-MSP: sampler budget per transition met (the paper's low "time limit"). Also the budget of the
+    /// further witnesses (components) Fuzzy-MSP looks for before planning a motion predicted hard, and of every
+    /// further witness Route-MSP's searches look for, the one after a failed one-step query included.
     pub explore_budget: u64,
     /// Pruned- and Fuzzy-MSP: sampler budget per transition on a candidate path (high).
     pub path_budget: u64,

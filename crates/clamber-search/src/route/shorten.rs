@@ -115,7 +115,9 @@ pub(crate) fn shorten(
         // At least two motions fewer (a grasp is two), with up to MOTION of `-ln P` to spare.
         let grasping = (b == motions.len()).then_some(problem.goal_hold);
         let goal = StanceWindow { stance: sb, grasping, cost_below: MOTION * (b - a - 1) as f64, motion_cost: MOTION };
-        let policy = Fuzzy::new(fuzzy.fuzzy.predictor, fuzzy.fuzzy.posterior, &sub_settings, true, MOTION).deferring();
+        let policy = Fuzzy::new(fuzzy.fuzzy.predictor, fuzzy.fuzzy.posterior, &sub_settings, true, MOTION)
+            .deferring()
+            .cheap_redraws();
         let Ok(mut r) = search(&sub, &goal, policy, fuzzy.oracles, &sub_settings, window_seed(seed, attempt), stop)
         else {
             continue;
