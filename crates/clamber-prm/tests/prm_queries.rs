@@ -190,28 +190,18 @@ fn same_seed_same_path_on_any_thread() {
 
 #[test]
 fn a_callback_can_cancel() {
-    let statics = demo();
+    // Ends that no motion joins (limb 0 switches branch and cannot stretch): the query runs until the callback
+    // stops it after its fifth milestone attempt.
+    let (pinned, a, b) = pinned();
     let mut rng = ChaCha8Rng::seed_from_u64(5);
-    let a = sample(&statics, FOUR, &mut rng);
-    let mut b = a;
-    // An unreachable goal branch keeps the query running until the callback stops it.
-    let hold0 = statics.terrain().hold(FOUR.hold(0).unwrap()).unwrap().pos;
-    let other = if a.elbow(0) >= 0.0 { Branch::Negative } else { Branch::Positive };
-    let (h, e) = statics.robot().limb_ik(a.x(), a.y(), a.theta(), 0, hold0, other).unwrap();
-    b.set_limb(0, h, e);
-    if statics.check(&b, FOUR).unwrap().is_err() {
-        b = a; // fall back to a trivially connected query; cancellation is then not reached
-    }
     let mut calls = 0;
     let mut cb = |p: &clamber_prm::Progress| {
         calls += 1;
         p.attempts < 5
     };
-    let r = prm::plan(&statics, FOUR, &a, &b, &PrmSettings::default(), &mut rng, Some(&mut cb)).unwrap();
-    if a != b {
-        assert_eq!(r.status, PrmStatus::NotFound(Exhausted::Cancelled));
-        assert_eq!(calls, 5);
-    }
+    let r = prm::plan(&pinned, FOUR, &a, &b, &PrmSettings::default(), &mut rng, Some(&mut cb)).unwrap();
+    assert_eq!(r.status, PrmStatus::NotFound(Exhausted::Cancelled));
+    assert_eq!((calls, r.stats.attempts), (5, 5));
 }
 
 #[test]
@@ -292,14 +282,15 @@ fn a_kept_roadmap_answers_later_queries_at_its_stance() {
     let (pinned, a, b) = pinned();
     let mut rm = prm::Roadmap::new(FOUR);
     let settings = PrmSettings { budget: Budget::count(60), ..Default::default() };
+    let mut milestones = 0;
     for _ in 0..2 {
         let r = prm::plan_on(&pinned, &mut rm, &a, &b, &settings, &mut rng, None).unwrap();
         assert_eq!(r.status, PrmStatus::NotFound(Exhausted::Count));
         assert_eq!(r.stats.attempts, 60, "each query has its own budget");
+        milestones += r.stats.milestones;
     }
-    // The endpoints stay in the roadmap (milestones are rare here: the sampler keeps limbs 1-3, on which the
-    // endpoints agree, on their branches, and the chassis can move only millimetres).
-    assert_eq!(rm.len(), 2, "the endpoints are kept once each");
+    // The endpoints stay in the roadmap, once each, with the milestones both queries added.
+    assert_eq!(rm.len() as u64, 2 + milestones, "the endpoints are kept once each");
 }
 
 /// `require_branches_of` only returns witnesses on the required branches of the chosen limbs; `relax` keeps the
