@@ -238,10 +238,10 @@ impl<'a> Fuzzy<'a> {
 
     /// The policy drawing a failed motion's other witness (`Engine::link_component`, on the elbow branches of
     /// the motion's start) with [`MspSettings::explore_budget`] instead of the whole path budget, the budget it
-    /// already gives the easier components it looks for before planning. Of the redraws at the path budget on
-    /// a 12 m wall, the 55% that found nothing spent the budget to the end, and the motions into the ones found
-    /// late failed as often as any. Route-MSP's searches use it (docs/performance.md, "Cheaper redraws", has
-    /// the measurements); Fuzzy-MSP keeps the path budget.
+    /// already gives the easier components it looks for before planning. Of 236 redraws at the path budget on
+    /// a 12 m wall, 129 found nothing and spent the whole budget, 61 of the other 107 found their witness within
+    /// 1,000 samples, and the one-step query after a found one failed 75 times in 107. Route-MSP's searches use
+    /// it (docs/performance.md, "Cheaper redraws", has the measurements); Fuzzy-MSP keeps the path budget.
     pub(crate) fn cheap_redraws(self) -> Fuzzy<'a> {
         Fuzzy { cheap_redraws: true, ..self }
     }
