@@ -116,8 +116,16 @@ fn a_run_cancelled_from_another_thread_stops_promptly() {
     // A 3 m wall that Fuzzy-MSP does not solve: it would search for seconds, up to its node cap.
     let p = Problem::load(fixture("problems/wall-3m.ron")).unwrap();
     let c = classifier(&p);
-    // Route-MSP plans this wall in about 2 s: cancelled at 0.15 s, it stops well before.
-    for planner in [Planner::Basic, Planner::Fuzzy(&c, Posterior::Binary), Planner::Route(&c, Posterior::Binary)] {
+    // Route-MSP plans the 3 m wall in about 0.3 s, too close to the flag under a loaded test run; the 12 m wall
+    // takes it 1.4-1.8 s: cancelled at 0.15 s, it stops well before.
+    let tall = Problem::load(fixture("problems/wall-12m.ron")).unwrap();
+    let ct = classifier(&tall);
+    let runs = [
+        (Planner::Basic, &p),
+        (Planner::Fuzzy(&c, Posterior::Binary), &p),
+        (Planner::Route(&ct, Posterior::Binary), &tall),
+    ];
+    for (planner, p) in runs {
         let flag = Arc::new(AtomicBool::new(false));
         let stop = clamber_prm::Termination::never().or_cancel(flag.clone());
         let raiser = {
@@ -128,7 +136,7 @@ fn a_run_cancelled_from_another_thread_stops_promptly() {
             })
         };
         let t0 = std::time::Instant::now();
-        let r = clamber_search::plan_until(&p, planner, &MspSettings::default(), 1, &stop).unwrap();
+        let r = clamber_search::plan_until(p, planner, &MspSettings::default(), 1, &stop).unwrap();
         let secs = t0.elapsed().as_secs_f64();
         raiser.join().unwrap();
         assert_eq!(r.status, PlanStatus::NotFound(Exhausted::Cancelled), "{}", planner.name());
