@@ -37,9 +37,15 @@
 //! instead of its full one: of the queries of classes 2 and 3 that succeeded in the log, 45 of 47 did so
 //! within 50 milestone attempts (and all 39 in the same log under today's build, docs/results.md). The
 //! prediction orders the search and sizes the budget; it never removes an edge.
+//!
+//! The evidence also records the chassis rotation between the two ends, for the query log. It tells failures
+//! apart: on the 12 m walls of seeds 1-4, class 0 motions through 3-hold stances succeeded in 93% of the
+//! queries under 0.1 rad and 44% beyond 0.8 rad (docs/performance.md, "Where the failed one-step queries go",
+//! and `tools/queries.py`). A class of its own for class 0's turning motions (0.5 rad or more) did not make the
+//! runs faster, on those walls or on the paper problems, so [`MotionEvidence::class`] does not read it.
 
 use crate::maps::HashMap;
-use clamber_model::{Config, Stance};
+use clamber_model::{Config, Stance, wrap_angle};
 use clamber_prm::StanceSpace;
 use serde::{Deserialize, Serialize};
 
@@ -50,6 +56,10 @@ pub struct MotionEvidence {
     pub branch_switches: u32,
     /// Chassis displacement between the two ends (m).
     pub chassis_distance_m: f64,
+    /// Chassis rotation between the two ends (rad, in `[0, pi]`). Recorded for the query log, not used by
+    /// [`class`](Self::class) (the module documentation says why); 0 in logs written before it was recorded.
+    #[serde(default)]
+    pub chassis_rotation_rad: f64,
 }
 
 impl MotionEvidence {
@@ -58,6 +68,7 @@ impl MotionEvidence {
         MotionEvidence {
             branch_switches: StanceSpace::branch_switches(stance, a, b).len() as u32,
             chassis_distance_m: ((a.x() - b.x()).powi(2) + (a.y() - b.y()).powi(2)).sqrt(),
+            chassis_rotation_rad: wrap_angle(b.theta() - a.theta()).abs(),
         }
     }
 
@@ -156,7 +167,7 @@ mod tests {
     use super::*;
 
     fn evidence(branch_switches: u32, chassis_distance_m: f64) -> MotionEvidence {
-        MotionEvidence { branch_switches, chassis_distance_m }
+        MotionEvidence { branch_switches, chassis_distance_m, chassis_rotation_rad: 0.0 }
     }
 
     #[test]
@@ -218,5 +229,23 @@ mod tests {
         assert_eq!(MotionEvidence::of(four, &a, &a), evidence(0, 0.0));
         let far = Config::new(0.3, -0.4, 0.0, [[0.3, -0.6], [-0.3, 0.6], [0.3, -0.6], [-0.3, 0.6]]);
         assert!((MotionEvidence::of(four, &a, &far).chassis_distance_m - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn evidence_records_the_chassis_rotation_the_short_way_round() {
+        let limbs = [[0.3, -0.6], [-0.3, 0.6], [0.3, -0.6], [-0.3, 0.6]];
+        let four = Stance::new([Some(0), Some(1), Some(2), Some(3)]);
+        let at = |theta: f64| Config::new(0.0, 0.0, theta, limbs);
+        let rotation = |a: f64, b: f64| MotionEvidence::of(four, &at(a), &at(b)).chassis_rotation_rad;
+        assert!((rotation(0.2, -0.3) - 0.5).abs() < 1e-12);
+        // Across the cut at +-pi: 0.2 rad, not 2 pi - 0.2.
+        assert!((rotation(3.04, -3.04) - (2.0 * std::f64::consts::PI - 6.08)).abs() < 1e-12);
+        assert_eq!(rotation(1.0, 1.0), 0.0);
+        // The rotation does not change the class.
+        let turned = MotionEvidence::of(four, &at(0.0), &at(1.5));
+        assert_eq!(turned.class(), 0);
+        // A log line written before the field existed still reads.
+        let old: MotionEvidence = serde_json::from_str(r#"{"branch_switches":1,"chassis_distance_m":0.27}"#).unwrap();
+        assert_eq!(old, MotionEvidence { branch_switches: 1, chassis_distance_m: 0.27, chassis_rotation_rad: 0.0 });
     }
 }
