@@ -8,7 +8,7 @@
 //! counts as one sample, whether or not it survives the cheap rejections.
 
 use crate::budget::{Budget, Exhausted};
-use clamber_model::{Branch, Config, LimbSet, NUM_LIMBS, Robot, Stance, Vector2, unit};
+use clamber_model::{Branch, Config, LimbSet, NUM_LIMBS, Robot, Stance, Vector2, unit, wrap_angle};
 use clamber_statics::{FailureCounts, StanceChecker, Statics, StaticsError};
 use rand::{Rng, RngExt};
 use std::f64::consts::PI;
@@ -79,6 +79,16 @@ pub struct StanceSampler<'a> {
     strict: LimbSet,
     /// Limbs whose preferred branch is tried first; the others start from a random branch.
     prefer: LimbSet,
+    /// The chassis heading most tries draw near ([`StanceSampler::prefer_heading`]).
+    heading: Option<Heading>,
+}
+
+/// A preferred chassis heading: a share of the tries draw theirs uniformly within `half_width` of `centre`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Heading {
+    centre: f64,
+    half_width: f64,
+    share: f64,
 }
 
 impl<'a> StanceSampler<'a> {
@@ -105,6 +115,7 @@ impl<'a> StanceSampler<'a> {
             preferred: None,
             strict: LimbSet(0),
             prefer: LimbSet::ALL,
+            heading: None,
         }
     }
 
@@ -141,6 +152,21 @@ impl<'a> StanceSampler<'a> {
         self.preferred = Some(std::array::from_fn(|l| Branch::of(q.elbow(l))));
         self.strict = limbs;
         self.prefer = limbs;
+        self
+    }
+
+    /// Draws the chassis heading of a share `share` of the tries uniformly within `half_width` (rad) of `theta`,
+    /// and the others' uniformly over the circle, as without it. A witness whose heading is near that of the
+    /// configuration a one-step motion will start from is more likely to be joined to it: on the 12 m scaling
+    /// walls, motions on the same elbow branches through 3-hold stances were planned in 93% of the queries whose
+    /// chassis turned under 0.1 rad and 44% of those that turned more than 0.8 rad (docs/performance.md, "Where
+    /// the failed one-step queries go"). The samples found are no longer uniform in heading: for witnesses,
+    /// not for the PRM's milestones. The feasible set is the same, and every try is still checked in full.
+    /// A `share` outside `[0, 1]` is clamped; a `half_width` that is not positive and finite, or a `theta` that
+    /// is not finite, leaves the heading uniform; a `half_width` beyond `pi` is `pi`.
+    pub fn prefer_heading(mut self, theta: f64, half_width: f64, share: f64) -> Self {
+        self.heading = (theta.is_finite() && half_width.is_finite() && half_width > 0.0 && share > 0.0)
+            .then(|| Heading { centre: theta, half_width: half_width.min(PI), share: share.min(1.0) });
         self
     }
 
@@ -218,7 +244,10 @@ impl<'a> StanceSampler<'a> {
     /// One sample: `Some` if it produced a feasible configuration.
     pub fn try_once<R: Rng + ?Sized>(&mut self, rng: &mut R) -> Option<Config> {
         let robot = self.checker.robot();
-        let theta = rng.random_range(-PI..PI);
+        let theta = match self.heading {
+            Some(h) if rng.random_bool(h.share) => wrap_angle(h.centre + rng.random_range(-h.half_width..h.half_width)),
+            _ => rng.random_range(-PI..PI),
+        };
         let (sin, cos) = theta.sin_cos();
         // Chassis centre: hip_i = c + R u(theta + psi_i) must lie within [r_min, r_max] of hold_i.
         let mut centers = [Vector2::zeros(); NUM_LIMBS];

@@ -42,7 +42,9 @@
 //! apart: on the 12 m walls of seeds 1-4, class 0 motions through 3-hold stances succeeded in 93% of the
 //! queries under 0.1 rad and 44% beyond 0.8 rad (docs/performance.md, "Where the failed one-step queries go",
 //! and `tools/queries.py`). A class of its own for class 0's turning motions (0.5 rad or more) did not make the
-//! runs faster, on those walls or on the paper problems, so [`MotionEvidence::class`] does not read it.
+//! runs faster, on those walls or on the paper problems, so [`MotionEvidence::class`] does not read it; Route-MSP
+//! acts on it before the query instead, drawing witnesses whose heading is close to the motion's start
+//! (`Fuzzy::close_witnesses`, docs/performance.md, "Witnesses that turn little").
 
 use crate::maps::HashMap;
 use clamber_model::{Config, Stance, wrap_angle};

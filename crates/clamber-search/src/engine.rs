@@ -46,7 +46,8 @@ pub(crate) struct Engine<'a, P: Policy> {
 
 impl<'a, P: Policy> Engine<'a, P> {
     /// An engine whose graph holds just the start, at `start_config`.
-    pub(crate) fn new(task: Task<'a>, policy: P, queries: Queries<'a>, start_config: Config) -> Self {
+    pub(crate) fn new(task: Task<'a>, policy: P, mut queries: Queries<'a>, start_config: Config) -> Self {
+        queries.close_witnesses = policy.close_witnesses();
         let mut e = Engine {
             task,
             policy,

@@ -48,6 +48,22 @@ pub trait OneStepOracles: Sync {
         stop: &Termination,
     ) -> Witness;
 
+    /// [`witness`](Self::witness) with `near` for a search that also wants the witness's chassis heading close
+    /// to `near`'s, so that the motion from `near` turns little (Route-MSP's searches ask for it, through their
+    /// policy). The default answers as [`witness`](Self::witness) does; [`PrmOracles`] draws most of its tries'
+    /// headings near `near`'s ([`StanceSampler::prefer_heading`]).
+    fn witness_close(
+        &self,
+        statics: &Statics,
+        t: TransitionKey,
+        budget: u64,
+        near: (Config, LimbSet),
+        rng: &mut ChaCha8Rng,
+        stop: &Termination,
+    ) -> Witness {
+        self.witness(statics, t, budget, Some(near), rng, stop)
+    }
+
     /// Another witness of `t` with the limbs `kept` on `near`'s elbow branches, within `budget` samples.
     #[allow(clippy::too_many_arguments)]
     fn component(
@@ -95,6 +111,35 @@ fn draw(
     }
 }
 
+/// The half-width (rad) of the heading window of [`OneStepOracles::witness_close`]'s tries in [`PrmOracles`].
+const CLOSE_HEADING: f64 = 0.2;
+
+/// The share of [`PrmOracles`]' tries in [`OneStepOracles::witness_close`] whose heading is drawn in the window;
+/// the others draw theirs over the whole circle, so that a transition whose witnesses all turn far is still
+/// found. With 0.8 and 0.2 rad, paired against uniform headings on the 12 m scaling walls, Route-MSP failed
+/// about a fifth fewer one-step queries and planned in 0.937 and 0.900 of the time (two rounds of 50 runs;
+/// docs/performance.md, "Witnesses that turn little").
+const CLOSE_SHARE: f64 = 0.8;
+
+/// Half the budget on `near`'s branches (the kept limbs), the rest preferring them.
+fn near_draw(
+    s: StanceSampler<'_>,
+    q: &Config,
+    kept: LimbSet,
+    rng: &mut ChaCha8Rng,
+    budget: u64,
+    stop: &Termination,
+) -> Result<Option<Config>, Exhausted> {
+    let mut s = s.require_branches_of(q, kept);
+    match draw(&mut s, rng, budget / 2, stop) {
+        Ok(None) => {
+            s.relax();
+            draw(&mut s, rng, budget - budget / 2, stop)
+        }
+        other => other,
+    }
+}
+
 fn witness_of(found: Result<Option<Config>, Exhausted>) -> Witness {
     match found {
         Ok(Some(q)) => Witness::Found(q),
@@ -115,21 +160,26 @@ impl OneStepOracles for PrmOracles {
     ) -> Witness {
         let Ok(s) = StanceSampler::transition(statics, t.stance, t.free_limb) else { return Witness::NotFound };
         witness_of(match near {
-            Some((q, kept)) => {
-                let mut s = s.require_branches_of(&q, kept);
-                match draw(&mut s, rng, budget / 2, stop) {
-                    Ok(None) => {
-                        s.relax();
-                        draw(&mut s, rng, budget - budget / 2, stop)
-                    }
-                    other => other,
-                }
-            }
+            Some((q, kept)) => near_draw(s, &q, kept, rng, budget, stop),
             None => {
                 let mut s = s;
                 draw(&mut s, rng, budget, stop)
             }
         })
+    }
+
+    fn witness_close(
+        &self,
+        statics: &Statics,
+        t: TransitionKey,
+        budget: u64,
+        (q, kept): (Config, LimbSet),
+        rng: &mut ChaCha8Rng,
+        stop: &Termination,
+    ) -> Witness {
+        let Ok(s) = StanceSampler::transition(statics, t.stance, t.free_limb) else { return Witness::NotFound };
+        let s = s.prefer_heading(q.theta(), CLOSE_HEADING, CLOSE_SHARE);
+        witness_of(near_draw(s, &q, kept, rng, budget, stop))
     }
 
     fn component(

@@ -102,6 +102,13 @@ pub(crate) trait Policy {
     fn links_components(&self) -> bool {
         false
     }
+
+    /// Whether a witness sampled for a motion's end is drawn with its chassis heading close to the motion's
+    /// start ([`OneStepOracles::witness_close`](crate::oracles::OneStepOracles::witness_close)); the paper's
+    /// planners draw headings uniformly.
+    fn close_witnesses(&self) -> bool {
+        false
+    }
 }
 
 /// Basic-MSP: every transition met is sampled with the low `explore_budget`.
@@ -183,6 +190,8 @@ pub(crate) struct Fuzzy<'a> {
     deferred: Option<f64>,
     /// Whether a failed motion's other witness is drawn with the explore budget ([`Fuzzy::cheap_redraws`]).
     cheap_redraws: bool,
+    /// Whether witnesses are drawn with headings close to the motion's start ([`Fuzzy::close_witnesses`]).
+    close_witnesses: bool,
 }
 
 impl<'a> Fuzzy<'a> {
@@ -206,6 +215,7 @@ impl<'a> Fuzzy<'a> {
             staged: false,
             deferred: None,
             cheap_redraws: false,
+            close_witnesses: false,
         }
     }
 
@@ -244,6 +254,17 @@ impl<'a> Fuzzy<'a> {
     /// it (docs/performance.md, "Cheaper redraws", has the measurements); Fuzzy-MSP keeps the path budget.
     pub(crate) fn cheap_redraws(self) -> Fuzzy<'a> {
         Fuzzy { cheap_redraws: true, ..self }
+    }
+
+    /// The policy asking for witnesses whose chassis heading is close to that of the configuration the motion
+    /// to them starts from (most tries within 0.2 rad of it, `oracles.rs`): the motion turns less, and motions
+    /// that turn are the ones that fail. Paired against uniform headings on the 12 m scaling walls, Route-MSP
+    /// failed about a fifth fewer one-step queries, with plans about 1% shorter, in 0.937 and 0.900 of the time
+    /// (two rounds of 50 runs). Route-MSP's segments and shortening windows and replanning's detours use it
+    /// (docs/performance.md, "Witnesses that turn little"); the direct attempt and the fallback, where it was
+    /// mixed on the paper problems, and Fuzzy-MSP draw headings uniformly, as the paper's sampler does.
+    pub(crate) fn close_witnesses(self) -> Fuzzy<'a> {
+        Fuzzy { close_witnesses: true, ..self }
     }
 
     /// The cost of a predicted-feasible transition, `-ln P(T)` at probability 1: the goal-distance term's unit.
@@ -287,6 +308,10 @@ impl Policy for Fuzzy<'_> {
 
     fn links_components(&self) -> bool {
         self.components
+    }
+
+    fn close_witnesses(&self) -> bool {
+        self.close_witnesses
     }
 
     fn first_stage(&self, settings: &MspSettings) -> Option<u64> {

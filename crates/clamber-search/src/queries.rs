@@ -81,6 +81,9 @@ pub(crate) struct Queries<'a> {
     pub(crate) stopped: Option<Exhausted>,
     /// The run's counters and phase times.
     pub(crate) stats: MspStats,
+    /// Whether witnesses drawn for a motion's end ask for a heading close to its start
+    /// ([`OneStepOracles::witness_close`]; set from the policy).
+    pub(crate) close_witnesses: bool,
 }
 
 impl<'a> Queries<'a> {
@@ -108,6 +111,7 @@ impl<'a> Queries<'a> {
             stop,
             stopped: None,
             stats,
+            close_witnesses: false,
         }
     }
 
@@ -195,7 +199,12 @@ impl<'a> Queries<'a> {
             return None;
         }
         let t0 = Instant::now();
-        let found = self.oracles.witness(&self.statics, t, budget, near, &mut self.rng, &self.stop);
+        let found = match near {
+            Some(near) if self.close_witnesses => {
+                self.oracles.witness_close(&self.statics, t, budget, near, &mut self.rng, &self.stop)
+            }
+            _ => self.oracles.witness(&self.statics, t, budget, near, &mut self.rng, &self.stop),
+        };
         self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
         let found = match found {
             Witness::Found(q) => Some(q),

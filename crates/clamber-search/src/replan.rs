@@ -340,7 +340,10 @@ fn rejoin(
         }
         let targets = points.iter().map(|&p| (stance_at(p), (p == rest.len()).then_some(here.goal_hold))).collect();
         let goal = AnyStance { targets, motion_cost: MOTION * REPAIR_WEIGHT };
-        let policy = Fuzzy::new(fuzzy.predictor, fuzzy.posterior, &sub, true, MOTION).deferring().cheap_redraws();
+        let policy = Fuzzy::new(fuzzy.predictor, fuzzy.posterior, &sub, true, MOTION)
+            .deferring()
+            .cheap_redraws()
+            .close_witnesses();
         let seed = splitmix64(seed ^ (attempt as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
         let Ok(mut r) = search(here, &goal, policy, &oracles, &sub, seed, stop) else { return None };
         stats.accumulate(&r.stats);

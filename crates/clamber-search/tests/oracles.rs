@@ -21,6 +21,8 @@ fn fixture(p: &str) -> String {
 #[derive(Default)]
 struct Counting {
     witnesses: AtomicU64,
+    /// Witnesses asked for with a heading close to the motion's start.
+    close: AtomicU64,
     components: AtomicU64,
     motions: AtomicU64,
     no_motions: bool,
@@ -38,6 +40,19 @@ impl OneStepOracles for Counting {
     ) -> Witness {
         self.witnesses.fetch_add(1, Ordering::Relaxed);
         PrmOracles.witness(statics, t, budget, near, rng, stop)
+    }
+
+    fn witness_close(
+        &self,
+        statics: &Statics,
+        t: TransitionKey,
+        budget: u64,
+        near: (Config, LimbSet),
+        rng: &mut ChaCha8Rng,
+        stop: &Termination,
+    ) -> Witness {
+        self.close.fetch_add(1, Ordering::Relaxed);
+        PrmOracles.witness_close(statics, t, budget, near, rng, stop)
     }
 
     fn component(
@@ -96,15 +111,92 @@ fn a_counting_oracle_sees_every_question_and_changes_no_plan() {
         assert_eq!(own.status, PlanStatus::Found, "{planner}");
         assert_eq!(own.motions, plugged.motions, "{planner}: the same plan through the plugged-in oracles");
         let s = plugged.stats;
-        let asked = counting.witnesses.load(Ordering::Relaxed) + counting.components.load(Ordering::Relaxed);
+        let close = counting.close.load(Ordering::Relaxed);
+        let asked = counting.witnesses.load(Ordering::Relaxed) + close + counting.components.load(Ordering::Relaxed);
         assert_eq!(asked, s.transitions_sampled, "{planner}: every witness question is counted once");
+        // The paper's planners, and Route-MSP's direct attempt (which plans paper-4), sample headings uniformly.
+        assert_eq!(close, 0, "{planner}: witnesses asked close to the motion's start");
+        let route = planner.kind() == clamber_search::PlannerKind::Route;
         assert!(counting.motions.load(Ordering::Relaxed) > 0, "{planner}");
         // Route-MSP joins shortened windows on a fresh roadmap of its own, outside the oracles.
-        if planner.kind() != clamber_search::PlannerKind::Route {
+        if !route {
             assert_eq!(counting.motions.load(Ordering::Relaxed), s.prm_queries, "{planner}");
         }
         let failing = Counting { no_motions: true, ..Counting::default() };
         let r = planner.plan_with(&p, &MspSettings { max_expansions: 2_000, ..settings }, 3, &never, &failing).unwrap();
         assert!(matches!(r.status, PlanStatus::NotFound(_)) && r.motions.is_empty(), "{planner}: {:?}", r.status);
     }
+}
+
+#[test]
+fn route_msp_segments_ask_for_witnesses_close_to_the_motion_start() {
+    let p = Problem::load(fixture("problems/wall-3m.ron")).unwrap();
+    let file = ModelFile::load(fixture("models/nn.json")).unwrap();
+    let c = TransitionClassifier::from_file(&file, &p.robot, &p.terrain).unwrap();
+    let planner = Planner::Route(&c, Posterior::Binary);
+    let never = Termination::never();
+    let settings = MspSettings::default();
+    let counting = Counting::default();
+    let own = planner.plan(&p, &settings, 3, &never).unwrap();
+    let plugged = planner.plan_with(&p, &settings, 3, &never, &counting).unwrap();
+    assert_eq!(own.status, PlanStatus::Found);
+    assert_eq!(own.motions, plugged.motions, "the same plan through the plugged-in oracles");
+    let close = counting.close.load(Ordering::Relaxed);
+    let asked = counting.witnesses.load(Ordering::Relaxed) + close + counting.components.load(Ordering::Relaxed);
+    assert_eq!(asked, plugged.stats.transitions_sampled);
+    assert!(close > 0, "the relay's searches draw their witnesses close to the motion's start");
+}
+
+/// An oracle of the three required questions only: `witness_close` falls back to `witness`.
+struct Plain;
+
+impl OneStepOracles for Plain {
+    fn witness(
+        &self,
+        statics: &Statics,
+        t: TransitionKey,
+        budget: u64,
+        near: Option<(Config, LimbSet)>,
+        rng: &mut ChaCha8Rng,
+        stop: &Termination,
+    ) -> Witness {
+        PrmOracles.witness(statics, t, budget, near, rng, stop)
+    }
+
+    fn component(
+        &self,
+        statics: &Statics,
+        t: TransitionKey,
+        budget: u64,
+        near: &Config,
+        kept: LimbSet,
+        rng: &mut ChaCha8Rng,
+        stop: &Termination,
+    ) -> Witness {
+        PrmOracles.component(statics, t, budget, near, kept, rng, stop)
+    }
+
+    fn motion(
+        &self,
+        statics: &Statics,
+        roadmap: &mut Roadmap,
+        qa: &Config,
+        qb: &Config,
+        settings: &PrmSettings,
+        rng: &mut ChaCha8Rng,
+        stop: &Termination,
+    ) -> Result<PrmResult, PrmError> {
+        PrmOracles.motion(statics, roadmap, qa, qb, settings, rng, stop)
+    }
+}
+
+#[test]
+fn an_oracle_without_close_witnesses_still_serves_route_msp() {
+    let p = Problem::load(fixture("problems/wall-3m.ron")).unwrap();
+    let file = ModelFile::load(fixture("models/nn.json")).unwrap();
+    let c = TransitionClassifier::from_file(&file, &p.robot, &p.terrain).unwrap();
+    let planner = Planner::Route(&c, Posterior::Binary);
+    let r = planner.plan_with(&p, &MspSettings::default(), 3, &Termination::never(), &Plain).unwrap();
+    assert_eq!(r.status, PlanStatus::Found);
+    assert!(!r.motions.is_empty());
 }

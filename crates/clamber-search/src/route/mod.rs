@@ -26,7 +26,9 @@
 //!    ([`RouteSettings::segment_tie_break`]). Each transition of a candidate path is sampled in two stages
 //!    ([`RouteSettings::staged_sampling`], as in the direct attempt and the fallback), and after a failed one-step
 //!    query the head transition's other witness is drawn with [`MspSettings::explore_budget`], not the path budget,
-//!    in every search of the run (docs/performance.md, "Cheaper redraws"). A segment that fails
+//!    in every search of the run (docs/performance.md, "Cheaper redraws"). A witness for a motion's end is drawn
+//!    with most of the sampler's tries turning the chassis little from the motion's start (segments and
+//!    shortening windows; docs/performance.md, "Witnesses that turn little"). A segment that fails
 //!    tries half and a quarter of the advance; when all of its [`RouteSettings::candidates`] legs fail, the relay
 //!    backtracks to the previous segment's next leg.
 //! 4. **Shortening.** The relay's plan is shortened window by window (`shorten.rs`): each window of at most

@@ -182,7 +182,8 @@ pub(crate) fn relay(
         // paths, and the runs 3-5 times slower (docs/results.md).
         let policy =
             Fuzzy::new(fuzzy.fuzzy.predictor, fuzzy.fuzzy.posterior, &sub_settings, false, rs.segment_motion_cost);
-        let policy = if rs.staged_sampling { policy.staged() } else { policy }.deferring().cheap_redraws();
+        let policy =
+            if rs.staged_sampling { policy.staged() } else { policy }.deferring().cheap_redraws().close_witnesses();
         let seed = segment_seed(seed, depth, attempt);
         let mut r = search(&sub, goal, policy, fuzzy.oracles, &sub_settings, seed, stop)?;
         stats.accumulate(&r.stats);

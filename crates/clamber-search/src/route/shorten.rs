@@ -117,7 +117,8 @@ pub(crate) fn shorten(
         let goal = StanceWindow { stance: sb, grasping, cost_below: MOTION * (b - a - 1) as f64, motion_cost: MOTION };
         let policy = Fuzzy::new(fuzzy.fuzzy.predictor, fuzzy.fuzzy.posterior, &sub_settings, true, MOTION)
             .deferring()
-            .cheap_redraws();
+            .cheap_redraws()
+            .close_witnesses();
         let Ok(mut r) = search(&sub, &goal, policy, fuzzy.oracles, &sub_settings, window_seed(seed, attempt), stop)
         else {
             continue;
