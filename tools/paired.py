@@ -8,11 +8,13 @@ So a change measured on a few walls once each can look better or worse than it i
 the machine's drift touches both alike, and reports the geometric mean of the per-run time ratios, how many
 runs got faster, and the plans' total length.
 
-Usage: python3 tools/paired.py OLD_BIN NEW_BIN [--height H] [--walls N] [--offsets K] [-- PLAN FLAGS...]
+Usage: python3 tools/paired.py OLD_BIN NEW_BIN [--height H] [--walls N] [--offsets K] [--first-offset F]
+                                [-- PLAN FLAGS...]
 
 The walls are the scaling suite's (`clamber terrain --wall --width 1.2 --height H --density 20 --route-rung
-0.2 --seed W`, W = 1..N, made with OLD_BIN); the plan seeds are W + 100 k for k = 0..K-1. Defaults: H = 12,
-N = 10, K = 5 (50 runs per build). Every run's figures go to paired-H.json in the working directory.
+0.2 --seed W`, W = 1..N, made with OLD_BIN); the plan seeds are W + 100 k for k = F..F+K-1, so that a second
+round with F = K runs on seeds the first did not. Defaults: H = 12, N = 10, K = 5, F = 0 (50 runs per build).
+Every run's figures go to paired-H.json in the working directory.
 """
 
 import json
@@ -42,6 +44,7 @@ def main(argv: list[str]) -> None:
     old, new = argv[0], argv[1]
     opts = dict(zip(argv[2::2], argv[3::2]))
     height, walls, offsets = opts.get("--height", "12"), int(opts.get("--walls", 10)), int(opts.get("--offsets", 5))
+    first = int(opts.get("--first-offset", 0))
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         d = Path(tmp)
@@ -50,7 +53,7 @@ def main(argv: list[str]) -> None:
             subprocess.run([old, "terrain", "--wall", "--width", "1.2", "--height", height, "--density", "20",
                             "--route-rung", "0.2", "--seed", str(w), "--out", str(wall)],
                            check=True, stdout=subprocess.DEVNULL)
-        for k in range(offsets):
+        for k in range(first, first + offsets):
             for w in range(1, walls + 1):
                 wall, seed = d / f"w{height}-{w}.json", w + 100 * k
                 a = run(old, wall, seed, d / "a.json", flags)
