@@ -17,6 +17,12 @@ fn fixture(p: &str) -> String {
     format!("{}/../../fixtures/{p}", env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The shipped `nn` classifier for `p`'s robot and terrain.
+fn nn(p: &Problem) -> TransitionClassifier {
+    let file = ModelFile::load(fixture("models/nn.json")).unwrap();
+    TransitionClassifier::from_file(&file, &p.robot, &p.terrain).unwrap()
+}
+
 /// clamber's oracles, counted; with `no_motions`, every motion query fails instead.
 #[derive(Default)]
 struct Counting {
@@ -95,8 +101,7 @@ impl OneStepOracles for Counting {
 #[test]
 fn a_counting_oracle_sees_every_question_and_changes_no_plan() {
     let p = Problem::load(fixture("problems/paper-4.ron")).unwrap();
-    let file = ModelFile::load(fixture("models/nn.json")).unwrap();
-    let c = TransitionClassifier::from_file(&file, &p.robot, &p.terrain).unwrap();
+    let c = nn(&p);
     let never = Termination::never();
     let settings = MspSettings::default();
     for planner in [
@@ -131,8 +136,7 @@ fn a_counting_oracle_sees_every_question_and_changes_no_plan() {
 #[test]
 fn route_msp_segments_ask_for_witnesses_close_to_the_motion_start() {
     let p = Problem::load(fixture("problems/wall-3m.ron")).unwrap();
-    let file = ModelFile::load(fixture("models/nn.json")).unwrap();
-    let c = TransitionClassifier::from_file(&file, &p.robot, &p.terrain).unwrap();
+    let c = nn(&p);
     let planner = Planner::Route(&c, Posterior::Binary);
     let never = Termination::never();
     let settings = MspSettings::default();
@@ -147,8 +151,10 @@ fn route_msp_segments_ask_for_witnesses_close_to_the_motion_start() {
     assert!(close > 0, "the relay's searches draw their witnesses close to the motion's start");
 }
 
-/// An oracle of the three required questions only: `witness_close` falls back to `witness`.
-struct Plain;
+/// An oracle of the three required questions only, counted by the wrapped [`Counting`]: its `witness_close` is
+/// the trait's default.
+#[derive(Default)]
+struct Plain(Counting);
 
 impl OneStepOracles for Plain {
     fn witness(
@@ -160,7 +166,7 @@ impl OneStepOracles for Plain {
         rng: &mut ChaCha8Rng,
         stop: &Termination,
     ) -> Witness {
-        PrmOracles.witness(statics, t, budget, near, rng, stop)
+        self.0.witness(statics, t, budget, near, rng, stop)
     }
 
     fn component(
@@ -173,7 +179,7 @@ impl OneStepOracles for Plain {
         rng: &mut ChaCha8Rng,
         stop: &Termination,
     ) -> Witness {
-        PrmOracles.component(statics, t, budget, near, kept, rng, stop)
+        self.0.component(statics, t, budget, near, kept, rng, stop)
     }
 
     fn motion(
@@ -186,17 +192,21 @@ impl OneStepOracles for Plain {
         rng: &mut ChaCha8Rng,
         stop: &Termination,
     ) -> Result<PrmResult, PrmError> {
-        PrmOracles.motion(statics, roadmap, qa, qb, settings, rng, stop)
+        self.0.motion(statics, roadmap, qa, qb, settings, rng, stop)
     }
 }
 
 #[test]
-fn an_oracle_without_close_witnesses_still_serves_route_msp() {
+fn an_oracle_without_close_witnesses_is_asked_witness_instead() {
     let p = Problem::load(fixture("problems/wall-3m.ron")).unwrap();
-    let file = ModelFile::load(fixture("models/nn.json")).unwrap();
-    let c = TransitionClassifier::from_file(&file, &p.robot, &p.terrain).unwrap();
+    let c = nn(&p);
     let planner = Planner::Route(&c, Posterior::Binary);
-    let r = planner.plan_with(&p, &MspSettings::default(), 3, &Termination::never(), &Plain).unwrap();
+    let plain = Plain::default();
+    let r = planner.plan_with(&p, &MspSettings::default(), 3, &Termination::never(), &plain).unwrap();
     assert_eq!(r.status, PlanStatus::Found);
-    assert!(!r.motions.is_empty());
+    // Every witness question, the segments' close ones included, reached `witness` or `component`.
+    let counted = &plain.0;
+    assert_eq!(counted.close.load(Ordering::Relaxed), 0);
+    let asked = counted.witnesses.load(Ordering::Relaxed) + counted.components.load(Ordering::Relaxed);
+    assert_eq!(asked, r.stats.transitions_sampled);
 }
