@@ -104,7 +104,7 @@ fn a_file_created_during_the_run_is_never_replaced() {
 
     // clamber data's final rename of FILE.partial.
     let labels = dir.join("labels.jsonl");
-    let args = ["data", "--count", "400", "--budget", "2000", "--seed", "3", "--out", labels.to_str().unwrap()];
+    let args = ["data", "--count", "2000", "--budget", "2000", "--seed", "3", "--out", labels.to_str().unwrap()];
     let (code, err) = race(&args, &labels, 300);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("a file appeared there"), "{err}");
@@ -265,17 +265,18 @@ fn messages_name_the_field_the_value_and_what_differs() {
 fn a_labelling_time_limit_stops_inside_a_label() {
     let dir = scratch("label-limit");
     let out = dir.join("big.jsonl");
-    // Offsets of up to 10 m are mostly out of reach: each label samples its whole budget of 10^9, minutes of
-    // work, unless the time limit reaches into the sampler.
+    // Offsets of up to 1 m: most transitions are empty, and the ones whose holds some heading could still
+    // reach (the others are answered at once) sample their whole budget of 10^9, minutes of work, unless the
+    // time limit reaches into the sampler.
     let t = std::time::Instant::now();
     let (code, stdout, err) = clamber(&[
         "data",
         "--count",
-        "4",
+        "40",
         "--budget",
         "1000000000",
         "--domain",
-        "10",
+        "1",
         "--time-limit",
         "1",
         "--out",

@@ -104,7 +104,13 @@ fn a_header_that_counts_its_records_catches_a_file_cut_at_a_line_boundary() {
     rec.as_object_mut().unwrap().remove("features");
     let no_header_count = lines[0].replace(",\"records\":40", "");
     std::fs::write(&p, format!("{no_header_count}\n{rec}\n")).unwrap();
-    assert_eq!(read_labels(&p).unwrap().1[0].features, records[0].features);
+    // Derived from the holds as written: the normals are stored in degrees, so the angles come back within
+    // rounding of the generator's radians, not always to the bit.
+    let derived = &read_labels(&p).unwrap().1[0].features;
+    assert_eq!(derived.len(), records[0].features.len());
+    for (a, b) in derived.iter().zip(&records[0].features) {
+        assert!((a - b).abs() < 1e-12, "{derived:?} against {:?}", records[0].features);
+    }
     rec["features"] = serde_json::json!(vec![0.0; 9]);
     std::fs::write(&p, format!("{no_header_count}\n{rec}\n")).unwrap();
     assert!(read_labels(&p).unwrap_err().to_string().contains("features disagree"));

@@ -43,11 +43,15 @@
 //! ```
 
 pub mod budget;
+pub mod headings;
 pub mod prm;
+pub mod reach;
 pub mod sampler;
 pub mod space;
 
 pub use budget::{Budget, ClimbProgress, Exhausted, Termination};
+pub use headings::HeadingSet;
 pub use prm::{PrmError, PrmResult, PrmSettings, PrmStats, PrmStatus, Progress, Roadmap};
-pub use sampler::{SampleOutcome, StanceSampler, reach_annulus};
+pub use reach::reach_annulus;
+pub use sampler::{SampleOutcome, StanceSampler};
 pub use space::{Point, StanceSpace};

@@ -1,28 +1,22 @@
 //! Sampling feasible configurations at a stance, and witnesses of transitions (docs/model.md section 5).
 //!
-//! A sample draws the chassis orientation first, uniformly, then the chassis centre uniformly in the
-//! bounding box of the intersection of the contact limbs' reach annuli (each hip must lie within reach of its
-//! hold), rejects it unless it lies in every annulus, solves each contact limb's IK on both elbow branches
-//! (keeping those within joint limits), draws the free limb's joints (if any) within limits, and checks every
-//! branch combination, cheapest test first, until one is feasible. Every draw of an orientation and a centre
-//! counts as one sample, whether or not it survives the cheap rejections.
+//! A sample draws the chassis orientation first, uniformly, and rejects it at once if it lies outside the
+//! headings at which the contact hips can all reach their holds ([`HeadingSet`], computed once per sampler);
+//! then it draws the chassis centre uniformly in the bounding box of the intersection of the contact limbs'
+//! reach annuli (each hip must lie within reach of its hold), rejects it unless it lies in every annulus,
+//! solves each contact limb's IK on both elbow branches (keeping those within joint limits), draws the free
+//! limb's joints (if any) within limits, and checks every branch combination, cheapest test first, until one
+//! is feasible. Every draw of an orientation counts as one sample, whether or not it survives the cheap
+//! rejections: the heading test rejects only tries the reach tests would have, so a sample succeeds with the
+//! same probability as without it, and a stance whose set is empty is answered "not found" without a draw.
 
 use crate::budget::{Budget, Exhausted};
-use clamber_model::{Branch, Config, LimbSet, NUM_LIMBS, Robot, Stance, Vector2, unit, wrap_angle};
+use crate::headings::HeadingSet;
+pub use crate::reach::reach_annulus;
+use clamber_model::{Branch, Config, LimbSet, NUM_LIMBS, Stance, Vector2, unit, wrap_angle};
 use clamber_statics::{FailureCounts, StanceChecker, Statics, StaticsError};
 use rand::{Rng, RngExt};
 use std::f64::consts::PI;
-
-/// Smallest and largest hip-to-hand distance a limb reaches within its elbow limits.
-pub fn reach_annulus(robot: &Robot) -> (f64, f64) {
-    let [l1, l2] = robot.link_lengths();
-    let [lo, hi] = robot.elbow_limits();
-    let r = |b: f64| (l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * b.cos()).max(0.0).sqrt();
-    // r(b) decreases in |b| on [0, pi].
-    let nearest_zero = if lo <= 0.0 && hi >= 0.0 { 0.0 } else { lo.abs().min(hi.abs()) };
-    let farthest = lo.abs().max(hi.abs()).min(PI);
-    (r(farthest), r(nearest_zero))
-}
 
 /// The result of a sampling query.
 #[derive(Debug, Clone, PartialEq)]
@@ -81,6 +75,9 @@ pub struct StanceSampler<'a> {
     prefer: LimbSet,
     /// The chassis heading most tries draw near ([`StanceSampler::prefer_heading`]).
     heading: Option<Heading>,
+    /// The headings at which the contact hips can all reach their holds: a try outside them fails whatever
+    /// its centre, and is told so before its trigonometry.
+    headings: HeadingSet,
 }
 
 /// A preferred chassis heading: a share of the tries draw theirs uniformly within `half_width` of `centre`.
@@ -103,7 +100,13 @@ impl<'a> StanceSampler<'a> {
             n += 1;
         }
         let hip_dirs = std::array::from_fn(|l| unit(checker.robot().hip_angles()[l]));
+        let mut holds = [(0, Vector2::zeros()); NUM_LIMBS];
+        for (h, &l) in holds.iter_mut().zip(&contacts[..n]) {
+            *h = (l, checker.hold_position(l).expect("contact limbs have holds"));
+        }
+        let headings = HeadingSet::of_contacts(checker.robot(), &holds[..n]);
         StanceSampler {
+            headings,
             free: stance.free_limb(),
             hip_dirs,
             checker,
@@ -175,6 +178,14 @@ impl<'a> StanceSampler<'a> {
         self.strict = LimbSet(0);
     }
 
+    /// The chassis headings at which every pair of contact hips can reach its holds together (a necessary
+    /// condition of every sample, [`HeadingSet`]). Empty: no configuration of the stance has its contact hands
+    /// on their holds, and [`sample_until`](Self::sample_until) answers "not found" at once, its whole budget
+    /// counted as spent.
+    pub fn headings(&self) -> &HeadingSet {
+        &self.headings
+    }
+
     /// The checker used.
     pub fn checker(&self) -> &StanceChecker<'a> {
         &self.checker
@@ -193,6 +204,10 @@ impl<'a> StanceSampler<'a> {
         budget: &Budget,
         stop: &crate::Termination,
     ) -> SampleOutcome {
+        if self.headings.is_empty() {
+            // Every try would fail the reach test: the whole budget is spent, and nothing was drawn.
+            return SampleOutcome::NotFound { samples: budget.count, reason: Exhausted::Count };
+        }
         let deadline = budget.deadline();
         let mut samples = 0;
         while samples < budget.count {
@@ -248,6 +263,9 @@ impl<'a> StanceSampler<'a> {
             Some(h) if rng.random_bool(h.share) => wrap_angle(h.centre + rng.random_range(-h.half_width..h.half_width)),
             _ => rng.random_range(-PI..PI),
         };
+        if !self.headings.contains(theta) {
+            return None;
+        }
         let (sin, cos) = theta.sin_cos();
         // Chassis centre: hip_i = c + R u(theta + psi_i) must lie within [r_min, r_max] of hold_i.
         let mut centers = [Vector2::zeros(); NUM_LIMBS];
@@ -354,18 +372,5 @@ impl<'a> StanceSampler<'a> {
             }
         }
         None
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn lemur_reach_annulus() {
-        let (lo, hi) = reach_annulus(&Robot::lemur2b());
-        // r(150 deg) = sqrt(0.08 + 0.08 cos 150) = 0.10353
-        assert!((lo - 0.103527).abs() < 1e-5, "{lo}");
-        assert!((hi - 0.4).abs() < 1e-12);
     }
 }

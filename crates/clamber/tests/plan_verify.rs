@@ -215,12 +215,13 @@ fn route_msp_plans_of_generated_walls_verify() {
 
 #[test]
 fn shortening_a_relay_plan_never_lengthens_it_and_keeps_it_valid() {
-    // The 3 m walls of seeds 4 and 6 of `clamber bench --scaling --seeds 20`, where the windows find shorter
-    // ways (the relay's plans of 42 and 38 motions become 38 and 36 since `f91f66a`; which walls they shorten
-    // changes with the searches' random draws: 7 and 10 from `32fd29a`, 16 and 18 before).
+    // The 3 m walls of seeds 9 and 10 of `clamber bench --scaling --seeds 20`, where the windows find shorter
+    // ways (the relay's plans of 38 and 36 motions become 36 and 34 since the sampler's heading test; which
+    // walls they shorten changes with the searches' random draws: 4 and 6 from `f91f66a`, 7 and 10 from
+    // `32fd29a`, 16 and 18 before).
     let robot = clamber::model::Robot::load(fixture("robots/lemur2b.ron")).unwrap();
     let mut shorter = 0;
-    for seed in [4, 6] {
+    for seed in [9, 10] {
         let p = clamber::search::generate::route_wall(&robot, 3.0, seed).unwrap();
         let c = classifier(&p);
         let planner = Planner::Route(&c, Posterior::Binary);
