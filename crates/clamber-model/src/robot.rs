@@ -84,6 +84,8 @@ pub struct Robot {
     hip_angles: [f64; NUM_LIMBS],
     hip_limits: [f64; 2],
     elbow_limits: [f64; 2],
+    /// `hip_chords[a][b]`: the distance between the hips of limbs `a` and `b` (see [`Robot::hip_chord`]).
+    hip_chords: [[f64; NUM_LIMBS]; NUM_LIMBS],
 }
 
 impl Robot {
@@ -144,8 +146,13 @@ impl Robot {
             positive_at_most(CTX, "torque_limits[1]", t[1], MAX_TORQUE_NM, "N m")?;
         }
         let rad = |d: [f64; 2]| [d[0].to_radians(), d[1].to_radians()];
+        let hip_angles = spec.hip_angles_deg.map(f64::to_radians);
+        let hip_chords = std::array::from_fn(|a| {
+            std::array::from_fn(|b| 2.0 * spec.chassis_radius * ((hip_angles[a] - hip_angles[b]) / 2.0).sin().abs())
+        });
         Ok(Robot {
-            hip_angles: spec.hip_angles_deg.map(f64::to_radians),
+            hip_angles,
+            hip_chords,
             hip_limits: rad(spec.hip_limits_deg),
             elbow_limits: rad(spec.elbow_limits_deg),
             spec,
@@ -174,6 +181,12 @@ impl Robot {
     /// Hip angle `psi_i` of each limb in the chassis frame (rad).
     pub fn hip_angles(&self) -> &[f64; NUM_LIMBS] {
         &self.hip_angles
+    }
+    /// The distance between the hips of limbs `a` and `b` (m), `2 R |sin((psi_a - psi_b) / 2)|`, whatever the
+    /// chassis pose; computed once with the robot, for the planners' reach tests that ask it per candidate hold.
+    /// Panics if a limb index is not below [`NUM_LIMBS`].
+    pub fn hip_chord(&self, a: usize, b: usize) -> f64 {
+        self.hip_chords[a][b]
     }
     /// Link lengths `[L1, L2]` (m).
     pub fn link_lengths(&self) -> [f64; 2] {

@@ -92,8 +92,7 @@ pub fn successors(problem: &Problem, key: NodeKey, out: &mut Vec<NodeKey>) {
 
 /// Upper bound on the distance between the hands of limbs `a` and `b`: hip distance plus two reaches.
 pub fn hand_distance_bound(robot: &Robot, a: usize, b: usize) -> f64 {
-    let d = robot.hip_angles()[a] - robot.hip_angles()[b];
-    2.0 * robot.chassis_radius() * (d / 2.0).sin().abs() + 2.0 * robot.max_reach()
+    robot.hip_chord(a, b) + 2.0 * robot.max_reach()
 }
 
 /// Whether limb `limb` could hold `hold` while the other limbs of `stance` hold theirs: every pairwise hand
