@@ -17,6 +17,31 @@ fn kinematics(c: &mut Criterion) {
     c.bench_function("model/limb_ik", |b| {
         b.iter(|| inst.robot.limb_ik(black_box(0.0), 0.0, 0.0, 1, black_box(hand), Branch::Negative))
     });
+    // The kinematics' sine and cosine (clamber_model::sin_cos, the libm crate) against the platform's, over
+    // 1024 arguments in [-4, 4] per iteration.
+    let args: Vec<f64> = (0..1024).map(|i| -4.0 + 8.0 * (i as f64 * 0.618_034).fract()).collect();
+    c.bench_function("model/sin_cos/1024/libm", |b| {
+        b.iter(|| {
+            black_box(&args)
+                .iter()
+                .map(|&t| {
+                    let (s, c) = clamber_model::sin_cos(t);
+                    s + c
+                })
+                .sum::<f64>()
+        })
+    });
+    c.bench_function("model/sin_cos/1024/std", |b| {
+        b.iter(|| {
+            black_box(&args)
+                .iter()
+                .map(|&t| {
+                    let (s, c) = t.sin_cos();
+                    s + c
+                })
+                .sum::<f64>()
+        })
+    });
     c.bench_function("model/forward_kinematics+com", |b| {
         b.iter(|| {
             let p = inst.robot.forward(black_box(&inst.q));

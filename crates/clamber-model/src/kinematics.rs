@@ -1,6 +1,6 @@
 //! Forward and inverse kinematics, and the centre of mass (docs/model.md section 2).
 
-pub use crate::geometry::{cross, unit, wrap_angle};
+pub use crate::geometry::{cross, sin_cos, unit, wrap_angle};
 use crate::robot::NUM_LIMBS;
 use crate::{Config, Robot};
 use nalgebra::Vector2;
@@ -174,7 +174,7 @@ impl Robot {
         let cos_b = ((dist2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
         let b = cos_b.acos();
         // sin and cos of `-b` are `-sin b` and `cos b` exactly (both functions are correctly symmetric).
-        let (sb, cb) = b.sin_cos();
+        let (sb, cb) = crate::geometry::sin_cos(b);
         Ok(IkParts { heading: d.y.atan2(d.x) - base, b, sb, cb })
     }
 }

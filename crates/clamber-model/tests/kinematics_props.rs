@@ -80,12 +80,13 @@ proptest! {
             prop_assert_eq!(one.is_ok(), both.is_ok());
             let (Ok(one), Ok(both)) = (one, &both) else { continue };
             prop_assert_eq!(one, both[k]);
-            // The closed form as written before the shared parts: sin_cos of the signed elbow angle.
+            // The closed form as written before the shared parts: sin_cos of the signed elbow angle (the
+            // model's sin_cos, which the kinematics use).
             let d = target - hip;
             let dist2 = d.norm_squared();
             let cos_b = ((dist2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
             let b = branch.sign() * cos_b.acos();
-            let (sb, cb) = b.sin_cos();
+            let (sb, cb) = clamber_model::sin_cos(b);
             let base = theta + robot.hip_angles()[limb];
             let a = wrap_angle(d.y.atan2(d.x) - base - (l2 * sb).atan2(l1 + l2 * cb));
             prop_assert_eq!(one.0.to_bits(), a.to_bits());

@@ -266,7 +266,7 @@ impl<'a> StanceSampler<'a> {
         if !self.headings.contains(theta) {
             return None;
         }
-        let (sin, cos) = theta.sin_cos();
+        let (sin, cos) = clamber_model::sin_cos(theta);
         // Chassis centre: hip_i = c + R u(theta + psi_i) must lie within [r_min, r_max] of hold_i.
         let mut centers = [Vector2::zeros(); NUM_LIMBS];
         let (mut lo, mut hi) = (Vector2::repeat(f64::NEG_INFINITY), Vector2::repeat(f64::INFINITY));
