@@ -148,6 +148,10 @@ pub struct StanceGraph {
     /// clearing between repairs.
     marks: Vec<u32>,
     repairs: u32,
+    /// Scratch of [`compact_frontier`](Self::compact_frontier): per node, its earliest current entry.
+    earliest: Vec<u128>,
+    /// Scratch of [`repair_subtrees`](Self::repair_subtrees): per node of the subtree, its distance before.
+    prior_g: Vec<f64>,
     /// The lists of out-edges added after expansion: (edge, next link or [`NONE`]). Few nodes have any, so the
     /// common node pays one field, not a vector.
     links: Vec<(u32, u32)>,

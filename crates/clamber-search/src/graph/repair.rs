@@ -27,6 +27,13 @@ impl StanceGraph {
     /// Forward propagation of lowered `g` values from `seeds` (whose `g` and `pred` are already set): expanded
     /// nodes pass the decrease on to their successors; every touched unexpanded node re-enters the frontier.
     pub(super) fn propagate(&mut self, seeds: Vec<usize>) {
+        self.propagate_from(seeds, None);
+    }
+
+    /// [`propagate`](Self::propagate); with `repair`'s stamp, a node of the repaired subtree that comes back
+    /// unexpanded at the distance it had before the repair is not pushed again: its frontier entry is
+    /// still current.
+    fn propagate_from(&mut self, seeds: Vec<usize>, repair: Option<u32>) {
         let mut heap: BinaryHeap<Reverse<u128>> =
             seeds.iter().map(|&s| Reverse(heap_key(self.nodes[s].g, s as u64))).collect();
         while let Some(Reverse(key)) = heap.pop() {
@@ -35,7 +42,10 @@ impl StanceGraph {
                 continue;
             }
             if !self.nodes[u].expanded {
-                self.push(NodeId(u as u32));
+                let unchanged = repair.is_some_and(|stamp| self.marks[u] == stamp && self.prior_g[u] == g);
+                if !unchanged {
+                    self.push(NodeId(u as u32));
+                }
                 continue;
             }
             let mut out = self.out_edges(u);
@@ -54,14 +64,7 @@ impl StanceGraph {
 
     /// Invalidates the shortest-path subtrees rooted at `roots` and re-seeds them from surviving predecessors.
     pub(super) fn repair_subtrees(&mut self, roots: &[usize]) {
-        self.marks.resize(self.nodes.len(), 0);
-        self.repairs = self.repairs.wrapping_add(1);
-        if self.repairs == 0 {
-            // After 2^32 repairs: clear the marks once and start again.
-            self.marks.fill(0);
-            self.repairs = 1;
-        }
-        let stamp = self.repairs;
+        let stamp = self.fresh_stamp();
         let mut subtree = Vec::with_capacity(roots.len());
         for &r in roots {
             if self.marks[r] != stamp {
@@ -82,7 +85,9 @@ impl StanceGraph {
             }
             k += 1;
         }
+        self.prior_g.resize(self.nodes.len(), f64::INFINITY);
         for &u in &subtree {
+            self.prior_g[u] = self.nodes[u].g;
             self.nodes[u].g = f64::INFINITY;
             self.nodes[u].pred = NONE;
         }
@@ -92,17 +97,40 @@ impl StanceGraph {
                 continue;
             }
             if let Some((g, p)) = self.best_pred(u) {
-                self.nodes[u].g = g + self.nodes[u].cost;
+                let g = g + self.nodes[u].cost;
+                self.nodes[u].g = g;
                 self.nodes[u].pred = p as u32;
-                seeds.push(u);
+                // An unexpanded node back at its old distance has nothing to pass on and a current frontier
+                // entry: propagation would pop it and do nothing (most of a wide subtree's nodes).
+                if self.nodes[u].expanded || g != self.prior_g[u] {
+                    seeds.push(u);
+                }
             }
         }
-        self.propagate(seeds);
+        self.propagate_from(seeds, Some(stamp));
         self.compact_frontier();
     }
 
+    /// A mark no node carries yet (see [`repair_subtrees`](Self::repair_subtrees)), with `marks` sized to the
+    /// nodes: a mark costs no clearing between uses.
+    fn fresh_stamp(&mut self) -> u32 {
+        self.marks.resize(self.nodes.len(), 0);
+        self.repairs = self.repairs.wrapping_add(1);
+        if self.repairs == 0 {
+            // After 2^32 stamps: clear the marks once and start again.
+            self.marks.fill(0);
+            self.repairs = 1;
+        }
+        self.repairs
+    }
+
     /// Drops the frontier's outdated entries (left by repairs, which push every node they touch again) when
-    /// the frontier holds more than four entries per node: bounds its memory.
+    /// the frontier holds more than four entries per node: bounds its memory. Of a node's entries that are
+    /// still current (several, when repairs brought its `g` back to the same value), only the earliest
+    /// pushed stays: it is the one `pop` takes first, and `pop` takes a node once before it is expanded or
+    /// pushed again. Without that, a wall whose witnesses kept failing near the start kept 1.5 million
+    /// current entries for 322,000 nodes and compacted after nearly every repair (docs/performance.md, "The
+    /// frontier's duplicates").
     pub(super) fn compact_frontier(&mut self) {
         #[cfg(test)]
         if self.no_compaction {
@@ -111,13 +139,28 @@ impl StanceGraph {
         if self.frontier.len() <= 4 * self.nodes.len() + 1024 {
             return;
         }
+        let stamp = self.fresh_stamp();
         let mut entries = std::mem::take(&mut self.frontier).into_vec();
-        entries.retain(|&Reverse(key)| {
+        let current = |nodes: &[super::Node], key: u128| {
             let (f, n) = (heap_cost(key), key as u32 as usize);
-            let node = &self.nodes[n];
+            let node = &nodes[n];
             node.alive && !node.expanded && node.g.is_finite() && f == node.g + node.h
+        };
+        // Each node's earliest current entry: its lowest key (the same `f`, the lowest sequence number).
+        let mut earliest = std::mem::take(&mut self.earliest);
+        earliest.resize(self.nodes.len(), 0);
+        for &Reverse(key) in &entries {
+            let n = key as u32 as usize;
+            if current(&self.nodes, key) && (self.marks[n] != stamp || key < earliest[n]) {
+                self.marks[n] = stamp;
+                earliest[n] = key;
+            }
+        }
+        entries.retain(|&Reverse(key)| {
+            let n = key as u32 as usize;
+            self.marks[n] == stamp && earliest[n] == key
         });
-        // Only entries `pop` would skip are dropped, so the pop order is unchanged.
+        self.earliest = earliest;
         self.frontier = BinaryHeap::from(entries);
     }
 }
