@@ -154,12 +154,69 @@ impl Robot {
         Ok([ik.solution(self, 1.0), ik.solution(self, -1.0)])
     }
 
+    /// The IK solutions of limb `i` whose hip angle its limits may admit: [`limb_ik_both`](Self::limb_ik_both)'s
+    /// two (or, with `branch`, [`limb_ik`](Self::limb_ik)'s one, in the first slot), bit for bit, except that
+    /// both are `None` when the target is out of reach or when no hip angle within the limits can point link
+    /// 1 at an elbow that reaches it. That test costs a few products and a square root where the IK costs
+    /// an `acos`, a `sin_cos` and two or three `atan2`, and the transition sampler, whose tries mostly fail
+    /// here, asks it of every contact limb (docs/performance.md, "Hip limits before the IK"). A `Some` is not a
+    /// promise: the caller checks both joints' limits as before.
+    pub fn limb_ik_in_hip_range(
+        &self,
+        x: f64,
+        y: f64,
+        theta: f64,
+        i: usize,
+        target: Vector2<f64>,
+        branch: Option<Branch>,
+    ) -> [Option<(f64, f64)>; 2] {
+        let base = theta + self.hip_angles()[i];
+        let ub = unit(base);
+        let Ok(reach) = self.limb_reach(x, y, ub, target) else { return [None, None] };
+        if self.hip_limits_exclude(&reach, ub) {
+            return [None, None];
+        }
+        let ik = self.limb_ik_rest(reach, base);
+        match branch {
+            None => [Some(ik.solution(self, 1.0)), Some(ik.solution(self, -1.0))],
+            Some(b) => [Some(ik.solution(self, b.sign())), None],
+        }
+    }
+
+    /// Whether no hip angle within the limits admits an elbow that reaches the target: the hand's direction
+    /// from the hip must be within `w + g` of the limits' middle `m` (`w` their half-width, `g` the angle
+    /// between link 1 and the hip-to-hand line, from the triangle's sides), since both branches' hip angles lie
+    /// `g` from that direction. In cosines, so that nothing transcendental is taken; a margin of 1e-9 keeps
+    /// rounding from excluding a solution the limits admit.
+    #[inline]
+    fn hip_limits_exclude(&self, r: &Reach, ub: Vector2<f64>) -> bool {
+        let [l1, l2] = self.link_lengths();
+        let [cm, sm, cw, sw] = self.hip_window();
+        let cos_g = (l1 * l1 + r.dist2 - l2 * l2) / (2.0 * l1 * r.dist);
+        if !(cos_g > -cw) {
+            // w + g reaches pi (or the triangle is degenerate): every direction may do.
+            return false;
+        }
+        let sin_g = (1.0 - cos_g * cos_g).max(0.0).sqrt();
+        let cos_sum = cw * cos_g - sw * sin_g;
+        // u(base + m): the middle of the hip's range, turned with the chassis.
+        let um = Vector2::new(ub.x * cm - ub.y * sm, ub.x * sm + ub.y * cm);
+        r.d.dot(&um) < r.dist * (cos_sum - 1e-9)
+    }
+
     /// What both elbow branches' IK share, or why the target is out of reach.
     #[inline]
     fn limb_ik_parts(&self, x: f64, y: f64, theta: f64, i: usize, target: Vector2<f64>) -> Result<IkParts, IkError> {
-        let [l1, l2] = self.link_lengths();
         let base = theta + self.hip_angles()[i];
-        let hip = Vector2::new(x, y) + self.chassis_radius() * unit(base);
+        let reach = self.limb_reach(x, y, unit(base), target)?;
+        Ok(self.limb_ik_rest(reach, base))
+    }
+
+    /// The hip-to-hand vector and its length, or why the target is out of reach.
+    #[inline]
+    fn limb_reach(&self, x: f64, y: f64, ub: Vector2<f64>, target: Vector2<f64>) -> Result<Reach, IkError> {
+        let [l1, l2] = self.link_lengths();
+        let hip = Vector2::new(x, y) + self.chassis_radius() * ub;
         let d = target - hip;
         let dist2 = d.norm_squared();
         let dist = dist2.sqrt();
@@ -171,12 +228,27 @@ impl Robot {
         if dist < (l1 - l2).abs() - TOL {
             return Err(IkError::TooClose { distance: dist, reach: (l1 - l2).abs() });
         }
-        let cos_b = ((dist2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
+        Ok(Reach { d, dist2, dist })
+    }
+
+    /// The IK's elbow angle and hand direction from a reachable target.
+    #[inline]
+    fn limb_ik_rest(&self, r: Reach, base: f64) -> IkParts {
+        let [l1, l2] = self.link_lengths();
+        let cos_b = ((r.dist2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
         let b = cos_b.acos();
         // sin and cos of `-b` are `-sin b` and `cos b` exactly (both functions are correctly symmetric).
         let (sb, cb) = crate::geometry::sin_cos(b);
-        Ok(IkParts { heading: d.y.atan2(d.x) - base, b, sb, cb })
+        IkParts { heading: r.d.y.atan2(r.d.x) - base, b, sb, cb }
     }
+}
+
+/// A target within a limb's reach: the hip-to-hand vector, its squared length and its length.
+#[derive(Debug, Clone, Copy)]
+struct Reach {
+    d: Vector2<f64>,
+    dist2: f64,
+    dist: f64,
 }
 
 /// The parts of a limb's closed-form IK that its two elbow branches share ([`Robot::limb_ik_both`]).

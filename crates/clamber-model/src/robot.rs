@@ -86,6 +86,9 @@ pub struct Robot {
     elbow_limits: [f64; 2],
     /// `hip_chords[a][b]`: the distance between the hips of limbs `a` and `b` (see [`Robot::hip_chord`]).
     hip_chords: [[f64; NUM_LIMBS]; NUM_LIMBS],
+    /// The hip limits' middle `m` and half-width `w` as `[cos m, sin m, cos w, sin w]` (see
+    /// [`Robot::limb_ik_in_hip_range`]).
+    hip_window: [f64; 4],
 }
 
 impl Robot {
@@ -150,9 +153,12 @@ impl Robot {
         let hip_chords = std::array::from_fn(|a| {
             std::array::from_fn(|b| 2.0 * spec.chassis_radius * ((hip_angles[a] - hip_angles[b]) / 2.0).sin().abs())
         });
+        let [hlo, hhi] = rad(spec.hip_limits_deg);
+        let (m, w) = ((hlo + hhi) / 2.0, (hhi - hlo) / 2.0);
         Ok(Robot {
             hip_angles,
             hip_chords,
+            hip_window: [m.cos(), m.sin(), w.cos(), w.sin()],
             hip_limits: rad(spec.hip_limits_deg),
             elbow_limits: rad(spec.elbow_limits_deg),
             spec,
@@ -187,6 +193,10 @@ impl Robot {
     /// Panics if a limb index is not below [`NUM_LIMBS`].
     pub fn hip_chord(&self, a: usize, b: usize) -> f64 {
         self.hip_chords[a][b]
+    }
+    /// `[cos m, sin m, cos w, sin w]` of the hip limits' middle `m` and half-width `w`.
+    pub(crate) fn hip_window(&self) -> [f64; 4] {
+        self.hip_window
     }
     /// Link lengths `[L1, L2]` (m).
     pub fn link_lengths(&self) -> [f64; 2] {

@@ -5,21 +5,31 @@ use proptest::prelude::*;
 
 fn robots() -> impl Strategy<Value = Robot> {
     // LEMUR IIb and arbitrary (valid) variants with unequal links.
-    (0.05f64..0.3, 0.05f64..0.4, 0.05f64..0.4).prop_map(|(r, l1, l2)| {
+    (0.05f64..0.3, 0.05f64..0.4, 0.05f64..0.4).prop_map(|(r, l1, l2)| variant(r, l1, l2, [-120.0, 120.0]))
+}
+
+fn variant(r: f64, l1: f64, l2: f64, hip_limits_deg: [f64; 2]) -> Robot {
+    {
         Robot::from_spec(RobotSpec {
             name: "variant".into(),
             chassis_radius: r,
             hip_angles_deg: [30.0, 150.0, 210.0, 330.0],
             link_lengths: [l1, l2],
             link_radius: 0.01,
-            hip_limits_deg: [-120.0, 120.0],
+            hip_limits_deg,
             elbow_limits_deg: [-170.0, 170.0],
             chassis_mass: 3.0,
             link_mass: 0.2,
             torque_limits: None,
         })
         .unwrap()
-    })
+    }
+}
+
+/// Robots with hip limits of every width, centred anywhere: the hip-range test must hold for each.
+fn robots_with_hip_limits() -> impl Strategy<Value = Robot> {
+    (0.05f64..0.3, 0.05f64..0.4, 0.05f64..0.4, -170.0f64..170.0, 0.0f64..340.0)
+        .prop_map(|(r, l1, l2, lo, width)| variant(r, l1, l2, [lo, (lo + width).min(180.0)]))
 }
 
 proptest! {
@@ -93,4 +103,60 @@ proptest! {
             prop_assert_eq!(one.1.to_bits(), b.to_bits());
         }
     }
+
+    /// The hip-range IK gives limb_ik_both's (or limb_ik's) bits, and answers none only where both branches'
+    /// hip angles lie outside the limits (or the target is out of reach).
+    #[test]
+    fn the_hip_range_ik_drops_only_solutions_the_hip_limits_reject(
+        robot in robots_with_hip_limits(),
+        x in -1.0f64..1.0, y in -1.0f64..1.0, theta in -4.0f64..4.0,
+        limb in 0usize..4, ang in -4.0f64..4.0, frac in -0.1f64..1.1,
+        one in proptest::option::of(any::<bool>()),
+    ) {
+        let [l1, l2] = robot.link_lengths();
+        let (lo, hi) = ((l1 - l2).abs(), l1 + l2);
+        let hip = robot.hip_position(x, y, theta, limb);
+        let target = hip + (lo + frac * (hi - lo)) * Vector2::new(ang.cos(), ang.sin());
+        let branch = one.map(|pos| if pos { Branch::Positive } else { Branch::Negative });
+        let got = robot.limb_ik_in_hip_range(x, y, theta, limb, target, branch);
+        let want: Vec<(f64, f64)> = match branch {
+            None => robot.limb_ik_both(x, y, theta, limb, target).map(|s| s.to_vec()).unwrap_or_default(),
+            Some(b) => robot.limb_ik(x, y, theta, limb, target, b).map(|s| vec![s]).unwrap_or_default(),
+        };
+        let [hlo, hhi] = robot.hip_limits();
+        if got.iter().all(Option::is_none) {
+            for (a, _) in &want {
+                prop_assert!(!(hlo..=hhi).contains(a), "dropped a hip angle {a} within [{hlo}, {hhi}]");
+            }
+        } else {
+            let got: Vec<(f64, f64)> = got.into_iter().flatten().collect();
+            prop_assert_eq!(got.len(), want.len());
+            for (g, w) in got.iter().zip(&want) {
+                prop_assert_eq!((g.0.to_bits(), g.1.to_bits()), (w.0.to_bits(), w.1.to_bits()));
+            }
+        }
+    }
+}
+
+/// On LEMUR IIb (hips within 90 degrees) the test rules out a good share of reachable targets around the
+/// hip, and never one whose IK has a hip angle within the limits.
+#[test]
+fn the_hip_range_test_rules_out_targets_behind_the_hip() {
+    use rand::{RngExt, SeedableRng};
+    let robot = Robot::lemur2b();
+    let [hlo, hhi] = robot.hip_limits();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+    let (mut reachable, mut ruled_out) = (0, 0);
+    for _ in 0..20_000 {
+        let theta = rng.random_range(-4.0..4.0);
+        let hip = robot.hip_position(0.0, 0.0, theta, 1);
+        let target = hip + rng.random_range(0.05..0.4) * clamber_model::unit(rng.random_range(-4.0..4.0));
+        let Ok(both) = robot.limb_ik_both(0.0, 0.0, theta, 1, target) else { continue };
+        reachable += 1;
+        if robot.limb_ik_in_hip_range(0.0, 0.0, theta, 1, target, None) == [None, None] {
+            ruled_out += 1;
+            assert!(both.iter().all(|(a, _)| !(hlo..=hhi).contains(a)), "{both:?}");
+        }
+    }
+    assert!(reachable > 15_000 && ruled_out > reachable / 10, "{ruled_out} of {reachable}");
 }

@@ -317,12 +317,9 @@ impl<'a> StanceSampler<'a> {
             }
             let p = self.checker.hold_position(l).expect("contact limbs have holds");
             let required = self.preferred.filter(|_| self.strict.contains(l)).map(|pref| pref[l]);
-            // Both branches' IK at once, unless one is required.
-            let solutions = match required {
-                Some(branch) => robot.limb_ik(q.x(), q.y(), q.theta(), l, p, branch).map(|ab| [Some(ab), None]),
-                None => robot.limb_ik_both(q.x(), q.y(), q.theta(), l, p).map(|[pos, neg]| [Some(pos), Some(neg)]),
-            };
-            for (a, b) in solutions.into_iter().flatten().flatten() {
+            // Both branches' IK at once, unless one is required; none when the hip limits rule both out.
+            let solutions = robot.limb_ik_in_hip_range(q.x(), q.y(), q.theta(), l, p, required);
+            for (a, b) in solutions.into_iter().flatten() {
                 if (hlo..=hhi).contains(&a) && (elo..=ehi).contains(&b) {
                     options[n][n_opt[n]] = (a, b);
                     n_opt[n] += 1;
