@@ -24,15 +24,22 @@ use crate::settings::MspSettings;
 use crate::transition::TransitionKey;
 use clamber_model::{Config, LimbSet};
 
-/// The first stage of a staged sampling, as a share of the path budget (6,000 of the default 30,000 samples).
-/// On the 12 m walls of seeds 1-3, shares of 0.05, 0.1 and 0.2 took the runs from 21.6 s in all (whole
-/// budgets) to 13.2, 15.9 and 15.3 s, with plans of 450, 456 and 436 motions against 424 (docs/performance.md,
-/// "Staged sampling"); 0.2 keeps the plans nearest.
-pub(crate) const FIRST_STAGE: f64 = 0.2;
+/// The first stage of a staged sampling, as a share of the path budget (1,500 of the default 30,000 samples).
+/// A first stage that finds nothing costs all of its samples, and on the tall walls those were most of the
+/// sampler's time: on the 12 m walls of seeds 1-4, 54% of it went to first-stage draws of 3,000 samples (half
+/// a stage of 6,000) that found nothing, while 84% of the witnesses found within such a draw took at most 500
+/// samples. Paired against 0.2 on the scaling walls (docs/performance.md, "A smaller first stage"), 0.05 took
+/// 0.848 and 0.839 of the time at 12 m (two rounds, 50 runs), 0.905 at 3 m and 0.809 at 24 m, with plans as
+/// long; 0.1 took 0.903 and 0.892 at 12 m, 0.025 0.843 with plans 2.3% longer.
+pub(crate) const FIRST_STAGE: f64 = 0.05;
 
-/// The share of feasible transitions a first stage finds, of those the whole budget finds. The sampler finds
-/// 77.0% of its fixed set of feasible transitions at 3,000 samples, 86.0% at 10,000 and 89.9% at 30,000
-/// (docs/performance.md, "Transition sampler: success rate against budget"); at 6,000, about 82%, so 0.9.
+/// The factor by which a first stage without a witness lowers a transition's odds of being feasible: one minus
+/// the share of feasible transitions a first stage finds, of those the whole budget finds. The sampler finds
+/// 67.0% of its fixed set of feasible transitions at 1,000 samples, 77.0% at 3,000 and 89.9% at 30,000
+/// (docs/performance.md, "Transition sampler: success rate against budget"), about 0.8 of them at 1,500.
+/// Paired on the 12 m walls with the first stage at 0.05, 0.8 took 1.090 of the time of 0.9 (30 runs), which
+/// stays: a transition doubted less after its short first stage is sampled again sooner, and most of those
+/// are empty.
 pub(crate) const STAGE_SUCCESS: f64 = 0.9;
 
 /// How a transition met for the first time enters the graph.
@@ -237,7 +244,7 @@ impl<'a> Fuzzy<'a> {
         self.motion_cost - best[0].max(best[1]).ln()
     }
 
-    /// The policy sampling each transition of a candidate path in two stages: a fifth of the path budget
+    /// The policy sampling each transition of a candidate path in two stages: a twentieth of the path budget
     /// first ([`FIRST_STAGE`]), the rest only if the search comes back to it. A transition whose first stage
     /// finds nothing is not removed but made less likely by Bayes' rule ([`STAGE_SUCCESS`]), so that the search
     /// weighs other paths first; it is removed only once the whole budget found nothing, as before. Route-MSP's
@@ -362,7 +369,7 @@ mod tests {
         let plain = Fuzzy::new(&Fixed, Posterior::Binary, &settings, false, 1.0);
         assert_eq!(plain.first_stage(&settings), None, "Fuzzy-MSP spends the whole budget at once");
         let staged = plain.staged();
-        assert_eq!(staged.first_stage(&settings), Some(6_000));
+        assert_eq!(staged.first_stage(&settings), Some(1_500), "a twentieth of the path budget");
         for p in [0.95, 0.87, 0.5, 0.1] {
             let cost = 1.0 - f64::ln(p);
             let raised = staged.doubtful_cost(cost);
@@ -385,7 +392,7 @@ mod tests {
         assert_eq!(plain.redraw_budget(&settings), 9_000, "Fuzzy-MSP keeps the path budget");
         let route = Fuzzy::new(&Fixed, Posterior::Binary, &settings, false, 1.0).staged().deferring().cheap_redraws();
         assert_eq!(route.redraw_budget(&settings), 700);
-        assert_eq!(route.first_stage(&settings), Some(1_800), "the other parts of the policy stay");
+        assert_eq!(route.first_stage(&settings), Some(450), "the other parts of the policy stay");
     }
 
     /// Deferring the predictor to the frontier changes what the search finds on none of the paper problems
