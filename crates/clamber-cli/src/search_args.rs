@@ -62,7 +62,8 @@ pub struct SearchArgs {
     #[arg(long)]
     no_segment_tie_break: bool,
     /// Route-MSP: sample each transition of a candidate path (segments, direct attempt, fallback) with the
-    /// whole --path-budget at once, instead of a twentieth first and the rest only if the search comes back to it.
+    /// whole --path-budget at once, instead of a share first (a twentieth in segments, a fifth in the direct
+    /// attempt and fallback) and the rest only if the search comes back to it.
     #[arg(long)]
     no_staged_sampling: bool,
     /// Plan every motion of a candidate path as it comes, with the full budget, as the paper does, instead of

@@ -5,7 +5,7 @@
 use crate::error::PlanError;
 use crate::goal::GoalHold;
 use crate::oracles::{OneStepOracles, PrmOracles};
-use crate::policy::{Basic, Fuzzy, Pruned};
+use crate::policy::{Basic, DIRECT_FIRST_STAGE, Fuzzy, Pruned};
 use crate::predictor::{Posterior, TransitionPredictor};
 use crate::result::PlanResult;
 use crate::search::search;
@@ -168,7 +168,7 @@ impl FuzzySearch<'_> {
         let goal = GoalHold::guided(problem, problem.goal_hold, weight, step);
         let policy = Fuzzy::new(predictor, posterior, s, true, 0.0);
         let policy = match route {
-            Some(rs) if rs.staged_sampling => policy.deferring().staged().cheap_redraws(),
+            Some(rs) if rs.staged_sampling => policy.deferring().staged(DIRECT_FIRST_STAGE).cheap_redraws(),
             Some(_) => policy.deferring().cheap_redraws(),
             None => policy,
         };

@@ -24,14 +24,22 @@ use crate::settings::MspSettings;
 use crate::transition::TransitionKey;
 use clamber_model::{Config, LimbSet};
 
-/// The first stage of a staged sampling, as a share of the path budget (1,500 of the default 30,000 samples).
-/// A first stage that finds nothing costs all of its samples, and on the tall walls those were most of the
-/// sampler's time: on the 12 m walls of seeds 1-4, 54% of it went to first-stage draws of 3,000 samples (half
-/// a stage of 6,000) that found nothing, while 84% of the witnesses found within such a draw took at most 500
-/// samples. Paired against 0.2 on the scaling walls (docs/performance.md, "A smaller first stage"), 0.05 took
-/// 0.848 and 0.839 of the time at 12 m (two rounds, 50 runs), 0.905 at 3 m and 0.809 at 24 m, with plans as
-/// long; 0.1 took 0.903 and 0.892 at 12 m, 0.025 0.843 with plans 2.3% longer.
-pub(crate) const FIRST_STAGE: f64 = 0.05;
+/// The first stage of a Route-MSP segment's staged sampling, as a share of the path budget (1,500 of the
+/// default 30,000 samples). A first stage that finds nothing costs all of its samples, and on the tall walls
+/// those were most of the sampler's time: on the 12 m walls of seeds 1-4, 54% of it went to first-stage draws
+/// of 3,000 samples (half a stage of 6,000) that found nothing, while 84% of the witnesses found within such a
+/// draw took at most 500 samples. Paired against 0.2 on the scaling walls (docs/performance.md, "A smaller
+/// first stage"), 0.05 took 0.848 and 0.839 of the time at 12 m (two rounds, 50 runs), 0.905 at 3 m and 0.809
+/// at 24 m, with plans as long; 0.1 took 0.903 and 0.892 at 12 m, 0.025 0.843 with plans 2.3% longer.
+pub(crate) const SEGMENT_FIRST_STAGE: f64 = 0.05;
+
+/// The first stage of the staged sampling of Route-MSP's direct attempt and fallback, whole-problem searches.
+/// A first stage without a witness raises the costs of the shortest-path subtree below it
+/// (`StanceGraph::raise_costs`), and there that subtree can hold most of a large graph: on the 1.5 m scaling
+/// wall of seed 4, whose direct attempt doubted hundreds of transitions near the start, a twentieth took
+/// 14.7 s against 6.0 s, the repairs most of it. On the paper problems a twentieth was mixed (docs/performance.md,
+/// "A smaller first stage"); the whole-problem searches keep a fifth.
+pub(crate) const DIRECT_FIRST_STAGE: f64 = 0.2;
 
 /// The factor by which a first stage without a witness lowers a transition's odds of being feasible: one minus
 /// the share of feasible transitions a first stage finds, of those the whole budget finds. The sampler finds
@@ -190,8 +198,9 @@ pub(crate) struct Fuzzy<'a> {
     motion_cost: f64,
     /// Whether motions predicted hard are first offered an easier component ([`MspSettings::predict_connectability`]).
     components: bool,
-    /// Whether transitions on a candidate path are sampled in stages ([`Fuzzy::staged`]).
-    staged: bool,
+    /// The share of the path budget of a transition's first stage on a candidate path, when sampled in stages
+    /// ([`Fuzzy::staged`]).
+    staged: Option<f64>,
     /// When the predictor is asked about a transition only as its node comes off the frontier
     /// ([`Fuzzy::deferring`]): the least cost a node can have until then, worked out once.
     deferred: Option<f64>,
@@ -219,7 +228,7 @@ impl<'a> Fuzzy<'a> {
             motion_cost,
             connectability: on,
             components: on,
-            staged: false,
+            staged: None,
             deferred: None,
             cheap_redraws: false,
             close_witnesses: false,
@@ -244,13 +253,14 @@ impl<'a> Fuzzy<'a> {
         self.motion_cost - best[0].max(best[1]).ln()
     }
 
-    /// The policy sampling each transition of a candidate path in two stages: a twentieth of the path budget
-    /// first ([`FIRST_STAGE`]), the rest only if the search comes back to it. A transition whose first stage
+    /// The policy sampling each transition of a candidate path in two stages: a share `first` of the path
+    /// budget first ([`SEGMENT_FIRST_STAGE`] in Route-MSP's segments, [`DIRECT_FIRST_STAGE`] in its direct
+    /// attempt and fallback), the rest only if the search comes back to it. A transition whose first stage
     /// finds nothing is not removed but made less likely by Bayes' rule ([`STAGE_SUCCESS`]), so that the search
     /// weighs other paths first; it is removed only once the whole budget found nothing, as before. Route-MSP's
     /// searches use it (docs/architecture.md, "Staged sampling"); Fuzzy-MSP stays the paper's.
-    pub(crate) fn staged(self) -> Fuzzy<'a> {
-        Fuzzy { staged: true, ..self }
+    pub(crate) fn staged(self, first: f64) -> Fuzzy<'a> {
+        Fuzzy { staged: Some(first), ..self }
     }
 
     /// The policy drawing a failed motion's other witness (`Engine::link_component`, on the elbow branches of
@@ -322,7 +332,7 @@ impl Policy for Fuzzy<'_> {
     }
 
     fn first_stage(&self, settings: &MspSettings) -> Option<u64> {
-        self.staged.then(|| (settings.path_budget as f64 * FIRST_STAGE).ceil() as u64)
+        self.staged.map(|share| (settings.path_budget as f64 * share).ceil() as u64)
     }
 
     /// `P` from the cost (`motion - ln P`), updated by a first stage without a witness:
@@ -368,8 +378,10 @@ mod tests {
         let settings = MspSettings::default();
         let plain = Fuzzy::new(&Fixed, Posterior::Binary, &settings, false, 1.0);
         assert_eq!(plain.first_stage(&settings), None, "Fuzzy-MSP spends the whole budget at once");
-        let staged = plain.staged();
-        assert_eq!(staged.first_stage(&settings), Some(1_500), "a twentieth of the path budget");
+        let segment = Fuzzy::new(&Fixed, Posterior::Binary, &settings, false, 1.0).staged(SEGMENT_FIRST_STAGE);
+        assert_eq!(segment.first_stage(&settings), Some(1_500), "a twentieth of the path budget");
+        let staged = plain.staged(DIRECT_FIRST_STAGE);
+        assert_eq!(staged.first_stage(&settings), Some(6_000), "a fifth of the path budget");
         for p in [0.95, 0.87, 0.5, 0.1] {
             let cost = 1.0 - f64::ln(p);
             let raised = staged.doubtful_cost(cost);
@@ -390,7 +402,10 @@ mod tests {
         let settings = MspSettings { explore_budget: 700, path_budget: 9_000, ..MspSettings::default() };
         let plain = Fuzzy::new(&Fixed, Posterior::Binary, &settings, true, 0.0);
         assert_eq!(plain.redraw_budget(&settings), 9_000, "Fuzzy-MSP keeps the path budget");
-        let route = Fuzzy::new(&Fixed, Posterior::Binary, &settings, false, 1.0).staged().deferring().cheap_redraws();
+        let route = Fuzzy::new(&Fixed, Posterior::Binary, &settings, false, 1.0)
+            .staged(SEGMENT_FIRST_STAGE)
+            .deferring()
+            .cheap_redraws();
         assert_eq!(route.redraw_budget(&settings), 700);
         assert_eq!(route.first_stage(&settings), Some(450), "the other parts of the policy stay");
     }

@@ -261,9 +261,10 @@ pub struct RouteSettings {
     /// both run at once, its memory.
     pub second_segment_length: f64,
     /// Whether Route-MSP's searches (its segments, its direct attempt and its fallback) sample each transition
-    /// of a candidate path in two stages, a twentieth of [`MspSettings::path_budget`] first and the rest only
-    /// when the search comes back to it (`policy.rs`, `Fuzzy::staged`, and `FIRST_STAGE` there for how the share
-    /// was chosen). A transition is still taken as empty only
+    /// of a candidate path in two stages, a share of [`MspSettings::path_budget`] first (a twentieth in the
+    /// segments, a fifth in the whole-problem searches) and the rest only when the search comes back to it
+    /// (`policy.rs`, `Fuzzy::staged`, and `SEGMENT_FIRST_STAGE` and `DIRECT_FIRST_STAGE` there for how the shares
+    /// were chosen). A transition is still taken as empty only
     /// once the whole budget found nothing; in between, a first stage without a witness makes it less likely,
     /// and the search tries other paths first. On the scaling suite's 12 m and 24 m walls it cut the mean
     /// sampling time from 4.37 s to 1.91 s and from 8.97 s to 3.51 s, and the median run by a fifth and a third

@@ -9,7 +9,7 @@ use crate::error::PlanError;
 use crate::goal::{GoalHold, RouteProgress, SearchGoal, mean_route_distance};
 use crate::maps::HashMap;
 use crate::msp::FuzzySearch;
-use crate::policy::Fuzzy;
+use crate::policy::{Fuzzy, SEGMENT_FIRST_STAGE};
 use crate::result::{Motion, MspStats, PartialClimb, PlanStatus};
 use crate::search::search;
 use crate::settings::{MspSettings, RouteSettings};
@@ -182,8 +182,8 @@ pub(crate) fn relay(
         // paths, and the runs 3-5 times slower (docs/results.md).
         let policy =
             Fuzzy::new(fuzzy.fuzzy.predictor, fuzzy.fuzzy.posterior, &sub_settings, false, rs.segment_motion_cost);
-        let policy =
-            if rs.staged_sampling { policy.staged() } else { policy }.deferring().cheap_redraws().close_witnesses();
+        let policy = if rs.staged_sampling { policy.staged(SEGMENT_FIRST_STAGE) } else { policy };
+        let policy = policy.deferring().cheap_redraws().close_witnesses();
         let seed = segment_seed(seed, depth, attempt);
         let mut r = search(&sub, goal, policy, fuzzy.oracles, &sub_settings, seed, stop)?;
         stats.accumulate(&r.stats);
