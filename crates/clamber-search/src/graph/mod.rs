@@ -158,6 +158,9 @@ pub struct StanceGraph {
     /// Tests compare against a frontier that keeps every entry.
     #[cfg(test)]
     no_compaction: bool,
+    /// Tests compare against a propagation that puts every node it reaches through one heap.
+    #[cfg(test)]
+    one_heap: bool,
 }
 
 impl StanceGraph {

@@ -33,7 +33,89 @@ impl StanceGraph {
     /// [`propagate`](Self::propagate); with `repair`'s stamp, a node of the repaired subtree that comes back
     /// unexpanded at the distance it had before the repair is not pushed again: its frontier entry is
     /// still current.
+    ///
+    /// Expanded nodes pass a decrease on; unexpanded ones (the graph's leaves, most of a repaired subtree) are
+    /// only pushed onto the frontier, and the order of those pushes is the frontier's tie-break. The heap
+    /// below holds the expanded nodes and the leaves reached by an edge that adds nothing to the distance
+    /// (a witnessed transition costs 0); every other leaf is set aside and its push is placed, at the end, just
+    /// before the first of the heap's pops whose key exceeds the leaf's (distance, then id). That is where one
+    /// heap holding every leaf would have popped it: such a leaf is reached from a node of smaller distance, so
+    /// it is in the heap before any pop at its distance, and it is popped once every key below its own is.
+    /// The frontier gets the same entries in the same order as from that one heap, with no heap operation for
+    /// most leaves (docs/performance.md, "The repairs' leaves").
     fn propagate_from(&mut self, seeds: Vec<usize>, repair: Option<u32>) {
+        #[cfg(test)]
+        if self.one_heap {
+            return self.propagate_through_one_heap(seeds, repair);
+        }
+        let mut heap: BinaryHeap<Reverse<u128>> = BinaryHeap::new();
+        // Leaves set aside (their final distance is read at the end).
+        let mut aside: Vec<usize> = Vec::new();
+        // The heap's pops in order: key, and whether the node is a leaf (pushed onto the frontier then).
+        let mut pops: Vec<(u128, bool)> = Vec::new();
+        for s in seeds {
+            // A seed is in the heap from the start, before any pop: setting an unexpanded one aside is exact.
+            if self.nodes[s].expanded {
+                heap.push(Reverse(heap_key(self.nodes[s].g, s as u64)));
+            } else {
+                aside.push(s);
+            }
+        }
+        while let Some(Reverse(key)) = heap.pop() {
+            let (g, u) = (heap_cost(key), key as u32 as usize);
+            if g != self.nodes[u].g || !self.nodes[u].alive {
+                continue;
+            }
+            if !self.nodes[u].expanded {
+                pops.push((key, true));
+                continue;
+            }
+            pops.push((key, false));
+            let mut out = self.out_edges(u);
+            while let Some(e) = out.next(&self.links) {
+                let edge = self.edges[e];
+                let v = edge.to as usize;
+                let cand = g + self.nodes[v].cost + self.surcharge(e);
+                if edge.alive && self.nodes[v].alive && cand < self.nodes[v].g {
+                    self.nodes[v].g = cand;
+                    self.nodes[v].pred = u as u32;
+                    if self.nodes[v].expanded || cand == g {
+                        heap.push(Reverse(heap_key(cand, v as u64)));
+                    } else {
+                        aside.push(v);
+                    }
+                }
+            }
+        }
+        // The leaves set aside, each once at its final distance, in key order; a leaf the heap popped (its
+        // distance lowered again by an edge that adds nothing) is pushed where the heap popped it.
+        let mut keys: Vec<u128> = aside.iter().map(|&v| heap_key(self.nodes[v].g, v as u64)).collect();
+        keys.sort_unstable();
+        keys.dedup();
+        if pops.iter().any(|&(_, leaf)| leaf) {
+            let mut popped: Vec<u128> = pops.iter().filter(|p| p.1).map(|p| p.0).collect();
+            popped.sort_unstable();
+            keys.retain(|k| popped.binary_search(k).is_err());
+        }
+        let mut next = 0;
+        for (key, leaf) in pops {
+            while next < keys.len() && keys[next] < key {
+                self.push_leaf(keys[next], repair);
+                next += 1;
+            }
+            if leaf {
+                self.push_leaf(key, repair);
+            }
+        }
+        for &key in &keys[next..] {
+            self.push_leaf(key, repair);
+        }
+    }
+
+    /// The propagation [`propagate_from`](Self::propagate_from) stands for: every node it reaches goes through
+    /// one heap, and a leaf is pushed onto the frontier when the heap pops it. The tests compare the two.
+    #[cfg(test)]
+    fn propagate_through_one_heap(&mut self, seeds: Vec<usize>, repair: Option<u32>) {
         let mut heap: BinaryHeap<Reverse<u128>> =
             seeds.iter().map(|&s| Reverse(heap_key(self.nodes[s].g, s as u64))).collect();
         while let Some(Reverse(key)) = heap.pop() {
@@ -42,10 +124,7 @@ impl StanceGraph {
                 continue;
             }
             if !self.nodes[u].expanded {
-                let unchanged = repair.is_some_and(|stamp| self.marks[u] == stamp && self.prior_g[u] == g);
-                if !unchanged {
-                    self.push(NodeId(u as u32));
-                }
+                self.push_leaf(key, repair);
                 continue;
             }
             let mut out = self.out_edges(u);
@@ -59,6 +138,20 @@ impl StanceGraph {
                     heap.push(Reverse(heap_key(cand, v as u64)));
                 }
             }
+        }
+    }
+
+    /// Pushes the leaf of `key` onto the frontier, unless it is removed or (within `repair`) back at the
+    /// distance it had before.
+    fn push_leaf(&mut self, key: u128, repair: Option<u32>) {
+        let u = key as u32 as usize;
+        if !self.nodes[u].alive {
+            return;
+        }
+        let g = self.nodes[u].g;
+        let unchanged = repair.is_some_and(|stamp| self.marks[u] == stamp && self.prior_g[u] == g);
+        if !unchanged {
+            self.push(NodeId(u as u32));
         }
     }
 

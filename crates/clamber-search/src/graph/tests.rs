@@ -1,4 +1,4 @@
-//! The frontier's compaction, which only the graph's own fields show.
+//! The frontier's compaction and the propagation's order, which only the graph's own fields show.
 
 use super::*;
 
@@ -78,4 +78,85 @@ fn compaction_keeps_one_current_entry_per_node() {
     let (a, b) = (pop_order(g), pop_order(reference));
     assert_eq!(a.len(), leaves.len());
     assert_eq!(a, b);
+}
+
+/// The frontier's entries (key and insertion order) and every node's distance and predecessor.
+fn state(x: &StanceGraph) -> (Vec<u128>, Vec<(u64, u32)>) {
+    let mut f: Vec<u128> = x.frontier.iter().map(|r| r.0).collect();
+    f.sort_unstable();
+    (f, x.nodes.iter().map(|n| (n.g.to_bits(), n.pred)).collect())
+}
+
+/// Random growth and edits of a graph with many edges that add nothing to the distance (witnessed
+/// transitions cost 0) and heads made before their tails: the propagation that sets most leaves aside gives
+/// the frontier the same entries, in the same insertion order, as one heap through which every node passes,
+/// after every operation. Pushing the leaves set aside in order of distance alone (not where the heap would
+/// have popped them) fails this.
+#[test]
+fn leaves_set_aside_reach_the_frontier_in_the_one_heap_order() {
+    let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = move |n: u64| {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed % n
+    };
+    let mut compared = 0;
+    for _ in 0..20 {
+        let mut g = StanceGraph::new();
+        let s = g.add_node(0.0, 0.0);
+        g.set_source(s);
+        let mut reference = g.clone();
+        reference.one_heap = true;
+        for _ in 0..300 {
+            let op = next(10);
+            if op < 6 {
+                // Expand the frontier's best node to a few new nodes and a few old ones.
+                let (Some(n), Some(m)) = (g.pop(), reference.pop()) else { break };
+                assert_eq!(n, m);
+                let mut to = Vec::new();
+                for _ in 0..1 + next(4) {
+                    let cost = if next(3) == 0 { 0.0 } else { next(4) as f64 * 0.5 };
+                    let h = next(3) as f64 * 0.25;
+                    let a = g.add_node(cost, h);
+                    assert_eq!(a, reference.add_node(cost, h));
+                    to.push(a);
+                }
+                for _ in 0..next(4) {
+                    let old = NodeId(next(g.num_nodes() as u64) as u32);
+                    if old != n && !to.contains(&old) {
+                        to.push(old);
+                    }
+                }
+                g.expand(n, to.iter().copied());
+                reference.expand(n, to.iter().copied());
+            } else if g.num_nodes() > 1 {
+                let k = NodeId(1 + next(g.num_nodes() as u64 - 1) as u32);
+                match op {
+                    6 => {
+                        g.lower_costs(&[k], 0.0);
+                        reference.lower_costs(&[k], 0.0);
+                    }
+                    7 => {
+                        g.raise_costs(&[k], 1.5);
+                        reference.raise_costs(&[k], 1.5);
+                    }
+                    8 => {
+                        g.remove_node(k);
+                        reference.remove_node(k);
+                    }
+                    _ => {
+                        if let Some(p) = g.pred(k) {
+                            g.surcharge_edge(p, k, 0.75);
+                            reference.surcharge_edge(p, k, 0.75);
+                        }
+                    }
+                }
+            }
+            assert_eq!(state(&g), state(&reference));
+            compared += 1;
+        }
+        assert_eq!(pop_order(g), pop_order(reference));
+    }
+    assert!(compared > 2_000, "{compared}");
 }
