@@ -71,21 +71,13 @@ impl StanceGraph {
                 continue;
             }
             pops.push((key, false));
-            let mut out = self.out_edges(u);
-            while let Some(e) = out.next(&self.links) {
-                let edge = self.edges[e];
-                let v = edge.to as usize;
-                let cand = g + self.nodes[v].cost + self.surcharge(e);
-                if edge.alive && self.nodes[v].alive && cand < self.nodes[v].g {
-                    self.nodes[v].g = cand;
-                    self.nodes[v].pred = u as u32;
-                    if self.nodes[v].expanded || cand == g {
-                        heap.push(Reverse(heap_key(cand, v as u64)));
-                    } else {
-                        aside.push(v);
-                    }
+            self.relax_out_edges(u, g, |v, cand, expanded| {
+                if expanded || cand == g {
+                    heap.push(Reverse(heap_key(cand, v as u64)));
+                } else {
+                    aside.push(v);
                 }
-            }
+            });
         }
         // The leaves set aside, each once at its final distance, in key order; a leaf the heap popped (its
         // distance lowered again by an edge that adds nothing) is pushed where the heap popped it.
@@ -127,16 +119,22 @@ impl StanceGraph {
                 self.push_leaf(key, repair);
                 continue;
             }
-            let mut out = self.out_edges(u);
-            while let Some(e) = out.next(&self.links) {
-                let edge = self.edges[e];
-                let v = edge.to as usize;
-                let cand = g + self.nodes[v].cost + self.surcharge(e);
-                if edge.alive && self.nodes[v].alive && cand < self.nodes[v].g {
-                    self.nodes[v].g = cand;
-                    self.nodes[v].pred = u as u32;
-                    heap.push(Reverse(heap_key(cand, v as u64)));
-                }
+            self.relax_out_edges(u, g, |v, cand, _| heap.push(Reverse(heap_key(cand, v as u64))));
+        }
+    }
+
+    /// Relaxes the alive out-edges of expanded node `u`, at distance `g`: each head the edge brings closer takes
+    /// the new distance and `u` as predecessor, and is told to `lowered` (head, distance, whether expanded).
+    fn relax_out_edges(&mut self, u: usize, g: f64, mut lowered: impl FnMut(usize, f64, bool)) {
+        let mut out = self.out_edges(u);
+        while let Some(e) = out.next(&self.links) {
+            let edge = self.edges[e];
+            let v = edge.to as usize;
+            let cand = g + self.nodes[v].cost + self.surcharge(e);
+            if edge.alive && self.nodes[v].alive && cand < self.nodes[v].g {
+                self.nodes[v].g = cand;
+                self.nodes[v].pred = u as u32;
+                lowered(v, cand, self.nodes[v].expanded);
             }
         }
     }
