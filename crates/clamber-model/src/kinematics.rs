@@ -1,6 +1,6 @@
 //! Forward and inverse kinematics, and the centre of mass (docs/model.md section 2).
 
-pub use crate::geometry::{cross, sin_cos, unit, wrap_angle};
+pub use crate::geometry::{cross, sin_cos, turn, unit, wrap_angle};
 use crate::robot::NUM_LIMBS;
 use crate::{Config, Robot};
 use nalgebra::Vector2;
@@ -86,25 +86,44 @@ impl Robot {
     /// Position of limb `i`'s hip for chassis pose `(x, y, theta)`.
     #[inline]
     pub fn hip_position(&self, x: f64, y: f64, theta: f64, i: usize) -> Vector2<f64> {
-        Vector2::new(x, y) + self.chassis_radius() * unit(theta + self.hip_angles()[i])
+        Vector2::new(x, y) + self.chassis_radius() * self.hip_unit(unit(theta), i)
+    }
+
+    /// `u(theta + psi_i)`, limb `i`'s hip direction in the wall frame, from `ut = u(theta)`: the chassis-frame
+    /// direction [`Robot::hip_direction`] turned by the heading, so that the limbs of one pose share one
+    /// `sin_cos` (docs/performance.md, "Trigonometry").
+    #[inline]
+    fn hip_unit(&self, ut: Vector2<f64>, i: usize) -> Vector2<f64> {
+        turn(ut, self.hip_direction(i))
     }
 
     /// Forward kinematics of limb `i`.
     #[inline]
     pub fn limb_points(&self, q: &Config, i: usize) -> LimbPoints {
+        self.limb_points_turned(q, unit(q.theta()), i)
+    }
+
+    /// [`limb_points`](Self::limb_points) with `ut = u(theta)` given: each link's direction is the one before
+    /// turned by its joint angle, two `sin_cos` per limb instead of three.
+    #[inline]
+    fn limb_points_turned(&self, q: &Config, ut: Vector2<f64>, i: usize) -> LimbPoints {
         let [l1, l2] = self.link_lengths();
-        let base = q.theta() + self.hip_angles()[i];
-        let hip = Vector2::new(q.x(), q.y()) + self.chassis_radius() * unit(base);
-        let elbow = hip + l1 * unit(base + q.hip(i));
-        let hand = elbow + l2 * unit(base + q.hip(i) + q.elbow(i));
+        let ub = self.hip_unit(ut, i);
+        let u1 = turn(ub, unit(q.hip(i)));
+        let u2 = turn(u1, unit(q.elbow(i)));
+        let hip = Vector2::new(q.x(), q.y()) + self.chassis_radius() * ub;
+        let elbow = hip + l1 * u1;
+        let hand = elbow + l2 * u2;
         LimbPoints { hip, elbow, hand }
     }
 
-    /// Forward kinematics of the whole robot.
+    /// Forward kinematics of the whole robot (the same points as [`limb_points`](Self::limb_points), bit for
+    /// bit, with one `sin_cos` of the heading for all four limbs).
     pub fn forward(&self, q: &Config) -> Pose {
+        let ut = unit(q.theta());
         let mut limbs = [LimbPoints::default(); NUM_LIMBS];
         for (i, l) in limbs.iter_mut().enumerate() {
-            *l = self.limb_points(q, i);
+            *l = self.limb_points_turned(q, ut, i);
         }
         Pose { chassis: Vector2::new(q.x(), q.y()), limbs }
     }
@@ -135,7 +154,22 @@ impl Robot {
         target: Vector2<f64>,
         branch: Branch,
     ) -> Result<(f64, f64), IkError> {
-        let ik = self.limb_ik_parts(x, y, theta, i, target)?;
+        self.limb_ik_turned(x, y, unit(theta), i, target, branch)
+    }
+
+    /// [`limb_ik`](Self::limb_ik) with the chassis heading given as its unit vector `ut = u(theta)`, bit for
+    /// bit, so that a caller solving every contact limb of one pose (the one-step planner's waypoints) takes
+    /// the heading's sine and cosine once.
+    pub fn limb_ik_turned(
+        &self,
+        x: f64,
+        y: f64,
+        ut: Vector2<f64>,
+        i: usize,
+        target: Vector2<f64>,
+        branch: Branch,
+    ) -> Result<(f64, f64), IkError> {
+        let ik = self.limb_ik_parts(x, y, ut, i, target)?;
         Ok(ik.solution(self, branch.sign()))
     }
 
@@ -150,7 +184,7 @@ impl Robot {
         i: usize,
         target: Vector2<f64>,
     ) -> Result<[(f64, f64); 2], IkError> {
-        let ik = self.limb_ik_parts(x, y, theta, i, target)?;
+        let ik = self.limb_ik_parts(x, y, unit(theta), i, target)?;
         Ok([ik.solution(self, 1.0), ik.solution(self, -1.0)])
     }
 
@@ -170,13 +204,27 @@ impl Robot {
         target: Vector2<f64>,
         branch: Option<Branch>,
     ) -> [Option<(f64, f64)>; 2] {
-        let base = theta + self.hip_angles()[i];
-        let ub = unit(base);
+        self.limb_ik_in_hip_range_turned(x, y, unit(theta), i, target, branch)
+    }
+
+    /// [`limb_ik_in_hip_range`](Self::limb_ik_in_hip_range) with the chassis heading given as its unit vector
+    /// `ut = u(theta) = (cos theta, sin theta)` (e.g. from [`sin_cos`]), bit for bit, so that a caller solving
+    /// every contact limb of one pose takes the heading's sine and cosine once (the transition sampler).
+    pub fn limb_ik_in_hip_range_turned(
+        &self,
+        x: f64,
+        y: f64,
+        ut: Vector2<f64>,
+        i: usize,
+        target: Vector2<f64>,
+        branch: Option<Branch>,
+    ) -> [Option<(f64, f64)>; 2] {
+        let ub = self.hip_unit(ut, i);
         let Ok(reach) = self.limb_reach(x, y, ub, target) else { return [None, None] };
         if self.hip_limits_exclude(&reach, ub) {
             return [None, None];
         }
-        let ik = self.limb_ik_rest(reach, base);
+        let ik = self.limb_ik_rest(reach, ub);
         match branch {
             None => [Some(ik.solution(self, 1.0)), Some(ik.solution(self, -1.0))],
             Some(b) => [Some(ik.solution(self, b.sign())), None],
@@ -206,10 +254,17 @@ impl Robot {
 
     /// What both elbow branches' IK share, or why the target is out of reach.
     #[inline]
-    fn limb_ik_parts(&self, x: f64, y: f64, theta: f64, i: usize, target: Vector2<f64>) -> Result<IkParts, IkError> {
-        let base = theta + self.hip_angles()[i];
-        let reach = self.limb_reach(x, y, unit(base), target)?;
-        Ok(self.limb_ik_rest(reach, base))
+    fn limb_ik_parts(
+        &self,
+        x: f64,
+        y: f64,
+        ut: Vector2<f64>,
+        i: usize,
+        target: Vector2<f64>,
+    ) -> Result<IkParts, IkError> {
+        let ub = self.hip_unit(ut, i);
+        let reach = self.limb_reach(x, y, ub, target)?;
+        Ok(self.limb_ik_rest(reach, ub))
     }
 
     /// The hip-to-hand vector and its length, or why the target is out of reach.
@@ -231,15 +286,18 @@ impl Robot {
         Ok(Reach { d, dist2, dist })
     }
 
-    /// The IK's elbow angle and hand direction from a reachable target.
+    /// The IK's elbow angle and the hand's direction in the hip's frame, from a reachable target and the hip's
+    /// direction `ub = u(theta + psi_i)`. `sin b` comes from `cos b` (`sqrt((1 - c)(1 + c))`, which keeps its
+    /// precision near a stretched or folded elbow) and the hand's direction is `d` turned back by `ub`: one
+    /// `acos` and no `sin_cos` or `atan2` here.
     #[inline]
-    fn limb_ik_rest(&self, r: Reach, base: f64) -> IkParts {
+    fn limb_ik_rest(&self, r: Reach, ub: Vector2<f64>) -> IkParts {
         let [l1, l2] = self.link_lengths();
-        let cos_b = ((r.dist2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
-        let b = cos_b.acos();
-        // sin and cos of `-b` are `-sin b` and `cos b` exactly (both functions are correctly symmetric).
-        let (sb, cb) = crate::geometry::sin_cos(b);
-        IkParts { heading: r.d.y.atan2(r.d.x) - base, b, sb, cb }
+        let cb = ((r.dist2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
+        let b = cb.acos();
+        let sb = ((1.0 - cb) * (1.0 + cb)).sqrt();
+        let dir = Vector2::new(ub.x * r.d.x + ub.y * r.d.y, ub.x * r.d.y - ub.y * r.d.x);
+        IkParts { dir, b, sb, cb }
     }
 }
 
@@ -254,8 +312,8 @@ struct Reach {
 /// The parts of a limb's closed-form IK that its two elbow branches share ([`Robot::limb_ik_both`]).
 #[derive(Debug, Clone, Copy)]
 struct IkParts {
-    /// Direction from hip to hand, relative to the hip's direction on the chassis.
-    heading: f64,
+    /// The hip-to-hand vector in the hip's frame (turned back by the hip's direction on the chassis).
+    dir: Vector2<f64>,
     /// The elbow angle's magnitude, with its sine and cosine.
     b: f64,
     sb: f64,
@@ -268,8 +326,12 @@ impl IkParts {
     fn solution(&self, robot: &Robot, sign: f64) -> (f64, f64) {
         let [l1, l2] = robot.link_lengths();
         let (b, sb) = (sign * self.b, sign * self.sb);
-        let a = self.heading - (l2 * sb).atan2(l1 + l2 * self.cb);
-        (wrap_angle(a), b)
+        // Link 1 points `atan2(l2 sin b, l1 + l2 cos b)` short of the hand's direction: the angle of `dir`
+        // turned back by `w = (l1 + l2 cos b, l2 sin b)`, in (-pi, pi] (atan2's -pi is pi's other name).
+        let (wx, wy) = (l1 + l2 * self.cb, l2 * sb);
+        let d = self.dir;
+        let a = (d.y * wx - d.x * wy).atan2(d.x * wx + d.y * wy);
+        (if a == -std::f64::consts::PI { std::f64::consts::PI } else { a }, b)
     }
 }
 

@@ -41,7 +41,7 @@ pub mod terrain;
 
 pub use config::{CONFIG_DIM, Config};
 pub use error::ModelError;
-pub use kinematics::{Branch, IkError, LimbPoints, Pose, cross, sin_cos, unit, wrap_angle};
+pub use kinematics::{Branch, IkError, LimbPoints, Pose, cross, sin_cos, turn, unit, wrap_angle};
 pub use nalgebra::Vector2;
 pub use problem::{Inline, Problem, ProblemSpec, StartSpec};
 pub use robot::{GRAVITY, NUM_LIMBS, Robot, RobotSpec};

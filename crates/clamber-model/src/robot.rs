@@ -2,6 +2,7 @@
 
 use crate::error::{bounded, finite, positive_at_most};
 use crate::{ModelError, io};
+use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -89,6 +90,8 @@ pub struct Robot {
     /// The hip limits' middle `m` and half-width `w` as `[cos m, sin m, cos w, sin w]` (see
     /// [`Robot::limb_ik_in_hip_range`]).
     hip_window: [f64; 4],
+    /// `u(psi_i)`: each hip's direction in the chassis frame (see [`Robot::hip_direction`]).
+    hip_dirs: [Vector2<f64>; NUM_LIMBS],
 }
 
 impl Robot {
@@ -156,6 +159,7 @@ impl Robot {
         let [hlo, hhi] = rad(spec.hip_limits_deg);
         let (m, w) = ((hlo + hhi) / 2.0, (hhi - hlo) / 2.0);
         Ok(Robot {
+            hip_dirs: hip_angles.map(crate::geometry::unit),
             hip_angles,
             hip_chords,
             hip_window: [m.cos(), m.sin(), w.cos(), w.sin()],
@@ -193,6 +197,12 @@ impl Robot {
     /// Panics if a limb index is not below [`NUM_LIMBS`].
     pub fn hip_chord(&self, a: usize, b: usize) -> f64 {
         self.hip_chords[a][b]
+    }
+    /// Limb `i`'s hip direction in the chassis frame, `u(psi_i) = (cos psi_i, sin psi_i)`, computed once with
+    /// the robot: the kinematics turn it by the chassis heading instead of taking a sine and cosine of
+    /// `theta + psi_i` per limb. Panics if `i` is not below [`NUM_LIMBS`].
+    pub fn hip_direction(&self, i: usize) -> Vector2<f64> {
+        self.hip_dirs[i]
     }
     /// `[cos m, sin m, cos w, sin w]` of the hip limits' middle `m` and half-width `w`.
     pub(crate) fn hip_window(&self) -> [f64; 4] {

@@ -1,7 +1,8 @@
 //! Property tests: forward/inverse kinematics round trips on both elbow branches.
 
-use clamber_model::{Branch, Config, Robot, RobotSpec, Vector2, wrap_angle};
+use clamber_model::{Branch, Config, Robot, RobotSpec, Vector2, turn, unit, wrap_angle};
 use proptest::prelude::*;
+use std::f64::consts::PI;
 
 fn robots() -> impl Strategy<Value = Robot> {
     // LEMUR IIb and arbitrary (valid) variants with unequal links.
@@ -51,6 +52,30 @@ proptest! {
         prop_assert!((b2 - b).abs() < 1e-7, "elbow {b} -> {b2}");
     }
 
+    /// The forward kinematics turn each link's direction from the one before; the points are the textbook
+    /// sums of `u(theta + psi + ...)` to rounding, and the whole pose's are each limb's bit for bit.
+    #[test]
+    fn forward_matches_the_textbook_sums(
+        robot in robots(),
+        x in -2.0f64..2.0, y in -2.0f64..2.0, theta in -4.0f64..4.0,
+        joints in proptest::array::uniform4((-3.1f64..3.1, -3.1f64..3.1)),
+    ) {
+        let q = Config::new(x, y, theta, joints.map(|(a, b)| [a, b]));
+        let pose = robot.forward(&q);
+        let [l1, l2] = robot.link_lengths();
+        for (i, &(a, b)) in joints.iter().enumerate() {
+            let p = robot.limb_points(&q, i);
+            prop_assert_eq!(p, pose.limbs[i]);
+            let base = theta + robot.hip_angles()[i];
+            let hip = Vector2::new(x, y) + robot.chassis_radius() * unit(base);
+            let elbow = hip + l1 * unit(base + a);
+            let hand = elbow + l2 * unit(base + a + b);
+            prop_assert!((p.hip - hip).norm() < 1e-12 && (p.elbow - elbow).norm() < 1e-12);
+            prop_assert!((p.hand - hand).norm() < 1e-12, "hand {:?} against {:?}", p.hand, hand);
+            prop_assert_eq!(robot.hip_position(x, y, theta, i), p.hip);
+        }
+    }
+
     /// Both IK branches put the hand on the target, with elbow signs as named.
     #[test]
     fn ik_then_fk_reaches_target(
@@ -72,8 +97,10 @@ proptest! {
         }
     }
 
-    /// Both branches at once are bit for bit the direct closed form on each branch (the elbow angle's sine
-    /// and cosine taken of the signed angle), so that the sampler's faster completion changes no plan.
+    /// Both branches at once are bit for bit the direct closed form on each branch, so that the sampler's
+    /// faster completion changes no plan; and that closed form (no `sin_cos` or `atan2` of the hip's
+    /// direction) is the textbook one, `a = atan2(d) - (theta + psi) - atan2(l2 sin b, l1 + l2 cos b)` with
+    /// the sine and cosine of the signed elbow angle, to rounding.
     #[test]
     fn both_branches_at_once_match_the_closed_form_bit_for_bit(
         robot in robots(),
@@ -90,17 +117,25 @@ proptest! {
             prop_assert_eq!(one.is_ok(), both.is_ok());
             let (Ok(one), Ok(both)) = (one, &both) else { continue };
             prop_assert_eq!(one, both[k]);
-            // The closed form as written before the shared parts: sin_cos of the signed elbow angle (the
-            // model's sin_cos, which the kinematics use).
+            // The closed form on one branch: the hand's direction in the hip's frame, turned back by link 1's
+            // angle from it.
             let d = target - hip;
             let dist2 = d.norm_squared();
             let cos_b = ((dist2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
             let b = branch.sign() * cos_b.acos();
-            let (sb, cb) = clamber_model::sin_cos(b);
-            let base = theta + robot.hip_angles()[limb];
-            let a = wrap_angle(d.y.atan2(d.x) - base - (l2 * sb).atan2(l1 + l2 * cb));
+            let sb = branch.sign() * ((1.0 - cos_b) * (1.0 + cos_b)).sqrt();
+            let ub = turn(unit(theta), robot.hip_direction(limb));
+            let dir = Vector2::new(ub.x * d.x + ub.y * d.y, ub.x * d.y - ub.y * d.x);
+            let (wx, wy) = (l1 + l2 * cos_b, l2 * sb);
+            let a = (dir.y * wx - dir.x * wy).atan2(dir.x * wx + dir.y * wy);
+            let a = if a == -PI { PI } else { a };
             prop_assert_eq!(one.0.to_bits(), a.to_bits());
             prop_assert_eq!(one.1.to_bits(), b.to_bits());
+            // The textbook form, with sin_cos of the signed elbow angle, to rounding.
+            let (sb, cb) = clamber_model::sin_cos(b);
+            let base = theta + robot.hip_angles()[limb];
+            let textbook = wrap_angle(d.y.atan2(d.x) - base - (l2 * sb).atan2(l1 + l2 * cb));
+            prop_assert!(wrap_angle(textbook - one.0).abs() < 1e-9, "hip {} against {textbook}", one.0);
         }
     }
 

@@ -13,7 +13,7 @@
 use crate::budget::{Budget, Exhausted};
 use crate::headings::HeadingSet;
 pub use crate::reach::reach_annulus;
-use clamber_model::{Branch, Config, LimbSet, NUM_LIMBS, Stance, Vector2, unit, wrap_angle};
+use clamber_model::{Branch, Config, LimbSet, NUM_LIMBS, Stance, Vector2, turn, unit, wrap_angle};
 use clamber_statics::{FailureCounts, StanceChecker, Statics, StaticsError};
 use rand::{Rng, RngExt};
 use std::f64::consts::PI;
@@ -62,9 +62,6 @@ pub struct StanceSampler<'a> {
     free: Option<usize>,
     r_min: f64,
     r_max: f64,
-    /// The chassis-frame directions of the hips, `unit(psi_i)`: a sample turns them by its `theta` with one
-    /// `sin_cos` instead of one per contact limb (the trigonometry was a quarter of a tall wall's run).
-    hip_dirs: [Vector2<f64>; NUM_LIMBS],
     /// Outcome counts of every feasibility check made (for statistics).
     pub counts: FailureCounts,
     /// Elbow branches to try first, per limb (`None`: start from a random combination).
@@ -99,7 +96,6 @@ impl<'a> StanceSampler<'a> {
             contacts[n] = l;
             n += 1;
         }
-        let hip_dirs = std::array::from_fn(|l| unit(checker.robot().hip_angles()[l]));
         let mut holds = [(0, Vector2::zeros()); NUM_LIMBS];
         for (h, &l) in holds.iter_mut().zip(&contacts[..n]) {
             *h = (l, checker.hold_position(l).expect("contact limbs have holds"));
@@ -108,7 +104,6 @@ impl<'a> StanceSampler<'a> {
         StanceSampler {
             headings,
             free: stance.free_limb(),
-            hip_dirs,
             checker,
             contacts,
             num_contacts: n,
@@ -248,7 +243,7 @@ impl<'a> StanceSampler<'a> {
         if let Some(f) = self.free {
             q.set_limb(f, rng.random_range(hlo..=hhi), rng.random_range(elo..=ehi));
         }
-        self.complete(rng, q, Some(limb))
+        self.complete(rng, q, unit(theta), Some(limb))
     }
 
     /// The contact limbs of the stance.
@@ -266,14 +261,15 @@ impl<'a> StanceSampler<'a> {
         if !self.headings.contains(theta) {
             return None;
         }
-        let (sin, cos) = clamber_model::sin_cos(theta);
+        let ut = unit(theta);
         // Chassis centre: hip_i = c + R u(theta + psi_i) must lie within [r_min, r_max] of hold_i.
         let mut centers = [Vector2::zeros(); NUM_LIMBS];
         let (mut lo, mut hi) = (Vector2::repeat(f64::NEG_INFINITY), Vector2::repeat(f64::INFINITY));
         for (center, &l) in centers.iter_mut().zip(&self.contacts[..self.num_contacts]) {
             let p = self.checker.hold_position(l).expect("contact limbs have holds");
-            let d = self.hip_dirs[l];
-            let c = p - robot.chassis_radius() * Vector2::new(cos * d.x - sin * d.y, sin * d.x + cos * d.y);
+            // hip_i = c + R u(theta + psi_i), u(theta + psi_i) the hip's chassis-frame direction turned by theta:
+            // one `sin_cos` for all contact limbs.
+            let c = p - robot.chassis_radius() * turn(ut, robot.hip_direction(l));
             *center = c;
             lo = lo.sup(&(c - Vector2::repeat(self.r_max)));
             hi = hi.inf(&(c + Vector2::repeat(self.r_max)));
@@ -297,13 +293,19 @@ impl<'a> StanceSampler<'a> {
             let [elo, ehi] = robot.elbow_limits();
             q.set_limb(f, rng.random_range(hlo..=hhi), rng.random_range(elo..=ehi));
         }
-        self.complete(rng, q, None)
+        self.complete(rng, q, ut, None)
     }
 
     /// Completes `q` (chassis pose and free limb set) by IK for every contact limb except `fixed`, on both
     /// elbow branches within joint limits, and checks every branch combination, starting from a random one
-    /// so that no branch is favoured. Returns the first feasible one.
-    fn complete<R: Rng + ?Sized>(&mut self, rng: &mut R, mut q: Config, fixed: Option<usize>) -> Option<Config> {
+    /// so that no branch is favoured. Returns the first feasible one. `ut` is `u(theta)` of `q`'s heading.
+    fn complete<R: Rng + ?Sized>(
+        &mut self,
+        rng: &mut R,
+        mut q: Config,
+        ut: Vector2<f64>,
+        fixed: Option<usize>,
+    ) -> Option<Config> {
         let robot = self.checker.robot();
         let [hlo, hhi] = robot.hip_limits();
         let [elo, ehi] = robot.elbow_limits();
@@ -318,7 +320,7 @@ impl<'a> StanceSampler<'a> {
             let p = self.checker.hold_position(l).expect("contact limbs have holds");
             let required = self.preferred.filter(|_| self.strict.contains(l)).map(|pref| pref[l]);
             // Both branches' IK at once, unless one is required; none when the hip limits rule both out.
-            let solutions = robot.limb_ik_in_hip_range(q.x(), q.y(), q.theta(), l, p, required);
+            let solutions = robot.limb_ik_in_hip_range_turned(q.x(), q.y(), ut, l, p, required);
             for (a, b) in solutions.into_iter().flatten() {
                 if (hlo..=hhi).contains(&a) && (elo..=ehi).contains(&b) {
                     options[n][n_opt[n]] = (a, b);

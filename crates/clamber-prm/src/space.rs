@@ -7,7 +7,7 @@
 //! a point whose limb is exactly stretched (a *stretch* point, `b = 0`) is compatible with both branches of
 //! that limb: the PRM samples such points ([`crate::StanceSampler::try_stretched`]) to cross between branches.
 
-use clamber_model::{Branch, Config, NUM_LIMBS, wrap_angle};
+use clamber_model::{Branch, Config, NUM_LIMBS, unit, wrap_angle};
 use clamber_statics::{FailureCounts, StanceChecker};
 
 /// Largest chassis displacement between consecutive waypoints (m). docs/model.md section 6 allows 0.01;
@@ -114,10 +114,11 @@ impl<'a> StanceSpace<'a> {
         if let Some(f) = self.free {
             q.set_limb(f, coords[3], coords[4]);
         }
+        let ut = unit(coords[2]);
         for l in self.checker.stance().limbs().iter() {
             let branch = if key & (1 << l) != 0 { Branch::Negative } else { Branch::Positive };
             let p = self.checker.hold_position(l)?;
-            let (a, b) = robot.limb_ik(coords[0], coords[1], coords[2], l, p, branch).ok()?;
+            let (a, b) = robot.limb_ik_turned(coords[0], coords[1], ut, l, p, branch).ok()?;
             if !(hlo..=hhi).contains(&a) || !(elo..=ehi).contains(&b) {
                 return None;
             }
