@@ -40,6 +40,11 @@ pub struct SearchArgs {
     /// shorter (0: one relay).
     #[arg(long, default_value_t = RouteSettings::default().second_segment_length)]
     second_segment_length: f64,
+    /// Route-MSP with two relays: once one has found its plan, the other's is kept only if found within this
+    /// many times the first one's effort, and past that it stops (0: both run to their ends; the plan never
+    /// depends on the threads' timing).
+    #[arg(long, default_value_t = RouteSettings::default().relay_effort_ratio)]
+    relay_effort_ratio: f64,
     /// Route-MSP: node expansions per segment.
     #[arg(long, default_value_t = RouteSettings::default().segment_expansions)]
     segment_expansions: u64,
@@ -119,6 +124,7 @@ impl SearchArgs {
             route: RouteSettings {
                 segment_length: self.segment_length,
                 second_segment_length: self.second_segment_length,
+                relay_effort_ratio: self.relay_effort_ratio,
                 segment_expansions: self.segment_expansions,
                 segment_motion_cost: self.segment_motion_cost,
                 segment_grasp_advance: self.segment_grasp_advance,
@@ -152,6 +158,7 @@ impl SearchArgs {
             ("prm_requery_milestones", s.prm_requery_milestones != d.prm_requery_milestones),
             ("route.segment_length", s.route.segment_length != d.route.segment_length),
             ("route.second_segment_length", s.route.second_segment_length != d.route.second_segment_length),
+            ("route.relay_effort_ratio", s.route.relay_effort_ratio != d.route.relay_effort_ratio),
             ("route.segment_expansions", s.route.segment_expansions != d.route.segment_expansions),
             ("route.segment_motion_cost", s.route.segment_motion_cost != d.route.segment_motion_cost),
             ("route.segment_grasp_advance", s.route.segment_grasp_advance != d.route.segment_grasp_advance),

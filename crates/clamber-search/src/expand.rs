@@ -56,7 +56,7 @@ impl<P: Policy> Engine<'_, P> {
 
     /// Expands `n`: makes its out-edges to every successor that is or becomes a node.
     pub(crate) fn expand(&mut self, n: NodeId) {
-        self.queries.stats.expansions += 1;
+        self.queries.stats.count_expansion();
         let mut ids = std::mem::take(&mut self.successors.ids);
         ids.clear();
         let key = self.nodes.key(n);

@@ -48,6 +48,7 @@
 pub mod anytime;
 mod components;
 pub mod connect;
+pub mod effort;
 mod engine;
 mod error;
 mod expand;

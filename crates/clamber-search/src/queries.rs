@@ -215,6 +215,7 @@ impl<'a> Queries<'a> {
             }
         };
         self.stats.transitions_sampled += 1;
+        self.stats.count_draw(budget, found.is_some());
         match found {
             Some(_) => self.stats.transitions_sampled_feasible += 1,
             None => self.stats.sampling_failures += 1,
@@ -248,6 +249,7 @@ impl<'a> Queries<'a> {
         self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
         if self.stopped.is_none() {
             self.stats.transitions_sampled += 1;
+            self.stats.count_draw(budget, found.is_some());
             match found {
                 Some(_) => {
                     self.stats.transitions_sampled_feasible += 1;
@@ -299,6 +301,7 @@ impl<'a> Queries<'a> {
         let r = self.oracles.motion(&self.statics, rm, qa, qb, settings, &mut self.rng, &self.stop);
         if let Ok(r) = &r {
             *attempts += r.stats.attempts;
+            self.stats.count_query(&r.stats);
         }
         self.stats.time_s.planning += t0.elapsed().as_secs_f64();
         // A failure's share of a full query budget; a query that could not run (an endpoint infeasible at the

@@ -469,6 +469,7 @@ fn follow(
         }
         stats.time_s.sampling += t0.elapsed().as_secs_f64();
         stats.transitions_sampled += 1;
+        stats.count_draw(budget, matches!(witness, clamber_prm::SampleOutcome::Found { .. }));
         let clamber_prm::SampleOutcome::Found { config: witness, .. } = witness else {
             stats.sampling_failures += 1;
             return None;

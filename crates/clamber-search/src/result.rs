@@ -60,6 +60,12 @@ pub struct MspStats {
     /// first witness is not (absent from plan files written before it existed).
     #[serde(default)]
     pub components: u64,
+    /// The run's work in deterministic units: each sampler run, one-step query and expansion adds a fixed
+    /// price, in nanoseconds of the machine the prices were fitted on (`effort.rs`). The same seed counts the
+    /// same effort on every machine; Route-MSP's relays compare theirs (absent from plan files written before
+    /// it existed).
+    #[serde(default)]
+    pub effort: u64,
 }
 
 impl MspStats {
@@ -75,6 +81,7 @@ impl MspStats {
         self.prm_failures += other.prm_failures;
         self.expansions += other.expansions;
         self.components += other.components;
+        self.effort = self.effort.saturating_add(other.effort);
         self.time_s.sampling += other.time_s.sampling;
         self.time_s.classifier += other.time_s.classifier;
         self.time_s.planning += other.time_s.planning;

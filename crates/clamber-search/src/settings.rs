@@ -260,6 +260,14 @@ pub struct RouteSettings {
     /// on 27 and the 0.3 m one on 24 (docs/results.md, "Path length"). It doubles the relay's work and, when
     /// both run at once, its memory.
     pub second_segment_length: f64,
+    /// With two relays, the second relay's race (`route/race.rs`): once one relay has found its plan with
+    /// effort `E` ([`MspStats::effort`](crate::MspStats::effort)), the other's plan is kept only if it is found
+    /// within this many times `E`, and past that it stops. At 1 the pair takes about as long as the faster
+    /// relay instead of the slower, with the plan of the cheaper one (the shorter of the two when their efforts
+    /// tie); larger ratios wait longer for a shorter plan. The plan does not depend on the threads' timing.
+    /// On the scaling suite's 12 m walls, 1 took 0.8 of the time with plans 0.6% longer (docs/performance.md,
+    /// "The relays' race"). 0: no race, both relays run to their ends and the shorter plan is kept.
+    pub relay_effort_ratio: f64,
     /// Whether Route-MSP's searches (its segments, its direct attempt and its fallback) sample each transition
     /// of a candidate path in two stages, a share of [`MspSettings::path_budget`] first (a twentieth in the
     /// segments, a fifth in the whole-problem searches) and the rest only when the search comes back to it
@@ -298,6 +306,7 @@ impl Default for RouteSettings {
             shorten_expansions: 20_000,
             segment_tie_break: true,
             second_segment_length: 0.3,
+            relay_effort_ratio: 1.0,
             staged_sampling: true,
             segment_grasp_advance: 0.35,
         }
@@ -321,6 +330,9 @@ impl RouteSettings {
                 "finite and non-negative (0: one relay)",
                 self.second_segment_length,
             );
+        }
+        if !(self.relay_effort_ratio == 0.0 || self.relay_effort_ratio >= 1.0 && self.relay_effort_ratio <= 1e6) {
+            return bad("route.relay_effort_ratio", "0 (no race) or in [1, 1e6]", self.relay_effort_ratio);
         }
         positive(&[
             ("route.direct_expansions", self.direct_expansions),

@@ -172,8 +172,9 @@ fn route_msp_is_fuzzy_msp_near_the_start_and_climbs_a_tall_wall() {
     assert!(r.motions.len() > 20, "a 3 m climb takes more than 20 motions, got {}", r.motions.len());
     let again = plan(&wall, Planner::Route(&c, Posterior::Binary), &settings, 1).unwrap();
     assert_eq!(again.motions, r.motions, "the same seed gives the same plan");
-    // Two relays, of the segment length and the second one, and the shorter plan: each alone is a relay of
-    // one length, and a single thread gives the same plan.
+    // Two relays, of the segment length and the second one: each alone is a relay of one length. Without the
+    // race both run to their ends and the shorter plan is kept; with it, a relay's plan counts only within
+    // the ratio of the other's effort (route/race.rs), which each relay alone counts the same.
     let one = |length: f64| {
         let rs = RouteSettings { segment_length: length, second_segment_length: 0.0, ..settings.route };
         plan(&wall, Planner::Route(&c, Posterior::Binary), &MspSettings { route: rs, ..settings }, 1).unwrap()
@@ -182,14 +183,35 @@ fn route_msp_is_fuzzy_msp_near_the_start_and_climbs_a_tall_wall() {
     assert_is_a_plan(&wall, &first, "the first relay alone");
     assert_is_a_plan(&wall, &second, "the second relay alone");
     let shorter = if second.motions.len() < first.motions.len() { &second } else { &first };
+    let no_race = MspSettings { route: RouteSettings { relay_effort_ratio: 0.0, ..settings.route }, ..settings };
+    let both = plan(&wall, Planner::Route(&c, Posterior::Binary), &no_race, 1).unwrap();
     assert_eq!(
-        r.motions,
+        both.motions,
         shorter.motions,
-        "the shorter of the relays' plans ({} and {} motions)",
+        "without the race, the shorter of the relays' plans ({} and {} motions)",
         first.motions.len(),
         second.motions.len()
     );
-    assert!(r.stats.expansions >= first.stats.expansions + second.stats.expansions, "both relays' work counts");
+    assert!(both.stats.expansions >= first.stats.expansions + second.stats.expansions, "both relays' work counts");
+    assert_eq!(both.stats.effort, first.stats.effort + second.stats.effort, "the efforts add up");
+    let ratio = settings.route.relay_effort_ratio;
+    assert!(ratio >= 1.0, "the default races the relays");
+    let (ea, eb) = (first.stats.effort as f64, second.stats.effort as f64);
+    let (winner, loser) = if eb > ratio * ea {
+        (&first, &second)
+    } else if ea > ratio * eb {
+        (&second, &first)
+    } else {
+        (shorter, if std::ptr::eq(shorter, &first) { &second } else { &first })
+    };
+    assert_eq!(r.motions, winner.motions, "the race's plan (efforts {ea} and {eb})");
+    assert!(
+        r.stats.effort >= winner.stats.effort && r.stats.effort <= winner.stats.effort + loser.stats.effort,
+        "the winner's work and the loser's up to its cut: {} against {} + {}",
+        r.stats.effort,
+        winner.stats.effort,
+        loser.stats.effort
+    );
     // Two runs at once (four relays on two cores): the same plan as the run alone.
     let (x, y) = std::thread::scope(|scope| {
         let x = scope.spawn(|| plan(&wall, Planner::Route(&c, Posterior::Binary), &settings, 1).unwrap());
@@ -197,6 +219,8 @@ fn route_msp_is_fuzzy_msp_near_the_start_and_climbs_a_tall_wall() {
         (x.join().unwrap(), y)
     });
     assert_eq!((&x.motions, &y.motions), (&r.motions, &r.motions), "runs side by side, the same plan");
+    let work = |s: &clamber_search::MspStats| (s.effort, s.expansions, s.prm_queries, s.transitions_sampled);
+    assert_eq!((work(&x.stats), work(&y.stats)), (work(&r.stats), work(&r.stats)), "and the same work reported");
 }
 
 #[test]

@@ -54,10 +54,11 @@
 
 //!
 //! The parts: [`RouteMsp`] and the run's steps here, the route over the holds in [`holds`], the relay in
-//! `relay.rs`, the shortening in `shorten.rs`. Each search is one of Fuzzy-MSP (`search.rs` with the
+//! `relay.rs`, the shortening in `shorten.rs`, the two relays' race in `race.rs`. Each search is one of Fuzzy-MSP (`search.rs` with the
 //! Fuzzy policy), for a goal of `goal.rs`: the goal hold, a segment's progress, a window's stance.
 
 pub mod holds;
+pub(crate) mod race;
 pub(crate) mod relay;
 pub(crate) mod seeds;
 pub(crate) mod shorten;
@@ -72,7 +73,7 @@ use crate::settings::{MspSettings, RouteSettings};
 use clamber_model::{HoldId, NUM_LIMBS, Problem, Stance, Vector2};
 use clamber_prm::{Exhausted, Termination};
 use holds::{RouteSteps, route_distances};
-use relay::relay;
+use relay::{Relay, relay};
 use std::time::Instant;
 
 /// Route-MSP segment lengths tried by later rounds of an anytime run, around the default (m).
@@ -225,22 +226,29 @@ fn plan_route(
         // free; each round after the first with twice the budgets of the one before and other seeds.
         let round_rs = grown(&rs, &base, round);
         let round_seed = if round == 0 { seed } else { seeds::splitmix64(seed ^ u64::from(round) << 32) };
-        let run = |segment_length: f64| {
+        let run = |segment_length: f64, racer: Option<&race::Racer<'_>>| {
             let rs = RouteSettings { segment_length, ..round_rs };
-            relay(fuzzy, problem, &base, &rs, &dist, round_seed, stop)
+            relay(fuzzy, problem, &base, &rs, &dist, round_seed, stop, racer)
         };
         let relays = if rs.second_segment_length > 0.0 {
+            let racing = rs.relay_effort_ratio > 0.0;
+            let race = race::Race::new(rs.relay_effort_ratio.max(1.0));
+            let (ra, rb) = (race.racer(0), race.racer(1));
             // The second relay on a thread of its own, not on rayon's shared pool: a join there waits for a free
             // pool thread, and while other work holds both (another run's relays, in the same process) a
             // cancelled run could not even start to notice (seen as a 1.9 s stop under parallel tests).
             let (a, b) = std::thread::scope(|scope| {
-                let second = scope.spawn(|| run(rs.second_segment_length));
-                let a = run(rs.segment_length);
+                let second = scope.spawn(|| run(rs.second_segment_length, racing.then_some(&rb)));
+                let a = run(rs.segment_length, racing.then_some(&ra));
                 (a, second.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
             });
-            vec![a?, b?]
+            let mut relays = [a?, b?];
+            if racing {
+                settle(&mut relays, [&ra, &rb]);
+            }
+            relays.into()
         } else {
-            vec![run(rs.segment_length)?]
+            vec![run(rs.segment_length, None)?]
         };
         let mut found: Option<(Vec<Motion>, Stance)> = None;
         let mut stopped = None;
@@ -318,6 +326,23 @@ fn plan_route(
         }
     }
     finish(not_found(reason, best), stats, log)
+}
+
+/// Applies the race to the two relays' results: a relay that does not count (its plan, if any, past the limit of
+/// the other's, or none while the other found one) loses its plan and reports its work up to its first
+/// checkpoint past the limit, so that what the run returns is the same however the threads ran.
+fn settle(relays: &mut [Relay; 2], racers: [&race::Racer<'_>; 2]) {
+    let found = |r: &Relay| r.outcome.is_ok().then_some(r.stats.effort);
+    let efforts = [found(&relays[0]), found(&relays[1])];
+    for (i, r) in relays.iter_mut().enumerate() {
+        let (mine, other) = (efforts[i], efforts[1 - i]);
+        let Some(other) = other.filter(|_| !racers[i].counts(mine, other)) else { continue };
+        if let Some(at) = racers[i].reported(&r.checkpoints, other) {
+            r.stats = at.stats;
+            r.log.truncate(at.log_len);
+        }
+        r.outcome = Err(Exhausted::Count);
+    }
 }
 
 /// Where a relay gave a stance up (every leg from it failed), the route graph's edges into each of its holds

@@ -2,6 +2,7 @@
 //! goal), with backtracking when every leg of a segment fails; then the shortening of its plan.
 
 use super::holds::lead_distance;
+use super::race::{Checkpoint, Racer};
 use super::seeds::segment_seed;
 use super::shorten::shorten;
 use crate::connect::MotionQuery;
@@ -58,6 +59,8 @@ pub(crate) struct Relay {
     pub(crate) best: Option<PartialClimb>,
     /// The stances from which every leg failed, in the order they were given up.
     pub(crate) dead_ends: Vec<Stance>,
+    /// Its work at each checkpoint, when it raced another relay (`race.rs`).
+    pub(crate) checkpoints: Vec<Checkpoint>,
 }
 
 /// The relay's highest climb so far. While the relay's motions still begin with it, only its length is kept;
@@ -107,7 +110,9 @@ impl Highest {
 }
 
 /// Steps 3 and 4 of the [module documentation](super): the relay of segments of `rs.segment_length` from the
-/// problem's start, with backtracking, then the shortening of its plan.
+/// problem's start, with backtracking, then the shortening of its plan. With `race`, it records its work at
+/// each segment and shortening window and stops there once it is out of the race (`race.rs`).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn relay(
     fuzzy: &FuzzySearch<'_>,
     problem: &Problem,
@@ -116,6 +121,7 @@ pub(crate) fn relay(
     dist: &HashMap<HoldId, f64>,
     seed: u64,
     stop: &Termination,
+    race: Option<&Racer<'_>>,
 ) -> Result<Relay, PlanError> {
     let base = *base;
     let rs = *rs;
@@ -132,6 +138,15 @@ pub(crate) fn relay(
     }];
     let mut relay_expansions = 0u64;
     let (mut best, mut dead_ends) = (Highest::default(), Vec::new());
+    let mut checkpoints = Vec::new();
+    // Records a checkpoint; true when the relay is out of the race.
+    let out = |stats: MspStats, log_len: usize, checkpoints: &mut Vec<Checkpoint>| {
+        race.is_some_and(|race| {
+            let at = Checkpoint { stats, log_len };
+            checkpoints.push(at);
+            race.out(&at)
+        })
+    };
     while let Some(depth) = stack.len().checked_sub(1) {
         let level = &mut stack[depth];
         if level.next >= level.legs.len() {
@@ -144,7 +159,11 @@ pub(crate) fn relay(
             continue;
         }
         if let Some(r) = stop.reason() {
-            return Ok(Relay { outcome: Err(r), stats, log, best: best.take(&motions), dead_ends });
+            return Ok(Relay { outcome: Err(r), stats, log, best: best.take(&motions), dead_ends, checkpoints });
+        }
+        if out(stats, log.len(), &mut checkpoints) {
+            let best = best.take(&motions);
+            return Ok(Relay { outcome: Err(Exhausted::Count), stats, log, best, dead_ends, checkpoints });
         }
         if relay_expansions >= rs.total_expansions {
             reason = Exhausted::Count;
@@ -197,21 +216,44 @@ pub(crate) fn relay(
                 let took = r.motions.last().and_then(|m| m.stance.free_limb()).and_then(|l| goal_stance.hold(l));
                 motions.extend(r.motions);
                 if leg == Leg::Final || took == Some(problem.goal_hold) {
-                    let mut short = shorten(fuzzy, problem, motions, goal_stance, &base, seed, stop);
+                    let (before, logged) = (stats, log.len());
+                    let mut raced = false;
+                    let mut go_on = |s: &MspStats, log_len: usize| {
+                        let mut at = before;
+                        at.accumulate(s);
+                        raced = out(at, logged + log_len, &mut checkpoints);
+                        !raced
+                    };
+                    let mut short = shorten(fuzzy, problem, motions, goal_stance, &base, seed, stop, &mut go_on);
                     stats.accumulate(&short.stats);
                     log.append(&mut short.log);
-                    return Ok(Relay { outcome: Ok((short.motions, goal_stance)), stats, log, best: None, dead_ends });
+                    if raced {
+                        return Ok(Relay {
+                            outcome: Err(Exhausted::Count),
+                            stats,
+                            log,
+                            best: None,
+                            dead_ends,
+                            checkpoints,
+                        });
+                    }
+                    if let Some(race) = race {
+                        race.finished(stats.effort);
+                    }
+                    let outcome = Ok((short.motions, goal_stance));
+                    return Ok(Relay { outcome, stats, log, best: None, dead_ends, checkpoints });
                 }
                 best.offer(problem, &motions, goal_stance, stop);
                 let legs = legs(&goal_stance, dist, &rs);
                 stack.push(Level { stance: goal_stance, config: end, motions: motions.len(), legs, next: 0 });
             }
             PlanStatus::NotFound(r @ (Exhausted::Cancelled | Exhausted::WallClock)) => {
-                return Ok(Relay { outcome: Err(r), stats, log, best: best.take(&motions), dead_ends });
+                let best = best.take(&motions);
+                return Ok(Relay { outcome: Err(r), stats, log, best, dead_ends, checkpoints });
             }
             PlanStatus::NotFound(Exhausted::SearchSpace) => {}
             PlanStatus::NotFound(r) => reason = r,
         }
     }
-    Ok(Relay { outcome: Err(reason), stats, log, best: best.take(&motions), dead_ends })
+    Ok(Relay { outcome: Err(reason), stats, log, best: best.take(&motions), dead_ends, checkpoints })
 }

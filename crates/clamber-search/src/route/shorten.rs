@@ -67,7 +67,10 @@ pub(crate) struct Shortened {
 }
 
 /// Shortens `motions` (a plan of `problem` ending at `goal_stance`) with Route-MSP's predictor; see the
-/// [module documentation](self). Returns the plan unchanged when the window setting is 0.
+/// [module documentation](self). Returns the plan unchanged when the window setting is 0. Before each window
+/// `go_on` is told the work so far (statistics and query-log length) and may end the pass there (the relays'
+/// race, `race.rs`): the plan is returned as far as it was shortened.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn shorten(
     fuzzy: &FuzzySearch<'_>,
     problem: &Problem,
@@ -76,6 +79,7 @@ pub(crate) fn shorten(
     settings: &MspSettings,
     seed: u64,
     stop: &Termination,
+    go_on: &mut dyn FnMut(&MspStats, usize) -> bool,
 ) -> Shortened {
     let rs = settings.route;
     let mut out = Shortened { motions: Vec::new(), stats: MspStats::default(), log: Vec::new(), replaced: 0 };
@@ -94,7 +98,7 @@ pub(crate) fn shorten(
     };
     let mut from = 0;
     let mut attempt = 0;
-    while stop.reason().is_none() {
+    while stop.reason().is_none() && go_on(&out.stats, out.log.len()) {
         let points = grasp_points(&motions);
         let Some(&a) = points.iter().find(|&&p| p >= from) else { break };
         let Some(&b) = points.iter().rev().find(|&&p| p > a && p - a <= window) else { break };
@@ -183,6 +187,9 @@ pub(crate) fn join(
     let r = prm::plan(statics, stance, start, end, &settings.prm(), &mut rng, Some(&mut watch));
     stats.time_s.planning += t0.elapsed().as_secs_f64();
     stats.prm_queries += 1;
+    if let Ok(r) = &r {
+        stats.count_query(&r.stats);
+    }
     let found = matches!(&r, Ok(r) if r.status == PrmStatus::Found);
     if !found {
         stats.prm_failures += 1;
