@@ -36,6 +36,16 @@ fn settings_errors_name_the_flags() {
         message(route(RouteSettings { second_segment_length: -1.0, ..d.route })),
         "invalid settings: --second-segment-length must be finite and non-negative (0: one relay), got -1"
     );
+    for bad in [0.5, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(
+            message(route(RouteSettings { relay_effort_ratio: bad, ..d.route }))
+                .starts_with("invalid settings: --relay-effort-ratio must be 0 (no race) or in [1, 1e6], got"),
+            "{bad}"
+        );
+    }
+    for good in [0.0, 1.0, 1.25] {
+        assert!(route(RouteSettings { relay_effort_ratio: good, ..d.route }).validate().is_ok(), "{good}");
+    }
     assert_eq!(message(MspSettings { max_graph: 0, ..d }), "invalid settings: --max-graph must be positive, got 0");
     assert_eq!(message(MspSettings { prior: 7.0, ..d }), "invalid settings: --prior must be in (0, 1), got 7");
     assert_eq!(
