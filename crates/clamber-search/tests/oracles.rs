@@ -7,7 +7,7 @@ use clamber_model::{Config, LimbSet, Problem};
 use clamber_prm::{PrmError, PrmResult, PrmSettings, PrmStats, PrmStatus, Roadmap, Termination};
 use clamber_search::oracles::{OneStepOracles, PrmOracles, Witness};
 use clamber_search::{
-    MspSettings, MultiStepPlanner, PlanStatus, Planner, Posterior, TransitionClassifier, TransitionKey,
+    MspSettings, MultiStepPlanner, PlanStatus, Planner, Posterior, RouteSettings, TransitionClassifier, TransitionKey,
 };
 use clamber_statics::Statics;
 use rand_chacha::ChaCha8Rng;
@@ -139,16 +139,30 @@ fn route_msp_segments_ask_for_witnesses_close_to_the_motion_start() {
     let c = nn(&p);
     let planner = Planner::Route(&c, Posterior::Binary);
     let never = Termination::never();
-    let settings = MspSettings::default();
-    let counting = Counting::default();
-    let own = planner.plan(&p, &settings, 3, &never).unwrap();
-    let plugged = planner.plan_with(&p, &settings, 3, &never, &counting).unwrap();
-    assert_eq!(own.status, PlanStatus::Found);
-    assert_eq!(own.motions, plugged.motions, "the same plan through the plugged-in oracles");
-    let close = counting.close.load(Ordering::Relaxed);
-    let asked = counting.witnesses.load(Ordering::Relaxed) + close + counting.components.load(Ordering::Relaxed);
-    assert_eq!(asked, plugged.stats.transitions_sampled);
-    assert!(close > 0, "the relay's searches draw their witnesses close to the motion's start");
+    let raced = MspSettings::default();
+    // Without the relays' race every question is counted: with it, a relay that does not count reports its
+    // work only up to its cut (route/race.rs), while it may have gone on asking until it noticed.
+    let settings = MspSettings { route: RouteSettings { relay_effort_ratio: 0.0, ..raced.route }, ..raced };
+    for (settings, exact) in [(settings, true), (raced, false)] {
+        let counting = Counting::default();
+        let own = planner.plan(&p, &settings, 3, &never).unwrap();
+        let plugged = planner.plan_with(&p, &settings, 3, &never, &counting).unwrap();
+        assert_eq!(own.status, PlanStatus::Found);
+        assert_eq!(own.motions, plugged.motions, "the same plan through the plugged-in oracles");
+        assert_eq!(own.stats.effort, plugged.stats.effort, "the same work reported");
+        let close = counting.close.load(Ordering::Relaxed);
+        let asked = counting.witnesses.load(Ordering::Relaxed) + close + counting.components.load(Ordering::Relaxed);
+        if exact {
+            assert_eq!(asked, plugged.stats.transitions_sampled);
+        } else {
+            assert!(
+                asked >= plugged.stats.transitions_sampled,
+                "{asked} questions, {}",
+                plugged.stats.transitions_sampled
+            );
+        }
+        assert!(close > 0, "the relay's searches draw their witnesses close to the motion's start");
+    }
 }
 
 /// An oracle of the three required questions only, counted by the wrapped [`Counting`]: its `witness_close` is

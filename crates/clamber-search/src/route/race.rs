@@ -11,7 +11,9 @@
 //! The outcome does not depend on which relay finishes first in time, nor on the number of threads: a relay
 //! counts exactly when it finds a plan and its whole effort is within `ratio` times the other's finished one,
 //! and a relay that does not count reports its work up to its first checkpoint past that limit, whether it
-//! noticed there, later, or not at all. Its statistics and query log are cut there
+//! noticed there, later, or not at all. (So a plugged-in oracle may be asked more questions than the
+//! statistics count: those the losing relay asked between its cut and noticing it.) Its statistics and query
+//! log are cut there
 //! ([`Racer::reported`]; `settle` in the module above applies it to the relays' results).
 
 use crate::result::MspStats;
