@@ -254,7 +254,8 @@ pub struct RouteSettings {
     /// first-out.
     pub segment_tie_break: bool,
     /// The segment length (m) of a second relay, run beside the first (in parallel where a second thread is
-    /// free; the plan does not depend on it), whose plan is kept when it is shorter; 0: one relay. Relays of
+    /// free; the plan does not depend on it), whose plan is kept when it is shorter and counts in the
+    /// relays' race ([`relay_effort_ratio`](Self::relay_effort_ratio)); 0: one relay. Relays of
     /// different lengths wander in different places: on the 3 m walls of seeds 1-30 the shorter of two plans,
     /// of 0.35 m and 0.3 m, was within 1.3 times the shortest plan known on every wall, the 0.35 m relay alone
     /// on 27 and the 0.3 m one on 24 (docs/results.md, "Path length"). It doubles the relay's work and, when

@@ -34,7 +34,9 @@
 //! 4. **Shortening.** The relay's plan is shortened window by window (`shorten.rs`): each window of at most
 //!    [`RouteSettings::shorten_window`] motions between two grasps is planned again for fewer motions.
 //!    Steps 3 and 4 run twice, beside each other (the second on a thread of its own), for segments of [`RouteSettings::segment_length`] and
-//!    [`RouteSettings::second_segment_length`], and the shorter plan is kept (the first's, of two as long).
+//!    [`RouteSettings::second_segment_length`], racing (`race.rs`): once one has found its plan, the other's
+//!    counts only within [`RouteSettings::relay_effort_ratio`] times its effort, and it stops past that; of
+//!    the plans that count the shorter is kept (the first's, of two as long).
 //! 5. **Fallback.** If the relay runs out of legs, Fuzzy-MSP plans the whole problem with the run's full
 //!    budgets, so that the relay never turns a problem Fuzzy-MSP solves into a failure (once; under a deadline
 //!    with a quarter of the time left).
