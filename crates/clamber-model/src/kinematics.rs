@@ -192,7 +192,7 @@ impl Robot {
     /// two (or, with `branch`, [`limb_ik`](Self::limb_ik)'s one, in the first slot), bit for bit, except that
     /// both are `None` when the target is out of reach or when no hip angle within the limits can point link
     /// 1 at an elbow that reaches it. That test costs a few products and a square root where the IK costs
-    /// an `acos`, a `sin_cos` and two or three `atan2`, and the transition sampler, whose tries mostly fail
+    /// an `acos` and one or two `atan2`, and the transition sampler, whose tries mostly fail
     /// here, asks it of every contact limb (docs/performance.md, "Hip limits before the IK"). A `Some` is not a
     /// promise: the caller checks both joints' limits as before.
     pub fn limb_ik_in_hip_range(

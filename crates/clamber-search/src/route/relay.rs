@@ -216,27 +216,17 @@ pub(crate) fn relay(
                 let took = r.motions.last().and_then(|m| m.stance.free_limb()).and_then(|l| goal_stance.hold(l));
                 motions.extend(r.motions);
                 if leg == Leg::Final || took == Some(problem.goal_hold) {
+                    // A shortening cut short by the race leaves a plan whose effort is past the limit, which the
+                    // race's settlement (`settle` in the module above) then does not count.
                     let (before, logged) = (stats, log.len());
-                    let mut raced = false;
                     let mut go_on = |s: &MspStats, log_len: usize| {
                         let mut at = before;
                         at.accumulate(s);
-                        raced = out(at, logged + log_len, &mut checkpoints);
-                        !raced
+                        !out(at, logged + log_len, &mut checkpoints)
                     };
                     let mut short = shorten(fuzzy, problem, motions, goal_stance, &base, seed, stop, &mut go_on);
                     stats.accumulate(&short.stats);
                     log.append(&mut short.log);
-                    if raced {
-                        return Ok(Relay {
-                            outcome: Err(Exhausted::Count),
-                            stats,
-                            log,
-                            best: None,
-                            dead_ends,
-                            checkpoints,
-                        });
-                    }
                     if let Some(race) = race {
                         race.finished(stats.effort);
                     }
