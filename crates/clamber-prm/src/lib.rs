@@ -46,6 +46,7 @@ pub mod budget;
 pub mod headings;
 pub mod prm;
 pub mod reach;
+mod roadmap;
 pub mod sampler;
 pub mod space;
 

@@ -4,7 +4,7 @@
 //! uniformly in `F_s` by [`StanceSampler`] on the elbow branches start and goal share (plus stretch points
 //! where a limb must switch branch), and each new milestone gets unchecked edges to its nearest neighbours
 //! on compatible branches (k-d tree). Whenever the roadmap joins start and goal, the edges of the shortest
-//! roadmap path between them (Dijkstra) are checked by the discretised straight-line local planner; an
+//! roadmap path between them (A*, `roadmap.rs`) are checked by the discretised straight-line local planner; an
 //! invalid one is dropped and the next shortest path is tried. The path found is shortcut and discretised
 //! into waypoints that each pass the feasibility check and each step of which meets docs/model.md section
 //! 6's bounds.
@@ -13,16 +13,13 @@
 //! edges was 63% of all instructions and 76% went to local paths; most of them were never on a path.
 
 use crate::budget::{Budget, Exhausted};
+use crate::roadmap::EdgeState;
+pub use crate::roadmap::Roadmap;
 use crate::sampler::{SampleOutcome, StanceSampler};
 use crate::space::{Point, StanceSpace};
 use clamber_model::{Config, LimbSet, Stance};
 use clamber_statics::{Failure, FailureCounts, Statics, StaticsError};
-use kiddo::MutableKdTree;
-use kiddo::dist::SquaredEuclidean;
 use rand::{Rng, RngExt};
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-use std::num::NonZeroUsize;
 
 /// The share of milestone attempts that sample stretch points when start and goal lie on different elbow
 /// branches of some contact limb.
@@ -130,259 +127,6 @@ pub struct PrmResult {
     pub stats: PrmStats,
 }
 
-/// Nearest-neighbour index over the stance's coordinates: 3-D at a 4-hold stance (the free-limb coordinates
-/// are all zero there, and k-d trees cannot split buckets of equal values), 5-D at a 3-hold stance. Points kiddo
-/// refuses (more than a bucket of identical coordinates) fall back to a linear scan.
-enum Index {
-    Three(MutableKdTree<f64, 3>),
-    Five(MutableKdTree<f64, 5>),
-}
-
-impl Index {
-    fn add(&mut self, e: &[f64; 5], item: u32, overflow: &mut Vec<u32>) {
-        let ok = match self {
-            Index::Three(t) => t.add(&[e[0], e[1], e[2]], item).is_ok(),
-            Index::Five(t) => t.add(e, item).is_ok(),
-        };
-        if !ok {
-            overflow.push(item);
-        }
-    }
-
-    fn nearest(&self, e: &[f64; 5], k: NonZeroUsize) -> Vec<u32> {
-        match self {
-            Index::Three(t) => t
-                .query(&[e[0], e[1], e[2]])
-                .nearest_n::<SquaredEuclidean<f64>>(k)
-                .execute()
-                .into_iter()
-                .map(|n| n.item)
-                .collect(),
-            Index::Five(t) => {
-                t.query(e).nearest_n::<SquaredEuclidean<f64>>(k).execute().into_iter().map(|n| n.item).collect()
-            }
-        }
-    }
-}
-
-/// What is known of a roadmap edge's local path.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum EdgeState {
-    /// Not checked yet (lazy).
-    Unknown,
-    /// Every waypoint feasible.
-    Valid,
-    /// Some waypoint infeasible (or the step bounds could not be met).
-    Invalid,
-}
-
-#[derive(Debug, Clone, Copy)]
-struct Edge {
-    ends: [u32; 2],
-    /// Length in the embedding (the roadmap's distance).
-    length: f64,
-    state: EdgeState,
-}
-
-/// The roadmap of one stance: milestones (each feasible at the stance with all its holds as support) and the
-/// straight-line edges between near neighbours on compatible elbow branches.
-///
-/// Edges are **lazy** (Bohlin and Kavraki's Lazy PRM): an edge is made unchecked, and its local path is
-/// checked only when it lies on the shortest roadmap path between the query's endpoints. An edge found
-/// invalid is dropped and the next shortest path is tried. Most edges of a roadmap are never on such a path,
-/// and a query whose endpoints the roadmap cannot join (other elbow branches, another component) checks no
-/// edge at all, where checking every edge as it was made cost about two thirds of a query's time.
-///
-/// [`plan`] builds a fresh one per query. A caller that plans several motions through the same stance (a
-/// multi-step planner trying other witnesses of a transition) can keep one per stance and pass it to
-/// [`plan_on`]: every milestone and every edge checked stays valid for any query at that stance, so a later
-/// query starts from everything earlier ones built, and often connects at once.
-pub struct Roadmap {
-    stance: Stance,
-    points: Vec<Point>,
-    /// Edge ids per milestone.
-    adj: Vec<Vec<u32>>,
-    edges: Vec<Edge>,
-    /// Union-find over the edges not known invalid; rebuilt when an edge is found invalid.
-    parent: Vec<usize>,
-    tree: Index,
-    overflow: Vec<u32>,
-    /// Query endpoints already in the roadmap (a multi-step planner queries from the same witness again).
-    endpoints: Vec<(Config, usize)>,
-}
-
-impl std::fmt::Debug for Roadmap {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Roadmap").field("stance", &self.stance).field("milestones", &self.points.len()).finish()
-    }
-}
-
-impl Roadmap {
-    /// An empty roadmap for `stance`.
-    pub fn new(stance: Stance) -> Roadmap {
-        let tree = if stance.num_holds() == clamber_model::NUM_LIMBS {
-            Index::Three(MutableKdTree::default())
-        } else {
-            Index::Five(MutableKdTree::default())
-        };
-        Roadmap {
-            stance,
-            points: Vec::new(),
-            adj: Vec::new(),
-            edges: Vec::new(),
-            parent: Vec::new(),
-            tree,
-            overflow: Vec::new(),
-            endpoints: Vec::new(),
-        }
-    }
-
-    /// The stance.
-    pub fn stance(&self) -> Stance {
-        self.stance
-    }
-
-    /// Milestones so far (query endpoints included).
-    pub fn len(&self) -> usize {
-        self.points.len()
-    }
-
-    /// Whether the roadmap has no milestones.
-    pub fn is_empty(&self) -> bool {
-        self.points.is_empty()
-    }
-
-    /// Edges made so far, checked or not (those found invalid included).
-    pub fn num_edges(&self) -> usize {
-        self.edges.len()
-    }
-
-    /// The milestone of query endpoint `q`, added if it is new.
-    fn endpoint(&mut self, space: &StanceSpace, q: &Config, neighbours: usize) -> usize {
-        if let Some(&(_, i)) = self.endpoints.iter().find(|(c, _)| c == q) {
-            return i;
-        }
-        let i = self.add(space, space.point(q), neighbours);
-        self.endpoints.push((*q, i));
-        i
-    }
-
-    /// Adds milestone `p` with unchecked edges to its `neighbours` nearest milestones on compatible branches.
-    fn add(&mut self, space: &StanceSpace, p: Point, neighbours: usize) -> usize {
-        // Neighbours on incompatible branches are skipped, so ask for more than needed.
-        let k = NonZeroUsize::new(3 * neighbours + 1).expect("non-zero");
-        let i = self.points.len();
-        let e = space.embed(&p);
-        self.points.push(p);
-        self.adj.push(Vec::new());
-        self.parent.push(i);
-        self.tree.add(&e, i as u32, &mut self.overflow);
-        let mut near = self.tree.nearest(&e, k);
-        if !self.overflow.is_empty() {
-            near.extend(self.overflow.iter().copied());
-            near.sort_by(|&a, &b| {
-                dist(&e, &space.embed(&self.points[a as usize]))
-                    .total_cmp(&dist(&e, &space.embed(&self.points[b as usize])))
-            });
-            near.dedup();
-        }
-        let mut made = 0;
-        for n in near {
-            let j = n as usize;
-            if j == i || StanceSpace::segment_key(&self.points[j], &p).is_none() {
-                continue;
-            }
-            made += 1;
-            if made > neighbours {
-                break;
-            }
-            let id = self.edges.len() as u32;
-            let length = dist(&e, &space.embed(&self.points[j]));
-            self.edges.push(Edge { ends: [i as u32, j as u32], length, state: EdgeState::Unknown });
-            self.adj[i].push(id);
-            self.adj[j].push(id);
-            self.union(i, j);
-        }
-        i
-    }
-
-    fn find(&mut self, mut i: usize) -> usize {
-        while self.parent[i] != i {
-            self.parent[i] = self.parent[self.parent[i]];
-            i = self.parent[i];
-        }
-        i
-    }
-
-    fn union(&mut self, a: usize, b: usize) {
-        let (ra, rb) = (self.find(a), self.find(b));
-        if ra != rb {
-            self.parent[ra.max(rb)] = ra.min(rb);
-        }
-    }
-
-    /// Rebuilds the union-find from the edges not known invalid.
-    fn rebuild_components(&mut self) {
-        for (i, p) in self.parent.iter_mut().enumerate() {
-            *p = i;
-        }
-        for k in 0..self.edges.len() {
-            let e = self.edges[k];
-            if e.state != EdgeState::Invalid {
-                self.union(e.ends[0] as usize, e.ends[1] as usize);
-            }
-        }
-    }
-
-    /// The shortest path from `s` to `g` over the edges not known invalid, as (milestone, edge into it) pairs
-    /// after `s`; `None` when there is none.
-    fn shortest_path(&self, s: usize, g: usize) -> Option<Vec<(usize, u32)>> {
-        let n = self.points.len();
-        let mut best = vec![f64::INFINITY; n];
-        let mut prev = vec![(usize::MAX, u32::MAX); n];
-        let mut heap = BinaryHeap::new();
-        best[s] = 0.0;
-        heap.push(Reverse((OrdF64(0.0), s)));
-        while let Some(Reverse((OrdF64(d), u))) = heap.pop() {
-            if u == g {
-                break;
-            }
-            if d > best[u] {
-                continue;
-            }
-            for &id in &self.adj[u] {
-                let e = self.edges[id as usize];
-                if e.state == EdgeState::Invalid {
-                    continue;
-                }
-                let v = (e.ends[0] as usize) ^ (e.ends[1] as usize) ^ u;
-                let nd = d + e.length;
-                if nd < best[v] {
-                    best[v] = nd;
-                    prev[v] = (u, id);
-                    heap.push(Reverse((OrdF64(nd), v)));
-                }
-            }
-        }
-        if !best[g].is_finite() {
-            return None;
-        }
-        let mut path = Vec::new();
-        let mut v = g;
-        while v != s {
-            let (u, id) = prev[v];
-            path.push((v, id));
-            v = u;
-        }
-        path.reverse();
-        Some(path)
-    }
-}
-
-fn dist(a: &[f64; 5], b: &[f64; 5]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt()
-}
-
 /// Plans a one-step motion through `stance` (support: all its holds) from `start` to `goal`, on a fresh
 /// roadmap.
 ///
@@ -412,7 +156,7 @@ pub fn plan_on<R: Rng + ?Sized>(
     mut progress: Option<&mut dyn FnMut(&Progress) -> bool>,
 ) -> Result<PrmResult, PrmError> {
     settings.validate()?;
-    let stance = rm.stance;
+    let stance = rm.stance();
     if stance.num_holds() < 3 {
         return Err(PrmError::Stance(stance));
     }
@@ -438,18 +182,11 @@ pub fn plan_on<R: Rng + ?Sized>(
     let milestone_budget = Budget::count(settings.samples_per_milestone);
     loop {
         // Lazy evaluation: while the roadmap joins s and g, check the edges of its shortest path between them.
-        while rm.find(s) == rm.find(g) {
-            let Some(path) = rm.shortest_path(s, g) else {
-                rm.rebuild_components();
-                break;
-            };
-            match check_path(&space, rm, s, &path, &mut stats) {
-                Some(segments) => {
-                    let path = extract(&space, rm, s, &path, segments, settings, rng, &mut stats);
-                    stats.checks.merge(&sampler.counts);
-                    return Ok(PrmResult { status: PrmStatus::Found, path, stats });
-                }
-                None => rm.rebuild_components(),
+        while let Some(path) = rm.shortest_path(s, g) {
+            if let Some(segments) = check_path(&space, rm, s, &path, &mut stats) {
+                let path = extract(&space, rm, s, &path, segments, settings, rng, &mut stats);
+                stats.checks.merge(&sampler.counts);
+                return Ok(PrmResult { status: PrmStatus::Found, path, stats });
             }
         }
         let exhausted = if stats.attempts >= settings.budget.count {
@@ -487,7 +224,7 @@ pub fn plan_on<R: Rng + ?Sized>(
         };
         if let Some(config) = milestone {
             stats.milestones += 1;
-            rm.add(&space, space.point(&config), settings.neighbours);
+            rm.add_config(&space, &config, settings.neighbours);
         }
         if let Some(cb) = progress.as_mut() {
             let p = Progress { attempts: stats.attempts, budget: settings.budget.count, milestones: stats.milestones };
@@ -518,13 +255,12 @@ fn check_path(
         if rm.edges[id as usize].state == EdgeState::Unknown {
             stats.edges_tested += 1;
             let seg = space.local_path(&rm.points[u], &rm.points[v], &mut stats.checks);
-            let edge = &mut rm.edges[id as usize];
             if seg.is_none() {
-                edge.state = EdgeState::Invalid;
+                rm.invalidate(id);
                 return None;
             }
             stats.edges_valid += 1;
-            edge.state = EdgeState::Valid;
+            rm.edges[id as usize].state = EdgeState::Valid;
             segments.push(seg);
         } else {
             segments.push(None);
@@ -537,7 +273,7 @@ fn check_path(
         match seg.or_else(|| space.local_path(&rm.points[u], &rm.points[v], &mut stats.checks)) {
             Some(seg) => out.push(seg),
             None => {
-                rm.edges[id as usize].state = EdgeState::Invalid;
+                rm.invalidate(id);
                 return None;
             }
         }
@@ -580,18 +316,4 @@ fn extract<R: Rng + ?Sized>(
         out.extend(seg);
     }
     out
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct OrdF64(f64);
-impl Eq for OrdF64 {}
-impl PartialOrd for OrdF64 {
-    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for OrdF64 {
-    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&o.0)
-    }
 }
