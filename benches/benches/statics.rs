@@ -87,6 +87,12 @@ fn equilibrium(c: &mut Criterion) {
     c.bench_function("statics/strip/build_two_lps_clarabel", |b| {
         b.iter(|| {
             k = (k + 1) % lps.len();
+            Strip::compute_reference(black_box(&lps[k].0)).unwrap()
+        })
+    });
+    c.bench_function("statics/strip/build_vertices_and_rays", |b| {
+        b.iter(|| {
+            k = (k + 1) % lps.len();
             Strip::compute(black_box(&lps[k].0)).unwrap()
         })
     });

@@ -153,3 +153,72 @@ fn fast_simplex_agrees_with_clarabel_near_the_boundary() {
     assert!(compared > 1000);
     assert!(tested > 500, "only {tested} instances had a torque boundary");
 }
+
+/// The strip read off the LP's vertices and rays (`Strip::compute`) agrees with the one clarabel solves
+/// (`Strip::compute_reference`) on random support sets of one to four holds, normals anywhere in the upper
+/// 200 degrees, friction 0 to 1.2: the same bounds to 1e-6 m (relative beyond 1 m), the same infinite bounds and the same empty
+/// strips. Printed: how many were bounded, unbounded on a side and empty.
+#[test]
+fn the_exact_strip_agrees_with_clarabel() {
+    use clamber_model::{HoldId, HoldSpec, LimbSet, Robot, Terrain, TerrainSpec};
+    use clamber_statics::equilibrium::Strip;
+    use rand::{RngExt, SeedableRng};
+    let robot = Robot::lemur2b();
+    let (mut bounded, mut unbounded, mut empty, mut stalled) = (0, 0, 0, 0);
+    for i in 0..20_000u64 {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x57_1234 + i);
+        let frictionless = rng.random_range(0..10) == 0;
+        let friction = if frictionless { 0.0 } else { rng.random_range(0.05..1.2) };
+        // A tenth of the normals on the axes, where opposite holds pinch exactly.
+        let normal = |rng: &mut rand_chacha::ChaCha8Rng| {
+            if rng.random_range(0..10) == 0 {
+                [90.0, 270.0, 0.0, 180.0][rng.random_range(0..4)]
+            } else {
+                90.0 + rng.random_range(-100.0..100.0)
+            }
+        };
+        let holds = (0..4)
+            .map(|k| HoldSpec {
+                id: HoldId(k),
+                x: rng.random_range(-0.5..0.5),
+                y: rng.random_range(-0.5..0.5),
+                normal_deg: normal(&mut rng),
+            })
+            .collect();
+        let incline_deg = [90.0, 60.0, 30.0][rng.random_range(0..3)];
+        let terrain = Terrain::from_spec(&TerrainSpec { incline_deg, friction, holds }).unwrap();
+        let support = LimbSet(rng.random_range(1..16u8));
+        let hs = std::array::from_fn(|l| terrain.hold(HoldId(l as u32)));
+        let g = SupportGeometry::new(&robot, &terrain, support, &hs);
+        let exact = Strip::compute(&g).unwrap();
+        let Ok(reference) = Strip::compute_reference(&g) else {
+            stalled += 1;
+            continue;
+        };
+        assert_eq!(exact.is_empty(), reference.is_empty(), "instance {i}: {exact:?} against {reference:?}");
+        if exact.is_empty() {
+            empty += 1;
+            continue;
+        }
+        for (a, b) in [(exact.lo, reference.lo), (exact.hi, reference.hi)] {
+            if a.is_infinite() || b.is_infinite() {
+                assert_eq!(a, b, "instance {i}: {exact:?} against {reference:?}");
+            } else {
+                assert!((a - b).abs() <= 1e-6 * b.abs().max(1.0), "instance {i}: {exact:?} against {reference:?}");
+            }
+        }
+        if exact.lo.is_infinite() || exact.hi.is_infinite() {
+            unbounded += 1;
+        } else {
+            bounded += 1;
+        }
+    }
+    println!(
+        "strip agreement: {bounded} bounded, {unbounded} unbounded on a side, {empty} empty, {stalled} clarabel stalls"
+    );
+    assert!(
+        bounded > 2_000 && unbounded > 500 && empty > 500,
+        "{bounded} bounded, {unbounded} unbounded, {empty} empty"
+    );
+    assert!(stalled < 100, "{stalled} clarabel stalls");
+}

@@ -16,8 +16,9 @@
 //!
 //! Three tests live here:
 //! - [`Strip`]: the torque-free feasible centre-of-mass set of a support set, `lo <= c_x <= hi` (the moment
-//!   row depends on `c` only through `c_x` because gravity is vertical). Built once per support set with two
-//!   LPs and cached ([`StripCache`]); a necessary test, and the exact one for a robot without torque limits.
+//!   row depends on `c` only through `c_x` because gravity is vertical). Built once per support set from the
+//!   vertices and rays of its LP and cached ([`StripCache`]); a necessary test, and the exact one for a robot
+//!   without torque limits.
 //! - [`reference`](mod@reference): the LP solved with clarabel, the reference implementation.
 //! - [`fast`]: a dedicated dense phase-I simplex for this tiny LP, the hot path; it agrees with the
 //!   reference (see the `equilibrium_agreement` test) and falls back to it if it ever fails to converge.

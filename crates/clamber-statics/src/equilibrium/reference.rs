@@ -1,7 +1,8 @@
 //! The reference equilibrium test: the per-configuration LP solved with clarabel.
 //!
 //! Slow (tens of microseconds, measured in `docs/performance.md`) but an independent, general-purpose
-//! interior-point solver. Used to validate [`super::fast`], as its fallback, and to build strips.
+//! interior-point solver. Used to validate [`super::fast`], as its fallback, and to check the strips
+//! ([`Strip::compute_reference`](super::Strip::compute_reference)).
 
 use super::{EquilibriumError, EquilibriumLp};
 use clarabel::algebra::CscMatrix;
