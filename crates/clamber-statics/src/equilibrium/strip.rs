@@ -23,7 +23,7 @@ pub const STRIP_MARGIN: f64 = 1e-8;
 
 /// Two cone edges whose cross product is within this part of the product of their lengths count as parallel
 /// in [`Strip::compute`] (the sine of the angle between them, about 0.2 microradians).
-pub const PARALLEL: f64 = 2e-7;
+const PARALLEL: f64 = 2e-7;
 
 /// How far below zero (in normalised force) a basic solution's multiplier may lie from rounding and still
 /// count as a vertex of [`Strip::compute`]'s LP; the vertex is then taken with that multiplier at 0, which moves
@@ -51,9 +51,9 @@ impl Strip {
     /// solves ([`compute_reference`](Self::compute_reference), which the `equilibrium_agreement` test
     /// compares it with).
     ///
-    /// Edges within [`PARALLEL`] (relative) of each other's direction count as parallel: a hold facing
-    /// straight down opposite one facing straight up without friction is meant to pinch (an unbounded strip),
-    /// whatever the last bits of their normals say.
+    /// Edges within 2e-7 (the sine of the angle between them) of each other's direction count as parallel: a
+    /// hold facing straight down opposite one facing straight up without friction is meant to pinch (an
+    /// unbounded strip), whatever the last bits of their normals say.
     pub fn compute(g: &SupportGeometry) -> Result<Strip, EquilibriumError> {
         if g.count == 0 {
             return Ok(if g.weight > 0.0 { Strip::EMPTY } else { Strip { lo: f64::NEG_INFINITY, hi: f64::INFINITY } });
