@@ -50,6 +50,13 @@ pub fn turn(u: Vector2<f64>, v: Vector2<f64>) -> Vector2<f64> {
     Vector2::new(u.x * v.x - u.y * v.y, u.x * v.y + u.y * v.x)
 }
 
+/// `v` turned back by the angle of the unit vector `u`: the product of `u`'s conjugate and `v`, so that
+/// `turn_back(u(a), u(b)) = u(b - a)` up to rounding and `turn_back(u, turn(u, v)) = v` for a unit `u`.
+#[inline]
+pub(crate) fn turn_back(u: Vector2<f64>, v: Vector2<f64>) -> Vector2<f64> {
+    Vector2::new(u.x * v.x + u.y * v.y, u.x * v.y - u.y * v.x)
+}
+
 /// 2-D cross product `a x b = a_x b_y - a_y b_x`.
 #[inline]
 pub fn cross(a: Vector2<f64>, b: Vector2<f64>) -> f64 {

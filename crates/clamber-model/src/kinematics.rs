@@ -1,5 +1,6 @@
 //! Forward and inverse kinematics, and the centre of mass (docs/model.md section 2).
 
+use crate::geometry::turn_back;
 pub use crate::geometry::{cross, sin_cos, turn, unit, wrap_angle};
 use crate::robot::NUM_LIMBS;
 use crate::{Config, Robot};
@@ -248,7 +249,7 @@ impl Robot {
         let sin_g = (1.0 - cos_g * cos_g).max(0.0).sqrt();
         let cos_sum = cw * cos_g - sw * sin_g;
         // u(base + m): the middle of the hip's range, turned with the chassis.
-        let um = Vector2::new(ub.x * cm - ub.y * sm, ub.x * sm + ub.y * cm);
+        let um = turn(ub, Vector2::new(cm, sm));
         r.d.dot(&um) < r.dist * (cos_sum - 1e-9)
     }
 
@@ -296,8 +297,7 @@ impl Robot {
         let cb = ((r.dist2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
         let b = cb.acos();
         let sb = ((1.0 - cb) * (1.0 + cb)).sqrt();
-        let dir = Vector2::new(ub.x * r.d.x + ub.y * r.d.y, ub.x * r.d.y - ub.y * r.d.x);
-        IkParts { dir, b, sb, cb }
+        IkParts { dir: turn_back(ub, r.d), b, sb, cb }
     }
 }
 
@@ -328,9 +328,8 @@ impl IkParts {
         let (b, sb) = (sign * self.b, sign * self.sb);
         // Link 1 points `atan2(l2 sin b, l1 + l2 cos b)` short of the hand's direction: the angle of `dir`
         // turned back by `w = (l1 + l2 cos b, l2 sin b)`, in (-pi, pi] (atan2's -pi is pi's other name).
-        let (wx, wy) = (l1 + l2 * self.cb, l2 * sb);
-        let d = self.dir;
-        let a = (d.y * wx - d.x * wy).atan2(d.x * wx + d.y * wy);
+        let link1 = turn_back(Vector2::new(l1 + l2 * self.cb, l2 * sb), self.dir);
+        let a = link1.y.atan2(link1.x);
         (if a == -std::f64::consts::PI { std::f64::consts::PI } else { a }, b)
     }
 }

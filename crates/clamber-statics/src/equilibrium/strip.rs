@@ -108,8 +108,9 @@ impl Strip {
             for j in i + 1..n {
                 if parallel(e[i], e[j]) {
                     if e[i].dot(&e[j]) < 0.0 {
-                        let (a, b) = (e[j].norm(), e[i].norm());
-                        ray(a * m[i] + b * m[j], a * m[i].abs() + b * m[j].abs());
+                        // d_i e_i + d_j e_j = 0 with d_i = |e_j|, d_j = |e_i|.
+                        let (di, dj) = (e[j].norm(), e[i].norm());
+                        ray(di * m[i] + dj * m[j], di * m[i].abs() + dj * m[j].abs());
                     }
                     continue;
                 }
