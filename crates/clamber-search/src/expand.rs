@@ -16,6 +16,10 @@ impl<P: Policy> Engine<'_, P> {
         if let Some(m) = known.and_then(|x| x.nodes[role_index(role)]) {
             return Some(m);
         }
+        // A node no path under the goal's cost bound can pass through is never made.
+        if self.task.goal.excludes(self.task.problem, key) {
+            return None;
+        }
         // A transition kept out stays out: its sample and probability are cached.
         let witnessed = match self.queries.sampled(&t) {
             Some(Sample::Infeasible) => return None,

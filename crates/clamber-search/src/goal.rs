@@ -4,7 +4,7 @@
 //! |---|---|---|---|
 //! | [`GoalHold`] | a Grasp node taking the hold | none, or a weighted lower bound on the motions left (`motion_bound.rs`) | none |
 //! | [`RouteProgress`] | a Grasp into a stance far enough along the route, or the goal hold | a progress tie-break (at most a tenth of a motion) | none |
-//! | [`StanceWindow`] | a Grasp into one 4-hold stance (and hold, when the window ends the plan) | the motions left to that stance, at the window's motion price | the window's cost |
+//! | [`StanceWindow`] | a Grasp into one 4-hold stance (and hold, when the window ends the plan) | the motions left to that stance, at the window's motion price | the window's cost; nodes whose every path reaches it are never made |
 //! | [`AnyStance`] | a Grasp into any of several 4-hold stances | the motions left to the nearest, at a motion price | none |
 //!
 //! The multi-step planners search for a [`GoalHold`]; Route-MSP's relay (`route/relay.rs`) for a
@@ -12,7 +12,7 @@
 //! a replanning (`replan.rs`) for an [`AnyStance`] of the plan it repairs.
 
 use crate::maps::HashMap;
-use crate::motion_bound::{GoalBound, motions_to};
+use crate::motion_bound::{GoalBound, motions_from, motions_to};
 use crate::transition::{NodeKey, Role};
 use clamber_model::{HoldId, NUM_LIMBS, Problem, Stance};
 
@@ -33,6 +33,14 @@ pub(crate) trait SearchGoal: Sync {
 
     /// Whether the start stance is already a goal (the empty plan).
     fn reached_at_start(&self, _start: Stance) -> bool {
+        false
+    }
+
+    /// Whether every path through a node of `key` costs at least the [`cost_bound`](SearchGoal::cost_bound), by
+    /// a lower bound that does not depend on the path: the search never makes such a node. It could never come
+    /// off the frontier before the search ends, nor lie on a path the goal accepts, so leaving it out changes
+    /// no result and saves its bookkeeping. Without a cost bound, never.
+    fn excludes(&self, _problem: &Problem, _key: NodeKey) -> bool {
         false
     }
 }
@@ -170,6 +178,15 @@ impl SearchGoal for StanceWindow {
 
     fn cost_bound(&self) -> Option<f64> {
         Some(self.cost_below)
+    }
+
+    /// Each node costs at least one motion, so a path through `key` costs at least the motion price times the
+    /// motions from the start to it ([`motions_from`]) and on to the window's stance ([`motions_to`]): in a
+    /// window of 12 motions whose four limbs all move, nodes with two limbs on holds of neither end.
+    fn excludes(&self, problem: &Problem, key: NodeKey) -> bool {
+        let start = problem.start_stance;
+        let least = motions_from(start, key) + motions_to(self.stance, start, key);
+        self.motion_cost * f64::from(least) >= self.cost_below
     }
 }
 

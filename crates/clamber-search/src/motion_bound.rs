@@ -115,6 +115,18 @@ pub(crate) fn motions_to(target: Stance, start: Stance, key: NodeKey) -> u32 {
     }
 }
 
+/// A lower bound on the motions from the start node (at stance `start`) to node `key`: each limb whose hold
+/// differs from the start's was released and has grasped (two motions), and a Release node has made the
+/// motion to its release too. With [`motions_to`] it bounds every path through `key` from below.
+pub(crate) fn motions_from(start: Stance, key: NodeKey) -> u32 {
+    let differ = |s: Stance| (0..NUM_LIMBS).filter(|&l| s.hold(l) != start.hold(l)).count() as u32;
+    match key {
+        NodeKey::Start => 0,
+        NodeKey::At(t, Role::Grasp) => 2 * differ(t.stance),
+        NodeKey::At(t, Role::Release) => 2 * differ(t.stance) + 1,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -217,5 +229,24 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// On the demo wall no node of the first eight motions is fewer motions from the start than `motions_from`
+    /// says, the bound grows by at most one per motion, and it is exact somewhere past the start.
+    #[test]
+    fn the_bound_from_the_start_is_admissible_and_consistent() {
+        let p = demo();
+        let (depth, succ) = explore(&p, 8);
+        let from = |k| motions_from(p.start_stance, k);
+        for (&k, &d) in &depth {
+            assert!(from(k) <= d, "{k:?}: {} from the start by the bound, {d} by breadth-first search", from(k));
+        }
+        for (&k, out) in &succ {
+            for &n in out {
+                assert!(from(n) <= from(k) + 1, "{k:?} ({}) -> {n:?} ({})", from(k), from(n));
+            }
+        }
+        let tight = depth.iter().filter(|&(&k, &d)| d >= 4 && from(k) == d).count();
+        assert!(tight > 10, "the bound is exact at {tight} nodes four or more motions out");
     }
 }
