@@ -182,7 +182,8 @@ impl SearchGoal for StanceWindow {
 
     /// Each node costs at least one motion, so a path through `key` costs at least the motion price times the
     /// motions from the start to it ([`motions_from`]) and on to the window's stance ([`motions_to`]): in a
-    /// window of 12 motions whose four limbs all move, nodes with two limbs on holds of neither end.
+    /// window of 12 motions whose four limbs all move, nodes with two limbs on holds of neither end; in one of
+    /// 10, nodes with any.
     fn excludes(&self, problem: &Problem, key: NodeKey) -> bool {
         let start = problem.start_stance;
         let least = motions_from(start, key) + motions_to(self.stance, start, key);

@@ -242,7 +242,10 @@ pub struct RouteSettings {
     /// and lets segments wander through them).
     pub segment_motion_cost: f64,
     /// The relay's plan is shortened window by window, each window at most this many motions (`shorten.rs`);
-    /// 0 turns shortening off.
+    /// 0 turns shortening off. Longer windows find more to cut, at a price: on the 12 m and 24 m scaling walls
+    /// (20 runs each, paired) windows of 12 left plans 1.2% and 1.5% shorter than the default 10, and the runs
+    /// took 1.29 and 1.21 times as long; without shortening the plans are about 2.4% longer than with 12
+    /// (docs/performance.md, "Shortening windows that cannot pay").
     pub shorten_window: usize,
     /// Expansions per shortening window.
     pub shorten_expansions: u64,
@@ -303,7 +306,7 @@ impl Default for RouteSettings {
             candidates: 4,
             total_expansions: 20_000_000,
             segment_motion_cost: 1.0,
-            shorten_window: 12,
+            shorten_window: 10,
             shorten_expansions: 20_000,
             segment_tie_break: true,
             second_segment_length: 0.3,

@@ -215,13 +215,14 @@ fn route_msp_plans_of_generated_walls_verify() {
 
 #[test]
 fn shortening_a_relay_plan_never_lengthens_it_and_keeps_it_valid() {
-    // The 3 m walls of seeds 3 and 4 of `clamber bench --scaling --seeds 20`, where the windows find shorter
-    // ways (the relay's plans of 34 and 36 motions become 32 and 34 since the first stage of a twentieth;
-    // which walls they shorten changes with the searches' random draws: 9 and 10 from the sampler's heading
-    // test, 4 and 6 from `f91f66a`, 7 and 10 from `32fd29a`, 16 and 18 before).
+    // The 3 m walls of seeds 7 and 11 of `clamber bench --scaling --seeds 20`, where the windows find shorter
+    // ways (the relay's plans of 38 and 44 motions become 36 and 40 since windows of at most 10 motions;
+    // which walls they shorten changes with the searches' random draws and the window: 3 and 4 with windows
+    // of 12 since the first stage of a twentieth, 9 and 10 from the sampler's heading test, 4 and 6 from
+    // `f91f66a`, 7 and 10 from `32fd29a`, 16 and 18 before).
     let robot = clamber::model::Robot::load(fixture("robots/lemur2b.ron")).unwrap();
     let mut shorter = 0;
-    for seed in [3, 4] {
+    for seed in [7, 11] {
         let p = clamber::search::generate::route_wall(&robot, 3.0, seed).unwrap();
         let c = classifier(&p);
         let planner = Planner::Route(&c, Posterior::Binary);
