@@ -159,7 +159,8 @@ pub(crate) struct StanceWindow {
     pub(crate) grasping: Option<HoldId>,
     /// The cost a path must stay under.
     pub(crate) cost_below: f64,
-    /// What each motion costs in the window's search: the heuristic's unit.
+    /// What each motion costs in the window's search: the heuristic's unit, and the least any of its nodes costs
+    /// (the policy's motion price), on which [`SearchGoal::excludes`] relies.
     pub(crate) motion_cost: f64,
 }
 
