@@ -33,6 +33,10 @@ pub struct SearchArgs {
     /// Milestone attempts per one-step query through a stance whose kept roadmap already has --prm-milestones.
     #[arg(long, default_value_t = MspSettings::default().prm_requery_milestones)]
     prm_requery_milestones: u64,
+    /// Route-MSP: milestone attempts of the direct attempt's first one-step query through a stance (at most
+    /// --prm-milestones).
+    #[arg(long, default_value_t = RouteSettings::default().direct_prm_milestones)]
+    direct_prm_milestones: u64,
     /// Route-MSP: how far along the route (m) each segment advances the stance's mean hold.
     #[arg(long, default_value_t = RouteSettings::default().segment_length)]
     segment_length: f64,
@@ -122,6 +126,7 @@ impl SearchArgs {
             predict_connectability: !self.no_connectability,
             log_queries,
             route: RouteSettings {
+                direct_prm_milestones: self.direct_prm_milestones,
                 segment_length: self.segment_length,
                 second_segment_length: self.second_segment_length,
                 relay_effort_ratio: self.relay_effort_ratio,
@@ -156,6 +161,7 @@ impl SearchArgs {
             (weight_field, self.heuristic_weight.is_some()),
             ("prm_milestones", s.prm_milestones != d.prm_milestones),
             ("prm_requery_milestones", s.prm_requery_milestones != d.prm_requery_milestones),
+            ("route.direct_prm_milestones", s.route.direct_prm_milestones != d.route.direct_prm_milestones),
             ("route.segment_length", s.route.segment_length != d.route.segment_length),
             ("route.second_segment_length", s.route.second_segment_length != d.route.second_segment_length),
             ("route.relay_effort_ratio", s.route.relay_effort_ratio != d.route.relay_effort_ratio),

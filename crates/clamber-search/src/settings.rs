@@ -218,6 +218,16 @@ pub struct RouteSettings {
     /// reaches the default of 1,000,000 (seeds 1-10 with nn, nn-large and nn-wall), while a search of a dense
     /// 1.5 m wall reaches it in about 0.4 s (docs/results.md).
     pub direct_max_graph: u64,
+    /// Milestone attempts of the direct attempt's first one-step query through a stance (at most
+    /// [`MspSettings::prm_milestones`]; later queries on the same roadmap add
+    /// [`MspSettings::prm_requery_milestones`], as in every search). A query that succeeds hardly needs the
+    /// PRM: in the query logs of docs/performance.md 99.4% of the successes came within 50 attempts, so a
+    /// first query of 300 mostly buys a slower failure. On the paper problems (seeds 1-10, nn, nn-large and
+    /// nn-wall), 50 instead of 300 cut the twelve median efforts ([`MspStats::effort`](crate::MspStats::effort))
+    /// from 1,090 ms to 845 ms in all, and the bench's median time over oracle with nn from 3.06-3.12x to
+    /// 2.23-2.27x on paper-2 and from 4.00-4.26x to 2.61-3.02x on paper-4 (docs/performance.md, "The direct
+    /// attempt's first queries"). The fallback keeps the full budget.
+    pub direct_prm_milestones: u64,
     /// The goal-distance weight ([`MspSettings::heuristic_weight`]) of the searches for the goal hold itself:
     /// the direct attempt and the fallback. 1 by default: A* on a motion bound that never overestimates
     /// (`motion_bound.rs`), under which the paper problems plan up to three times faster than under Fuzzy-MSP's
@@ -299,6 +309,7 @@ impl Default for RouteSettings {
             direct_distance: 2.5,
             direct_expansions: 250_000,
             direct_max_graph: 1_000_000,
+            direct_prm_milestones: 50,
             goal_heuristic_weight: 1.0,
             segment_length: 0.35,
             segment_expansions: 50_000,
@@ -341,6 +352,7 @@ impl RouteSettings {
         positive(&[
             ("route.direct_expansions", self.direct_expansions),
             ("route.direct_max_graph", self.direct_max_graph),
+            ("route.direct_prm_milestones", self.direct_prm_milestones),
             ("route.segment_expansions", self.segment_expansions),
             ("route.total_expansions", self.total_expansions),
             ("route.segment_prm_failures", self.segment_prm_failures),

@@ -5,7 +5,8 @@
 //!
 //! 1. **Direct.** A goal within [`RouteSettings::direct_distance`] of the start stance is planned by Fuzzy-MSP
 //!    itself, ordered by the goal-distance bound ([`RouteSettings::goal_heuristic_weight`]), with at most
-//!    [`RouteSettings::direct_expansions`] expansions and a graph of [`RouteSettings::direct_max_graph`]. The
+//!    [`RouteSettings::direct_expansions`] expansions and a graph of [`RouteSettings::direct_max_graph`], each
+//!    stance's first one-step query with [`RouteSettings::direct_prm_milestones`] milestone attempts. The
 //!    paper's problems end here.
 //! 2. **The route.** ([`holds`]) Each hold's distance to the goal along a graph of the holds (Dijkstra from the
 //!    goal) measures progress, so dead ends and gaps cost what they cost and "up" needs no definition. Its edges
@@ -177,10 +178,13 @@ fn plan_route(
     if near(&problem.start_stance) <= rs.direct_distance {
         let budget = rs.direct_expansions.min(base.max_expansions);
         let graph = rs.direct_max_graph.min(base.max_graph);
-        tried_direct_fully = budget == base.max_expansions && graph == base.max_graph;
+        let milestones = rs.direct_prm_milestones.min(base.prm_milestones);
+        tried_direct_fully =
+            budget == base.max_expansions && graph == base.max_graph && milestones == base.prm_milestones;
         let direct = MspSettings {
             max_expansions: budget,
             max_graph: graph,
+            prm_milestones: milestones,
             heuristic_weight: rs.goal_heuristic_weight,
             ..base
         };
