@@ -14,7 +14,9 @@
 //! - a **removal** invalidates only the shortest-path subtree below the removed node or edge, re-seeds each
 //!   invalidated node from its best surviving predecessor, and propagates from there; an edge's **surcharge**
 //!   (an increase of one edge's cost above its head's) is repaired the same way, and so is a node's cost
-//!   increase, except that an unexpanded node, with nothing below it, is repaired in place.
+//!   increase, except that an unexpanded node, with nothing below it, is repaired in place. When a removed or
+//!   surcharged edge's head keeps its distance through another predecessor, it only takes that predecessor:
+//!   nothing below it changes.
 //!
 //! The repairs themselves (propagation, subtree repair, the frontier's compaction) are in `repair.rs`.
 //!
@@ -434,7 +436,7 @@ impl StanceGraph {
                 self.edges[e].alive = false;
             }
         }
-        if self.nodes[b.index()].pred == a.0 {
+        if self.nodes[b.index()].pred == a.0 && !self.keeps_distance(b.index()) {
             self.repair_subtrees(&[b.index()]);
         }
     }
@@ -472,6 +474,8 @@ impl StanceGraph {
                 roots.push(b.index());
             }
         }
+        // After all of the batch's surcharges: a head kept through another surcharged edge is then seen.
+        roots.retain(|&b| !self.keeps_distance(b));
         if !roots.is_empty() {
             self.repair_subtrees(&roots);
         }

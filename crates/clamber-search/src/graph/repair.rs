@@ -24,6 +24,31 @@ impl StanceGraph {
         best
     }
 
+    /// Whether `b`, whose shortest-path edge has just lost its edge or gained a surcharge, keeps its distance
+    /// through another predecessor. If so it takes that predecessor, and nothing needs repairing: every
+    /// distance below `b` stands, and so does the frontier. Under the binary posterior paths often tie: on a
+    /// 1.5 m wall whose searches fail near the start, 45% of the surcharged edges' heads kept their distance
+    /// so, each of which had cost a repair of a subtree of about 30,000 nodes (docs/performance.md, "Repairs
+    /// that change nothing"). A predecessor below `b` (as close as `b` when witnessed transitions cost 0)
+    /// would close a cycle: then the subtree is repaired.
+    pub(super) fn keeps_distance(&mut self, b: usize) -> bool {
+        let Some((g, p)) = self.best_pred(b) else { return false };
+        if g + self.nodes[b].cost != self.nodes[b].g {
+            return false;
+        }
+        let mut u = p;
+        while u != b {
+            match self.nodes[u].pred {
+                NONE => {
+                    self.nodes[b].pred = p as u32;
+                    return true;
+                }
+                q => u = q as usize,
+            }
+        }
+        false
+    }
+
     /// Forward propagation of lowered `g` values from `seeds` (whose `g` and `pred` are already set): expanded
     /// nodes pass the decrease on to their successors; every touched unexpanded node re-enters the frontier.
     pub(super) fn propagate(&mut self, seeds: Vec<usize>) {
