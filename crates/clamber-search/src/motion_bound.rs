@@ -104,7 +104,7 @@ impl GoalBound {
 /// made the first of its limb's two, or, when that limb's hold is already the target's, must grasp elsewhere
 /// first and come back (its own grasp plus two).
 pub(crate) fn motions_to(target: Stance, start: Stance, key: NodeKey) -> u32 {
-    let differ = |s: Stance| (0..NUM_LIMBS).filter(|&l| s.hold(l) != target.hold(l)).count() as u32;
+    let differ = |s: Stance| limbs_off(s, target);
     match key {
         NodeKey::Start => 2 * differ(start),
         NodeKey::At(t, Role::Grasp) => 2 * differ(t.stance),
@@ -119,12 +119,16 @@ pub(crate) fn motions_to(target: Stance, start: Stance, key: NodeKey) -> u32 {
 /// differs from the start's was released and has grasped (two motions), and a Release node has made the
 /// motion to its release too. With [`motions_to`] it bounds every path through `key` from below.
 pub(crate) fn motions_from(start: Stance, key: NodeKey) -> u32 {
-    let differ = |s: Stance| (0..NUM_LIMBS).filter(|&l| s.hold(l) != start.hold(l)).count() as u32;
     match key {
         NodeKey::Start => 0,
-        NodeKey::At(t, Role::Grasp) => 2 * differ(t.stance),
-        NodeKey::At(t, Role::Release) => 2 * differ(t.stance) + 1,
+        NodeKey::At(t, Role::Grasp) => 2 * limbs_off(t.stance, start),
+        NodeKey::At(t, Role::Release) => 2 * limbs_off(t.stance, start) + 1,
     }
+}
+
+/// The limbs of `s` whose hold is not the one they have in `other`.
+fn limbs_off(s: Stance, other: Stance) -> u32 {
+    (0..NUM_LIMBS).filter(|&l| s.hold(l) != other.hold(l)).count() as u32
 }
 
 #[cfg(test)]

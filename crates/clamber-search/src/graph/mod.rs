@@ -474,7 +474,8 @@ impl StanceGraph {
                 roots.push(b.index());
             }
         }
-        // After all of the batch's surcharges: a head kept through another surcharged edge is then seen.
+        // Checked once every surcharge of the batch is in place, so that no head keeps its distance through an
+        // edge the batch raises.
         roots.retain(|&b| !self.keeps_distance(b));
         if !roots.is_empty() {
             self.repair_subtrees(&roots);
