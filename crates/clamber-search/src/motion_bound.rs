@@ -70,7 +70,7 @@ impl GoalBound {
             let mut n = 0u32;
             for k in 0..NUM_LIMBS {
                 let slack = if k == l { 0.0 } else { self.spacing[l][k] };
-                let mut g = ((dist[k] - slack).max(0.0) / self.grasp_reach[k]).ceil() as u32;
+                let mut g = ceil_count((dist[k] - slack).max(0.0) / self.grasp_reach[k]);
                 if k == l && !on_goal[k] {
                     g = g.max(1);
                 }
@@ -97,6 +97,14 @@ impl GoalBound {
             NodeKey::At(t, Role::Release) => 2 * self.grasps(terrain, t.stance, Some(t.free_limb)) - 1,
         }
     }
+}
+
+/// `x.ceil() as u32` for a finite `x >= 0`, without the call to `ceil` that the baseline x86-64 target makes
+/// (it has no rounding instruction): the goal bound takes sixteen per node made, and on paper-3 the calls were
+/// a sixth of the bound's instructions.
+fn ceil_count(x: f64) -> u32 {
+    let whole = x as u32;
+    whole + u32::from(x > f64::from(whole))
 }
 
 /// A lower bound on the motions from node `key` (`start`: the start's stance) to grasping into 4-hold stance
@@ -205,6 +213,14 @@ mod tests {
             assert!(m(*k) <= d, "{k:?}: bound {} above {d} motions", m(*k));
         }
         assert!(m(NodeKey::Start) >= 2, "the start is {} motions from the goal by the bound", m(NodeKey::Start));
+    }
+
+    /// The integer ceiling agrees with `f64::ceil` on whole numbers, just above and below them, and fractions.
+    #[test]
+    fn the_integer_ceiling_is_the_ceiling() {
+        for x in [0.0, 1e-300, 0.5, 1.0, 1.0 + f64::EPSILON, 2.0 - f64::EPSILON, 2.0, 3.7, 41.0, 1e6 + 0.25] {
+            assert_eq!(ceil_count(x), x.ceil() as u32, "{x}");
+        }
     }
 
     /// On the demo wall the start reaches each stance of the first six motions in at least `motions_to`'s
