@@ -37,6 +37,9 @@ pub struct SearchArgs {
     /// --prm-milestones).
     #[arg(long, default_value_t = RouteSettings::default().direct_prm_milestones)]
     direct_prm_milestones: u64,
+    /// Route-MSP: cap on the direct attempt's effort (seconds of the deterministic work model); past it the relay plans.
+    #[arg(long, default_value_t = RouteSettings::default().direct_max_effort_s)]
+    direct_max_effort_s: f64,
     /// Route-MSP: how far along the route (m) each segment advances the stance's mean hold.
     #[arg(long, default_value_t = RouteSettings::default().segment_length)]
     segment_length: f64,
@@ -127,6 +130,7 @@ impl SearchArgs {
             log_queries,
             route: RouteSettings {
                 direct_prm_milestones: self.direct_prm_milestones,
+                direct_max_effort_s: self.direct_max_effort_s,
                 segment_length: self.segment_length,
                 second_segment_length: self.second_segment_length,
                 relay_effort_ratio: self.relay_effort_ratio,
@@ -162,6 +166,7 @@ impl SearchArgs {
             ("prm_milestones", s.prm_milestones != d.prm_milestones),
             ("prm_requery_milestones", s.prm_requery_milestones != d.prm_requery_milestones),
             ("route.direct_prm_milestones", s.route.direct_prm_milestones != d.route.direct_prm_milestones),
+            ("route.direct_max_effort_s", s.route.direct_max_effort_s != d.route.direct_max_effort_s),
             ("route.segment_length", s.route.segment_length != d.route.segment_length),
             ("route.second_segment_length", s.route.second_segment_length != d.route.second_segment_length),
             ("route.relay_effort_ratio", s.route.relay_effort_ratio != d.route.relay_effort_ratio),

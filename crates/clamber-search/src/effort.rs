@@ -23,6 +23,14 @@ pub const PRM_SAMPLE_NS: u64 = 330;
 pub const PRM_CHECK_NS: u64 = 3_200;
 /// Per node expansion: successors, their classification and the graph's bookkeeping.
 pub const EXPANSION_NS: u64 = 6_200;
+/// Per unit of the stance graph's repair work ([`StanceGraph::take_work`](crate::StanceGraph::take_work): a
+/// node of a repaired subtree, a node a propagation popped or set aside, a frontier entry a compaction sorted
+/// through). Fitted with the expansion's price held free, over 58 runs of 1.5 m, 3 m and ladder-free 2 m
+/// walls, the paper problems and five problems of paper-3's recipe (two seeds each): the search's time outside
+/// sampling and planning was 8.9 us per expansion and 87 ns per unit, and with the repairs counted the prices
+/// explain 87% of its variance instead of 32% (docs/performance.md, "Repairs in the effort, and a cap on the
+/// direct attempt").
+pub const GRAPH_WORK_NS: u64 = 87;
 
 impl MspStats {
     /// Counts one transition sampler run with `budget` samples, which found a witness or not.
@@ -36,6 +44,12 @@ impl MspStats {
         let work =
             prm.samples.saturating_mul(PRM_SAMPLE_NS).saturating_add(prm.checks.checked.saturating_mul(PRM_CHECK_NS));
         self.effort = self.effort.saturating_add(work);
+    }
+
+    /// Counts `units` of the stance graph's repair work.
+    pub(crate) fn count_graph_work(&mut self, units: u64) {
+        self.graph_work = self.graph_work.saturating_add(units);
+        self.effort = self.effort.saturating_add(units.saturating_mul(GRAPH_WORK_NS));
     }
 
     /// Counts one node expansion.
@@ -62,6 +76,8 @@ mod tests {
         prm.checks.checked = 2;
         s.count_query(&prm);
         assert_eq!(s.effort, 96_200 + 3_300 + 6_400);
+        s.count_graph_work(1_000);
+        assert_eq!((s.effort, s.graph_work), (105_900 + 87_000, 1_000));
         let mut t = MspStats::default();
         t.accumulate(&s);
         t.accumulate(&s);

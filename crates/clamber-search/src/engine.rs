@@ -87,10 +87,27 @@ impl<'a, P: Policy> Engine<'a, P> {
         self.nodes.key(b).motion_stance().expect("no motion leads to the start")
     }
 
-    /// Runs the search: the path to a goal node whose every motion is planned, or why there is none.
+    /// Runs the search: the path to a goal node whose every motion is planned, or why there is none. The graph's
+    /// repair work is counted into the run's effort as it goes.
     pub(crate) fn search(&mut self) -> Result<Vec<NodeId>, Exhausted> {
+        let result = self.run();
+        self.count_graph_work();
+        result
+    }
+
+    /// Adds the graph's repair work since the last count to the run's statistics.
+    fn count_graph_work(&mut self) {
+        let units = self.graph.take_work();
+        if units > 0 {
+            self.queries.stats.count_graph_work(units);
+        }
+    }
+
+    /// [`search`](Self::search)'s loop.
+    fn run(&mut self) -> Result<Vec<NodeId>, Exhausted> {
         let bound = self.task.goal.cost_bound();
         while let Some(n) = self.graph.pop() {
+            self.count_graph_work();
             if let Some(reason) = self.queries.stop_reason() {
                 return Err(reason);
             }
@@ -113,7 +130,9 @@ impl<'a, P: Policy> Engine<'a, P> {
                 }
                 continue;
             }
-            if self.queries.stats.expansions >= self.task.settings.max_expansions {
+            if self.queries.stats.expansions >= self.task.settings.max_expansions
+                || self.policy.max_effort().is_some_and(|cap| self.queries.stats.effort >= cap)
+            {
                 return Err(Exhausted::Count);
             }
             if self.graph.size() >= self.task.settings.max_graph || !self.graph.has_room() {

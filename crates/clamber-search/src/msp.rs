@@ -153,13 +153,14 @@ impl FuzzySearch<'_> {
     /// With `route` (Route-MSP's direct attempt and fallback), the predictor is asked only about transitions
     /// taken off the frontier ([`Fuzzy::deferring`]) and, with [`RouteSettings::staged_sampling`], a candidate
     /// path's transitions are sampled in two stages ([`Fuzzy::staged`]); without it (Fuzzy-MSP, the paper's),
-    /// every transition met is classified and sampled with the whole budget at once.
+    /// every transition met is classified and sampled with the whole budget at once. With Route-MSP's effort
+    /// cap (its direct attempt's), the search ends "not found within budget" once its effort reaches it.
     pub(crate) fn search_goal(
         &self,
         problem: &Problem,
         s: &MspSettings,
         weight: f64,
-        route: Option<&RouteSettings>,
+        route: Option<(&RouteSettings, Option<u64>)>,
         seed: u64,
         stop: &Termination,
     ) -> Result<PlanResult, PlanError> {
@@ -168,8 +169,10 @@ impl FuzzySearch<'_> {
         let goal = GoalHold::guided(problem, problem.goal_hold, weight, step);
         let policy = Fuzzy::new(predictor, posterior, s, true, 0.0);
         let policy = match route {
-            Some(rs) if rs.staged_sampling => policy.deferring().staged(DIRECT_FIRST_STAGE).cheap_redraws(),
-            Some(_) => policy.deferring().cheap_redraws(),
+            Some((rs, cap)) if rs.staged_sampling => {
+                policy.deferring().staged(DIRECT_FIRST_STAGE).cheap_redraws().capped(cap)
+            }
+            Some((_, cap)) => policy.deferring().cheap_redraws().capped(cap),
             None => policy,
         };
         search(problem, &goal, policy, self.oracles, s, seed, stop)

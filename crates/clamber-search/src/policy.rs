@@ -118,6 +118,13 @@ pub(crate) trait Policy {
         false
     }
 
+    /// The effort ([`MspStats::effort`](crate::MspStats::effort), ns of the effort model) at which the search
+    /// ends "not found within budget", if any: Route-MSP's direct attempt's cap
+    /// ([`RouteSettings::direct_max_effort_s`](crate::RouteSettings::direct_max_effort_s)).
+    fn max_effort(&self) -> Option<u64> {
+        None
+    }
+
     /// Whether a witness sampled for a motion's end is drawn with its chassis heading close to the motion's
     /// start ([`OneStepOracles::witness_close`](crate::oracles::OneStepOracles::witness_close)); the paper's
     /// planners draw headings uniformly.
@@ -208,6 +215,8 @@ pub(crate) struct Fuzzy<'a> {
     cheap_redraws: bool,
     /// Whether witnesses are drawn with headings close to the motion's start ([`Fuzzy::close_witnesses`]).
     close_witnesses: bool,
+    /// The effort at which the search ends ([`Fuzzy::capped`]).
+    max_effort: Option<u64>,
 }
 
 impl<'a> Fuzzy<'a> {
@@ -232,6 +241,7 @@ impl<'a> Fuzzy<'a> {
             deferred: None,
             cheap_redraws: false,
             close_witnesses: false,
+            max_effort: None,
         }
     }
 
@@ -284,6 +294,12 @@ impl<'a> Fuzzy<'a> {
         Fuzzy { close_witnesses: true, ..self }
     }
 
+    /// The policy ending the search "not found within budget" once its effort reaches `cap` (ns of the effort
+    /// model), if one is given: Route-MSP's direct attempt ([`RouteSettings::direct_max_effort_s`](crate::RouteSettings::direct_max_effort_s)).
+    pub(crate) fn capped(self, cap: Option<u64>) -> Fuzzy<'a> {
+        Fuzzy { max_effort: cap, ..self }
+    }
+
     /// The cost of a predicted-feasible transition, `-ln P(T)` at probability 1: the goal-distance term's unit.
     pub(crate) fn step_cost(predictor: &dyn TransitionPredictor, posterior: Posterior, prior: f64) -> f64 {
         -posterior.probability(1.0, predictor, prior).ln()
@@ -329,6 +345,10 @@ impl Policy for Fuzzy<'_> {
 
     fn close_witnesses(&self) -> bool {
         self.close_witnesses
+    }
+
+    fn max_effort(&self) -> Option<u64> {
+        self.max_effort
     }
 
     fn first_stage(&self, settings: &MspSettings) -> Option<u64> {

@@ -66,6 +66,10 @@ pub struct MspStats {
     /// it existed).
     #[serde(default)]
     pub effort: u64,
+    /// The stance graph's repair work, in nodes and frontier entries visited (`StanceGraph::take_work`): what a
+    /// run that fails near its start spends its time on (absent from plan files written before it existed).
+    #[serde(default)]
+    pub graph_work: u64,
 }
 
 impl MspStats {
@@ -81,6 +85,7 @@ impl MspStats {
         self.prm_failures += other.prm_failures;
         self.expansions += other.expansions;
         self.components += other.components;
+        self.graph_work = self.graph_work.saturating_add(other.graph_work);
         self.effort = self.effort.saturating_add(other.effort);
         self.time_s.sampling += other.time_s.sampling;
         self.time_s.classifier += other.time_s.classifier;

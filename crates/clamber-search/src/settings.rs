@@ -228,6 +228,14 @@ pub struct RouteSettings {
     /// 2.23-2.27x on paper-2 and from 4.00-4.26x to 2.61-3.02x on paper-4 (docs/performance.md, "The direct
     /// attempt's first queries"). The fallback keeps the full budget.
     pub direct_prm_milestones: u64,
+    /// Cap on the direct attempt's effort ([`MspStats::effort`](crate::MspStats::effort), in seconds of the
+    /// effort model, so that the cap ends the attempt at the same point on every machine): a goal whose direct attempt spends more is planned by the relay (and,
+    /// failing that, by the uncapped fallback). A direct attempt whose candidate paths fail near the start again
+    /// and again repairs the shortest paths below each failure through most of its graph: the slowest 1.5 m
+    /// scaling wall spent 6.5 s so, and 0.9 s with the cap of 1 s. No run of the paper problems or of 20 others
+    /// made with their recipes (seeds 1-10 and 1-5, nn, nn-large and nn-wall) reaches it (docs/performance.md,
+    /// "Repairs in the effort, and a cap on the direct attempt").
+    pub direct_max_effort_s: f64,
     /// The goal-distance weight ([`MspSettings::heuristic_weight`]) of the searches for the goal hold itself:
     /// the direct attempt and the fallback. 1 by default: A* on a motion bound that never overestimates
     /// (`motion_bound.rs`), under which the paper problems plan up to three times faster than under Fuzzy-MSP's
@@ -310,6 +318,7 @@ impl Default for RouteSettings {
             direct_expansions: 250_000,
             direct_max_graph: 1_000_000,
             direct_prm_milestones: 50,
+            direct_max_effort_s: 1.0,
             goal_heuristic_weight: 1.0,
             segment_length: 0.35,
             segment_expansions: 50_000,
@@ -334,6 +343,9 @@ impl RouteSettings {
         let bad = |field, rule: &str, value: f64| Err(SettingsError::new(field, rule, show(value)));
         if !(self.direct_distance >= 0.0 && self.direct_distance.is_finite()) {
             return bad("route.direct_distance", "finite and non-negative", self.direct_distance);
+        }
+        if !(self.direct_max_effort_s > 0.0 && self.direct_max_effort_s <= MAX_WALL_CLOCK_S) {
+            return bad("route.direct_max_effort_s", "in (0, 10000000] s", self.direct_max_effort_s);
         }
         within("route.goal_heuristic_weight", self.goal_heuristic_weight, MAX_HEURISTIC_WEIGHT)?;
         if !(self.segment_length > 0.0 && self.segment_length.is_finite()) {

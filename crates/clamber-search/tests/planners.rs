@@ -95,6 +95,18 @@ fn each_budget_ends_a_run_with_its_own_reason() {
         let r = plan(&p, planner, &MspSettings { wall_clock_s: Some(1e-9), ..MspSettings::default() }, 1).unwrap();
         assert_eq!(r.status, PlanStatus::NotFound(Exhausted::WallClock), "{name}");
     }
+    // Route-MSP's direct attempt past its effort cap leaves the goal to the relay and the fallback, at the same
+    // point on every machine; a cap that is not a positive time is refused.
+    let d = MspSettings::default();
+    let capped = |s: f64| MspSettings { route: RouteSettings { direct_max_effort_s: s, ..d.route }, ..d };
+    let route = Planner::Route(&c, Posterior::Binary);
+    let (r, again) = (plan(&p, route, &capped(1e-4), 1).unwrap(), plan(&p, route, &capped(1e-4), 1).unwrap());
+    assert_eq!(r.status, PlanStatus::Found, "the demo is planned past a capped direct attempt");
+    assert_eq!((again.motions, again.stats.effort), (r.motions.clone(), r.stats.effort));
+    assert_ne!(r.motions, plan(&p, route, &d, 1).unwrap().motions, "the relay's plan, not the direct attempt's");
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(plan(&p, route, &capped(bad), 1).is_err(), "{bad}");
+    }
     // A problem whose goal no plan reaches: the frontier empties, a reason of its own.
     let sym = Problem::load(fixture("problems/symmetric.ron")).unwrap();
     let r = plan(&sym, Planner::Basic, &MspSettings::default(), 1).unwrap();

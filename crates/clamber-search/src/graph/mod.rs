@@ -157,6 +157,8 @@ pub struct StanceGraph {
     /// The lists of out-edges added after expansion: (edge, next link or [`NONE`]). Few nodes have any, so the
     /// common node pays one field, not a vector.
     links: Vec<(u32, u32)>,
+    /// Nodes and frontier entries the repairs have visited since [`take_work`](Self::take_work) last read them.
+    work: u64,
     /// Tests compare against a frontier that keeps every entry.
     #[cfg(test)]
     no_compaction: bool,
@@ -193,6 +195,14 @@ impl StanceGraph {
             alive: true,
         });
         NodeId(id)
+    }
+
+    /// The repairs' work since the last call: the nodes of the subtrees they invalidated, the nodes their
+    /// propagations popped or set aside, and the frontier entries their compactions sorted through. A repair's
+    /// time grows with these, not with the expansions, and a run that fails near the start can spend most of
+    /// its time on them; the engine adds them to the run's effort (`effort.rs`).
+    pub fn take_work(&mut self) -> u64 {
+        std::mem::take(&mut self.work)
     }
 
     /// Makes `n` the source: distance 0, on the frontier.

@@ -114,6 +114,7 @@ impl StanceGraph {
             popped.sort_unstable();
             keys.retain(|k| popped.binary_search(k).is_err());
         }
+        self.work += (pops.len() + aside.len()) as u64;
         let mut next = 0;
         for (key, leaf) in pops {
             while next < keys.len() && keys[next] < key {
@@ -201,6 +202,7 @@ impl StanceGraph {
             }
             k += 1;
         }
+        self.work += subtree.len() as u64;
         self.prior_g.resize(self.nodes.len(), f64::INFINITY);
         for &u in &subtree {
             self.prior_g[u] = self.nodes[u].g;
@@ -257,6 +259,7 @@ impl StanceGraph {
         }
         let stamp = self.fresh_stamp();
         let mut entries = std::mem::take(&mut self.frontier).into_vec();
+        self.work += entries.len() as u64;
         let current = |nodes: &[super::Node], key: u128| {
             let (f, n) = (heap_cost(key), key as u32 as usize);
             let node = &nodes[n];

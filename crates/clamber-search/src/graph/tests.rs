@@ -160,3 +160,16 @@ fn leaves_set_aside_reach_the_frontier_in_the_one_heap_order() {
     }
     assert!(compared > 2_000, "{compared}");
 }
+
+/// A repair reports its work once: at least the nodes of the subtree it invalidated, and nothing for the
+/// expansions that only relax new edges.
+#[test]
+fn repairs_report_their_work_once() {
+    let (mut g, s, leaves) = hubs_and_leaves(1);
+    assert_eq!(g.take_work(), 0, "expansions are not repairs");
+    let h = g.pred(leaves[0]).expect("reachable");
+    g.surcharge_edge(s, h, 1.0);
+    let work = g.take_work();
+    assert!(work > leaves.len() as u64, "a repair below the only hub visited {work} nodes");
+    assert_eq!(g.take_work(), 0, "read once");
+}

@@ -179,8 +179,7 @@ fn plan_route(
         let budget = rs.direct_expansions.min(base.max_expansions);
         let graph = rs.direct_max_graph.min(base.max_graph);
         let milestones = rs.direct_prm_milestones.min(base.prm_milestones);
-        tried_direct_fully =
-            budget == base.max_expansions && graph == base.max_graph && milestones == base.prm_milestones;
+        let cap = (rs.direct_max_effort_s * 1e9) as u64;
         let direct = MspSettings {
             max_expansions: budget,
             max_graph: graph,
@@ -188,7 +187,13 @@ fn plan_route(
             heuristic_weight: rs.goal_heuristic_weight,
             ..base
         };
-        let mut r = fuzzy.search_goal(problem, &direct, rs.goal_heuristic_weight, Some(&rs), seed, stop)?;
+        let mut r =
+            fuzzy.search_goal(problem, &direct, rs.goal_heuristic_weight, Some((&rs, Some(cap))), seed, stop)?;
+        // The fallback is the same search without the caps: it would repeat one that stopped short of all of them.
+        tried_direct_fully = budget == base.max_expansions
+            && graph == base.max_graph
+            && milestones == base.prm_milestones
+            && r.stats.effort < cap;
         stats.accumulate(&r.stats);
         log.append(&mut r.queries);
         match r.status {
@@ -303,7 +308,7 @@ fn plan_route(
                 problem,
                 &whole,
                 rs.goal_heuristic_weight,
-                Some(&rs),
+                Some((&rs, None)),
                 seed,
                 quarter.as_ref().unwrap_or(stop),
             )?;
