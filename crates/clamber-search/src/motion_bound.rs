@@ -215,6 +215,40 @@ mod tests {
         assert!(m(NodeKey::Start) >= 2, "the start is {} motions from the goal by the bound", m(NodeKey::Start));
     }
 
+    /// A measurement, not a check (`cargo test --release -p clamber-search --lib relaxed_depths -- --ignored
+    /// --nocapture`): the motions from the start to grasping the goal on paper-1..4 when every transition the
+    /// successor rules allow is taken as feasible (breadth-first, the re-grasp of a released hold included),
+    /// against the goal bound at the start. The relaxation is what any bound from reach geometry alone can know.
+    #[test]
+    #[ignore]
+    fn relaxed_depths() {
+        for name in ["paper-1", "paper-2", "paper-3", "paper-4"] {
+            let p =
+                Problem::load(format!("{}/../../fixtures/problems/{name}.ron", env!("CARGO_MANIFEST_DIR"))).unwrap();
+            let t0 = std::time::Instant::now();
+            let mut seen: HashMap<NodeKey, u32> = HashMap::from([(NodeKey::Start, 0)]);
+            let (mut layer, mut depth, mut found, mut out) = (vec![NodeKey::Start], 0, None, Vec::new());
+            while !layer.is_empty() && found.is_none() {
+                depth += 1;
+                let mut next = Vec::new();
+                for &k in &layer {
+                    out.clear();
+                    successors(&p, k, &mut out);
+                    for &n in &out {
+                        if let std::collections::hash_map::Entry::Vacant(e) = seen.entry(n) {
+                            e.insert(depth);
+                            next.push(n);
+                            found = found.or(n.grasps(p.goal_hold).then_some(depth));
+                        }
+                    }
+                }
+                layer = next;
+            }
+            let bound = GoalBound::new(&p, p.goal_hold).unwrap().motions(&p, NodeKey::Start);
+            println!("{name}: {found:?} motions relaxed, bound {bound}, {} nodes in {:?}", seen.len(), t0.elapsed());
+        }
+    }
+
     /// The integer ceiling agrees with `f64::ceil` on whole numbers, just above and below them, and fractions.
     #[test]
     fn the_integer_ceiling_is_the_ceiling() {
