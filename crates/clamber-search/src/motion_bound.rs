@@ -36,7 +36,18 @@ pub(crate) struct GoalBound {
     spacing: [[f64; NUM_LIMBS]; NUM_LIMBS],
     /// `L(k)`: how far one grasp moves hand `k` at most.
     grasp_reach: [f64; NUM_LIMBS],
+    /// Per hold of a terrain that numbers its holds 0, 1, 2... in order (as generated and loaded terrains
+    /// do), its grasp counts `[l][k]` ([`GoalBound::counts`]): a node's bound is then sixteen table reads
+    /// instead of four distances and sixteen divisions. `None` for other numberings and for terrains of more
+    /// than [`TABLE_HOLDS`] holds, which compute the counts per node.
+    table: Option<Vec<Counts>>,
 }
+
+/// A hold's grasp counts for limb `k` when limb `l` is to take the goal, `[l][k]`.
+type Counts = [[u16; NUM_LIMBS]; NUM_LIMBS];
+
+/// The most holds for which [`GoalBound`] keeps a table (32 bytes a hold: 3.2 MB at most).
+const TABLE_HOLDS: usize = 100_000;
 
 impl GoalBound {
     /// The bound towards `goal`, or `None` if the terrain has no such hold.
@@ -52,25 +63,57 @@ impl GoalBound {
                 .fold(f64::INFINITY, f64::min);
             2.0 * r + 2.0 * (r + hip)
         });
-        Some(GoalBound { goal: goal_pos, goal_id: goal, spacing, grasp_reach })
+        let mut bound = GoalBound { goal: goal_pos, goal_id: goal, spacing, grasp_reach, table: None };
+        let holds = problem.terrain.holds();
+        if holds.len() <= TABLE_HOLDS && holds.iter().enumerate().all(|(i, h)| h.id.0 as usize == i) {
+            let counts: Vec<[[u32; NUM_LIMBS]; NUM_LIMBS]> =
+                holds.iter().map(|h| bound.counts((h.pos - goal_pos).norm())).collect();
+            // Counts past u16 (a wall of more than 100 km) keep the computed path.
+            if counts.iter().flatten().flatten().all(|&c| c <= u32::from(u16::MAX)) {
+                bound.table = Some(counts.iter().map(|c| c.map(|row| row.map(|g| g as u16))).collect());
+            }
+        }
+        Some(bound)
+    }
+
+    /// The grasps a hold at distance `d` from the goal needs, for each limb `k` holding it, when limb `l` is to
+    /// take the goal (`[l][k]`): `ceil(d / L(k))` for `k = l`, `ceil((d - B(l, k)) / L(k))` otherwise.
+    fn counts(&self, d: f64) -> [[u32; NUM_LIMBS]; NUM_LIMBS] {
+        let columns: [[u32; NUM_LIMBS]; NUM_LIMBS] = std::array::from_fn(|k| self.column(d, k));
+        std::array::from_fn(|l| std::array::from_fn(|k| columns[k][l]))
+    }
+
+    /// [`counts`](Self::counts) for limb `k` alone, over `l`.
+    fn column(&self, d: f64, k: usize) -> [u32; NUM_LIMBS] {
+        std::array::from_fn(|l| {
+            let slack = if k == l { 0.0 } else { self.spacing[l][k] };
+            ceil_count((d - slack).max(0.0) / self.grasp_reach[k])
+        })
     }
 
     /// Grasps needed from `stance` of `terrain` (4 holds, or 3 when `moving` is free), `moving` the limb that
     /// must grasp another hold before anything else (a Release node's).
     fn grasps(&self, terrain: &Terrain, stance: Stance, moving: Option<usize>) -> u32 {
-        let mut dist = [0.0; NUM_LIMBS];
+        // Each limb's counts: from the table, or computed from its hold's distance (no hold, or a hold the
+        // terrain does not have: distance 0, no grasp).
+        let mut counts = [[0u32; NUM_LIMBS]; NUM_LIMBS];
         let mut on_goal = [false; NUM_LIMBS];
-        for (k, d) in dist.iter_mut().enumerate() {
+        for k in 0..NUM_LIMBS {
             let Some(h) = stance.hold(k) else { continue };
             on_goal[k] = h == self.goal_id;
-            *d = terrain.hold(h).map_or(0.0, |x| (x.pos - self.goal).norm());
+            let column: [u32; NUM_LIMBS] = match &self.table {
+                Some(t) => t.get(h.0 as usize).map_or([0; NUM_LIMBS], |c| c.map(|row| u32::from(row[k]))),
+                None => self.column(terrain.hold(h).map_or(0.0, |x| (x.pos - self.goal).norm()), k),
+            };
+            for (row, &g) in counts.iter_mut().zip(&column) {
+                row[k] = g;
+            }
         }
         let mut best = u32::MAX;
-        for l in 0..NUM_LIMBS {
+        for (l, row) in counts.iter().enumerate() {
             let mut n = 0u32;
-            for k in 0..NUM_LIMBS {
-                let slack = if k == l { 0.0 } else { self.spacing[l][k] };
-                let mut g = ceil_count((dist[k] - slack).max(0.0) / self.grasp_reach[k]);
+            for (k, &count) in row.iter().enumerate() {
+                let mut g = count;
                 if k == l && !on_goal[k] {
                     g = g.max(1);
                 }
@@ -213,6 +256,12 @@ mod tests {
             assert!(m(*k) <= d, "{k:?}: bound {} above {d} motions", m(*k));
         }
         assert!(m(NodeKey::Start) >= 2, "the start is {} motions from the goal by the bound", m(NodeKey::Start));
+        // The table of the demo's holds gives what the computation gives, node for node.
+        assert!(bound.table.is_some(), "the demo numbers its holds in order");
+        let computed = GoalBound { table: None, ..bound.clone() };
+        for &k in depth.keys() {
+            assert_eq!(bound.motions(&p, k), computed.motions(&p, k), "{k:?}");
+        }
     }
 
     /// A measurement, not a check (`cargo test --release -p clamber-search --lib relaxed_depths -- --ignored
