@@ -37,7 +37,8 @@ pub struct SearchArgs {
     /// --prm-milestones).
     #[arg(long, default_value_t = RouteSettings::default().direct_prm_milestones)]
     direct_prm_milestones: u64,
-    /// Route-MSP: cap on the direct attempt's effort (seconds of the deterministic work model); past it the relay plans.
+    /// Route-MSP: cap on the direct attempt's effort (seconds of the deterministic work model); past it the
+    /// relay plans.
     #[arg(long, default_value_t = RouteSettings::default().direct_max_effort_s)]
     direct_max_effort_s: f64,
     /// Route-MSP: how far along the route (m) each segment advances the stance's mean hold.

@@ -37,13 +37,13 @@ pub(crate) struct GoalBound {
     /// `L(k)`: how far one grasp moves hand `k` at most.
     grasp_reach: [f64; NUM_LIMBS],
     /// Per hold of a terrain that numbers its holds 0, 1, 2... in order (as generated and loaded terrains
-    /// do), its grasp counts `[l][k]` ([`GoalBound::counts`]): a node's bound is then sixteen table reads
-    /// instead of four distances and sixteen divisions. `None` for other numberings and for terrains of more
-    /// than [`TABLE_HOLDS`] holds, which compute the counts per node.
+    /// do), its grasp counts `[k][l]` ([`GoalBound::column`] for each limb `k`): a node's bound is then
+    /// sixteen table reads instead of four distances and sixteen divisions. `None` for other numberings and
+    /// for terrains of more than [`TABLE_HOLDS`] holds, which compute the counts per node.
     table: Option<Vec<Counts>>,
 }
 
-/// A hold's grasp counts for limb `k` when limb `l` is to take the goal, `[l][k]`.
+/// A hold's grasp counts for limb `k` holding it when limb `l` is to take the goal, `[k][l]`.
 type Counts = [[u16; NUM_LIMBS]; NUM_LIMBS];
 
 /// The most holds for which [`GoalBound`] keeps a table (32 bytes a hold: 3.2 MB at most).
@@ -66,24 +66,23 @@ impl GoalBound {
         let mut bound = GoalBound { goal: goal_pos, goal_id: goal, spacing, grasp_reach, table: None };
         let holds = problem.terrain.holds();
         if holds.len() <= TABLE_HOLDS && holds.iter().enumerate().all(|(i, h)| h.id.0 as usize == i) {
-            let counts: Vec<[[u32; NUM_LIMBS]; NUM_LIMBS]> =
-                holds.iter().map(|h| bound.counts((h.pos - goal_pos).norm())).collect();
-            // Counts past u16 (a wall of more than 100 km) keep the computed path.
-            if counts.iter().flatten().flatten().all(|&c| c <= u32::from(u16::MAX)) {
-                bound.table = Some(counts.iter().map(|c| c.map(|row| row.map(|g| g as u16))).collect());
-            }
+            // A count past u16 (a wall of more than 100 km) leaves the table out: the bound computes them.
+            let counts = |d: f64| -> Option<Counts> {
+                let mut c = [[0; NUM_LIMBS]; NUM_LIMBS];
+                for (k, column) in c.iter_mut().enumerate() {
+                    for (slot, g) in column.iter_mut().zip(bound.column(d, k)) {
+                        *slot = u16::try_from(g).ok()?;
+                    }
+                }
+                Some(c)
+            };
+            bound.table = holds.iter().map(|h| counts((h.pos - goal_pos).norm())).collect();
         }
         Some(bound)
     }
 
-    /// The grasps a hold at distance `d` from the goal needs, for each limb `k` holding it, when limb `l` is to
-    /// take the goal (`[l][k]`): `ceil(d / L(k))` for `k = l`, `ceil((d - B(l, k)) / L(k))` otherwise.
-    fn counts(&self, d: f64) -> [[u32; NUM_LIMBS]; NUM_LIMBS] {
-        let columns: [[u32; NUM_LIMBS]; NUM_LIMBS] = std::array::from_fn(|k| self.column(d, k));
-        std::array::from_fn(|l| std::array::from_fn(|k| columns[k][l]))
-    }
-
-    /// [`counts`](Self::counts) for limb `k` alone, over `l`.
+    /// The grasps limb `k` holding a hold at distance `d` from the goal needs, for each limb `l` that is to
+    /// take the goal: `ceil(d / L(k))` for `l = k`, `ceil((d - B(l, k)) / L(k))` otherwise.
     fn column(&self, d: f64, k: usize) -> [u32; NUM_LIMBS] {
         std::array::from_fn(|l| {
             let slack = if k == l { 0.0 } else { self.spacing[l][k] };
@@ -102,7 +101,7 @@ impl GoalBound {
             let Some(h) = stance.hold(k) else { continue };
             on_goal[k] = h == self.goal_id;
             let column: [u32; NUM_LIMBS] = match &self.table {
-                Some(t) => t.get(h.0 as usize).map_or([0; NUM_LIMBS], |c| c.map(|row| u32::from(row[k]))),
+                Some(t) => t.get(h.0 as usize).map_or([0; NUM_LIMBS], |c| c[k].map(u32::from)),
                 None => self.column(terrain.hold(h).map_or(0.0, |x| (x.pos - self.goal).norm()), k),
             };
             for (row, &g) in counts.iter_mut().zip(&column) {
@@ -143,8 +142,8 @@ impl GoalBound {
 }
 
 /// `x.ceil() as u32` for a finite `x >= 0`, without the call to `ceil` that the baseline x86-64 target makes
-/// (it has no rounding instruction): the goal bound takes sixteen per node made, and on paper-3 the calls were
-/// a sixth of the bound's instructions.
+/// (it has no rounding instruction): the goal bound took sixteen per node made, and on paper-3 the calls were
+/// nearly a quarter of the bound's instructions (`valgrind --tool=callgrind`).
 fn ceil_count(x: f64) -> u32 {
     let whole = x as u32;
     whole + u32::from(x > f64::from(whole))

@@ -169,10 +169,10 @@ impl FuzzySearch<'_> {
         let goal = GoalHold::guided(problem, problem.goal_hold, weight, step);
         let policy = Fuzzy::new(predictor, posterior, s, true, 0.0);
         let policy = match route {
-            Some((rs, cap)) if rs.staged_sampling => {
-                policy.deferring().staged(DIRECT_FIRST_STAGE).cheap_redraws().capped(cap)
+            Some((rs, cap)) => {
+                let policy = policy.deferring().cheap_redraws().capped(cap);
+                if rs.staged_sampling { policy.staged(DIRECT_FIRST_STAGE) } else { policy }
             }
-            Some((_, cap)) => policy.deferring().cheap_redraws().capped(cap),
             None => policy,
         };
         search(problem, &goal, policy, self.oracles, s, seed, stop)

@@ -295,7 +295,8 @@ impl<'a> Fuzzy<'a> {
     }
 
     /// The policy ending the search "not found within budget" once its effort reaches `cap` (ns of the effort
-    /// model), if one is given: Route-MSP's direct attempt ([`RouteSettings::direct_max_effort_s`](crate::RouteSettings::direct_max_effort_s)).
+    /// model), if one is given: Route-MSP's direct attempt
+    /// ([`RouteSettings::direct_max_effort_s`](crate::RouteSettings::direct_max_effort_s)).
     pub(crate) fn capped(self, cap: Option<u64>) -> Fuzzy<'a> {
         Fuzzy { max_effort: cap, ..self }
     }

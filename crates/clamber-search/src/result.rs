@@ -60,10 +60,10 @@ pub struct MspStats {
     /// first witness is not (absent from plan files written before it existed).
     #[serde(default)]
     pub components: u64,
-    /// The run's work in deterministic units: each sampler run, one-step query and expansion adds a fixed
-    /// price, in nanoseconds of the machine the prices were fitted on (`effort.rs`). The same seed counts the
-    /// same effort on every machine; Route-MSP's relays compare theirs (absent from plan files written before
-    /// it existed).
+    /// The run's work in deterministic units: each sampler run, one-step query, expansion and unit of
+    /// [`graph_work`](Self::graph_work) adds a fixed price, in nanoseconds of the machine the prices were fitted
+    /// on (`effort.rs`). The same seed counts the same effort on every machine; Route-MSP's relays compare
+    /// theirs, and its direct attempt is capped by it (absent from plan files written before it existed).
     #[serde(default)]
     pub effort: u64,
     /// The stance graph's repair work, in nodes and frontier entries visited (`StanceGraph::take_work`): what a

@@ -229,10 +229,11 @@ pub struct RouteSettings {
     /// attempt's first queries"). The fallback keeps the full budget.
     pub direct_prm_milestones: u64,
     /// Cap on the direct attempt's effort ([`MspStats::effort`](crate::MspStats::effort), in seconds of the
-    /// effort model, so that the cap ends the attempt at the same point on every machine): a goal whose direct attempt spends more is planned by the relay (and,
-    /// failing that, by the uncapped fallback). A direct attempt whose candidate paths fail near the start again
-    /// and again repairs the shortest paths below each failure through most of its graph: the slowest 1.5 m
-    /// scaling wall took 5.9 s so, and 1.0 s with the cap of 1 s. No run of the paper problems or of 20 others
+    /// effort model, so that the cap ends the attempt at the same point on every machine): a goal whose direct
+    /// attempt spends more is planned by the relay (and, failing that, by the uncapped fallback). A direct
+    /// attempt whose candidate paths fail near the start again and again repairs the shortest paths below each
+    /// failure through most of its graph: the slowest 1.5 m scaling wall took 5.9 s so, and 1.0 s with the cap
+    /// of 1 s. No run of the paper problems or of 20 others
     /// made with their recipes (seeds 1-10 and 1-5, nn, nn-large and nn-wall) reaches it (docs/performance.md,
     /// "Repairs in the effort, and a cap on the direct attempt").
     pub direct_max_effort_s: f64,
