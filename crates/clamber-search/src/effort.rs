@@ -26,10 +26,10 @@ pub const EXPANSION_NS: u64 = 6_200;
 /// Per unit of the stance graph's repair work ([`StanceGraph::take_work`](crate::StanceGraph::take_work): a
 /// node of a repaired subtree, a node a propagation popped or set aside, a frontier entry a compaction sorted
 /// through). Fitted with the expansion's price held free, over 58 runs of 1.5 m, 3 m and ladder-free 2 m
-/// walls, the paper problems and five problems of paper-3's recipe (two seeds each): the search's time outside
-/// sampling and planning was 8.9 us per expansion and 87 ns per unit, and with the repairs counted the prices
-/// explain 87% of its variance instead of 32% (docs/performance.md, "Repairs in the effort, and a cap on the
-/// direct attempt").
+/// walls, the paper problems and five problems of paper-3's recipe (two seeds each, the direct attempt
+/// uncapped; `tools/effort_fit.py`): the search's time outside sampling and planning was 8.9 us per expansion
+/// and 87 ns per unit (84.7 ns in a later round), and with the repairs counted the prices explain 87% of its
+/// variance instead of 32% (docs/performance.md, "Repairs in the effort, and a cap on the direct attempt").
 pub const GRAPH_WORK_NS: u64 = 87;
 
 impl MspStats {
