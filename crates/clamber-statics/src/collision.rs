@@ -94,6 +94,9 @@ pub fn segment_distance_sq(p1: Vector2<f64>, q1: Vector2<f64>, p2: Vector2<f64>,
     ((p1 + d1 * s) - (p2 + d2 * t)).norm_squared()
 }
 
+/// Slack (m) added to `2r` before two links' bounding boxes are taken as too far apart to overlap.
+const BOX_MARGIN: f64 = 1e-9;
+
 /// The first overlap found, or `None` when the pose is collision-free.
 ///
 /// Checks (a) every link of one limb against every link of every other limb, and (b) every distal link
@@ -112,11 +115,25 @@ pub fn first_collision(robot: &Robot, pose: &Pose) -> Option<Collision> {
             return Some(Collision::Chassis { limb });
         }
     }
+    // Each link's bounding box. Links whose boxes lie more than 2r apart along x or y cannot overlap, and the
+    // pairs that remain get the exact test in the same order, so the answer is the same; the margin keeps the
+    // skip clear of round-off in the distance.
+    let skip = 2.0 * r + BOX_MARGIN;
+    let boxes: [[[f64; 4]; 2]; NUM_LIMBS] = std::array::from_fn(|limb| {
+        std::array::from_fn(|link| {
+            let (p, q) = seg(limb, link);
+            [p.x.min(q.x), p.x.max(q.x), p.y.min(q.y), p.y.max(q.y)]
+        })
+    });
     for limb_a in 0..NUM_LIMBS {
         for limb_b in limb_a + 1..NUM_LIMBS {
             for link_a in 0..2 {
                 let (pa, qa) = seg(limb_a, link_a);
-                for link_b in 0..2 {
+                let ba = &boxes[limb_a][link_a];
+                for (link_b, bb) in boxes[limb_b].iter().enumerate() {
+                    if bb[0] - ba[1] > skip || ba[0] - bb[1] > skip || bb[2] - ba[3] > skip || ba[2] - bb[3] > skip {
+                        continue;
+                    }
                     let (pb, qb) = seg(limb_b, link_b);
                     if segment_distance_sq(pa, qa, pb, qb) < links_min2 {
                         return Some(Collision::Links { limb_a, link_a, limb_b, link_b });

@@ -1,12 +1,12 @@
-//! Property tests of the statics layer: mirror symmetry of feasibility, and agreement of the closed-form
-//! collision distance with parry2d.
+//! Property tests of the statics layer: mirror symmetry of feasibility, agreement of the closed-form
+//! collision distance with parry2d, and of the collision test's bounding-box skip with every pair tested.
 
 #![allow(clippy::needless_range_loop)]
 
 mod common;
 
 use clamber_model::{Config, HoldId, HoldSpec, LimbSet, Stance, Terrain, TerrainSpec, Vector2};
-use clamber_statics::collision::segment_distance_sq;
+use clamber_statics::collision::{Collision, first_collision, point_segment_distance_sq, segment_distance_sq};
 use clamber_statics::{Statics, StaticsError};
 use proptest::prelude::*;
 
@@ -62,6 +62,16 @@ proptest! {
         }
     }
 
+    /// `first_collision` (which skips link pairs whose bounding boxes are apart) reports what testing every
+    /// pair in the same order reports, on poses drawn over the whole joint range, most of them colliding.
+    #[test]
+    fn collision_skip_changes_no_answer(c in proptest::collection::vec(-3.2f64..3.2, 9)) {
+        let robot = clamber_model::Robot::lemur2b();
+        let q = Config::new(0.0, 0.0, c[0], [[c[1], c[2]], [c[3], c[4]], [c[5], c[6]], [c[7], c[8]]]);
+        let pose = robot.forward(&q);
+        prop_assert_eq!(first_collision(&robot, &pose), every_pair(&robot, &pose));
+    }
+
     /// The closed-form segment distance agrees with parry2d's.
     #[test]
     fn segment_distance_agrees_with_parry(c in proptest::collection::vec(-1.0f64..1.0, 8)) {
@@ -75,6 +85,35 @@ proptest! {
         let theirs = parry2d_f64::query::distance(&id, &seg(0), &id, &seg(4)).unwrap().distance;
         prop_assert!((ours - theirs).abs() < 1e-9, "ours {} parry {}", ours, theirs);
     }
+}
+
+/// The collision test without the bounding-box skip: every part pair, in `first_collision`'s order.
+fn every_pair(robot: &clamber_model::Robot, pose: &clamber_model::Pose) -> Option<Collision> {
+    let r = robot.link_radius();
+    let chassis_min2 = (robot.chassis_radius() + r).powi(2);
+    for limb in 0..4 {
+        let l = &pose.limbs[limb];
+        if point_segment_distance_sq(pose.chassis, l.elbow, l.hand) < chassis_min2 {
+            return Some(Collision::Chassis { limb });
+        }
+    }
+    let seg = |limb: usize, link: usize| {
+        let l = &pose.limbs[limb];
+        if link == 0 { (l.hip, l.elbow) } else { (l.elbow, l.hand) }
+    };
+    for limb_a in 0..4 {
+        for limb_b in limb_a + 1..4 {
+            for link_a in 0..2 {
+                for link_b in 0..2 {
+                    let ((pa, qa), (pb, qb)) = (seg(limb_a, link_a), seg(limb_b, link_b));
+                    if segment_distance_sq(pa, qa, pb, qb) < (2.0 * r) * (2.0 * r) {
+                        return Some(Collision::Links { limb_a, link_a, limb_b, link_b });
+                    }
+                }
+            }
+        }
+    }
+    None
 }
 
 /// A terrain helper is exercised by the mirror test; make sure mirroring twice is the identity.

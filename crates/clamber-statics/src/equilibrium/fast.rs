@@ -36,12 +36,23 @@ pub fn feasible(lp: &EquilibriumLp) -> Option<bool> {
     if !lp.unsupported_torques_ok {
         return Some(false);
     }
+    let (rows, cols) = (3 + lp.m_in, lp.n + lp.m_in);
+    // The support sets the planners meet (three or four limbs, torque limits on) get a tableau of exactly
+    // their size, so that every loop has a constant length; the arithmetic, and so the verdict, is the same.
+    match (lp.n, lp.m_in) {
+        (6, 12) => solve::<15, 18>(lp, 15, 18),
+        (8, 16) => solve::<19, 24>(lp, 19, 24),
+        _ => solve::<ROWS, COLS>(lp, rows, cols),
+    }
+}
+
+/// The phase-I simplex on an `R x C` tableau of which the first `rows x cols` are used.
+#[inline(always)]
+fn solve<const R: usize, const C: usize>(lp: &EquilibriumLp, rows: usize, cols: usize) -> Option<bool> {
     let n = lp.n;
-    let rows = 3 + lp.m_in;
-    let cols = n + lp.m_in;
-    let mut t = [[0.0f64; COLS]; ROWS];
-    let mut rhs = [0.0f64; ROWS];
-    let mut basis = [ARTIFICIAL; ROWS];
+    let mut t = [[0.0f64; C]; R];
+    let mut rhs = [0.0f64; R];
+    let mut basis = [ARTIFICIAL; R];
     for r in 0..3 {
         let sign = if lp.b_eq[r] < 0.0 { -1.0 } else { 1.0 };
         for c in 0..n {
@@ -62,7 +73,7 @@ pub fn feasible(lp: &EquilibriumLp) -> Option<bool> {
         }
     }
     // Phase-I objective row: z = sum of artificials = z_rhs - z . x_nonbasic.
-    let mut z = [0.0f64; COLS];
+    let mut z = [0.0f64; C];
     let mut z_rhs = 0.0;
     for r in 0..rows {
         if basis[r] == ARTIFICIAL {
@@ -124,11 +135,11 @@ pub fn feasible(lp: &EquilibriumLp) -> Option<bool> {
 }
 
 #[allow(clippy::too_many_arguments)]
-#[inline]
-fn pivot(
-    t: &mut [[f64; COLS]; ROWS],
-    rhs: &mut [f64; ROWS],
-    z: &mut [f64; COLS],
+#[inline(always)]
+fn pivot<const R: usize, const C: usize>(
+    t: &mut [[f64; C]; R],
+    rhs: &mut [f64; R],
+    z: &mut [f64; C],
     z_rhs: &mut f64,
     rows: usize,
     cols: usize,
@@ -165,4 +176,61 @@ fn pivot(
     }
     z[pc] = 0.0;
     *z_rhs -= f * prhs;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Random LPs of three- and four-limb support sets, shaped like the planners' (cone edges about the
+    /// normal, arms of a limb's length, torque limits near the loads): the tableau of the support set's exact
+    /// size gives the same verdict as the general one, and both verdicts occur.
+    #[test]
+    fn exact_sizes_agree_with_the_general_tableau() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut verdicts = [0usize; 2];
+        for i in 0..4000 {
+            let k = 3 + i % 2;
+            let mut lp = EquilibriumLp {
+                n: 2 * k,
+                a_eq: [[0.0; MAX_VARS]; 3],
+                b_eq: [0.0, 1.0, 0.0],
+                m_in: 4 * k,
+                a_in: [[0.0; MAX_VARS]; MAX_TORQUE_ROWS],
+                b_in: [0.0; MAX_TORQUE_ROWS],
+                unsupported_torques_ok: true,
+            };
+            for j in 0..k {
+                let (nx, ny) = (0.6 * next(), 1.0 + 0.3 * next());
+                let arm = (0.3 * next(), 0.3 * next());
+                for (e, mu) in [0.5, -0.5].into_iter().enumerate() {
+                    let (ex, ey) = (nx - mu * ny, ny + mu * nx);
+                    let c = 2 * j + e;
+                    lp.a_eq[0][c] = ex;
+                    lp.a_eq[1][c] = ey;
+                    lp.a_eq[2][c] = arm.0 * ey - arm.1 * ex;
+                    for t in 0..2 {
+                        let rx = 0.2 * next() * ey - 0.2 * next() * ex;
+                        lp.a_in[4 * j + 2 * t][c] = -rx;
+                        lp.a_in[4 * j + 2 * t + 1][c] = rx;
+                    }
+                }
+                for row in 4 * j..4 * j + 4 {
+                    lp.b_in[row] = 0.1 + 0.1 * next();
+                }
+            }
+            let general = solve::<ROWS, COLS>(&lp, 3 + lp.m_in, lp.n + lp.m_in);
+            assert_eq!(feasible(&lp), general, "instance {i}");
+            if let Some(v) = general {
+                verdicts[v as usize] += 1;
+            }
+        }
+        assert!(verdicts[0] > 100 && verdicts[1] > 100, "verdicts (infeasible, feasible): {verdicts:?}");
+    }
 }
