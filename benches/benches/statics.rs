@@ -116,6 +116,12 @@ fn equilibrium(c: &mut Criterion) {
             fast::feasible(black_box(&lps[k].1))
         })
     });
+    c.bench_function("statics/equilibrium/general_tableau", |b| {
+        b.iter(|| {
+            k = (k + 1) % lps.len();
+            fast::general(black_box(&lps[k].1))
+        })
+    });
 }
 
 fn full_check(c: &mut Criterion) {
