@@ -56,8 +56,10 @@ impl LayerF32 {
     #[inline(always)]
     pub(super) fn block<const N: usize, const FUSED: bool>(&self, x: &[f32], j: usize, out: &mut [f32]) {
         let mut acc: [f32; N] = self.b[j..j + N].try_into().expect("N outputs");
-        for (i, &xi) in x.iter().enumerate() {
-            let row: &[f32; N] = self.w[i * self.out_pad + j..][..N].try_into().expect("N weights");
+        // The weights of input `i` to every output are row `i` of `w`; rows come from `chunks_exact`, so the
+        // loop carries no index arithmetic or bounds check per input.
+        for (row, &xi) in self.w.chunks_exact(self.out_pad).zip(x) {
+            let row: &[f32; N] = row[j..j + N].try_into().expect("N weights");
             for k in 0..N {
                 acc[k] = madd::<FUSED>(row[k], xi, acc[k]);
             }
@@ -73,14 +75,16 @@ impl LayerF32 {
         let (mut s0, mut s1, mut s2, mut s3) = ([0.0f32; 8], [0.0f32; 8], [0.0f32; 8], [0.0f32; 8]);
         let row = |i: usize| -> &[f32; 8] { self.w[i * self.out_pad + j..][..8].try_into().expect("8 weights") };
         let quads = x.len() / 4;
-        for q in 0..quads {
-            let i = 4 * q;
-            let (r0, r1, r2, r3) = (row(i), row(i + 1), row(i + 2), row(i + 3));
+        let pad = self.out_pad;
+        // Four rows of `w` at a time, from `chunks_exact`: no index arithmetic or bounds check per input.
+        for (rows, xq) in self.w.chunks_exact(4 * pad).zip(x.chunks_exact(4)) {
+            let at = |r: usize| -> &[f32; 8] { rows[r * pad + j..][..8].try_into().expect("8 weights") };
+            let (r0, r1, r2, r3) = (at(0), at(1), at(2), at(3));
             for k in 0..8 {
-                s0[k] = madd::<FUSED>(r0[k], x[i], s0[k]);
-                s1[k] = madd::<FUSED>(r1[k], x[i + 1], s1[k]);
-                s2[k] = madd::<FUSED>(r2[k], x[i + 2], s2[k]);
-                s3[k] = madd::<FUSED>(r3[k], x[i + 3], s3[k]);
+                s0[k] = madd::<FUSED>(r0[k], xq[0], s0[k]);
+                s1[k] = madd::<FUSED>(r1[k], xq[1], s1[k]);
+                s2[k] = madd::<FUSED>(r2[k], xq[2], s2[k]);
+                s3[k] = madd::<FUSED>(r3[k], xq[3], s3[k]);
             }
         }
         for (i, &xi) in x.iter().enumerate().skip(4 * quads) {
