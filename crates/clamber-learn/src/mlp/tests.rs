@@ -45,3 +45,30 @@ fn fused_and_unfused_inference_agree_with_the_reference() {
         }
     }
 }
+
+/// The fused pass of a fixed 18-64-64-1 network on fixed inputs, bit for bit: the order of the multiply-adds is
+/// part of what a seed means (plans choose among transitions by these probabilities), so a change to the
+/// inference loops that reorders them fails here rather than in a plan. The dispatched pass agrees to the bit
+/// wherever it runs fused (x86-64 with AVX2 and FMA, aarch64).
+#[test]
+fn fused_inference_is_bit_stable() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let m = network(&[64, 64], Activation::Relu, &mut rng);
+    let layers: Vec<LayerF32> = m.layers.iter().map(LayerF32::from).collect();
+    let wall = Wall { incline_deg: 60.0, friction: 0.5 };
+    let body = Body::of(clamber_model::Robot::lemur2b().spec());
+    let mut bits = Vec::new();
+    for _ in 0..4 {
+        let features = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+        let input: Vec<f32> = features.iter().map(|&v| v as f32).collect();
+        let fused =
+            Infer::<true> { layers: &layers, input: &input, activation: Activation::Relu }.with_simd(pulp::Scalar);
+        let dispatched = m.logit(&Input { features, wall, body });
+        let runs_fused = cfg!(target_arch = "aarch64") || matches!(pulp::Arch::new(), pulp::Arch::V3(_));
+        if runs_fused {
+            assert_eq!(dispatched.to_bits(), fused.to_bits(), "dispatched {dispatched} against fused {fused}");
+        }
+        bits.push((fused as f32).to_bits());
+    }
+    assert_eq!(bits, [1098531020, 1090447324, 1099092674, 1099781857], "logits {bits:?}");
+}
