@@ -50,18 +50,20 @@ pub fn labelling() -> ProgressBar {
 }
 
 /// Runs `work` while the spinner `spin` (of `what`) shows how far the run has climbed: the height of its best
-/// partial climb, its motions and the round, refreshed four times a second.
+/// partial climb, its motions and the round, refreshed every 50 ms. The watcher wakes as soon as `work`
+/// returns (it waits on a channel that `work`'s end closes), so a run of a few milliseconds is not held up
+/// for the rest of a refresh period.
 pub fn watch_climb<T>(
     spin: &ProgressBar,
     what: &str,
     climbed: &clamber::prm::ClimbProgress,
     work: impl FnOnce() -> T,
 ) -> T {
-    let done = std::sync::atomic::AtomicBool::new(false);
+    let (done, finished) = std::sync::mpsc::channel::<()>();
     std::thread::scope(|scope| {
-        scope.spawn(|| {
-            while !done.load(std::sync::atomic::Ordering::Relaxed) {
-                std::thread::sleep(std::time::Duration::from_millis(50));
+        scope.spawn(move || {
+            let period = std::time::Duration::from_millis(50);
+            while let Err(std::sync::mpsc::RecvTimeoutError::Timeout) = finished.recv_timeout(period) {
                 if let Some(h) = climbed.height() {
                     let round = climbed.round();
                     let round = if round > 0 { format!(", round {}", round + 1) } else { String::new() };
@@ -70,7 +72,7 @@ pub fn watch_climb<T>(
             }
         });
         let out = work();
-        done.store(true, std::sync::atomic::Ordering::Relaxed);
+        drop(done);
         out
     })
 }
