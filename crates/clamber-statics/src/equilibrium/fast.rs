@@ -50,7 +50,7 @@ pub fn feasible(lp: &EquilibriumLp) -> Option<bool> {
         (8, 16) => solve_bounded::<11, 16>(lp),
         _ => None,
     };
-    bounded.unwrap_or_else(|| general(lp))
+    bounded.unwrap_or_else(|| solve::<ROWS, COLS>(lp, 3 + lp.m_in, lp.n + lp.m_in))
 }
 
 /// [`feasible`] on the general tableau: one row and one slack per torque row. The reference for the
@@ -77,13 +77,7 @@ fn solve_bounded<const R: usize, const C: usize>(lp: &EquilibriumLp) -> Option<O
     let mut basis = [ARTIFICIAL; R];
     let mut upper = [f64::INFINITY; C];
     let mut at_upper = [false; C];
-    for r in 0..3 {
-        let sign = if lp.b_eq[r] < 0.0 { -1.0 } else { 1.0 };
-        for c in 0..n {
-            t[r][c] = sign * lp.a_eq[r][c];
-        }
-        beta[r] = sign * lp.b_eq[r];
-    }
+    equality_rows(lp, &mut t, &mut beta);
     for i in 0..R - 3 {
         let (neg, pos) = (&lp.a_in[2 * i], &lp.a_in[2 * i + 1]);
         if (0..n).any(|c| pos[c] != -neg[c]) {
@@ -127,26 +121,13 @@ fn solve_bounded<const R: usize, const C: usize>(lp: &EquilibriumLp) -> Option<O
     let sum_artificials = |beta: &[f64; R], basis: &[usize; R]| -> f64 {
         (0..R).filter(|&r| basis[r] == ARTIFICIAL).map(|r| beta[r]).sum()
     };
-    let (mut scratch_rhs, mut scratch_z) = ([0.0f64; R], 0.0);
     let mut w = sum_artificials(&beta, &basis);
     for iter in 0..MAX_ITERATIONS {
         if w <= FEASIBILITY_TOL {
             return Some(Some(true));
         }
         // Entering column: moving it off its bound lowers w (up from 0, down from its upper bound).
-        let bland = iter >= DANTZIG_ITERATIONS;
-        let mut enter = usize::MAX;
-        let mut best = COST_TOL;
-        for c in 0..C {
-            let score = if at_upper[c] { -z[c] } else { z[c] };
-            if score > best {
-                enter = c;
-                if bland {
-                    break;
-                }
-                best = score;
-            }
-        }
+        let enter = entering(C, iter, |c| if at_upper[c] { -z[c] } else { z[c] });
         if enter == usize::MAX {
             return Some(Some(false));
         }
@@ -165,15 +146,7 @@ fn solve_bounded<const R: usize, const C: usize>(lp: &EquilibriumLp) -> Option<O
             } else {
                 continue;
             };
-            let better = if ratio < best_ratio - 1e-15 {
-                true
-            } else if ratio <= best_ratio + 1e-15 && leave != usize::MAX {
-                let (cur, new) = (basis[leave], basis[r]);
-                cur != ARTIFICIAL && (new == ARTIFICIAL || new < cur)
-            } else {
-                false
-            };
-            if better {
+            if replaces(ratio, best_ratio, leave, r, &basis) {
                 best_ratio = ratio;
                 leave = r;
                 leave_to_upper = to_upper;
@@ -202,7 +175,7 @@ fn solve_bounded<const R: usize, const C: usize>(lp: &EquilibriumLp) -> Option<O
             }
             at_upper[enter] = false;
             beta[leave] = from + step;
-            pivot(&mut t, &mut scratch_rhs, &mut z, &mut scratch_z, R, C, leave, enter);
+            pivot(&mut t, None, &mut z, R, C, leave, enter);
             basis[leave] = enter;
         }
         w = sum_artificials(&beta, &basis);
@@ -217,13 +190,7 @@ fn solve<const R: usize, const C: usize>(lp: &EquilibriumLp, rows: usize, cols: 
     let mut t = [[0.0f64; C]; R];
     let mut rhs = [0.0f64; R];
     let mut basis = [ARTIFICIAL; R];
-    for r in 0..3 {
-        let sign = if lp.b_eq[r] < 0.0 { -1.0 } else { 1.0 };
-        for c in 0..n {
-            t[r][c] = sign * lp.a_eq[r][c];
-        }
-        rhs[r] = sign * lp.b_eq[r];
-    }
+    equality_rows(lp, &mut t, &mut rhs);
     for i in 0..lp.m_in {
         let r = 3 + i;
         let sign = if lp.b_in[i] < 0.0 { -1.0 } else { 1.0 };
@@ -252,18 +219,7 @@ fn solve<const R: usize, const C: usize>(lp: &EquilibriumLp, rows: usize, cols: 
             return Some(true);
         }
         // Entering column: increasing it lowers z.
-        let bland = iter >= DANTZIG_ITERATIONS;
-        let mut enter = usize::MAX;
-        let mut best = COST_TOL;
-        for c in 0..cols {
-            if z[c] > best {
-                enter = c;
-                if bland {
-                    break;
-                }
-                best = z[c];
-            }
-        }
+        let enter = entering(cols, iter, |c| z[c]);
         if enter == usize::MAX {
             return Some(false);
         }
@@ -274,15 +230,7 @@ fn solve<const R: usize, const C: usize>(lp: &EquilibriumLp, rows: usize, cols: 
             let a = t[r][enter];
             if a > PIVOT_TOL {
                 let ratio = rhs[r] / a;
-                let better = if ratio < best_ratio - 1e-15 {
-                    true
-                } else if ratio <= best_ratio + 1e-15 && leave != usize::MAX {
-                    let (cur, new) = (basis[leave], basis[r]);
-                    cur != ARTIFICIAL && (new == ARTIFICIAL || new < cur)
-                } else {
-                    false
-                };
-                if better {
+                if replaces(ratio, best_ratio, leave, r, &basis) {
                     best_ratio = ratio;
                     leave = r;
                 }
@@ -292,19 +240,68 @@ fn solve<const R: usize, const C: usize>(lp: &EquilibriumLp, rows: usize, cols: 
             // z is bounded below by 0, so this can only be round-off.
             return None;
         }
-        pivot(&mut t, &mut rhs, &mut z, &mut z_rhs, rows, cols, leave, enter);
+        pivot(&mut t, Some((&mut rhs, &mut z_rhs)), &mut z, rows, cols, leave, enter);
         basis[leave] = enter;
     }
     None
 }
 
-#[allow(clippy::too_many_arguments)]
+/// Writes the three equality rows (force balance and moment), each negated where its right-hand side is
+/// negative, so that their artificials start at non-negative values.
+#[inline(always)]
+fn equality_rows<const R: usize, const C: usize>(lp: &EquilibriumLp, t: &mut [[f64; C]; R], values: &mut [f64; R]) {
+    for r in 0..3 {
+        let sign = if lp.b_eq[r] < 0.0 { -1.0 } else { 1.0 };
+        for c in 0..lp.n {
+            t[r][c] = sign * lp.a_eq[r][c];
+        }
+        values[r] = sign * lp.b_eq[r];
+    }
+}
+
+/// The entering column among `0..cols` by its `score` (how fast moving it lowers the sum of artificials):
+/// the largest above [`COST_TOL`] (Dantzig's rule), or from pivot [`DANTZIG_ITERATIONS`] on the first
+/// (Bland's rule); `usize::MAX` when none lowers it.
+#[inline(always)]
+fn entering(cols: usize, iter: usize, score: impl Fn(usize) -> f64) -> usize {
+    let bland = iter >= DANTZIG_ITERATIONS;
+    let mut enter = usize::MAX;
+    let mut best = COST_TOL;
+    for c in 0..cols {
+        let v = score(c);
+        if v > best {
+            enter = c;
+            if bland {
+                break;
+            }
+            best = v;
+        }
+    }
+    enter
+}
+
+/// Whether row `r`, whose ratio is `ratio`, replaces the ratio test's choice so far (`leave`, at
+/// `best_ratio`): a smaller ratio, or on a tie one that drives out an artificial, then the lower basis index
+/// (Bland).
+#[inline(always)]
+fn replaces(ratio: f64, best_ratio: f64, leave: usize, r: usize, basis: &[usize]) -> bool {
+    if ratio < best_ratio - 1e-15 {
+        true
+    } else if ratio <= best_ratio + 1e-15 && leave != usize::MAX {
+        let (cur, new) = (basis[leave], basis[r]);
+        cur != ARTIFICIAL && (new == ARTIFICIAL || new < cur)
+    } else {
+        false
+    }
+}
+
+/// Pivots the tableau `t` and the objective row `z` on `(pr, pc)`; `rhs`, the right-hand sides and the
+/// objective's value, where the tableau keeps them (the bounded form keeps the basic values itself).
 #[inline(always)]
 fn pivot<const R: usize, const C: usize>(
     t: &mut [[f64; C]; R],
-    rhs: &mut [f64; R],
+    mut rhs: Option<(&mut [f64; R], &mut f64)>,
     z: &mut [f64; C],
-    z_rhs: &mut f64,
     rows: usize,
     cols: usize,
     pr: usize,
@@ -314,10 +311,15 @@ fn pivot<const R: usize, const C: usize>(
     for c in 0..cols {
         t[pr][c] *= inv;
     }
-    rhs[pr] *= inv;
+    let prhs = match &mut rhs {
+        Some((rhs, _)) => {
+            rhs[pr] *= inv;
+            rhs[pr]
+        }
+        None => 0.0,
+    };
     t[pr][pc] = 1.0;
     let prow = t[pr];
-    let prhs = rhs[pr];
     for r in 0..rows {
         if r == pr {
             continue;
@@ -328,9 +330,11 @@ fn pivot<const R: usize, const C: usize>(
                 t[r][c] -= f * prow[c];
             }
             t[r][pc] = 0.0;
-            rhs[r] -= f * prhs;
-            if rhs[r] < 0.0 && rhs[r] > -1e-13 {
-                rhs[r] = 0.0;
+            if let Some((rhs, _)) = &mut rhs {
+                rhs[r] -= f * prhs;
+                if rhs[r] < 0.0 && rhs[r] > -1e-13 {
+                    rhs[r] = 0.0;
+                }
             }
         }
     }
@@ -339,7 +343,9 @@ fn pivot<const R: usize, const C: usize>(
         z[c] -= f * prow[c];
     }
     z[pc] = 0.0;
-    *z_rhs -= f * prhs;
+    if let Some((_, z_rhs)) = rhs {
+        *z_rhs -= f * prhs;
+    }
 }
 
 #[cfg(test)]
