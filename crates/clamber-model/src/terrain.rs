@@ -195,12 +195,21 @@ impl Terrain {
     /// column of the hold index that the box overlaps and a pass over the holds of those columns whose `y` lies
     /// in range, not a scan of the whole wall. An infinite side is bounded by the wall's own extent.
     pub fn holds_in_box(&self, min: Vector2<f64>, max: Vector2<f64>) -> Vec<&Hold> {
-        let (Some(first), Some(last)) = (self.columns.first(), self.columns.last()) else { return Vec::new() };
+        let mut idx = Vec::new();
+        self.hold_indices_in_box(min, max, &mut idx);
+        idx.into_iter().map(|i| &self.holds[i as usize]).collect()
+    }
+
+    /// [`holds_in_box`](Self::holds_in_box) as indices into [`holds`](Self::holds), ascending, written to
+    /// `out` (cleared first). A caller that asks often (the planners' successor rules do, once per node they
+    /// expand) keeps one `out` and allocates nothing once it is large enough.
+    pub fn hold_indices_in_box(&self, min: Vector2<f64>, max: Vector2<f64>, out: &mut Vec<u32>) {
+        out.clear();
+        let (Some(first), Some(last)) = (self.columns.first(), self.columns.last()) else { return };
         if !(min.x <= max.x && min.y <= max.y) {
-            return Vec::new();
+            return;
         }
         let (lo, hi) = (column(min.x).max(first.0), column(max.x).min(last.0));
-        let mut idx: Vec<u32> = Vec::new();
         let mut at = 0;
         for col in lo..=hi {
             // The first hold of this column at or above `min.y` (columns are sorted, so search from `at` on).
@@ -210,10 +219,9 @@ impl Terrain {
                 continue;
             }
             let run = self.columns[at..].iter().take_while(|&&(c, y, _)| c == col && y <= max.y);
-            idx.extend(run.filter(|&&(_, _, i)| (min.x..=max.x).contains(&self.holds[i as usize].pos.x)).map(|e| e.2));
+            out.extend(run.filter(|&&(_, _, i)| (min.x..=max.x).contains(&self.holds[i as usize].pos.x)).map(|e| e.2));
         }
-        idx.sort_unstable();
-        idx.into_iter().map(|i| &self.holds[i as usize]).collect()
+        out.sort_unstable();
     }
 
     /// Wall incline `alpha` (rad).
@@ -304,5 +312,11 @@ mod tests {
         assert_eq!(ids((-0.5, -1.0), (1.0, 1.0)), vec![0, 1, 2, 3, 4]);
         assert_eq!(ids((0.1, 0.1), (0.4, 0.9)), Vec::<u32>::new());
         assert_eq!(ids((1.0, 0.0), (0.0, 1.0)), Vec::<u32>::new());
+        // The index form clears what its buffer held and gives indices into `holds()`.
+        let mut out = vec![7, 7, 7];
+        t.hold_indices_in_box(Vector2::new(0.4, -1.0), Vector2::new(1.0, 0.5), &mut out);
+        assert_eq!(out, vec![1, 4]);
+        t.hold_indices_in_box(Vector2::new(1.0, 0.0), Vector2::new(0.0, 1.0), &mut out);
+        assert!(out.is_empty());
     }
 }

@@ -83,9 +83,12 @@ pub fn successors(problem: &Problem, key: NodeKey, out: &mut Vec<NodeKey>) {
         ),
         NodeKey::At(t, Role::Release) => {
             let r = t.stance.release(t.free_limb);
-            out.extend(grasp_candidates(&problem.robot, &problem.terrain, r, t.free_limb).map(|h| {
-                NodeKey::At(TransitionKey { stance: r.grasp(t.free_limb, h), free_limb: t.free_limb }, Role::Grasp)
-            }))
+            each_grasp_candidate(&problem.robot, &problem.terrain, r, t.free_limb, |h| {
+                out.push(NodeKey::At(
+                    TransitionKey { stance: r.grasp(t.free_limb, h), free_limb: t.free_limb },
+                    Role::Grasp,
+                ))
+            })
         }
     }
 }
@@ -108,21 +111,91 @@ pub fn within_reach(robot: &Robot, terrain: &Terrain, stance: &Stance, limb: usi
 /// Holds limb `limb` may grasp from the 3-hold stance `stance` minus `limb`: not used by any limb of `stance`
 /// (so also not the one it releases) and within reach, in terrain order.
 pub fn grasp_candidates(robot: &Robot, terrain: &Terrain, stance: Stance, limb: usize) -> std::vec::IntoIter<HoldId> {
+    let mut near = Vec::new();
+    each_grasp_candidate(robot, terrain, stance, limb, |h| near.push(h));
+    near.into_iter()
+}
+
+thread_local! {
+    /// The hold indices of [`each_grasp_candidate`]'s box, kept per thread: the search asks once per node it
+    /// expands, and a fresh vector each time was 4% of the instructions of a paper-3 run (docs/performance.md).
+    static NEAR: std::cell::RefCell<Vec<u32>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Calls `f` on each of [`grasp_candidates`], in the same order, without allocating.
+fn each_grasp_candidate(robot: &Robot, terrain: &Terrain, stance: Stance, limb: usize, mut f: impl FnMut(HoldId)) {
     // Every other limb's hold bounds where this hand can be: the intersection of their boxes is all that
-    // needs to be looked at, so a wall of a million holds costs what its neighbourhood costs.
+    // needs to be looked at, so a wall of a million holds costs what its neighbourhood costs. The same holds
+    // and bounds then decide `within_reach` for each hold in the box.
     let (mut lo, mut hi) = (Vector2::repeat(f64::NEG_INFINITY), Vector2::repeat(f64::INFINITY));
+    let mut others = [(Vector2::zeros(), 0.0); NUM_LIMBS - 1];
+    let mut n = 0;
     for k in (0..NUM_LIMBS).filter(|&k| k != limb) {
         if let Some(h) = stance.hold(k).and_then(|h| terrain.hold(h)) {
             let b = hand_distance_bound(robot, limb, k);
             lo = lo.sup(&(h.pos - Vector2::repeat(b)));
             hi = hi.inf(&(h.pos + Vector2::repeat(b)));
+            others[n] = (h.pos, b);
+            n += 1;
         }
     }
-    let near: Vec<HoldId> = terrain
-        .holds_in_box(lo, hi)
-        .into_iter()
-        .filter(|h| !stance.uses(h.id) && within_reach(robot, terrain, &stance, limb, h.pos))
-        .map(|h| h.id)
-        .collect();
-    near.into_iter()
+    let others = &others[..n];
+    NEAR.with_borrow_mut(|near| {
+        terrain.hold_indices_in_box(lo, hi, near);
+        for &i in near.iter() {
+            let h = &terrain.holds()[i as usize];
+            if !stance.uses(h.id) && others.iter().all(|&(pos, b)| (pos - h.pos).norm() <= b) {
+                f(h.id);
+            }
+        }
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The grasp candidates as their definition reads: every hold of the wall, in terrain order, that the
+    /// 3-hold stance does not use and that passes `within_reach`.
+    fn scan(p: &Problem, stance: Stance, limb: usize) -> Vec<HoldId> {
+        let (robot, terrain) = (&p.robot, &p.terrain);
+        let ok = |h: &&clamber_model::Hold| !stance.uses(h.id) && within_reach(robot, terrain, &stance, limb, h.pos);
+        terrain.holds().iter().filter(ok).map(|h| h.id).collect()
+    }
+
+    /// Breadth-first over the successor rules on two fixtures, checking every Release node's grasps against
+    /// the scan: the box query and the reach test on the other limbs' holds, taken once per call, must give
+    /// the same holds in the same order as testing every hold.
+    #[test]
+    fn grasp_candidates_match_a_scan_of_the_wall() {
+        for name in ["paper-3", "wall-3m"] {
+            let path = format!("{}/../../fixtures/problems/{name}.ron", env!("CARGO_MANIFEST_DIR"));
+            let p = Problem::load(path).unwrap();
+            let mut seen = std::collections::HashSet::from([NodeKey::Start]);
+            let mut layer = vec![NodeKey::Start];
+            let (mut checked, mut nonempty) = (0, 0);
+            for _ in 0..5 {
+                let mut next = Vec::new();
+                for &k in &layer {
+                    let mut out = Vec::new();
+                    successors(&p, k, &mut out);
+                    if let NodeKey::At(t, Role::Release) = k {
+                        let r = t.stance.release(t.free_limb);
+                        let want = scan(&p, r, t.free_limb);
+                        assert_eq!(grasp_candidates(&p.robot, &p.terrain, r, t.free_limb).collect::<Vec<_>>(), want);
+                        let grasped: Vec<HoldId> = out
+                            .iter()
+                            .map(|n| n.transition().and_then(|t| t.stance.hold(t.free_limb)).expect("a grasp"))
+                            .collect();
+                        assert_eq!(grasped, want, "{name}: successors of {k:?}");
+                        checked += 1;
+                        nonempty += usize::from(!want.is_empty());
+                    }
+                    next.extend(out.into_iter().filter(|n| seen.insert(*n)));
+                }
+                layer = next;
+            }
+            assert!(checked > 50 && nonempty > checked / 2, "{name}: {checked} Release nodes, {nonempty} with grasps");
+        }
+    }
 }
