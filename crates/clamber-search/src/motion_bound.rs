@@ -5,7 +5,7 @@
 //! - [`motions_to`]: to grasping into a given 4-hold stance. It orders the shortening windows (`shorten.rs`).
 //!
 //! Both never overestimate and drop by at most one per motion (consistent), as the unit tests check by
-//! breadth-first search on the demo wall.
+//! breadth-first search on the demo wall (and, for the goal bound, on paper-3).
 //!
 //! **The goal bound** rests on two necessary conditions of the model (docs/model.md):
 //!
@@ -17,12 +17,25 @@
 //!   `L(k) = 2 r + 2 (r + min_j d(k, j))`.
 //!
 //! Each grasp moves one hand. Limb `k` at distance `D` from `G` needs at least `ceil(D / L(k))` grasps to take
-//! `G`, and at least `ceil((D - B(l, k)) / L(k))` to come within `B(l, k)` of it. The bound is the least, over
-//! the limb `l` that takes the goal, of the sum of these grasps over the four limbs; each grasp is two motions
-//! (a release through the 4-hold stance, a grasp through the 3-hold one).
+//! `G`, and at least `ceil((D - B(l, k)) / L(k))` to come within `B(l, k)` of it. The per-limb count is the
+//! least, over the limb `l` that takes the goal, of the sum of these grasps over the four limbs; each grasp is
+//! two motions (a release through the 4-hold stance, a grasp through the 3-hold one).
 //!
-//! It is far from tight: statics, not kinematics, bound a real climber's grasps. A weight above 1 trades the
-//! search's optimality for focus.
+//! That count lets every hand travel on its own, and a hand can move 2 m in one grasp, so it says 8 motions
+//! where paper-3 needs 20. But the hands travel together: each new hold lies within `B` of the other three.
+//! **The leapfrog count** keeps only that, in distances to the goal: with `d_k` limb `k`'s distance from `G`
+//! and `B` the largest `B(l, k)`, a grasp by limb `k` leaves `d_k >= max_{j != k} d_j - B` (the triangle
+//! inequality), and the goal is taken when that bound reaches 0. The fewest grasps under this rule alone are
+//! found greedily: always move the hand furthest from the goal as close as the rule allows (moving another
+//! hand lands no closer and leaves the furthest where it was, so the greedy state is closer hand for hand, and
+//! a closer state never needs more grasps). A Release node's limb moves first. Every real climb is a climb
+//! under the rule, so the count never overestimates, and it drops by at most one grasp per grasp. The bound
+//! is the larger of the two counts: the leapfrog count is 10 motions at paper-3's start, the
+//! breadth-first depth over the successor rules 12 (`relaxed_depths` below), and paper-3's Route-MSP search
+//! expands 14,695 nodes instead of 23,359 (docs/performance.md, "A goal bound that keeps the hands together").
+//!
+//! It is still far from tight: statics, not kinematics, bound a real climber's grasps. A weight above 1 trades
+//! the search's optimality for focus.
 
 use crate::transition::{NodeKey, Role, hand_distance_bound};
 use clamber_model::{HoldId, NUM_LIMBS, Problem, Stance, Terrain, Vector2};
@@ -36,12 +49,19 @@ pub(crate) struct GoalBound {
     spacing: [[f64; NUM_LIMBS]; NUM_LIMBS],
     /// `L(k)`: how far one grasp moves hand `k` at most.
     grasp_reach: [f64; NUM_LIMBS],
+    /// `B`, the largest of the hand spacing bounds: the leapfrog count's spacing.
+    leapfrog: f64,
+    /// Per hold, as [`table`](Self::table) (the same terrains): its distance to the goal.
+    distances: Option<Vec<f64>>,
     /// Per hold of a terrain that numbers its holds 0, 1, 2... in order (as generated and loaded terrains
     /// do), its grasp counts `[k][l]` ([`GoalBound::column`] for each limb `k`): a node's bound is then
     /// sixteen table reads instead of four distances and sixteen divisions. `None` for other numberings and
     /// for terrains of more than [`TABLE_HOLDS`] holds, which compute the counts per node.
     table: Option<Vec<Counts>>,
 }
+
+/// The most grasps the leapfrog count works out ([`GoalBound::leapfrog_grasps`]).
+const MAX_LEAPFROG: u32 = 1024;
 
 /// A hold's grasp counts for limb `k` holding it when limb `l` is to take the goal, `[k][l]`.
 type Counts = [[u16; NUM_LIMBS]; NUM_LIMBS];
@@ -63,7 +83,13 @@ impl GoalBound {
                 .fold(f64::INFINITY, f64::min);
             2.0 * r + 2.0 * (r + hip)
         });
-        let mut bound = GoalBound { goal: goal_pos, goal_id: goal, spacing, grasp_reach, table: None };
+        let leapfrog = spacing
+            .iter()
+            .enumerate()
+            .flat_map(|(l, row)| row.iter().enumerate().filter(move |&(k, _)| k != l))
+            .fold(0.0f64, |b, (_, &x)| b.max(x));
+        let mut bound =
+            GoalBound { goal: goal_pos, goal_id: goal, spacing, grasp_reach, leapfrog, distances: None, table: None };
         let holds = problem.terrain.holds();
         if holds.len() <= TABLE_HOLDS && holds.iter().enumerate().all(|(i, h)| h.id.0 as usize == i) {
             // A count past u16 (a wall of more than 100 km) leaves the table out: the bound computes them.
@@ -77,6 +103,7 @@ impl GoalBound {
                 Some(c)
             };
             bound.table = holds.iter().map(|h| counts((h.pos - goal_pos).norm())).collect();
+            bound.distances = bound.table.is_some().then(|| holds.iter().map(|h| (h.pos - goal_pos).norm()).collect());
         }
         Some(bound)
     }
@@ -128,15 +155,71 @@ impl GoalBound {
         best
     }
 
+    /// The [module documentation](self)'s leapfrog count of grasps from `stance` of `terrain`, `moving` the
+    /// limb that must grasp first; 0 (no information) when a limb has no hold the terrain knows, or holds the
+    /// goal.
+    fn leapfrog_grasps(&self, terrain: &Terrain, stance: Stance, moving: Option<usize>) -> u32 {
+        let mut d = [0.0f64; NUM_LIMBS];
+        for (k, slot) in d.iter_mut().enumerate() {
+            let Some(h) = stance.hold(k) else { return 0 };
+            if h == self.goal_id {
+                return 0;
+            }
+            *slot = match &self.distances {
+                Some(ds) => match ds.get(h.0 as usize) {
+                    Some(&x) => x,
+                    None => return 0,
+                },
+                None => match terrain.hold(h) {
+                    Some(x) => (x.pos - self.goal).norm(),
+                    None => return 0,
+                },
+            };
+        }
+        // Each grasp of the furthest hand lowers the sum of the distances by at least `b` or takes the goal, so
+        // the count is at most `sum / b + 2`. A count past `MAX_LEAPFROG` (hundreds of metres) gives no
+        // information rather than a long loop per node.
+        let b = self.leapfrog;
+        if !(b > 0.0 && d.iter().sum::<f64>() / b < f64::from(MAX_LEAPFROG)) {
+            return 0;
+        }
+        // One grasp by limb `k`: as close as the others allow; whether it takes the goal.
+        let grasp = |d: &mut [f64; NUM_LIMBS], k: usize| -> bool {
+            let others = (0..NUM_LIMBS).filter(|&j| j != k).fold(0.0f64, |m, j| m.max(d[j]));
+            d[k] = (others - b).max(0.0);
+            d[k] == 0.0
+        };
+        let mut grasps = 0;
+        if let Some(k) = moving {
+            grasps += 1;
+            if grasp(&mut d, k) {
+                return grasps;
+            }
+        }
+        loop {
+            let mut k = 0;
+            for j in 1..NUM_LIMBS {
+                if d[j] > d[k] {
+                    k = j;
+                }
+            }
+            grasps += 1;
+            if grasp(&mut d, k) {
+                return grasps;
+            }
+        }
+    }
+
     /// A lower bound on the motions from node `key` of `problem` (the one the bound was made for) to grasping
-    /// the goal.
+    /// the goal: the larger of the per-limb and the leapfrog counts.
     pub(crate) fn motions(&self, problem: &Problem, key: NodeKey) -> u32 {
         let terrain = &problem.terrain;
+        let grasps = |s: Stance, moving| self.grasps(terrain, s, moving).max(self.leapfrog_grasps(terrain, s, moving));
         match key {
-            NodeKey::Start => 2 * self.grasps(terrain, problem.start_stance, None),
+            NodeKey::Start => 2 * grasps(problem.start_stance, None),
             NodeKey::At(t, Role::Grasp) if t.stance.hold(t.free_limb) == Some(self.goal_id) => 0,
-            NodeKey::At(t, Role::Grasp) => 2 * self.grasps(terrain, t.stance, None),
-            NodeKey::At(t, Role::Release) => 2 * self.grasps(terrain, t.stance, Some(t.free_limb)) - 1,
+            NodeKey::At(t, Role::Grasp) => 2 * grasps(t.stance, None),
+            NodeKey::At(t, Role::Release) => 2 * grasps(t.stance, Some(t.free_limb)) - 1,
         }
     }
 }
@@ -257,7 +340,46 @@ mod tests {
         assert!(m(NodeKey::Start) >= 2, "the start is {} motions from the goal by the bound", m(NodeKey::Start));
         // The table of the demo's holds gives what the computation gives, node for node.
         assert!(bound.table.is_some(), "the demo numbers its holds in order");
-        let computed = GoalBound { table: None, ..bound.clone() };
+        let computed = GoalBound { table: None, distances: None, ..bound.clone() };
+        for &k in depth.keys() {
+            assert_eq!(bound.motions(&p, k), computed.motions(&p, k), "{k:?}");
+        }
+    }
+
+    /// On paper-3, where the hands must travel together, the leapfrog count decides the bound on about half of
+    /// the nodes of the first eight motions (33,904 of 70,129; the test asks for a third). Over those nodes'
+    /// successors the bound never drops by more than one per motion, and goal nodes are 0, so it never
+    /// overestimates. The start's bound is 10 motions (the per-limb count's 8; the breadth-first depth over
+    /// the successor rules is 12, `relaxed_depths`).
+    #[test]
+    fn the_leapfrog_count_is_consistent_where_it_decides() {
+        let p = Problem::load(format!("{}/../../fixtures/problems/paper-3.ron", env!("CARGO_MANIFEST_DIR"))).unwrap();
+        let bound = GoalBound::new(&p, p.goal_hold).unwrap();
+        let m = |k| bound.motions(&p, k);
+        let (depth, succ) = explore(&p, 8);
+        for (&k, out) in &succ {
+            for &n in out {
+                assert!(m(k) <= 1 + m(n), "{k:?} ({}) -> {n:?} ({})", m(k), m(n));
+                if n.grasps(p.goal_hold) {
+                    assert_eq!(m(n), 0);
+                }
+            }
+        }
+        let stance_of = |k: NodeKey| match k {
+            NodeKey::At(t, role) => (t.stance, (role == Role::Release).then_some(t.free_limb)),
+            NodeKey::Start => (p.start_stance, None),
+        };
+        let decides = depth
+            .keys()
+            .filter(|&&k| {
+                let (s, moving) = stance_of(k);
+                bound.leapfrog_grasps(&p.terrain, s, moving) > bound.grasps(&p.terrain, s, moving)
+            })
+            .count();
+        assert!(3 * decides > depth.len(), "the leapfrog count decides {decides} of {} nodes", depth.len());
+        assert_eq!((m(NodeKey::Start), 2 * bound.grasps(&p.terrain, p.start_stance, None)), (10, 8));
+        // The distances' table gives what the computation gives.
+        let computed = GoalBound { table: None, distances: None, ..bound.clone() };
         for &k in depth.keys() {
             assert_eq!(bound.motions(&p, k), computed.motions(&p, k), "{k:?}");
         }
