@@ -35,8 +35,10 @@
 //! paths whose motions keep their branches, and comes back to a hard motion only when nothing cheaper is
 //! left (Route-MSP's segments skip this part). Such a query then gets the PRM's short re-query budget
 //! instead of its full one: of the queries of classes 2 and 3 that succeeded in the log, 45 of 47 did so
-//! within 50 milestone attempts (and all 39 in the same log under today's build, docs/results.md). The
-//! prediction orders the search and sizes the budget; it never removes an edge.
+//! within 50 milestone attempts (and all 39 in the same log under today's build, docs/results.md). Through a
+//! stance whose `f >= 2` queries all failed it gets `1 / f` of that budget (`queries.rs`; docs/performance.md,
+//! "Queries through stances that keep failing"). The prediction orders the search and sizes the budget; it
+//! never removes an edge.
 //!
 //! The evidence also records the chassis rotation between the two ends, for the query log. It tells failures
 //! apart: on the 12 m walls of seeds 1-4, class 0 motions through 3-hold stances succeeded in 93% of the
@@ -146,6 +148,14 @@ impl Connectability {
         let (prior_ok, prior_n) = PRIOR[c];
         let (s, f) = self.stances.get(&stance).copied().unwrap_or((0, 0));
         (ok + prior_ok) / (n + prior_n) * f64::from(s + 1) / f64::from(s + f + 1)
+    }
+
+    /// The failures of the run's queries through `stance` when none of them succeeded (0 otherwise).
+    pub(crate) fn failures_only(&self, stance: Stance) -> u32 {
+        match self.stances.get(&stance) {
+            Some(&(0, f)) => f,
+            _ => 0,
+        }
     }
 
     /// Records the outcome of a query through `stance` with evidence `e`.

@@ -23,6 +23,10 @@ use clamber_statics::Statics;
 use rand_chacha::ChaCha8Rng;
 use std::time::Instant;
 
+/// The fewest milestone attempts a query through a stance that keeps failing gets
+/// ([`Queries::plan_motion`]).
+pub(crate) const SPLIT_MIN_MILESTONES: u64 = 5;
+
 /// What sampling a transition found.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Sample {
@@ -286,7 +290,9 @@ impl<'a> Queries<'a> {
     /// Plans a one-step motion from `qa` to `qb` through `stance`. One roadmap per stance is kept across
     /// queries: a query on a roadmap that has had its full budget only adds `prm_requery_milestones` attempts
     /// (its milestones already cover the stance), and so does a query predicted unlikely to succeed
-    /// (`connect.rs`), unless the settings turn the prediction off.
+    /// (`connect.rs`), unless the settings turn the prediction off. With the prediction on, such a query
+    /// through a stance where all of the run's `f >= 2` queries failed adds `prm_requery_milestones / f` (at
+    /// least [`SPLIT_MIN_MILESTONES`]).
     pub(crate) fn plan_motion(&mut self, stance: Stance, qa: &Config, qb: &Config) -> MotionOutcome {
         let prm_settings = self.settings.prm();
         let requery_settings =
@@ -295,9 +301,24 @@ impl<'a> Queries<'a> {
         self.stats.prm_queries += 1;
         let (rm, attempts) = self.roadmaps.entry(stance).or_insert_with(|| (Roadmap::new(stance), 0));
         let evidence = MotionEvidence::of(stance, qa, qb);
+        let split_settings;
         let predicted = self.connect.probability(stance, &evidence);
         let hard = self.settings.predict_connectability && predicted < HARD_MOTION;
-        let settings = if *attempts >= prm_settings.budget.count || hard { &requery_settings } else { &prm_settings };
+        let settings = if *attempts >= prm_settings.budget.count || hard {
+            // A stance whose every query failed (two or more) looks split; a query that succeeds there joins
+            // the roadmap it already has at once, or nearly (docs/performance.md, "Queries through stances
+            // that keep failing"), so it gets a share of the re-query budget.
+            match self.connect.failures_only(stance) {
+                f if self.settings.predict_connectability && f >= 2 => {
+                    let attempts = (self.settings.prm_requery_milestones / u64::from(f)).max(SPLIT_MIN_MILESTONES);
+                    split_settings = PrmSettings { budget: Budget::count(attempts), ..prm_settings };
+                    &split_settings
+                }
+                _ => &requery_settings,
+            }
+        } else {
+            &prm_settings
+        };
         let r = self.oracles.motion(&self.statics, rm, qa, qb, settings, &mut self.rng, &self.stop);
         if let Ok(r) = &r {
             *attempts += r.stats.attempts;

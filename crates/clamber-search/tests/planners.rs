@@ -291,3 +291,33 @@ fn the_query_log_records_every_one_step_query_and_the_prediction_can_be_turned_o
         }
     }
 }
+
+/// A stance whose every query failed looks split: with the prediction on, its next query gets the re-query
+/// budget divided by its failures (at least 5 milestone attempts), and the first failure there still gets the
+/// whole re-query budget. Replayed from the query log of a run that keeps failing in one stance (paper-3 with
+/// nn-large, planned by Route-MSP's direct attempt, one search and one record of stances).
+#[test]
+fn queries_through_a_stance_that_keeps_failing_get_a_shrinking_budget() {
+    let p = Problem::load(fixture("problems/paper-3.ron")).unwrap();
+    let file = ModelFile::load(std::path::Path::new(&fixture("models/nn-large.json"))).unwrap();
+    let c = TransitionClassifier::from_file(&file, &p.robot, &p.terrain).unwrap();
+    let settings = MspSettings { log_queries: true, ..Default::default() };
+    let r = plan(&p, Planner::Route(&c, Posterior::Binary), &settings, 1).unwrap();
+    assert_eq!(r.status, PlanStatus::Found);
+    let requery = settings.prm_requery_milestones;
+    let mut record: std::collections::HashMap<clamber_model::Stance, (u64, u64)> = Default::default();
+    let (mut shrunk, mut first_failures) = (0, 0);
+    for q in &r.queries {
+        let (s, f) = record.get(&q.stance).copied().unwrap_or((0, 0));
+        if s == 0 && f >= 2 {
+            assert!(q.attempts <= (requery / f).max(5), "{q:?} after {f} failures");
+            shrunk += 1;
+        } else if s == 0 && f == 1 && !q.found {
+            assert_eq!(q.attempts, requery, "{q:?}: a stance's second failure has the whole re-query budget");
+            first_failures += 1;
+        }
+        let e = record.entry(q.stance).or_default();
+        if q.found { e.0 += 1 } else { e.1 += 1 }
+    }
+    assert!(shrunk >= 3 && first_failures >= 1, "{shrunk} shrunk queries, {first_failures} second failures");
+}

@@ -219,7 +219,8 @@ fn shortening_a_relay_plan_never_lengthens_it_and_keeps_it_valid() {
     // ways (the relay's plans of 38 and 44 motions become 36 and 40 since windows of at most 10 motions;
     // which walls they shorten changes with the searches' random draws and the window: 3 and 4 with windows
     // of 12 since the first stage of a twentieth, 9 and 10 from the sampler's heading test, 4 and 6 from
-    // `f91f66a`, 7 and 10 from `32fd29a`, 16 and 18 before).
+    // `f91f66a`, 7 and 10 from `32fd29a`, 16 and 18 before; since the split stances' shorter queries the
+    // relay plans 38 motions on both, and seed 7's becomes 36).
     let robot = clamber::model::Robot::load(fixture("robots/lemur2b.ron")).unwrap();
     let mut shorter = 0;
     for seed in [7, 11] {
@@ -234,8 +235,12 @@ fn shortening_a_relay_plan_never_lengthens_it_and_keeps_it_valid() {
         assert!(short.motions.len() <= long.motions.len(), "seed {seed}");
         shorter += usize::from(short.motions.len() < long.motions.len());
         assert_eq!(short.stats.path_length, short.motions.len() as u64);
-        // The shortening's queries are counted (its searches and joints run after the relay's).
-        assert!(short.stats.prm_queries > long.stats.prm_queries, "seed {seed}");
+        // The shortening's queries are counted (its searches and joints run after the relay's): a window
+        // replaced by fewer motions planned them. (A wall where no window can pay makes no query.)
+        assert!(short.stats.prm_queries >= long.stats.prm_queries, "seed {seed}");
+        if short.motions.len() < long.motions.len() {
+            assert!(short.stats.prm_queries > long.stats.prm_queries, "seed {seed}");
+        }
         if let Err(e) = verify(&to_file(&p, &planner, seed, &short), EquilibriumSolver::Fast) {
             panic!("the shortened plan of seed {seed}: {e}");
         }
