@@ -241,8 +241,10 @@ def test_progress_callback_hears_of_the_run_and_can_cancel_it():
     assert plan.found
     if events:
         assert set(events[0]) == {"elapsed_s", "plans", "best_motions", "height_m", "climb_motions"}
+    # A 48 m wall plans in about 1.5 s (the shipped 12 m wall in under 0.5 s, too quick to cancel reliably).
+    tall = clamber.wall_problem(height=48.0, seed=1)
     started = time.monotonic()
-    cancelled = clamber.plan("wall-12m", progress=lambda e: e["elapsed_s"] < 0.3)
+    cancelled = clamber.plan(tall, progress=lambda e: e["elapsed_s"] < 0.3)
     assert cancelled.status == "cancelled" and cancelled.reason == "cancelled"
     assert time.monotonic() - started < 1.5
 
@@ -252,7 +254,7 @@ def test_progress_callback_that_raises_stops_the_run():
         raise RuntimeError("stop here")
 
     with pytest.raises(RuntimeError, match="stop here"):
-        clamber.plan("wall-12m", progress=fail)
+        clamber.plan(clamber.wall_problem(height=48.0, seed=1), progress=fail)
 
 
 def test_anytime_improvements_reach_the_callback():
@@ -263,8 +265,9 @@ def test_anytime_improvements_reach_the_callback():
 
 
 @pytest.mark.skipif(not hasattr(signal, "SIGINT"), reason="needs SIGINT")
-def test_ctrl_c_cancels_a_12m_wall_plan_promptly():
+def test_ctrl_c_cancels_a_tall_wall_plan_promptly():
     fired = {}
+    tall = clamber.wall_problem(height=48.0, seed=1)  # about 1.5 s to plan
 
     def interrupt():
         time.sleep(0.5)
@@ -273,7 +276,7 @@ def test_ctrl_c_cancels_a_12m_wall_plan_promptly():
 
     threading.Thread(target=interrupt).start()
     with pytest.raises(clamber.Cancelled) as e:
-        clamber.plan("wall-12m")
+        clamber.plan(tall)
     latency = time.monotonic() - fired["at"]
     assert latency < 0.5, latency
     assert isinstance(e.value, KeyboardInterrupt)

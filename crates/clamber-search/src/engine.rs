@@ -48,6 +48,7 @@ impl<'a, P: Policy> Engine<'a, P> {
     /// An engine whose graph holds just the start, at `start_config`.
     pub(crate) fn new(task: Task<'a>, policy: P, mut queries: Queries<'a>, start_config: Config) -> Self {
         queries.close_witnesses = policy.close_witnesses();
+        queries.split_queries = policy.shrinks_split_queries();
         let mut e = Engine {
             task,
             policy,

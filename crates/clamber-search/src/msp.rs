@@ -170,7 +170,7 @@ impl FuzzySearch<'_> {
         let policy = Fuzzy::new(predictor, posterior, s, true, 0.0);
         let policy = match route {
             Some((rs, cap)) => {
-                let policy = policy.deferring().cheap_redraws().capped(cap);
+                let policy = policy.deferring().cheap_redraws().split_queries().capped(cap);
                 if rs.staged_sampling { policy.staged(DIRECT_FIRST_STAGE) } else { policy }
             }
             None => policy,

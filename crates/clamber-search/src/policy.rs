@@ -131,6 +131,12 @@ pub(crate) trait Policy {
     fn close_witnesses(&self) -> bool {
         false
     }
+
+    /// Whether a one-step query through a stance whose every query failed gets a share of the re-query budget
+    /// (`Queries::plan_motion`); the paper's planners give every query its budget.
+    fn shrinks_split_queries(&self) -> bool {
+        false
+    }
 }
 
 /// Basic-MSP: every transition met is sampled with the low `explore_budget`.
@@ -215,6 +221,8 @@ pub(crate) struct Fuzzy<'a> {
     cheap_redraws: bool,
     /// Whether witnesses are drawn with headings close to the motion's start ([`Fuzzy::close_witnesses`]).
     close_witnesses: bool,
+    /// Whether queries through stances that keep failing get a share of the budget ([`Fuzzy::split_queries`]).
+    split_queries: bool,
     /// The effort at which the search ends ([`Fuzzy::capped`]).
     max_effort: Option<u64>,
 }
@@ -241,6 +249,7 @@ impl<'a> Fuzzy<'a> {
             deferred: None,
             cheap_redraws: false,
             close_witnesses: false,
+            split_queries: false,
             max_effort: None,
         }
     }
@@ -292,6 +301,15 @@ impl<'a> Fuzzy<'a> {
     /// mixed on the paper problems, and Fuzzy-MSP draw headings uniformly, as the paper's sampler does.
     pub(crate) fn close_witnesses(self) -> Fuzzy<'a> {
         Fuzzy { close_witnesses: true, ..self }
+    }
+
+    /// The policy giving a one-step query through a stance where all of the run's `f >= 2` queries failed
+    /// `1 / f` of the re-query budget (`Queries::plan_motion`; docs/performance.md, "Queries through stances
+    /// that keep failing"). Route-MSP's searches use it, and come back to such a motion through its other
+    /// witnesses; Basic-MSP, which drops a failed motion's edge for good, found no plan of paper-2 with it, and
+    /// Fuzzy-MSP keeps the paper's budgets.
+    pub(crate) fn split_queries(self) -> Fuzzy<'a> {
+        Fuzzy { split_queries: true, ..self }
     }
 
     /// The policy ending the search "not found within budget" once its effort reaches `cap` (ns of the effort
@@ -346,6 +364,10 @@ impl Policy for Fuzzy<'_> {
 
     fn close_witnesses(&self) -> bool {
         self.close_witnesses
+    }
+
+    fn shrinks_split_queries(&self) -> bool {
+        self.split_queries
     }
 
     fn max_effort(&self) -> Option<u64> {

@@ -88,6 +88,9 @@ pub(crate) struct Queries<'a> {
     /// Whether witnesses drawn for a motion's end ask for a heading close to its start
     /// ([`OneStepOracles::witness_close`]; set from the policy).
     pub(crate) close_witnesses: bool,
+    /// Whether a query through a stance that keeps failing gets a share of the re-query budget
+    /// ([`Queries::plan_motion`]; set from the policy).
+    pub(crate) split_queries: bool,
 }
 
 impl<'a> Queries<'a> {
@@ -116,6 +119,7 @@ impl<'a> Queries<'a> {
             stopped: None,
             stats,
             close_witnesses: false,
+            split_queries: false,
         }
     }
 
@@ -290,9 +294,9 @@ impl<'a> Queries<'a> {
     /// Plans a one-step motion from `qa` to `qb` through `stance`. One roadmap per stance is kept across
     /// queries: a query on a roadmap that has had its full budget only adds `prm_requery_milestones` attempts
     /// (its milestones already cover the stance), and so does a query predicted unlikely to succeed
-    /// (`connect.rs`), unless the settings turn the prediction off. With the prediction on, such a query
-    /// through a stance where all of the run's `f >= 2` queries failed adds `prm_requery_milestones / f` (at
-    /// least [`SPLIT_MIN_MILESTONES`]).
+    /// (`connect.rs`), unless the settings turn the prediction off. With the prediction on and a policy that
+    /// asks for it (Route-MSP's searches), such a query through a stance where all of the run's `f >= 2`
+    /// queries failed adds `prm_requery_milestones / f` (at least [`SPLIT_MIN_MILESTONES`]).
     pub(crate) fn plan_motion(&mut self, stance: Stance, qa: &Config, qb: &Config) -> MotionOutcome {
         let prm_settings = self.settings.prm();
         let requery_settings =
@@ -309,7 +313,7 @@ impl<'a> Queries<'a> {
             // the roadmap it already has at once, or nearly (docs/performance.md, "Queries through stances
             // that keep failing"), so it gets a share of the re-query budget.
             match self.connect.failures_only(stance) {
-                f if self.settings.predict_connectability && f >= 2 => {
+                f if self.split_queries && self.settings.predict_connectability && f >= 2 => {
                     let attempts = (self.settings.prm_requery_milestones / u64::from(f)).max(SPLIT_MIN_MILESTONES);
                     split_settings = PrmSettings { budget: Budget::count(attempts), ..prm_settings };
                     &split_settings

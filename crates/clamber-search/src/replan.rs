@@ -343,7 +343,8 @@ fn rejoin(
         let policy = Fuzzy::new(fuzzy.predictor, fuzzy.posterior, &sub, true, MOTION)
             .deferring()
             .cheap_redraws()
-            .close_witnesses();
+            .close_witnesses()
+            .split_queries();
         let seed = splitmix64(seed ^ (attempt as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
         let Ok(mut r) = search(here, &goal, policy, &oracles, &sub, seed, stop) else { return None };
         stats.accumulate(&r.stats);

@@ -66,8 +66,8 @@ pub struct MspSettings {
     pub prm_milestones: u64,
     /// Milestone attempts of a one-step query through a stance whose roadmap (kept from earlier queries) already
     /// has `prm_milestones` milestones, or (with [`predict_connectability`](Self::predict_connectability)) that
-    /// is predicted hard. Through a stance where all of the run's `f >= 2` queries failed, such a query has
-    /// this budget divided by `f`, at least 5 attempts.
+    /// is predicted hard. In Route-MSP's searches, such a query through a stance where all of the run's
+    /// `f >= 2` queries failed has this budget divided by `f`, at least 5 attempts.
     #[serde(default = "default_prm_requery_milestones")]
     pub prm_requery_milestones: u64,
     /// Sampler budget per PRM milestone.

@@ -202,7 +202,7 @@ pub(crate) fn relay(
         let policy =
             Fuzzy::new(fuzzy.fuzzy.predictor, fuzzy.fuzzy.posterior, &sub_settings, false, rs.segment_motion_cost);
         let policy = if rs.staged_sampling { policy.staged(SEGMENT_FIRST_STAGE) } else { policy };
-        let policy = policy.deferring().cheap_redraws().close_witnesses();
+        let policy = policy.deferring().cheap_redraws().close_witnesses().split_queries();
         let seed = segment_seed(seed, depth, attempt);
         let mut r = search(&sub, goal, policy, fuzzy.oracles, &sub_settings, seed, stop)?;
         stats.accumulate(&r.stats);

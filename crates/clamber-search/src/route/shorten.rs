@@ -122,7 +122,8 @@ pub(crate) fn shorten(
         let policy = Fuzzy::new(fuzzy.fuzzy.predictor, fuzzy.fuzzy.posterior, &sub_settings, true, MOTION)
             .deferring()
             .cheap_redraws()
-            .close_witnesses();
+            .close_witnesses()
+            .split_queries();
         let Ok(mut r) = search(&sub, &goal, policy, fuzzy.oracles, &sub_settings, window_seed(seed, attempt), stop)
         else {
             continue;
