@@ -102,8 +102,9 @@ impl GoalBound {
                 }
                 Some(c)
             };
-            bound.table = holds.iter().map(|h| counts((h.pos - goal_pos).norm())).collect();
-            bound.distances = bound.table.is_some().then(|| holds.iter().map(|h| (h.pos - goal_pos).norm()).collect());
+            let distances: Vec<f64> = holds.iter().map(|h| (h.pos - goal_pos).norm()).collect();
+            bound.table = distances.iter().map(|&d| counts(d)).collect();
+            bound.distances = bound.table.is_some().then_some(distances);
         }
         Some(bound)
     }
@@ -304,6 +305,28 @@ mod tests {
         Problem::load(format!("{}/../../fixtures/problems/demo.ron", env!("CARGO_MANIFEST_DIR"))).unwrap()
     }
 
+    /// Over every explored edge the goal bound drops by at most one motion, and it is 0 at goal nodes.
+    fn assert_consistent(p: &Problem, bound: &GoalBound, succ: &HashMap<NodeKey, Vec<NodeKey>>) {
+        let m = |k| bound.motions(p, k);
+        for (&k, out) in succ {
+            for &n in out {
+                assert!(m(k) <= 1 + m(n), "{k:?} ({}) -> {n:?} ({})", m(k), m(n));
+                if n.grasps(p.goal_hold) {
+                    assert_eq!(m(n), 0, "{n:?} grasps the goal");
+                }
+            }
+        }
+    }
+
+    /// The per-hold tables (counts and distances) give what the computation gives, node for node.
+    fn assert_tables_match(p: &Problem, bound: &GoalBound, nodes: impl Iterator<Item = NodeKey>) {
+        assert!(bound.table.is_some() && bound.distances.is_some(), "the fixture numbers its holds in order");
+        let computed = GoalBound { table: None, distances: None, ..bound.clone() };
+        for k in nodes {
+            assert_eq!(bound.motions(p, k), computed.motions(p, k), "{k:?}");
+        }
+    }
+
     /// On the demo wall no node's goal bound exceeds its true motions to the goal, the bound drops by at most
     /// one per motion, and it is not trivial (it is positive away from the goal).
     #[test]
@@ -312,11 +335,7 @@ mod tests {
         let bound = GoalBound::new(&p, p.goal_hold).unwrap();
         let m = |k| bound.motions(&p, k);
         let (depth, succ) = explore(&p, 10);
-        for (&k, out) in &succ {
-            for &n in out {
-                assert!(m(k) <= 1 + m(n), "{k:?} ({}) -> {n:?} ({})", m(k), m(n));
-            }
-        }
+        assert_consistent(&p, &bound, &succ);
         // Backward: true motions to the goal within the explored layers (goal nodes 0).
         let mut togo: HashMap<NodeKey, u32> = depth.keys().filter(|k| k.grasps(p.goal_hold)).map(|&k| (k, 0)).collect();
         assert!(!togo.is_empty(), "the demo's goal is within ten motions");
@@ -338,12 +357,7 @@ mod tests {
             assert!(m(*k) <= d, "{k:?}: bound {} above {d} motions", m(*k));
         }
         assert!(m(NodeKey::Start) >= 2, "the start is {} motions from the goal by the bound", m(NodeKey::Start));
-        // The table of the demo's holds gives what the computation gives, node for node.
-        assert!(bound.table.is_some(), "the demo numbers its holds in order");
-        let computed = GoalBound { table: None, distances: None, ..bound.clone() };
-        for &k in depth.keys() {
-            assert_eq!(bound.motions(&p, k), computed.motions(&p, k), "{k:?}");
-        }
+        assert_tables_match(&p, &bound, depth.keys().copied());
     }
 
     /// On paper-3, where the hands must travel together, the leapfrog count decides the bound on about half of
@@ -357,14 +371,7 @@ mod tests {
         let bound = GoalBound::new(&p, p.goal_hold).unwrap();
         let m = |k| bound.motions(&p, k);
         let (depth, succ) = explore(&p, 8);
-        for (&k, out) in &succ {
-            for &n in out {
-                assert!(m(k) <= 1 + m(n), "{k:?} ({}) -> {n:?} ({})", m(k), m(n));
-                if n.grasps(p.goal_hold) {
-                    assert_eq!(m(n), 0);
-                }
-            }
-        }
+        assert_consistent(&p, &bound, &succ);
         let stance_of = |k: NodeKey| match k {
             NodeKey::At(t, role) => (t.stance, (role == Role::Release).then_some(t.free_limb)),
             NodeKey::Start => (p.start_stance, None),
@@ -378,11 +385,7 @@ mod tests {
             .count();
         assert!(3 * decides > depth.len(), "the leapfrog count decides {decides} of {} nodes", depth.len());
         assert_eq!((m(NodeKey::Start), 2 * bound.grasps(&p.terrain, p.start_stance, None)), (10, 8));
-        // The distances' table gives what the computation gives.
-        let computed = GoalBound { table: None, distances: None, ..bound.clone() };
-        for &k in depth.keys() {
-            assert_eq!(bound.motions(&p, k), computed.motions(&p, k), "{k:?}");
-        }
+        assert_tables_match(&p, &bound, depth.keys().copied());
     }
 
     /// A measurement, not a check (`cargo test --release -p clamber-search --lib relaxed_depths -- --ignored

@@ -299,30 +299,27 @@ impl<'a> Queries<'a> {
     /// queries failed adds `prm_requery_milestones / f` (at least [`SPLIT_MIN_MILESTONES`]).
     pub(crate) fn plan_motion(&mut self, stance: Stance, qa: &Config, qb: &Config) -> MotionOutcome {
         let prm_settings = self.settings.prm();
-        let requery_settings =
-            PrmSettings { budget: Budget::count(self.settings.prm_requery_milestones), ..prm_settings };
+        let requery = self.settings.prm_requery_milestones;
         let t0 = Instant::now();
         self.stats.prm_queries += 1;
         let (rm, attempts) = self.roadmaps.entry(stance).or_insert_with(|| (Roadmap::new(stance), 0));
         let evidence = MotionEvidence::of(stance, qa, qb);
-        let split_settings;
         let predicted = self.connect.probability(stance, &evidence);
         let hard = self.settings.predict_connectability && predicted < HARD_MOTION;
-        let settings = if *attempts >= prm_settings.budget.count || hard {
+        let budget = if *attempts >= prm_settings.budget.count || hard {
             // A stance whose every query failed (two or more) looks split; a query that succeeds there joins
             // the roadmap it already has at once, or nearly (docs/performance.md, "Queries through stances
             // that keep failing"), so it gets a share of the re-query budget.
             match self.connect.failures_only(stance) {
                 f if self.split_queries && self.settings.predict_connectability && f >= 2 => {
-                    let attempts = (self.settings.prm_requery_milestones / u64::from(f)).max(SPLIT_MIN_MILESTONES);
-                    split_settings = PrmSettings { budget: Budget::count(attempts), ..prm_settings };
-                    &split_settings
+                    Budget::count((requery / u64::from(f)).max(SPLIT_MIN_MILESTONES))
                 }
-                _ => &requery_settings,
+                _ => Budget::count(requery),
             }
         } else {
-            &prm_settings
+            prm_settings.budget
         };
+        let settings = &PrmSettings { budget, ..prm_settings };
         let r = self.oracles.motion(&self.statics, rm, qa, qb, settings, &mut self.rng, &self.stop);
         if let Ok(r) = &r {
             *attempts += r.stats.attempts;
