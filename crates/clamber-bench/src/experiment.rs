@@ -47,6 +47,10 @@ pub struct Run {
     /// just its motions (s); `None` without a plan.
     #[serde(default)]
     pub oracle_s: Option<f64>,
+    /// The oracle's parts ([`Oracle`](crate::Oracle)): its sampling and its planning time, and how many
+    /// transitions and motions it re-ran; `None` without a plan (or in reports written before it was kept).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub oracle: Option<crate::Oracle>,
 }
 
 impl<'a> Experiment<'a> {
@@ -94,6 +98,7 @@ impl<'a> Experiment<'a> {
                 verified: m.verified,
                 stats: m.stats,
                 oracle_s: m.oracle_s,
+                oracle: m.oracle,
             };
             on_run(&run);
             run

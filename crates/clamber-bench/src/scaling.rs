@@ -53,6 +53,10 @@ pub struct ScalingRun {
     /// ([`Oracle`](crate::Oracle)); `None` without a plan (or in reports written before it existed).
     #[serde(default)]
     pub oracle_s: Option<f64>,
+    /// The oracle's parts ([`Oracle`](crate::Oracle)): its sampling and its planning time, and how many
+    /// transitions and motions it re-ran; `None` without a plan (or in reports written before it was kept).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub oracle: Option<crate::Oracle>,
 }
 
 /// What the scaling suite measured.
@@ -113,6 +117,7 @@ impl Scaling<'_> {
                         peak_mb,
                         stats,
                         oracle_s: m.oracle_s,
+                        oracle: m.oracle,
                     };
                     on_run(&run);
                     runs.push(run);

@@ -89,6 +89,14 @@ fn the_oracle_reruns_a_plans_transitions_and_motions() {
         Experiment { contenders: contenders(&["fuzzy"], &classifiers).unwrap(), ..Experiment::new(problems, 1) };
     let report = experiment.run(&|_| ()).unwrap();
     assert!(report.runs.iter().all(|r| r.oracle_s.is_some_and(|o| o > 0.0)), "every found run has an oracle");
+    for r in &report.runs {
+        // The parts are kept beside the total, and add up to it; the oracle re-ran the plan's own motions.
+        let o = r.oracle.expect("a found run keeps its oracle's parts");
+        assert_eq!(Some(o.total_s()), r.oracle_s);
+        assert_eq!(o.motions, r.stats.path_length);
+        let json = serde_json::to_value(r).unwrap();
+        assert_eq!(json["oracle"]["motions"], serde_json::json!(o.motions), "runs.json records the parts");
+    }
     let csv = report.to_csv();
     let header = csv.lines().next().unwrap();
     assert!(header.ends_with(",oracle_s"));
@@ -115,6 +123,9 @@ fn the_scaling_suite_reports_each_plans_oracle() {
     let run = &report.runs[0];
     assert!(run.found && run.verified, "{run:?}");
     let oracle = run.oracle_s.expect("a found plan has its oracle");
+    let parts = run.oracle.expect("and its parts");
+    assert_eq!(parts.total_s(), oracle);
+    assert_eq!(parts.motions, run.stats.path_length);
     assert!(oracle > 0.0 && oracle < run.stats.time_s.total * 10.0, "oracle {oracle} s");
     let tables = report.tables();
     assert!(tables.contains("median time / oracle"), "{tables}");
