@@ -41,6 +41,14 @@ pub struct SearchArgs {
     /// relay plans.
     #[arg(long, default_value_t = RouteSettings::default().direct_max_effort_s)]
     direct_max_effort_s: f64,
+    /// Route-MSP: expansions after which a search for the goal hold (the direct attempt, the fallback) that has
+    /// found no candidate path yet dives, its goal-distance term weighted --goal-dive-weight times until its
+    /// first failed one-step query.
+    #[arg(long, default_value_t = RouteSettings::default().goal_dive_after)]
+    goal_dive_after: u64,
+    /// Route-MSP: the dive's factor on the goal-distance term (1: no dive).
+    #[arg(long, default_value_t = RouteSettings::default().goal_dive_weight)]
+    goal_dive_weight: f64,
     /// Route-MSP: how far along the route (m) each segment advances the stance's mean hold.
     #[arg(long, default_value_t = RouteSettings::default().segment_length)]
     segment_length: f64,
@@ -132,6 +140,8 @@ impl SearchArgs {
             route: RouteSettings {
                 direct_prm_milestones: self.direct_prm_milestones,
                 direct_max_effort_s: self.direct_max_effort_s,
+                goal_dive_after: self.goal_dive_after,
+                goal_dive_weight: self.goal_dive_weight,
                 segment_length: self.segment_length,
                 second_segment_length: self.second_segment_length,
                 relay_effort_ratio: self.relay_effort_ratio,
@@ -168,6 +178,8 @@ impl SearchArgs {
             ("prm_requery_milestones", s.prm_requery_milestones != d.prm_requery_milestones),
             ("route.direct_prm_milestones", s.route.direct_prm_milestones != d.route.direct_prm_milestones),
             ("route.direct_max_effort_s", s.route.direct_max_effort_s != d.route.direct_max_effort_s),
+            ("route.goal_dive_after", s.route.goal_dive_after != d.route.goal_dive_after),
+            ("route.goal_dive_weight", s.route.goal_dive_weight != d.route.goal_dive_weight),
             ("route.segment_length", s.route.segment_length != d.route.segment_length),
             ("route.second_segment_length", s.route.second_segment_length != d.route.second_segment_length),
             ("route.relay_effort_ratio", s.route.relay_effort_ratio != d.route.relay_effort_ratio),

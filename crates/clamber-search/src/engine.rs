@@ -140,6 +140,7 @@ impl<'a, P: Policy> Engine<'a, P> {
                 return Err(Exhausted::Memory);
             }
             self.expand(n);
+            self.maybe_dive();
         }
         // The frontier is empty: nothing reachable is left to try.
         Err(Exhausted::SearchSpace)
@@ -150,6 +151,30 @@ impl<'a, P: Policy> Engine<'a, P> {
         if let Some(cost) = self.policy.witnessed_cost() {
             let ids: Vec<NodeId> = ts.iter().flat_map(|&t| self.nodes.nodes_of(t)).collect();
             self.graph.lower_costs(&ids, cost);
+        }
+    }
+
+    /// Starts the policy's dive once the search has made its expansions without reaching a candidate path
+    /// (whose validation would have sampled a transition: the search's sampler is asked nothing before). The
+    /// graph's heuristic factor tells a dive under way. A goal with a cost bound never dives: its bound test
+    /// needs a heuristic that never overestimates.
+    fn maybe_dive(&mut self) {
+        if let Some(d) = self.policy.dive()
+            && self.graph.heuristic_factor() == 1.0
+            && self.queries.stats.transitions_sampled == 0
+            && self.queries.stats.expansions >= d.after
+            && self.task.goal.cost_bound().is_none()
+        {
+            self.graph.set_heuristic_factor(d.weight);
+        }
+    }
+
+    /// Ends a dive under way at a failed one-step query: the goal's heuristic goes back to its own weight, for
+    /// good (the failed path's transitions were sampled, so [`maybe_dive`](Self::maybe_dive) never starts
+    /// another).
+    fn end_dive(&mut self) {
+        if self.graph.heuristic_factor() != 1.0 {
+            self.graph.set_heuristic_factor(1.0);
         }
     }
 
@@ -224,6 +249,7 @@ impl<'a, P: Policy> Engine<'a, P> {
                     // The witness of b may lie in another component of its transition than the one reachable
                     // from a: the edge gives way to the transition's witness most likely reachable from a
                     // (drawn now if need be), the paper's several nodes per transition.
+                    self.end_dive();
                     let budget = self.policy.redraw_budget(settings);
                     self.link_component(a, b, &qa, stance, budget, false);
                     if let Some(reason) = self.queries.stopped {

@@ -5,7 +5,7 @@
 use crate::error::PlanError;
 use crate::goal::GoalHold;
 use crate::oracles::{OneStepOracles, PrmOracles};
-use crate::policy::{Basic, DIRECT_FIRST_STAGE, Fuzzy, Pruned};
+use crate::policy::{Basic, DIRECT_FIRST_STAGE, Dive, Fuzzy, Pruned};
 use crate::predictor::{Posterior, TransitionPredictor};
 use crate::result::PlanResult;
 use crate::search::search;
@@ -154,7 +154,9 @@ impl FuzzySearch<'_> {
     /// taken off the frontier ([`Fuzzy::deferring`]) and, with [`RouteSettings::staged_sampling`], a candidate
     /// path's transitions are sampled in two stages ([`Fuzzy::staged`]); without it (Fuzzy-MSP, the paper's),
     /// every transition met is classified and sampled with the whole budget at once. With Route-MSP's effort
-    /// cap (its direct attempt's), the search ends "not found within budget" once its effort reaches it.
+    /// cap (its direct attempt's), the search ends "not found within budget" once its effort reaches it. With
+    /// `route` and a goal-distance term, a search that finds no candidate path within
+    /// [`RouteSettings::goal_dive_after`] expansions dives ([`Dive`]).
     pub(crate) fn search_goal(
         &self,
         problem: &Problem,
@@ -171,6 +173,9 @@ impl FuzzySearch<'_> {
         let policy = match route {
             Some((rs, cap)) => {
                 let policy = policy.deferring().cheap_redraws().split_queries().capped(cap);
+                let dive = (weight > 0.0 && rs.goal_dive_weight > 1.0)
+                    .then_some(Dive { after: rs.goal_dive_after, weight: rs.goal_dive_weight });
+                let policy = policy.diving(dive);
                 if rs.staged_sampling { policy.staged(DIRECT_FIRST_STAGE) } else { policy }
             }
             None => policy,

@@ -69,6 +69,27 @@ impl Admission {
     }
 }
 
+/// A dive: once a search has made `after` expansions without reaching a candidate path, its goal-distance
+/// term is weighted `weight` times more, and at its first failed one-step query it goes back to its own
+/// weight for good. A search that reaches a candidate path first never dives.
+///
+/// At weight 1 the goal search is A* on a bound that never overestimates, so before its first candidate path
+/// it expands every node whose `g + h` is below the cheapest path's cost; where the bound is loose (paper-3:
+/// 10 motions at the start against 20 in the plan) that band is wide, 14,699 expansions with nn. A weighted
+/// term reaches a candidate path in a fraction of them, but a search weighted from the start fails more
+/// one-step queries on the problems that were quick anyway (paper-4 with nn at weight 1.5: 12.9 failed
+/// queries per run against 4.2), its greedy paths taking harder motions. So the dive waits until the search
+/// has shown it is long, and a failed query, the sign that the greedy path has met its hard part, hands the
+/// rest of the search back to A*'s order; the graph keeps its exact distances throughout, and only the
+/// frontier's order changes (docs/performance.md, "A dive after a long search").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Dive {
+    /// Expansions without a candidate path before the dive.
+    pub(crate) after: u64,
+    /// The factor on the goal-distance term while diving.
+    pub(crate) weight: f64,
+}
+
 /// How one multi-step planner treats transitions; see the [module documentation](self).
 pub(crate) trait Policy {
     /// How `t`, met for the first time in some role, enters the graph. `known` is the probability from an
@@ -88,6 +109,11 @@ pub(crate) trait Policy {
 
     /// Sampler budget for another witness of a transition after a one-step query into it failed.
     fn redraw_budget(&self, settings: &MspSettings) -> u64;
+
+    /// The search's dive ([`Dive`]), if any.
+    fn dive(&self) -> Option<Dive> {
+        None
+    }
 
     /// The surcharge on the edge of a one-step motion predicted to succeed with probability `p`, or `None` to
     /// plan it without one (Basic and Pruned: the paper's breadth-first order stays as it is).
@@ -225,6 +251,8 @@ pub(crate) struct Fuzzy<'a> {
     split_queries: bool,
     /// The effort at which the search ends ([`Fuzzy::capped`]).
     max_effort: Option<u64>,
+    /// The dive ([`Fuzzy::diving`]).
+    dive: Option<Dive>,
 }
 
 impl<'a> Fuzzy<'a> {
@@ -251,6 +279,7 @@ impl<'a> Fuzzy<'a> {
             close_witnesses: false,
             split_queries: false,
             max_effort: None,
+            dive: None,
         }
     }
 
@@ -312,6 +341,13 @@ impl<'a> Fuzzy<'a> {
         Fuzzy { split_queries: true, ..self }
     }
 
+    /// The policy diving ([`Dive`]) when a search for the goal hold goes long without a candidate path, if
+    /// `dive` is given: Route-MSP's direct attempt and fallback
+    /// ([`RouteSettings::goal_dive_after`](crate::RouteSettings::goal_dive_after)).
+    pub(crate) fn diving(self, dive: Option<Dive>) -> Fuzzy<'a> {
+        Fuzzy { dive, ..self }
+    }
+
     /// The policy ending the search "not found within budget" once its effort reaches `cap` (ns of the effort
     /// model), if one is given: Route-MSP's direct attempt
     /// ([`RouteSettings::direct_max_effort_s`](crate::RouteSettings::direct_max_effort_s)).
@@ -368,6 +404,10 @@ impl Policy for Fuzzy<'_> {
 
     fn shrinks_split_queries(&self) -> bool {
         self.split_queries
+    }
+
+    fn dive(&self) -> Option<Dive> {
+        self.dive
     }
 
     fn max_effort(&self) -> Option<u64> {

@@ -246,6 +246,15 @@ pub struct RouteSettings {
     /// [`direct_max_graph`](Self::direct_max_graph): without that cap, a dense wall's direct attempt spends
     /// its time repairing a graph of a million transitions.
     pub goal_heuristic_weight: f64,
+    /// Expansions after which a search for the goal hold that has found no candidate path yet dives: its
+    /// goal-distance term is weighted [`goal_dive_weight`](Self::goal_dive_weight) times more, until its first
+    /// failed one-step query puts it back (`policy.rs`, `Dive`). A search that finds a candidate path first
+    /// never dives: paper-1, paper-2 and paper-4, whose whole searches take at most 758 expansions (seeds 1-10,
+    /// nn, nn-large and nn-wall), plan exactly as before, while paper-3's, 14,699 expansions (median, nn),
+    /// takes 2,417 (docs/performance.md, "A dive after a long search").
+    pub goal_dive_after: u64,
+    /// The dive's factor on the goal-distance term (1: no dive).
+    pub goal_dive_weight: f64,
     /// How far along the route (m) each segment advances the mean of the stance's holds.
     pub segment_length: f64,
     /// Expansions per segment.
@@ -323,6 +332,8 @@ impl Default for RouteSettings {
             direct_prm_milestones: 50,
             direct_max_effort_s: 1.0,
             goal_heuristic_weight: 1.0,
+            goal_dive_after: 2000,
+            goal_dive_weight: 2.0,
             segment_length: 0.35,
             segment_expansions: 50_000,
             segment_prm_failures: 30,
@@ -351,6 +362,9 @@ impl RouteSettings {
             return bad("route.direct_max_effort_s", "in (0, 10000000] s", self.direct_max_effort_s);
         }
         within("route.goal_heuristic_weight", self.goal_heuristic_weight, MAX_HEURISTIC_WEIGHT)?;
+        if !(1.0..=MAX_HEURISTIC_WEIGHT).contains(&self.goal_dive_weight) {
+            return bad("route.goal_dive_weight", "in [1, 1000] (1: no dive)", self.goal_dive_weight);
+        }
         if !(self.segment_length > 0.0 && self.segment_length.is_finite()) {
             return bad("route.segment_length", "positive and finite", self.segment_length);
         }

@@ -301,7 +301,10 @@ fn queries_through_a_stance_that_keeps_failing_get_a_shrinking_budget() {
     let p = Problem::load(fixture("problems/paper-3.ron")).unwrap();
     let file = ModelFile::load(std::path::Path::new(&fixture("models/nn-large.json"))).unwrap();
     let c = TransitionClassifier::from_file(&file, &p.robot, &p.terrain).unwrap();
-    let settings = MspSettings { log_queries: true, ..Default::default() };
+    // Without the dive (the next test's), so that the direct attempt's search meets the stance that keeps
+    // failing: a log of such queries is what this test reads.
+    let route = clamber_search::RouteSettings { goal_dive_weight: 1.0, ..Default::default() };
+    let settings = MspSettings { log_queries: true, route, ..Default::default() };
     let r = plan(&p, Planner::Route(&c, Posterior::Binary), &settings, 1).unwrap();
     assert_eq!(r.status, PlanStatus::Found);
     let requery = settings.prm_requery_milestones;
@@ -320,4 +323,37 @@ fn queries_through_a_stance_that_keeps_failing_get_a_shrinking_budget() {
         if q.found { e.0 += 1 } else { e.1 += 1 }
     }
     assert!(shrunk >= 3 && first_failures >= 1, "{shrunk} shrunk queries, {first_failures} second failures");
+}
+
+/// Route-MSP's direct attempt dives (`RouteSettings::goal_dive_after`) when its search goes long without a
+/// candidate path, and only then: paper-3's search, 14,699 expansions at weight 1, takes a fraction of them
+/// and still plans; paper-1's, which reaches a candidate path within a few hundred expansions, plans exactly
+/// as without the dive.
+#[test]
+fn a_long_goal_search_dives_and_a_short_one_does_not() {
+    let file = ModelFile::load(std::path::Path::new(&fixture("models/nn.json"))).unwrap();
+    let without = MspSettings {
+        route: clamber_search::RouteSettings { goal_dive_weight: 1.0, ..Default::default() },
+        ..Default::default()
+    };
+    let run = |name: &str, s: &MspSettings| {
+        let p = Problem::load(fixture(&format!("problems/{name}.ron"))).unwrap();
+        let c = TransitionClassifier::from_file(&file, &p.robot, &p.terrain).unwrap();
+        let r = plan(&p, Planner::Route(&c, Posterior::Binary), s, 1).unwrap();
+        assert_is_a_plan(&p, &r, name);
+        r
+    };
+    let (long, long_without) = (run("paper-3", &MspSettings::default()), run("paper-3", &without));
+    let after = MspSettings::default().route.goal_dive_after;
+    assert!(long_without.stats.expansions > 5 * after, "{} expansions without", long_without.stats.expansions);
+    assert!(
+        long.stats.expansions < long_without.stats.expansions / 3,
+        "{} expansions with the dive, {} without",
+        long.stats.expansions,
+        long_without.stats.expansions
+    );
+    let (short, short_without) = (run("paper-1", &MspSettings::default()), run("paper-1", &without));
+    assert!(short_without.stats.expansions < after, "{} expansions", short_without.stats.expansions);
+    assert_eq!(short.motions, short_without.motions);
+    assert_eq!(short.stats.expansions, short_without.stats.expansions);
 }

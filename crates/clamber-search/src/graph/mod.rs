@@ -134,6 +134,16 @@ fn heap_cost(key: u128) -> f64 {
     f64::from_bits((key >> 64) as u64)
 }
 
+/// A weight on the nodes' heuristic terms, 1 by default.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct HeuristicFactor(f64);
+
+impl Default for HeuristicFactor {
+    fn default() -> Self {
+        HeuristicFactor(1.0)
+    }
+}
+
 /// The explored search graph with incrementally repaired shortest paths and a frontier; see the
 /// [module documentation](self).
 #[derive(Debug, Clone, Default)]
@@ -159,6 +169,8 @@ pub struct StanceGraph {
     links: Vec<(u32, u32)>,
     /// Nodes and frontier entries the repairs have visited since [`take_work`](Self::take_work) last read them.
     work: u64,
+    /// The weight of the heuristic terms ([`set_heuristic_factor`](Self::set_heuristic_factor)).
+    h_factor: HeuristicFactor,
     /// Tests compare against a frontier that keeps every entry.
     #[cfg(test)]
     no_compaction: bool,
@@ -185,7 +197,7 @@ impl StanceGraph {
         let id = self.nodes.len() as u32;
         self.nodes.push(Node {
             cost,
-            h,
+            h: self.h_factor.0 * h,
             g: f64::INFINITY,
             pred: NONE,
             out: (0, 0),
@@ -231,7 +243,8 @@ impl StanceGraph {
         self.nodes.len() < MAX_NODES
     }
 
-    /// The frontier heuristic term of `n`, as given to [`add_node`](Self::add_node).
+    /// The frontier heuristic term of `n`: the one given to [`add_node`](Self::add_node), times the
+    /// [`heuristic_factor`](Self::heuristic_factor).
     pub fn h(&self, n: NodeId) -> f64 {
         self.nodes[n.index()].h
     }
@@ -268,6 +281,33 @@ impl StanceGraph {
         std::iter::from_fn(move || out.next(&self.links))
             .filter(|&e| self.edges[e].alive)
             .map(|e| NodeId(self.edges[e].to))
+    }
+
+    /// Weights every node's heuristic term by `factor` (positive and finite), the nodes made later included:
+    /// a node's term is `factor` times the one given to [`add_node`](Self::add_node). Rebuilds the frontier at
+    /// the new keys, in node order, so that it holds each alive, reachable, unexpanded node once. A factor of
+    /// 1 restores the terms as given, up to rounding.
+    ///
+    /// # Panics
+    /// When `factor` is not positive and finite.
+    pub fn set_heuristic_factor(&mut self, factor: f64) {
+        assert!(factor > 0.0 && factor.is_finite(), "a positive, finite factor");
+        let change = factor / self.h_factor.0;
+        self.h_factor = HeuristicFactor(factor);
+        self.frontier.clear();
+        for i in 0..self.nodes.len() {
+            self.nodes[i].h *= change;
+            let node = &self.nodes[i];
+            if node.alive && !node.expanded && node.g.is_finite() {
+                self.push(NodeId(i as u32));
+            }
+        }
+        self.work += self.nodes.len() as u64;
+    }
+
+    /// The factor on the heuristic terms ([`set_heuristic_factor`](Self::set_heuristic_factor); 1 until set).
+    pub fn heuristic_factor(&self) -> f64 {
+        self.h_factor.0
     }
 
     /// Puts `n` on the frontier at its current `g + h` (the key is looked up again when it is popped).

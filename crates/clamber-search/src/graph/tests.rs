@@ -173,3 +173,32 @@ fn repairs_report_their_work_once() {
     assert!(work > leaves.len() as u64, "a repair below the only hub visited {work} nodes");
     assert_eq!(g.take_work(), 0, "read once");
 }
+
+/// Weighting the heuristic re-keys the frontier: it then pops the reachable unexpanded nodes by `g + w h`, each
+/// once; a node made later is weighted too; and a factor of 1 restores the order by `g + h`.
+#[test]
+fn a_weighted_heuristic_reorders_the_frontier() {
+    let mut g = StanceGraph::new();
+    let s = g.add_node(0.0, 0.0);
+    // (cost, h): by g + h the order is a, b, c; by g + 3 h it is c, b, a.
+    let (a, b, c) = (g.add_node(1.0, 1.0), g.add_node(2.0, 0.4), g.add_node(3.0, 0.0));
+    g.set_source(s);
+    assert_eq!(g.pop(), Some(s));
+    g.expand(s, [a, b, c]);
+    assert_eq!(g.heuristic_factor(), 1.0);
+    let mut weighted = g.clone();
+    weighted.set_heuristic_factor(3.0);
+    assert_eq!(weighted.h(b), 0.4 * 3.0);
+    assert_eq!(weighted.frontier.len(), 3, "one entry per node, the outdated ones dropped");
+    assert_eq!(pop_order(g.clone()), vec![a, b, c]);
+    assert_eq!(pop_order(weighted.clone()), vec![c, b, a]);
+    // A node made now is weighted as well: h 0.5 is 1.5, after a (g + 3 h = 4) and before nothing else.
+    let d = weighted.add_node(2.0, 0.5);
+    assert_eq!(weighted.h(d), 1.5);
+    weighted.add_edge(s, d);
+    assert_eq!(pop_order(weighted.clone()), vec![c, b, d, a]);
+    // Back to the terms as given: the order by g + h.
+    weighted.set_heuristic_factor(1.0);
+    assert_eq!(weighted.heuristic_factor(), 1.0);
+    assert_eq!(pop_order(weighted), vec![a, b, d, c]);
+}
