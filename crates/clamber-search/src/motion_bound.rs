@@ -32,10 +32,12 @@
 //! under the rule, so the count never overestimates, and it drops by at most one grasp per grasp. The bound
 //! is the larger of the two counts: the leapfrog count is 10 motions at paper-3's start, the
 //! breadth-first depth over the successor rules 12 (`relaxed_depths` below), and paper-3's Route-MSP search
-//! expands 14,695 nodes instead of 23,359 (docs/performance.md, "A goal bound that keeps the hands together").
+//! expands 14,695 nodes instead of 23,359 at weight 1 (docs/performance.md, "A goal bound that keeps the hands
+//! together").
 //!
 //! It is still far from tight: statics, not kinematics, bound a real climber's grasps. A weight above 1 trades
-//! the search's optimality for focus.
+//! the search's optimality for focus; Route-MSP's goal searches take that trade only once a search has gone long
+//! without a candidate path (`Dive` in `policy.rs`).
 
 use crate::transition::{NodeKey, Role, hand_distance_bound};
 use clamber_model::{HoldId, NUM_LIMBS, Problem, Stance, Terrain, Vector2};

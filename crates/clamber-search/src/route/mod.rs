@@ -7,7 +7,9 @@
 //!    itself, ordered by the goal-distance bound ([`RouteSettings::goal_heuristic_weight`]), with at most
 //!    [`RouteSettings::direct_expansions`] expansions, a graph of [`RouteSettings::direct_max_graph`] and an
 //!    effort of [`RouteSettings::direct_max_effort_s`], each stance's first one-step query with
-//!    [`RouteSettings::direct_prm_milestones`] milestone attempts. The paper's problems end here.
+//!    [`RouteSettings::direct_prm_milestones`] milestone attempts; a search that goes
+//!    [`RouteSettings::goal_dive_after`] expansions without a candidate path dives. The paper's problems end
+//!    here.
 //! 2. **The route.** ([`holds`]) Each hold's distance to the goal along a graph of the holds (Dijkstra from the
 //!    goal) measures progress, so dead ends and gaps cost what they cost and "up" needs no definition. Its edges
 //!    are limb steps (holds at most one limb's reach apart) and, where those leave a hold unconnected, stance
