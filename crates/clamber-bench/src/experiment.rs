@@ -97,7 +97,7 @@ impl<'a> Experiment<'a> {
                 found: m.found,
                 verified: m.verified,
                 stats: m.stats,
-                oracle_s: m.oracle_s,
+                oracle_s: m.oracle.map(|o| o.total_s()),
                 oracle: m.oracle,
             };
             on_run(&run);

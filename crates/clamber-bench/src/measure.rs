@@ -15,9 +15,8 @@ pub struct Measured {
     pub verified: bool,
     /// The run's counters and times.
     pub stats: MspStats,
-    /// The oracle's total time (s), when asked for and a plan was found.
-    pub oracle_s: Option<f64>,
-    /// The oracle itself (its sampling and planning apart), when asked for and a plan was found.
+    /// The plan's oracle (its total is [`Oracle::total_s`](crate::Oracle::total_s)), when asked for and a plan
+    /// was found.
     pub oracle: Option<crate::Oracle>,
     /// Why no plan, when none ([`PlanResult::reason`](clamber::search::PlanResult::reason): a budget, or the
     /// no-route diagnosis).
@@ -64,16 +63,14 @@ pub fn measure_then(
                 .goal_stance
                 .filter(|_| found && with_oracle)
                 .and_then(|g| oracle(problem, &r.motions, g, settings, seed).ok());
-            let oracle_s = oracle.map(|o| o.total_s());
             let (reason, no_route, partial_height) =
                 (r.reason(), r.no_route.is_some(), r.partial.as_ref().map(|p| p.height));
-            Measured { found, verified, stats: r.stats, oracle_s, oracle, reason, no_route, partial_height }
+            Measured { found, verified, stats: r.stats, oracle, reason, no_route, partial_height }
         }
         Err(e) => Measured {
             found: false,
             verified: false,
             stats: MspStats::default(),
-            oracle_s: None,
             oracle: None,
             reason: Some(e.to_string()),
             no_route: false,

@@ -116,7 +116,7 @@ impl Scaling<'_> {
                         verified,
                         peak_mb,
                         stats,
-                        oracle_s: m.oracle_s,
+                        oracle_s: m.oracle.map(|o| o.total_s()),
                         oracle: m.oracle,
                     };
                     on_run(&run);
