@@ -45,5 +45,5 @@ pub use kinematics::{Branch, IkError, LimbPoints, Pose, cross, sin_cos, turn, un
 pub use nalgebra::Vector2;
 pub use problem::{Inline, Problem, ProblemSpec, StartSpec};
 pub use robot::{GRAVITY, NUM_LIMBS, Robot, RobotSpec};
-pub use stance::{LimbSet, Stance};
+pub use stance::{LimbSet, Stance, first_regrasp};
 pub use terrain::{Hold, HoldId, HoldSpec, Terrain, TerrainSpec};

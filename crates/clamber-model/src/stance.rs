@@ -119,6 +119,26 @@ impl std::fmt::Display for Stance {
     }
 }
 
+/// The first grasp along `stances` (a plan's stances in order) that takes the hold its limb released last,
+/// as the limb and the hold; `None` when every grasp takes another hold. A released limb must grasp a
+/// different hold (docs/model.md section 5): re-grasping the hold just released is no step.
+pub fn first_regrasp(stances: impl IntoIterator<Item = Stance>) -> Option<(usize, HoldId)> {
+    let mut released: [Option<HoldId>; NUM_LIMBS] = [None; NUM_LIMBS];
+    let mut stances = stances.into_iter();
+    let mut before = stances.next()?;
+    for after in stances {
+        for (limb, last) in released.iter_mut().enumerate() {
+            match (before.hold(limb), after.hold(limb)) {
+                (Some(h), None) => *last = Some(h),
+                (None, Some(h)) if *last == Some(h) => return Some((limb, h)),
+                _ => {}
+            }
+        }
+        before = after;
+    }
+    None
+}
+
 /// A set of limbs, as a bit mask (bit `i` = limb `i`). Used for support sets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub struct LimbSet(pub u8);
@@ -153,5 +173,27 @@ impl LimbSet {
     /// The limbs in increasing order.
     pub fn iter(self) -> impl Iterator<Item = usize> {
         (0..NUM_LIMBS).filter(move |&i| self.contains(i))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_grasp_of_the_hold_just_released_is_found() {
+        let four = Stance::new([Some(0), Some(1), Some(2), Some(3)]);
+        let three = four.release(3);
+        // Releasing hold 3 and grasping hold 4: a step. Grasping hold 3 again: none.
+        let other_hold = three.grasp(3, HoldId(4));
+        assert_eq!(first_regrasp([four, three, other_hold]), None);
+        assert_eq!(first_regrasp([four, three, four]), Some((3, HoldId(3))));
+        // A repeated stance (a plan's first motion through its start stance) changes nothing.
+        assert_eq!(first_regrasp([four, four, three, four]), Some((3, HoldId(3))));
+        // Limb 3 may come back to hold 3 once it has released another hold since.
+        assert_eq!(first_regrasp([four, three, other_hold, three, four]), None);
+        // Each limb keeps its own last release.
+        assert_eq!(first_regrasp([four, three, other_hold, other_hold.release(2), other_hold]), Some((2, HoldId(2))));
+        assert_eq!(first_regrasp(std::iter::empty()), None);
     }
 }

@@ -559,17 +559,9 @@ fn step_ok(p: &Config, q: &Config) -> Result<(), StepViolation> {
 
 /// Checks that each grasp takes a different hold from the one the limb released (docs/model.md section 5).
 pub fn released_limbs_grasp_other_holds(file: &PlanFile) -> Result<(), Violation> {
-    let mut last_released: [Option<HoldId>; NUM_LIMBS] = [None; NUM_LIMBS];
-    let mut stances: Vec<Stance> = file.motions.iter().map(|m| m.stance).collect();
-    stances.extend(file.goal_stance);
-    for w in stances.windows(2) {
-        for (i, released) in last_released.iter_mut().enumerate() {
-            match (w[0].hold(i), w[1].hold(i)) {
-                (Some(h), None) => *released = Some(h),
-                (None, Some(hold)) if *released == Some(hold) => return Err(Violation::Regrasp { limb: i, hold }),
-                _ => {}
-            }
-        }
+    let stances = file.motions.iter().map(|m| m.stance).chain(file.goal_stance);
+    match clamber_model::first_regrasp(stances) {
+        Some((limb, hold)) => Err(Violation::Regrasp { limb, hold }),
+        None => Ok(()),
     }
-    Ok(())
 }
