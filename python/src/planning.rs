@@ -416,6 +416,7 @@ impl Plan {
             ReplanFileError::Replan(e) => {
                 let field = match e {
                     ReplanError::PastTheEnd { .. } | ReplanError::NoPlan => "at",
+                    ReplanError::Contradictory { .. } => "moved",
                     _ => "without",
                 };
                 errors::argument(field, e)

@@ -87,12 +87,20 @@ impl WallChange {
     }
 
     /// `terrain` with the change made: removed holds gone, moved holds at their new positions (their ids and
-    /// normals kept). An error names a hold the terrain does not have, or a change that breaks the terrain's
-    /// rules (two holds at one place).
+    /// normals kept). An error names a hold the terrain does not have, a hold the change both removes and
+    /// moves or moves to two places, or a change that breaks the terrain's rules (two holds at one place).
     pub fn apply(&self, terrain: &Terrain) -> Result<Terrain, ReplanError> {
         for h in self.removed.iter().chain(self.moved.iter().map(|(h, _)| h)) {
             if !terrain.contains(*h) {
                 return Err(ReplanError::UnknownHold(*h));
+            }
+        }
+        for (k, &(h, p)) in self.moved.iter().enumerate() {
+            if self.removed.contains(&h) {
+                return Err(ReplanError::Contradictory { hold: h, why: "both removed and moved" });
+            }
+            if self.moved[..k].iter().any(|&(g, q)| g == h && q != p) {
+                return Err(ReplanError::Contradictory { hold: h, why: "moved to two places" });
             }
         }
         let mut spec = terrain.spec();
@@ -130,6 +138,14 @@ pub enum ReplanError {
         at: usize,
         /// The hold.
         hold: HoldId,
+    },
+    /// The change says two things of one hold: it removes and moves it, or moves it to two places.
+    #[error("hold {} is {why}: say one thing of each hold", hold.0)]
+    Contradictory {
+        /// The hold.
+        hold: HoldId,
+        /// What the change says of it.
+        why: &'static str,
     },
     /// The change removes the goal hold.
     #[error("the change removes the goal hold {}", .0.0)]

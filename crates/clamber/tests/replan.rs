@@ -104,6 +104,14 @@ fn bad_requests_say_what_is_wrong() {
     assert!(e.contains("the robot holds hold"), "{e}");
     let goal = file.problem.goal_hold;
     assert!(err(3, WallChange { removed: vec![goal], moved: vec![] }).contains("removes the goal hold"));
+    // A change that says two things of one hold is refused, whatever the order of its parts.
+    let ahead = next_hold(file, 4);
+    let (here, there) = (Vector2::new(0.5, 0.5), Vector2::new(0.4, 0.6));
+    let e = err(4, WallChange { removed: vec![ahead], moved: vec![(ahead, here)] });
+    assert!(e.contains(&format!("hold {} is both removed and moved", ahead.0)), "{e}");
+    let e = err(4, WallChange { removed: vec![], moved: vec![(ahead, here), (ahead, there)] });
+    assert!(e.contains(&format!("hold {} is moved to two places", ahead.0)), "{e}");
+    assert!(replan(4, WallChange { removed: vec![], moved: vec![(ahead, here), (ahead, here)] }).is_ok());
     let mut not_found = file.clone();
     not_found.status = clamber::search::PlanFileStatus::NotFound;
     not_found.motions.clear();
