@@ -325,6 +325,10 @@ def test_replan_bad_input(wall3m_plan):
         plan.replan(3, without=[plan.problem.goal_hold])
     with pytest.raises(errors.InputError, match="moved"):
         plan.replan(3, moved={5: (float("nan"), 0.0)})
+    with pytest.raises(errors.InputError, match="both removed and moved") as e:
+        h = next(int(i) for i in plan.problem.terrain.ids if i != plan.problem.goal_hold)
+        plan.replan(3, without=[h], moved={h: (0.5, 0.5)})
+    assert e.value.field == "moved"
     with pytest.raises(errors.InputError, match="time_limit"):
         plan.replan(3, time_limit=-1.0)
     with pytest.raises(errors.InputError, match="plan"):

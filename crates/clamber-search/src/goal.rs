@@ -9,7 +9,7 @@
 //!
 //! The multi-step planners search for a [`GoalHold`]; Route-MSP's relay (`route/relay.rs`) for a
 //! [`RouteProgress`] per segment, and its shortening (`route/shorten.rs`) for a [`StanceWindow`] per window;
-//! a replanning (`replan.rs`) for an [`AnyStance`] of the plan it repairs.
+//! a replanning (`replan/mod.rs`) for an [`AnyStance`] of the plan it repairs.
 
 use crate::maps::HashMap;
 use crate::motion_bound::{GoalBound, motions_from, motions_to};
@@ -193,7 +193,7 @@ impl SearchGoal for StanceWindow {
 }
 
 /// A grasp into any of several 4-hold stances (each with the hold its grasp must take, if any): a
-/// replanning's detour back to the plan being executed (`replan.rs`), to whichever of its next stances is
+/// replanning's detour back to the plan being executed (`replan/mod.rs`), to whichever of its next stances is
 /// reached first.
 pub(crate) struct AnyStance {
     /// The stances, and the hold a grasp into each must take (the goal hold, for the plan's goal stance).
