@@ -120,6 +120,27 @@ fn each_budget_ends_a_run_with_its_own_reason() {
 }
 
 #[test]
+fn a_search_space_emptied_at_full_budgets_ends_route_msp_with_or_without_a_deadline() {
+    // A ladder whose rung broke (the fixture's header): its goal passes the reachability diagnosis, and every
+    // search empties its frontier without a plan.
+    let p = Problem::load(fixture("problems/broken-ladder.ron")).unwrap();
+    let c = classifier(&p);
+    let d = MspSettings::default();
+    let fuzzy = plan(&p, Planner::Fuzzy(&c, Posterior::Binary), &d, 1).unwrap();
+    assert_eq!(fuzzy.status, PlanStatus::NotFound(Exhausted::SearchSpace));
+    let route = Planner::Route(&c, Posterior::Binary);
+    let free = plan(&p, route, &d, 1).unwrap();
+    assert_eq!(free.status, PlanStatus::NotFound(Exhausted::SearchSpace));
+    assert!(free.no_route.is_none(), "found by search, not by the diagnosis");
+    // Under a deadline the rounds used to go on until it (sampling again what failed at full budgets). Now the
+    // run ends where the fallback emptied its frontier, with the same work as the run without a deadline.
+    let capped = plan(&p, route, &MspSettings { wall_clock_s: Some(300.0), ..d }, 1).unwrap();
+    assert_eq!(capped.status, PlanStatus::NotFound(Exhausted::SearchSpace));
+    assert_eq!(capped.stats.effort, free.stats.effort);
+    assert!(capped.motions.is_empty() && capped.goal_stance.is_none());
+}
+
+#[test]
 fn a_run_cancelled_from_another_thread_stops_promptly() {
     use std::sync::{
         Arc,

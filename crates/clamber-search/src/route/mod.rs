@@ -46,6 +46,9 @@
 //! 6. **Rounds.** Then steps 2-4 again, each round with the holds of stances where the relay gave up costing
 //!    [`DEAD_END_PENALTY`] more on the route, twice the segment budgets, and new seeds. Without a
 //!    deadline the rounds end once a segment had [`MspSettings::max_expansions`]; with one they go on until it.
+//!    Either way they end, not found, after a round whose every relay emptied its search space once a search
+//!    of the whole problem at the run's full budgets (the fallback) has emptied its own: bigger budgets would
+//!    not change such a round, and more rounds would only sample again, with other seeds, what failed.
 //!
 //! Before all of it, a wall whose goal cannot be grasped from any hold a climb from the start reaches ends the
 //! run with [`PlanResult::no_route`] ([`crate::reachability`]). A run without a plan returns its highest climb
@@ -175,6 +178,9 @@ fn plan_route(
         }
         Err(why) => return finish(PlanResult::not_found(why), stats, log),
     }
+    // Whether a search of the whole problem at the run's full budgets (the fallback, or a direct attempt that had
+    // them) has emptied its frontier.
+    let mut whole_exhausted = false;
     // 1. Direct.
     let mut tried_direct_fully = false;
     if near(&problem.start_stance) <= rs.direct_distance {
@@ -203,7 +209,10 @@ fn plan_route(
             PlanStatus::NotFound(reason @ (Exhausted::Cancelled | Exhausted::WallClock)) => {
                 return finish(PlanResult { status: PlanStatus::NotFound(reason), ..r }, stats, log);
             }
-            PlanStatus::NotFound(r) => reason = r,
+            PlanStatus::NotFound(r) => {
+                whole_exhausted = tried_direct_fully && r == Exhausted::SearchSpace;
+                reason = r;
+            }
         }
     }
     // 2. The route, over the holds in a box around the start and the goal (a wall of a million holds costs its
@@ -266,6 +275,8 @@ fn plan_route(
         let mut found: Option<(Vec<Motion>, Stance)> = None;
         let mut stopped = None;
         let mut dead_ends = false;
+        // Every relay of the round emptied its search space: bigger budgets would not have helped it.
+        let relays_exhausted = relays.iter().all(|r| matches!(r.outcome, Err(Exhausted::SearchSpace)));
         for mut r in relays {
             stats.accumulate(&r.stats);
             log.append(&mut r.log);
@@ -324,11 +335,19 @@ fn plan_route(
                 PlanStatus::NotFound(Exhausted::WallClock) if stop.reason().is_some() => {
                     return finish(not_found(Exhausted::WallClock, best), stats, log);
                 }
-                PlanStatus::NotFound(Exhausted::WallClock | Exhausted::SearchSpace) => {}
+                PlanStatus::NotFound(Exhausted::SearchSpace) => whole_exhausted = true,
+                PlanStatus::NotFound(Exhausted::WallClock) => {}
                 PlanStatus::NotFound(why) => reason = why,
             }
         }
-        // 6. Revisit: without a deadline the rounds end once a segment had the run's whole expansion budget
+        // 6. The end of an exhausted run: every search of the round emptied its frontier, and so did a search of
+        // the whole problem at the run's full budgets. The rounds after it would change the seeds alone, sampling
+        // again what failed at those budgets: the run ends, under a deadline too (docs/architecture.md, "What
+        // bounds a run").
+        if whole_exhausted && relays_exhausted {
+            return finish(not_found(Exhausted::SearchSpace, best), stats, log);
+        }
+        // 7. Revisit: without a deadline the rounds end once a segment had the run's whole expansion budget
         // ([`MspSettings::max_expansions`]); under one, they go on (at that budget, with new seeds and the route
         // going round more dead ends) until it passes.
         if round_rs.segment_expansions >= base.max_expansions && stop.deadline().is_none() {
