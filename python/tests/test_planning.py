@@ -139,6 +139,14 @@ def test_a_wall_without_a_route_is_diagnosed_and_drawn():
     assert e.value.rule == "no_plan"
 
 
+def test_a_search_space_emptied_ends_the_run_before_its_time_limit():
+    # A ladder whose rung broke: its goal passes the reachability diagnosis, and every search empties its
+    # frontier. The run ends then (in milliseconds), not at its limit, whose "time limit ran out" it would say.
+    plan = clamber.plan(str(FIXTURES / "problems" / "broken-ladder.ron"), time_limit=300)
+    assert plan.status == "not_found" and plan.no_route is None
+    assert plan.reason.startswith("the search space was exhausted")
+
+
 def test_a_failed_run_keeps_its_partial_climb_and_reports_its_height(tmp_path):
     wall = clamber.wall_problem(height=3.0, density=7.0, min_spacing=0.12, seed=5)
     events = []
