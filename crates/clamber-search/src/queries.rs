@@ -27,6 +27,38 @@ use std::time::Instant;
 /// ([`Queries::plan_motion`]).
 pub(crate) const SPLIT_MIN_MILESTONES: u64 = 5;
 
+/// How many of a relay's searches that emptied their frontiers must have taken a transition as empty before its
+/// later searches give it one stage of sampling instead of the whole budget ([`SharedVerdicts`]). Until then
+/// each search samples it afresh: on the sweep's ladder of seed 1068 (docs/results.md) a transition two
+/// searches had taken as empty had a witness found by the third, and the plan went through it.
+pub(crate) const RECHECK_AFTER: u32 = 3;
+
+/// What a relay's searches that emptied their frontiers took as empty, for its later searches
+/// (`search::search_sharing`, `route/relay.rs`): per transition, how many of those searches did.
+#[derive(Debug, Default)]
+pub(crate) struct SharedVerdicts {
+    empty: HashMap<TransitionKey, u32>,
+}
+
+impl SharedVerdicts {
+    /// The transitions at least [`RECHECK_AFTER`] searches took as empty.
+    fn settled(&self) -> impl Iterator<Item = TransitionKey> + '_ {
+        self.empty.iter().filter(|&(_, &n)| n >= RECHECK_AFTER).map(|(t, _)| *t)
+    }
+
+    /// Counts one more search that took each of `empty` as empty.
+    fn record(&mut self, empty: impl Iterator<Item = TransitionKey>) {
+        for t in empty {
+            *self.empty.entry(t).or_insert(0) += 1;
+        }
+    }
+
+    /// Whether no transition is settled yet.
+    pub(crate) fn is_empty(&self) -> bool {
+        self.settled().next().is_none()
+    }
+}
+
 /// What sampling a transition found.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Sample {
@@ -136,6 +168,24 @@ impl<'a> Queries<'a> {
     /// What sampling `t` found, if it has been sampled.
     pub(crate) fn sampled(&self, t: &TransitionKey) -> Option<Sample> {
         self.samples.get(t).copied()
+    }
+
+    /// Leaves only `recheck` samples of `budget` to each transition `shared` has settled as empty and this run
+    /// has not sampled: the next stage [`sample_stage`](Self::sample_stage) gives one of them is its last, and
+    /// decides. The earlier verdicts came from witnesses drawn near other motions' starts (their elbow
+    /// branches, their headings), so each is checked again from this search's, with a stage, not the budget.
+    pub(crate) fn recheck_only(&mut self, shared: &SharedVerdicts, budget: u64, recheck: u64) {
+        let spent = budget.saturating_sub(recheck.max(1));
+        for t in shared.settled() {
+            if !self.samples.contains_key(&t) {
+                self.spent.insert(t, spent);
+            }
+        }
+    }
+
+    /// Records in `shared` every transition this run has taken as empty.
+    pub(crate) fn collect_empty(&self, shared: &mut SharedVerdicts) {
+        shared.record(self.samples.iter().filter(|(_, s)| matches!(s, Sample::Infeasible)).map(|(t, _)| *t));
     }
 
     /// The witness of `t`, if one has been found.
@@ -354,5 +404,24 @@ impl<'a> Queries<'a> {
             self.failed_budgets += spent;
         }
         outcome
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_transition_is_settled_once_enough_emptied_searches_took_it_as_empty() {
+        let stance = Stance::new([Some(0), Some(1), Some(2), Some(3)]);
+        let (a, b) = (TransitionKey { stance, free_limb: 0 }, TransitionKey { stance, free_limb: 1 });
+        let mut shared = SharedVerdicts::default();
+        for n in 1..=RECHECK_AFTER {
+            assert!(shared.is_empty(), "settled after {} searches", n - 1);
+            shared.record([a].into_iter());
+        }
+        shared.record([b].into_iter());
+        assert!(!shared.is_empty());
+        assert_eq!(shared.settled().collect::<Vec<_>>(), vec![a]);
     }
 }

@@ -7,11 +7,11 @@ use crate::error::PlanError;
 use crate::goal::SearchGoal;
 use crate::oracles::OneStepOracles;
 use crate::policy::Policy;
-use crate::queries::Queries;
+use crate::queries::{Queries, SharedVerdicts};
 use crate::result::{MspStats, PlanResult, PlanStatus};
 use crate::settings::MspSettings;
 use clamber_model::{NUM_LIMBS, Problem};
-use clamber_prm::{Budget, SampleOutcome, StanceSampler, Termination};
+use clamber_prm::{Budget, Exhausted, SampleOutcome, StanceSampler, Termination};
 use clamber_statics::Statics;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -29,6 +29,26 @@ pub(crate) fn search<P: Policy>(
     seed: u64,
     stop: &Termination,
 ) -> Result<PlanResult, PlanError> {
+    search_sharing(problem, goal, policy, oracles, settings, seed, stop, None)
+}
+
+/// [`search`], sharing what earlier searches of the same problem found empty (`shared`): each transition that
+/// enough of them took as empty ([`RECHECK_AFTER`](crate::queries::RECHECK_AFTER)) gets one stage of sampling
+/// (the policy's first stage, or the explore budget) instead of the whole path budget; and if this search
+/// empties its frontier ([`Exhausted::SearchSpace`]), every transition it took as empty is counted in. A search
+/// that ends otherwise adds nothing, so a run whose searches never empty their frontiers samples exactly as
+/// without sharing.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn search_sharing<P: Policy>(
+    problem: &Problem,
+    goal: &dyn SearchGoal,
+    policy: P,
+    oracles: &dyn OneStepOracles,
+    settings: &MspSettings,
+    seed: u64,
+    stop: &Termination,
+    shared: Option<&mut SharedVerdicts>,
+) -> Result<PlanResult, PlanError> {
     let t_total = Instant::now();
     if problem.start_stance.num_holds() != NUM_LIMBS {
         return Err(PlanError::StartStance);
@@ -36,8 +56,7 @@ pub(crate) fn search<P: Policy>(
     let statics = Statics::new(problem.robot.clone(), problem.terrain.clone());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut stats = MspStats::default();
-    let empty =
-        |status, stats| Ok(PlanResult { status, stats, ..PlanResult::not_found(clamber_prm::Exhausted::Count) });
+    let empty = |status, stats| Ok(PlanResult { status, stats, ..PlanResult::not_found(Exhausted::Count) });
     // The start configuration: given, or sampled in F_start.
     let start_config = match problem.start_config {
         Some(q) => {
@@ -63,7 +82,11 @@ pub(crate) fn search<P: Policy>(
         stats.time_s.total = t_total.elapsed().as_secs_f64();
         return Ok(PlanResult { goal_stance: Some(problem.start_stance), ..empty(PlanStatus::Found, stats)? });
     }
-    let queries = Queries::new(problem, oracles, statics, settings, rng, stop.clone(), stats);
+    let mut queries = Queries::new(problem, oracles, statics, settings, rng, stop.clone(), stats);
+    if let Some(known) = shared.as_deref().filter(|k| !k.is_empty()) {
+        let recheck = policy.first_stage(settings).unwrap_or(settings.explore_budget);
+        queries.recheck_only(known, settings.path_budget, recheck);
+    }
     let task = Task { problem, settings, goal };
     let mut e = Engine::new(task, policy, queries, start_config);
     let mut result = match e.search() {
@@ -75,6 +98,9 @@ pub(crate) fn search<P: Policy>(
             PlanResult::found(motions, goal_stance, stats, e.queries.take_log())
         }
         Err(reason) => {
+            if let (Exhausted::SearchSpace, Some(known)) = (reason, shared) {
+                e.queries.collect_empty(known);
+            }
             PlanResult { stats: e.queries.stats, queries: e.queries.take_log(), ..PlanResult::not_found(reason) }
         }
     };

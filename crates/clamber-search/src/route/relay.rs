@@ -11,8 +11,9 @@ use crate::goal::{GoalHold, RouteProgress, SearchGoal, mean_route_distance};
 use crate::maps::HashMap;
 use crate::msp::FuzzySearch;
 use crate::policy::{Fuzzy, SEGMENT_FIRST_STAGE};
+use crate::queries::SharedVerdicts;
 use crate::result::{Motion, MspStats, PartialClimb, PlanStatus};
-use crate::search::search;
+use crate::search::search_sharing;
 use crate::settings::{MspSettings, RouteSettings};
 use clamber_model::{Config, HoldId, NUM_LIMBS, Problem, Stance};
 use clamber_prm::{Exhausted, Termination};
@@ -139,6 +140,9 @@ pub(crate) fn relay(
     let mut relay_expansions = 0u64;
     let (mut best, mut dead_ends) = (Highest::default(), Vec::new());
     let mut checkpoints = Vec::new();
+    // The transitions taken as empty by the relay's segments that emptied their frontiers: later segments
+    // give those taken so often one stage of sampling, not the whole budget (`search_sharing`).
+    let mut empty = SharedVerdicts::default();
     // Records a checkpoint; true when the relay is out of the race.
     let out = |stats: MspStats, log_len: usize, checkpoints: &mut Vec<Checkpoint>| {
         race.is_some_and(|race| {
@@ -204,7 +208,7 @@ pub(crate) fn relay(
         let policy = if rs.staged_sampling { policy.staged(SEGMENT_FIRST_STAGE) } else { policy };
         let policy = policy.deferring().cheap_redraws().close_witnesses().split_queries();
         let seed = segment_seed(seed, depth, attempt);
-        let mut r = search(&sub, goal, policy, fuzzy.oracles, &sub_settings, seed, stop)?;
+        let mut r = search_sharing(&sub, goal, policy, fuzzy.oracles, &sub_settings, seed, stop, Some(&mut empty))?;
         stats.accumulate(&r.stats);
         log.append(&mut r.queries);
         relay_expansions += r.stats.expansions;
