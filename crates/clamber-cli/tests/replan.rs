@@ -67,4 +67,5 @@ fn replan_after_a_hold_is_gone_verifies() {
     let (code, _, err) = clamber(&["replan", "Cargo.toml", "--at", "1"]);
     assert_eq!(code, 2);
     assert!(err.contains("not a plan file"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
 }

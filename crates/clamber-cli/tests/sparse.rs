@@ -26,6 +26,7 @@ fn a_sparse_wall_without_a_route_is_climbed_and_verifies() {
     let (code, out, err) = clamber(&["verify", plan.to_str().unwrap()]);
     assert_eq!(code, 0, "{out}{err}");
     assert!(out.contains(": valid ("), "{out}");
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -59,6 +60,7 @@ fn a_band_wider_than_the_span_is_no_route_and_is_drawn() {
     assert!(svg.matches("stroke=\"#2ca02c\"").count() >= 70, "the 71 reached holds ringed");
     let html = std::fs::read_to_string(html).unwrap();
     assert!(html.contains("\"no_route\":{\"reached\":["), "the player's data carry the diagnosis");
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// A wall of 7 holds per m^2 the planner does not climb within its expansion budget: the run ends with the
@@ -110,4 +112,5 @@ fn a_run_that_fails_keeps_its_best_partial_climb_and_verify_accepts_it() {
     let (code, _, err) = clamber(&["render", plan.to_str().unwrap(), "--out", svg.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     assert!(std::fs::read_to_string(svg).unwrap().contains("partial climb of"), "the caption says so");
+    std::fs::remove_dir_all(&dir).ok();
 }

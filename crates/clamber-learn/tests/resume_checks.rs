@@ -28,6 +28,11 @@ fn setup(name: &str) -> (PathBuf, LabelsHeader, Vec<String>) {
     (partial, header, text.lines().map(String::from).collect())
 }
 
+/// Removes the scratch directory of [`setup`].
+fn cleanup(partial: &Path) {
+    std::fs::remove_dir_all(partial.parent().unwrap()).ok();
+}
+
 fn write_lines(path: &Path, lines: &[String]) {
     std::fs::write(path, lines.iter().map(|l| format!("{l}\n")).collect::<String>()).unwrap();
 }
@@ -45,6 +50,7 @@ fn an_untouched_partial_file_resumes_after_its_last_whole_block() {
     cut.push("{\"holds\":[[0.1".into());
     write_lines(&partial, &cut);
     assert_eq!(resume(&partial, &header), Ok(2));
+    cleanup(&partial);
 }
 
 #[test]
@@ -58,6 +64,7 @@ fn a_repeated_block_is_refused() {
     write_lines(&partial, &l);
     let e = resume(&partial, &header).unwrap_err();
     assert!(e.contains("block 1 (lines 12-21) does not match the digest"), "{e}");
+    cleanup(&partial);
 }
 
 #[test]
@@ -78,6 +85,7 @@ fn a_flipped_label_or_reordered_lines_are_refused() {
     l.swap(12, 13);
     write_lines(&partial, &l);
     assert!(resume(&partial, &header).unwrap_err().contains("block 1"));
+    cleanup(&partial);
 }
 
 #[test]
@@ -86,4 +94,5 @@ fn a_partial_file_without_its_digests_is_refused() {
     std::fs::remove_file(digests_path(&partial)).unwrap();
     let e = resume(&partial, &header).unwrap_err();
     assert!(e.contains("digests cannot be read") && e.contains("to label the run from the start"), "{e}");
+    cleanup(&partial);
 }
