@@ -141,19 +141,19 @@ fn a_search_space_emptied_at_full_budgets_ends_route_msp_with_or_without_a_deadl
 }
 
 #[test]
-fn a_relay_does_not_sample_again_what_its_emptied_segments_found_empty() {
+fn a_relay_rechecks_cheaply_what_its_emptied_segments_found_empty() {
     // A ladder with a gap no relay gets past (the fixture's header): backtracking, the relays start segment
-    // after segment below it, and each such segment empties its search space, sampling about 5,400 transitions
+    // after segment below it, and each such segment empties its search space after about 5,400 sampler runs
     // (stages of 1,500 samples), 95% of them in vain. Once three of a relay's emptied searches have taken a
-    // transition as empty, its later segments give it one stage instead of the whole budget: the run samples
-    // about 70,000 transitions, where it sampled 340,000 when each segment sampled afresh.
+    // transition as empty, its later segments give it one stage instead of the whole budget: the run makes
+    // about 70,000 sampler runs, where it made 340,000 when each segment sampled afresh.
     let p = Problem::load(fixture("problems/stuck-ladder.ron")).unwrap();
     let c = classifier(&p);
     let r = plan(&p, Planner::Route(&c, Posterior::Binary), &MspSettings::default(), 1).unwrap();
     assert_eq!(r.status, PlanStatus::NotFound(Exhausted::SearchSpace));
     assert!(r.no_route.is_none(), "found by search, not by the diagnosis");
     let sampled = r.stats.transitions_sampled;
-    assert!(sampled < 150_000, "{sampled} transitions sampled");
+    assert!(sampled < 150_000, "{sampled} sampler runs");
 }
 
 #[test]
