@@ -52,11 +52,6 @@ impl SharedVerdicts {
             *self.empty.entry(t).or_insert(0) += 1;
         }
     }
-
-    /// Whether no transition is settled yet.
-    pub(crate) fn is_empty(&self) -> bool {
-        self.settled().next().is_none()
-    }
 }
 
 /// What sampling a transition found.
@@ -417,11 +412,10 @@ mod tests {
         let (a, b) = (TransitionKey { stance, free_limb: 0 }, TransitionKey { stance, free_limb: 1 });
         let mut shared = SharedVerdicts::default();
         for n in 1..=RECHECK_AFTER {
-            assert!(shared.is_empty(), "settled after {} searches", n - 1);
+            assert_eq!(shared.settled().count(), 0, "settled after {} searches", n - 1);
             shared.record([a].into_iter());
         }
         shared.record([b].into_iter());
-        assert!(!shared.is_empty());
         assert_eq!(shared.settled().collect::<Vec<_>>(), vec![a]);
     }
 }

@@ -83,7 +83,7 @@ pub(crate) fn search_sharing<P: Policy>(
         return Ok(PlanResult { goal_stance: Some(problem.start_stance), ..empty(PlanStatus::Found, stats)? });
     }
     let mut queries = Queries::new(problem, oracles, statics, settings, rng, stop.clone(), stats);
-    if let Some(known) = shared.as_deref().filter(|k| !k.is_empty()) {
+    if let Some(known) = shared.as_deref() {
         let recheck = policy.first_stage(settings).unwrap_or(settings.explore_budget);
         queries.recheck_only(known, settings.path_budget, recheck);
     }

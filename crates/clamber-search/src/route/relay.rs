@@ -142,7 +142,7 @@ pub(crate) fn relay(
     let mut checkpoints = Vec::new();
     // The transitions taken as empty by the relay's segments that emptied their frontiers: later segments
     // give those taken so often one stage of sampling, not the whole budget (`search_sharing`).
-    let mut empty = SharedVerdicts::default();
+    let mut shared = SharedVerdicts::default();
     // Records a checkpoint; true when the relay is out of the race.
     let out = |stats: MspStats, log_len: usize, checkpoints: &mut Vec<Checkpoint>| {
         race.is_some_and(|race| {
@@ -208,7 +208,7 @@ pub(crate) fn relay(
         let policy = if rs.staged_sampling { policy.staged(SEGMENT_FIRST_STAGE) } else { policy };
         let policy = policy.deferring().cheap_redraws().close_witnesses().split_queries();
         let seed = segment_seed(seed, depth, attempt);
-        let mut r = search_sharing(&sub, goal, policy, fuzzy.oracles, &sub_settings, seed, stop, Some(&mut empty))?;
+        let mut r = search_sharing(&sub, goal, policy, fuzzy.oracles, &sub_settings, seed, stop, Some(&mut shared))?;
         stats.accumulate(&r.stats);
         log.append(&mut r.queries);
         relay_expansions += r.stats.expansions;
