@@ -6,7 +6,8 @@ use serde::{Deserialize, Serialize};
 
 /// The time a planner that knew its plan in advance would still need, measured by re-running just that
 /// plan's work: sampling a witness of each of its transitions (with the planner's path budget, preferring
-/// the branches of the previous configuration as the planners do) and planning each of its motions, between
+/// the branches of the previous configuration as the planners do; a check instead where the plan's witness
+/// is where its motion starts, `clamber_search::start_witness`) and planning each of its motions, between
 /// the plan's own configurations, on a fresh roadmap. A planner's time divided by it says how much of the
 /// time went into the search rather than into the plan itself.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -60,6 +61,18 @@ pub fn oracle(
         let (four, three) = if w[0].num_holds() == 4 { (w[0], w[1]) } else { (w[1], w[0]) };
         let Some(free) = three.free_limb() else { continue };
         let t0 = std::time::Instant::now();
+        // A witness where its motion starts is found by a check, as the planner finds it.
+        let t = clamber::search::TransitionKey { stance: four, free_limb: free };
+        let mut counts = clamber::statics::FailureCounts::default();
+        let at_start = m.waypoints.first().and_then(|q| {
+            clamber::search::start_witness::witness_at_start(&statics, t, q, m.stance.limbs(), &mut counts)
+        });
+        if at_start.is_some() && at_start.as_ref() == m.waypoints.last() {
+            o.sampling_s += t0.elapsed().as_secs_f64();
+            o.transitions += 1;
+            previous = m.waypoints.last().copied();
+            continue;
+        }
         let sampler = StanceSampler::transition(&statics, four, free)?;
         let mut sampler = match previous {
             Some(q) => sampler.prefer_branches_of(&q),

@@ -1,4 +1,5 @@
-//! Values several commands take, checked the same way: the goal-distance weight, time limits, classifiers.
+//! Values several commands take, checked the same way (the goal-distance weight, time limits, classifiers),
+//! and the flag that sets each planner settings field, for messages in the words of the command line.
 
 use crate::CliError;
 
@@ -50,4 +51,23 @@ pub fn pair(s: &str) -> Result<(f64, f64), String> {
         },
         None => Err(format!("`{s}` is not two numbers A,B (a comma between them)")),
     }
+}
+
+/// A flag's name from the settings field it sets: `route.segment_length` is `--segment-length`.
+pub fn flag_of(field: &str) -> String {
+    let name = field.rsplit('.').next().unwrap_or(field);
+    match name {
+        "wall_clock_s" => "--time-limit".into(),
+        "goal_heuristic_weight" => "--heuristic-weight".into(),
+        "segment_tie_break" => "--no-segment-tie-break".into(),
+        "staged_sampling" => "--no-staged-sampling".into(),
+        "starting_witnesses" => "--no-starting-witnesses".into(),
+        "predict_connectability" => "--no-connectability".into(),
+        name => format!("--{}", name.replace('_', "-")),
+    }
+}
+
+/// A settings error in the words of the command line: the field named by its flag.
+pub fn settings_message(e: &clamber::search::SettingsError) -> String {
+    format!("invalid settings: {} must be {}, got {}", flag_of(e.field), e.rule, e.value)
 }

@@ -63,7 +63,7 @@ pub fn write_and_report(a: &Outputs<'_>, problem: &Problem, planned: &Planned) -
     crate::output::note(
         sink,
         format_args!(
-            "  transitions sampled {} ({} feasible), classified {} ({} predicted feasible); PRM queries {} ({} failed); {} expansions; extra witnesses {}",
+            "  transitions sampled {} ({} feasible), classified {} ({} predicted feasible); PRM queries {} ({} failed); {} expansions; extra witnesses {}; witnesses where the motion started {}",
             s.transitions_sampled,
             s.transitions_sampled_feasible,
             s.transitions_classified,
@@ -71,7 +71,8 @@ pub fn write_and_report(a: &Outputs<'_>, problem: &Problem, planned: &Planned) -
             s.prm_queries,
             s.prm_failures,
             s.expansions,
-            s.components
+            s.components,
+            s.witnesses_at_start
         ),
     );
     if let Some(p) = &result.partial {

@@ -2,7 +2,9 @@
 //! (`--segment-length` sets `route.segment_length`); which planner reads which field comes from the planners'
 //! settings types (`PlannerKind::reads`), so the warning about options a planner ignores needs no table here.
 
-use clamber::search::{MspSettings, PlannerKind, RouteSettings, SettingsError};
+use crate::flags::flag_of;
+pub use crate::flags::settings_message;
+use clamber::search::{MspSettings, PlannerKind, RouteSettings};
 
 /// Budgets and parameters of the multi-step planners.
 #[derive(clap::Args)]
@@ -87,29 +89,16 @@ pub struct SearchArgs {
     /// attempt and fallback) and the rest only if the search comes back to it.
     #[arg(long)]
     no_staged_sampling: bool,
+    /// Route-MSP: sample every witness of a candidate path, as the paper does, instead of first taking the
+    /// configuration the motion to it starts from where the robot stands in the transition already (or does
+    /// but for the free limb's swing).
+    #[arg(long)]
+    no_starting_witnesses: bool,
     /// Plan every motion of a candidate path as it comes, with the full budget, as the paper does, instead of
     /// giving motions predicted hard (elbow-branch switches, long chassis moves) the short re-query budget
     /// (every planner) and first weighing them against other paths (Fuzzy-MSP).
     #[arg(long)]
     no_connectability: bool,
-}
-
-/// A flag's name from the settings field it sets: `route.segment_length` is `--segment-length`.
-pub fn flag_of(field: &str) -> String {
-    let name = field.rsplit('.').next().unwrap_or(field);
-    match name {
-        "wall_clock_s" => "--time-limit".into(),
-        "goal_heuristic_weight" => "--heuristic-weight".into(),
-        "segment_tie_break" => "--no-segment-tie-break".into(),
-        "staged_sampling" => "--no-staged-sampling".into(),
-        "predict_connectability" => "--no-connectability".into(),
-        name => format!("--{}", name.replace('_', "-")),
-    }
-}
-
-/// A settings error in the words of the command line: the field named by its flag.
-pub fn settings_message(e: &SettingsError) -> String {
-    format!("invalid settings: {} must be {}, got {}", flag_of(e.field), e.rule, e.value)
 }
 
 impl SearchArgs {
@@ -152,6 +141,7 @@ impl SearchArgs {
                 shorten_expansions: self.shorten_expansions,
                 segment_tie_break: !self.no_segment_tie_break,
                 staged_sampling: !self.no_staged_sampling,
+                starting_witnesses: !self.no_starting_witnesses,
                 goal_heuristic_weight: route_weight,
                 ..d.route
             },
@@ -190,6 +180,7 @@ impl SearchArgs {
             ("route.shorten_expansions", s.route.shorten_expansions != d.route.shorten_expansions),
             ("route.segment_tie_break", s.route.segment_tie_break != d.route.segment_tie_break),
             ("route.staged_sampling", s.route.staged_sampling != d.route.staged_sampling),
+            ("route.starting_witnesses", s.route.starting_witnesses != d.route.starting_witnesses),
             ("predict_connectability", s.predict_connectability != d.predict_connectability),
         ];
         set.iter().filter(|(f, changed)| *changed && !planner.reads(f)).map(|(f, _)| flag_of(f)).collect()

@@ -46,6 +46,12 @@ impl MspStats {
         self.effort = self.effort.saturating_add(work);
     }
 
+    /// Counts the feasibility checks of a witness taken where its motion starts (`start_witness.rs`), priced as
+    /// the PRM's.
+    pub(crate) fn count_checks(&mut self, checks: u64) {
+        self.effort = self.effort.saturating_add(checks.saturating_mul(PRM_CHECK_NS));
+    }
+
     /// Counts `units` of the stance graph's repair work.
     pub(crate) fn count_graph_work(&mut self, units: u64) {
         self.graph_work = self.graph_work.saturating_add(units);

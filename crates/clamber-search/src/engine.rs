@@ -49,6 +49,7 @@ impl<'a, P: Policy> Engine<'a, P> {
     pub(crate) fn new(task: Task<'a>, policy: P, mut queries: Queries<'a>, start_config: Config) -> Self {
         queries.close_witnesses = policy.close_witnesses();
         queries.split_queries = policy.shrinks_split_queries();
+        queries.starting_witnesses = policy.starting_witnesses();
         let mut e = Engine {
             task,
             policy,
@@ -161,7 +162,7 @@ impl<'a, P: Policy> Engine<'a, P> {
     fn maybe_dive(&mut self) {
         if let Some(d) = self.policy.dive()
             && self.graph.heuristic_factor() == 1.0
-            && self.queries.stats.transitions_sampled == 0
+            && self.queries.stats.transitions_sampled + self.queries.stats.witnesses_at_start == 0
             && self.queries.stats.expansions >= d.after
             && self.task.goal.cost_bound().is_none()
         {

@@ -32,6 +32,7 @@
 //! | `goal.rs` | what ends a search and its heuristic: the goal hold, a route segment's progress, a shortening window |
 //! | [`oracles`] | [`OneStepOracles`](oracles::OneStepOracles): the one-step questions behind a trait; clamber's [`PrmOracles`](oracles::PrmOracles) |
 //! | `queries.rs` | the oracles' and the predictor's answers, cached, timed, counted and bounded by the termination |
+//! | [`start_witness`] | [`witness_at_start`](start_witness::witness_at_start): a transition the robot stands in at a motion's start |
 //! | `policy.rs` | what Basic, Pruned and Fuzzy do differently (how a transition enters, what it costs) |
 //! | `nodes.rs`, `components.rs`, `successors.rs` | the engine's parts: node table, witness components, successor cache |
 //! | `engine.rs` | the engine: the search loop and path validation |
@@ -73,6 +74,7 @@ pub mod result;
 pub mod route;
 mod search;
 pub mod settings;
+pub mod start_witness;
 mod successors;
 pub mod transition;
 

@@ -173,6 +173,7 @@ impl FuzzySearch<'_> {
         let policy = match route {
             Some((rs, cap)) => {
                 let policy = policy.deferring().cheap_redraws().split_queries().capped(cap);
+                let policy = policy.starting_witnesses(rs.starting_witnesses);
                 let dive = (weight > 0.0 && rs.goal_dive_weight > 1.0)
                     .then_some(Dive { after: rs.goal_dive_after, weight: rs.goal_dive_weight });
                 let policy = policy.diving(dive);

@@ -163,6 +163,12 @@ pub(crate) trait Policy {
     fn shrinks_split_queries(&self) -> bool {
         false
     }
+
+    /// Whether a transition's witness is first looked for where the motion to it starts (`start_witness.rs`);
+    /// the paper's planners sample every witness.
+    fn starting_witnesses(&self) -> bool {
+        false
+    }
 }
 
 /// Basic-MSP: every transition met is sampled with the low `explore_budget`.
@@ -249,6 +255,8 @@ pub(crate) struct Fuzzy<'a> {
     close_witnesses: bool,
     /// Whether queries through stances that keep failing get a share of the budget ([`Fuzzy::split_queries`]).
     split_queries: bool,
+    /// Whether witnesses are first looked for where their motions start ([`Fuzzy::starting_witnesses`]).
+    starting_witnesses: bool,
     /// The effort at which the search ends ([`Fuzzy::capped`]).
     max_effort: Option<u64>,
     /// The dive ([`Fuzzy::diving`]).
@@ -278,6 +286,7 @@ impl<'a> Fuzzy<'a> {
             cheap_redraws: false,
             close_witnesses: false,
             split_queries: false,
+            starting_witnesses: false,
             max_effort: None,
             dive: None,
         }
@@ -339,6 +348,17 @@ impl<'a> Fuzzy<'a> {
     /// Fuzzy-MSP keeps the paper's budgets.
     pub(crate) fn split_queries(self) -> Fuzzy<'a> {
         Fuzzy { split_queries: true, ..self }
+    }
+
+    /// The policy taking a transition's witness where the motion to it starts, if `on`, when the robot is in
+    /// the transition there already, or is but for the free limb's swing (`start_witness.rs`), before sampling
+    /// one. On the paper problems most motions through 4-hold stances then hold still, and the failed queries
+    /// between two witnesses of one 4-hold stance that it did not connect are gone (docs/performance.md, "A
+    /// witness where the motion starts"). Every Route-MSP search uses it
+    /// ([`RouteSettings::starting_witnesses`](crate::RouteSettings::starting_witnesses)); Fuzzy-MSP samples
+    /// every witness, as the paper does.
+    pub(crate) fn starting_witnesses(self, on: bool) -> Fuzzy<'a> {
+        Fuzzy { starting_witnesses: on, ..self }
     }
 
     /// The policy diving ([`Dive`]) when a search for the goal hold goes long without a candidate path, if
@@ -404,6 +424,10 @@ impl Policy for Fuzzy<'_> {
 
     fn shrinks_split_queries(&self) -> bool {
         self.split_queries
+    }
+
+    fn starting_witnesses(&self) -> bool {
+        self.starting_witnesses
     }
 
     fn dive(&self) -> Option<Dive> {

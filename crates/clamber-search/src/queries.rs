@@ -16,6 +16,7 @@ use crate::oracles::{OneStepOracles, Witness};
 use crate::predictor::{TransitionClassifier, TransitionPredictor};
 use crate::result::MspStats;
 use crate::settings::MspSettings;
+use crate::start_witness::witness_at_start;
 use crate::transition::TransitionKey;
 use clamber_model::{Config, LimbSet, Problem, Stance};
 use clamber_prm::{Budget, Exhausted, PrmSettings, PrmStatus, Roadmap, Termination};
@@ -118,6 +119,9 @@ pub(crate) struct Queries<'a> {
     /// Whether a query through a stance that keeps failing gets a share of the re-query budget
     /// ([`Queries::plan_motion`]; set from the policy).
     pub(crate) split_queries: bool,
+    /// Whether a witness drawn for a motion's end is first looked for where the motion starts
+    /// (`start_witness.rs`; set from the policy).
+    pub(crate) starting_witnesses: bool,
 }
 
 impl<'a> Queries<'a> {
@@ -147,6 +151,7 @@ impl<'a> Queries<'a> {
             stats,
             close_witnesses: false,
             split_queries: false,
+            starting_witnesses: false,
         }
     }
 
@@ -246,12 +251,26 @@ impl<'a> Queries<'a> {
 
     /// One sampler run on `t` with `budget`, timed and counted: the witness found, if any, or `None` when the
     /// run has been stopped (then [`stopped`](Self::stopped) says why, and the run is not counted). A stopped run
-    /// samples nothing more; its callers see `stopped` and end.
+    /// samples nothing more; its callers see `stopped` and end. With
+    /// [`starting_witnesses`](Self::starting_witnesses) and `near`, a witness where the motion from `near`
+    /// starts (`start_witness.rs`) is taken first, and the sampler does not run.
     fn draw(&mut self, t: TransitionKey, budget: u64, near: Option<(Config, LimbSet)>) -> Option<Option<Config>> {
         if self.stopped.is_some() {
             return None;
         }
         let t0 = Instant::now();
+        if self.starting_witnesses
+            && let Some((q, kept)) = near
+        {
+            let mut counts = clamber_statics::FailureCounts::default();
+            let at_start = witness_at_start(&self.statics, t, &q, kept, &mut counts);
+            self.stats.count_checks(counts.checked);
+            self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
+            if at_start.is_some() {
+                self.stats.witnesses_at_start += 1;
+                return Some(at_start);
+            }
+        }
         let found = match near {
             Some(near) if self.close_witnesses => {
                 self.oracles.witness_close(&self.statics, t, budget, near, &mut self.rng, &self.stop)

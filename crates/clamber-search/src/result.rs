@@ -70,6 +70,11 @@ pub struct MspStats {
     /// run that fails near its start spends its time on (absent from plan files written before it existed).
     #[serde(default)]
     pub graph_work: u64,
+    /// Transitions whose witness was where the motion to it starts, no sampler run (`start_witness.rs`): the
+    /// configuration itself, or it with the free limb on its next hold (absent from plan files written before
+    /// it existed).
+    #[serde(default)]
+    pub witnesses_at_start: u64,
 }
 
 impl MspStats {
@@ -85,6 +90,7 @@ impl MspStats {
         self.prm_failures += other.prm_failures;
         self.expansions += other.expansions;
         self.components += other.components;
+        self.witnesses_at_start += other.witnesses_at_start;
         self.graph_work = self.graph_work.saturating_add(other.graph_work);
         self.effort = self.effort.saturating_add(other.effort);
         self.time_s.sampling += other.time_s.sampling;

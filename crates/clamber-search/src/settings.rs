@@ -314,6 +314,14 @@ pub struct RouteSettings {
     /// over nn, nn-large and nn-wall by 15% (docs/performance.md, "Cheaper physics, deferred classification").
     /// `false`: the whole budget at once, as Fuzzy-MSP does.
     pub staged_sampling: bool,
+    /// Whether Route-MSP's searches (segments, direct attempt, fallback, shortening windows, replanning's
+    /// detours) take a transition's witness where the motion to it starts, when the robot stands in the
+    /// transition there already (a motion through a 4-hold stance then holds still) or does but for the free
+    /// limb's swing (a motion through a 3-hold stance is then the swing alone), before sampling one
+    /// (`start_witness.rs`). On the paper problems it cut the summed effort of seeds 1-10 with nn, nn-large and
+    /// nn-wall by 16% (docs/performance.md, "A witness where the motion starts"). `false`: every witness
+    /// sampled, as Fuzzy-MSP does.
+    pub starting_witnesses: bool,
     /// How far (m) one grasp is taken to move a hold along the route in a segment's estimate of the motions
     /// left: the mean route distance a stance has still to cover to the segment's target, times `8 /
     /// segment_grasp_advance`, at [`segment_motion_cost`](Self::segment_motion_cost) each, orders the segment's
@@ -346,6 +354,7 @@ impl Default for RouteSettings {
             second_segment_length: 0.3,
             relay_effort_ratio: 1.0,
             staged_sampling: true,
+            starting_witnesses: true,
             segment_grasp_advance: 0.35,
         }
     }

@@ -216,7 +216,10 @@ fn an_oracle_without_close_witnesses_is_asked_witness_instead() {
     let c = nn(&p);
     let planner = Planner::Route(&c, Posterior::Binary);
     let plain = Plain::default();
-    let r = planner.plan_with(&p, &MspSettings::default(), 3, &Termination::never(), &plain).unwrap();
+    // Without the relays' race, so that every question is counted (as above).
+    let raced = MspSettings::default();
+    let settings = MspSettings { route: RouteSettings { relay_effort_ratio: 0.0, ..raced.route }, ..raced };
+    let r = planner.plan_with(&p, &settings, 3, &Termination::never(), &plain).unwrap();
     assert_eq!(r.status, PlanStatus::Found);
     // Every witness question, the segments' close ones included, reached `witness` or `component`.
     let counted = &plain.0;

@@ -203,9 +203,11 @@ fn a_run_cancelled_from_another_thread_stops_promptly() {
 fn route_msp_is_fuzzy_msp_near_the_start_and_climbs_a_tall_wall() {
     let p = demo();
     let c = classifier(&p);
-    let settings = MspSettings::default();
     // The demo's goal is within the direct distance: Route-MSP's plan is Fuzzy-MSP's at Route-MSP's
-    // goal-distance weight, and the paper's Fuzzy-MSP's when that weight is 0.
+    // goal-distance weight, and the paper's Fuzzy-MSP's when that weight is 0, once its searches sample every
+    // witness as the paper's do (the next test has what taking them where the motions start changes).
+    let d = MspSettings::default();
+    let settings = MspSettings { route: RouteSettings { starting_witnesses: false, ..d.route }, ..d };
     let route = plan(&p, Planner::Route(&c, Posterior::Binary), &settings, 2).unwrap();
     let weighted = MspSettings { heuristic_weight: settings.route.goal_heuristic_weight, ..settings };
     let fuzzy = plan(&p, Planner::Fuzzy(&c, Posterior::Binary), &weighted, 2).unwrap();
@@ -215,6 +217,7 @@ fn route_msp_is_fuzzy_msp_near_the_start_and_climbs_a_tall_wall() {
     let fuzzy = plan(&p, Planner::Fuzzy(&c, Posterior::Binary), &settings, 2).unwrap();
     assert_eq!(route.motions, fuzzy.motions);
     // A 3 m wall of 120 holds, which Fuzzy-MSP does not solve within its budgets: a relay of segments.
+    let settings = d;
     let wall = Problem::load(fixture("problems/wall-3m.ron")).unwrap();
     let r = plan(&wall, Planner::Route(&c, Posterior::Binary), &settings, 1).unwrap();
     assert_is_a_plan(&wall, &r, "route-msp on wall-3m");
@@ -329,6 +332,47 @@ fn the_query_log_records_every_one_step_query_and_the_prediction_can_be_turned_o
     }
 }
 
+/// Route-MSP takes a transition's witness where the motion to it starts when the robot stands in the transition
+/// there (`start_witness.rs`): on paper-2 most motions through 4-hold stances then hold still, the plans are
+/// valid, and the work falls; the paper's Fuzzy-MSP samples every witness.
+#[test]
+fn route_msp_takes_witnesses_where_the_motions_start() {
+    let p = Problem::load(fixture("problems/paper-2.ron")).unwrap();
+    let c = classifier(&p);
+    let on = MspSettings::default();
+    let off = MspSettings { route: RouteSettings { starting_witnesses: false, ..on.route }, ..on };
+    let (mut held, mut through_four, mut effort_on, mut effort_off) = (0, 0, 0, 0);
+    for seed in 1..=3 {
+        let r = plan(&p, Planner::Route(&c, Posterior::Binary), &on, seed).unwrap();
+        assert_is_a_plan(&p, &r, "route-msp taking witnesses where the motions start");
+        assert!(r.stats.witnesses_at_start > 0, "seed {seed}");
+        // The physics of every waypoint and junction, as `clamber verify` checks them (docs/model.md).
+        let statics = clamber_statics::Statics::new(p.robot.clone(), p.terrain.clone());
+        for (k, m) in r.motions.iter().enumerate() {
+            let checker = statics.checker(m.stance, m.stance.limbs()).unwrap();
+            assert!(m.waypoints.iter().all(|q| checker.check(q).is_ok()), "seed {seed}, motion {k}");
+            if let Some(next) = r.motions.get(k + 1).map(|n| n.stance).or(r.goal_stance) {
+                let (four, three) = if m.stance.num_holds() == 4 { (m.stance, next) } else { (next, m.stance) };
+                let junction = statics.checker(four, three.limbs()).unwrap();
+                assert!(junction.check(m.waypoints.last().unwrap()).is_ok(), "seed {seed}, junction {k}");
+            }
+        }
+        for m in r.motions.iter().filter(|m| m.stance.num_holds() == 4) {
+            through_four += 1;
+            held += usize::from(m.waypoints.windows(2).all(|w| w[0] == w[1]));
+        }
+        effort_on += r.stats.effort;
+        let r = plan(&p, Planner::Route(&c, Posterior::Binary), &off, seed).unwrap();
+        assert_is_a_plan(&p, &r, "route-msp sampling every witness");
+        assert_eq!(r.stats.witnesses_at_start, 0, "seed {seed}");
+        effort_off += r.stats.effort;
+        let r = plan(&p, Planner::Fuzzy(&c, Posterior::Binary), &on, seed).unwrap();
+        assert_eq!(r.stats.witnesses_at_start, 0, "the paper's Fuzzy-MSP samples every witness");
+    }
+    assert!(2 * held > through_four, "{held} of {through_four} motions through 4-hold stances hold still");
+    assert!(effort_on < effort_off, "effort {effort_on} against {effort_off}");
+}
+
 /// A stance whose every query failed looks split: with the prediction on, its next query gets the re-query
 /// budget divided by its failures (at least 5 milestone attempts), and the first failure there still gets the
 /// whole re-query budget. Replayed from the query log of a run that keeps failing in one stance (paper-3 with
@@ -338,9 +382,11 @@ fn queries_through_a_stance_that_keeps_failing_get_a_shrinking_budget() {
     let p = Problem::load(fixture("problems/paper-3.ron")).unwrap();
     let file = ModelFile::load(std::path::Path::new(&fixture("models/nn-large.json"))).unwrap();
     let c = TransitionClassifier::from_file(&file, &p.robot, &p.terrain).unwrap();
-    // Without the dive (the next test's), so that the direct attempt's search meets the stance that keeps
-    // failing: a log of such queries is what this test reads.
-    let route = clamber_search::RouteSettings { goal_dive_weight: 1.0, ..Default::default() };
+    // Without the dive (the next test's) and with every witness sampled, so that the direct attempt's search
+    // meets the stance that keeps failing (a 4-hold one, whose motions now mostly hold still): a log of such
+    // queries is what this test reads.
+    let route =
+        clamber_search::RouteSettings { goal_dive_weight: 1.0, starting_witnesses: false, ..Default::default() };
     let settings = MspSettings { log_queries: true, route, ..Default::default() };
     let r = plan(&p, Planner::Route(&c, Posterior::Binary), &settings, 1).unwrap();
     assert_eq!(r.status, PlanStatus::Found);

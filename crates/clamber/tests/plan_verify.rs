@@ -220,10 +220,12 @@ fn shortening_a_relay_plan_never_lengthens_it_and_keeps_it_valid() {
     // which walls they shorten changes with the searches' random draws and the window: 3 and 4 with windows
     // of 12 since the first stage of a twentieth, 9 and 10 from the sampler's heading test, 4 and 6 from
     // `f91f66a`, 7 and 10 from `32fd29a`, 16 and 18 before; since the split stances' shorter queries the
-    // relay plans 38 motions on both, and seed 7's becomes 36).
+    // relay plans 38 motions on both, and seed 7's becomes 36). Since witnesses are taken where the motions
+    // start, no window pays on those two, and the walls are those of seeds 5 and 6, whose relays plan 38 and
+    // 34 motions and their windows 34 and 32 (`clamber plan WALL --seed S --shorten-window 0`, then without).
     let robot = clamber::model::Robot::load(fixture("robots/lemur2b.ron")).unwrap();
     let mut shorter = 0;
-    for seed in [7, 11] {
+    for seed in [5, 6] {
         let p = clamber::search::generate::route_wall(&robot, 3.0, seed).unwrap();
         let c = classifier(&p);
         let planner = Planner::Route(&c, Posterior::Binary);

@@ -363,7 +363,8 @@ fn rejoin(
             .deferring()
             .cheap_redraws()
             .close_witnesses()
-            .split_queries();
+            .split_queries()
+            .starting_witnesses(rs.starting_witnesses);
         let seed = splitmix64(seed ^ (attempt as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
         let Ok(mut r) = search(here, &goal, policy, &oracles, &sub, seed, stop) else { return None };
         stats.accumulate(&r.stats);

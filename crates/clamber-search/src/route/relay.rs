@@ -207,6 +207,7 @@ pub(crate) fn relay(
             Fuzzy::new(fuzzy.fuzzy.predictor, fuzzy.fuzzy.posterior, &sub_settings, false, rs.segment_motion_cost);
         let policy = if rs.staged_sampling { policy.staged(SEGMENT_FIRST_STAGE) } else { policy };
         let policy = policy.deferring().cheap_redraws().close_witnesses().split_queries();
+        let policy = policy.starting_witnesses(rs.starting_witnesses);
         let seed = segment_seed(seed, depth, attempt);
         let mut r = search_sharing(&sub, goal, policy, fuzzy.oracles, &sub_settings, seed, stop, Some(&mut shared))?;
         stats.accumulate(&r.stats);

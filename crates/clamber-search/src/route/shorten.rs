@@ -123,7 +123,8 @@ pub(crate) fn shorten(
             .deferring()
             .cheap_redraws()
             .close_witnesses()
-            .split_queries();
+            .split_queries()
+            .starting_witnesses(settings.route.starting_witnesses);
         let Ok(mut r) = search(&sub, &goal, policy, fuzzy.oracles, &sub_settings, window_seed(seed, attempt), stop)
         else {
             continue;
