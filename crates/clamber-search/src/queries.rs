@@ -265,11 +265,12 @@ impl<'a> Queries<'a> {
             let mut counts = clamber_statics::FailureCounts::default();
             let at_start = witness_at_start(&self.statics, t, &q, kept, &mut counts);
             self.stats.count_checks(counts.checked);
-            self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
             if at_start.is_some() {
                 self.stats.witnesses_at_start += 1;
+                self.stats.time_s.sampling += t0.elapsed().as_secs_f64();
                 return Some(at_start);
             }
+            // Otherwise the checks' time goes in with the sampler run's, below, from the same `t0`.
         }
         let found = match near {
             Some(near) if self.close_witnesses => {
