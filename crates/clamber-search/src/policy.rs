@@ -352,9 +352,9 @@ impl<'a> Fuzzy<'a> {
 
     /// The policy taking a transition's witness where the motion to it starts, if `on`, when the robot is in
     /// the transition there already, or is but for the free limb's swing (`start_witness.rs`), before sampling
-    /// one. On the paper problems most motions through 4-hold stances then hold still, and the failed queries
-    /// between two witnesses of one 4-hold stance that it did not connect are gone (docs/performance.md, "A
-    /// witness where the motion starts"). Every Route-MSP search uses it
+    /// one. On the paper problems most motions through 4-hold stances then hold still (970 of 1,147 over
+    /// paper-1..4, three classifiers, seeds 1-10), and a motion that holds still cannot fail
+    /// (docs/performance.md, "A witness where the motion starts"). Every Route-MSP search uses it
     /// ([`RouteSettings::starting_witnesses`](crate::RouteSettings::starting_witnesses)); Fuzzy-MSP samples
     /// every witness, as the paper does.
     pub(crate) fn starting_witnesses(self, on: bool) -> Fuzzy<'a> {
