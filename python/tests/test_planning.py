@@ -120,8 +120,10 @@ def test_not_found_within_budget_is_not_infeasible():
     with pytest.raises(errors.VerificationError) as e:
         plan.verify()
     assert e.value.rule == "no_plan"
-    # With a little more budget the relay climbs a little: not a plan, but a partial climb that verifies.
-    plan = clamber.plan("paper-1", settings={"max_expansions": 3})
+    # With a little more budget the relay climbs a little: not a plan, but a partial climb that verifies. Which
+    # seeds climb at this budget changes with the searches' draws (seed 1 did until witnesses were first
+    # looked for where the motions start; `clamber plan paper-1 --max-expansions 3 --seed S --json`).
+    plan = clamber.plan("paper-1", seed=3, settings={"max_expansions": 3})
     assert not plan.found and "ran out" in plan.reason and len(plan) == 0
     assert plan.partial is not None and plan.verify()["partial"]
 
