@@ -51,8 +51,9 @@ pub fn witness_at_start(
     }
     let robot = checker.robot();
     let hold = checker.hold_position(free)?;
+    // The swing's space is made only for a placement that is a witness: most are out of reach.
     let swing = t.stance.release(free);
-    let space = StanceSpace::new(statics.checker(swing, swing.limbs()).ok()?);
+    let mut space = None;
     // The free limb's own elbow branch first: the swing bends its elbow least.
     let own = Branch::of(q.elbow(free));
     let other = match own {
@@ -67,7 +68,14 @@ pub fn witness_at_start(
         w.set_limb(free, hip, elbow);
         let v = checker.check(&w);
         counts.record(&v);
-        if v.is_ok() && space.local_path(&space.point(q), &space.point(&w), counts).is_some() {
+        if v.is_err() {
+            continue;
+        }
+        if space.is_none() {
+            space = Some(StanceSpace::new(statics.checker(swing, swing.limbs()).ok()?));
+        }
+        let space = space.as_ref()?;
+        if space.local_path(&space.point(q), &space.point(&w), counts).is_some() {
             return Some(w);
         }
     }
