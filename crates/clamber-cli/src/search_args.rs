@@ -43,6 +43,9 @@ pub struct SearchArgs {
     /// relay plans.
     #[arg(long, default_value_t = RouteSettings::default().direct_max_effort_s)]
     direct_max_effort_s: f64,
+    /// Replanning: cap on a detour's effort (seconds of the work model); past it the rest is planned again.
+    #[arg(long, default_value_t = RouteSettings::default().repair_max_effort_s)]
+    repair_max_effort_s: f64,
     /// Route-MSP: expansions after which a search for the goal hold (the direct attempt, the fallback) that has
     /// found no candidate path yet dives, its goal-distance term weighted --goal-dive-weight times until its
     /// first failed one-step query.
@@ -129,6 +132,7 @@ impl SearchArgs {
             route: RouteSettings {
                 direct_prm_milestones: self.direct_prm_milestones,
                 direct_max_effort_s: self.direct_max_effort_s,
+                repair_max_effort_s: self.repair_max_effort_s,
                 goal_dive_after: self.goal_dive_after,
                 goal_dive_weight: self.goal_dive_weight,
                 segment_length: self.segment_length,
@@ -168,6 +172,7 @@ impl SearchArgs {
             ("prm_requery_milestones", s.prm_requery_milestones != d.prm_requery_milestones),
             ("route.direct_prm_milestones", s.route.direct_prm_milestones != d.route.direct_prm_milestones),
             ("route.direct_max_effort_s", s.route.direct_max_effort_s != d.route.direct_max_effort_s),
+            ("route.repair_max_effort_s", s.route.repair_max_effort_s != d.route.repair_max_effort_s),
             ("route.goal_dive_after", s.route.goal_dive_after != d.route.goal_dive_after),
             ("route.goal_dive_weight", s.route.goal_dive_weight != d.route.goal_dive_weight),
             ("route.segment_length", s.route.segment_length != d.route.segment_length),

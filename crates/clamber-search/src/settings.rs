@@ -329,6 +329,15 @@ pub struct RouteSettings {
     /// 3-6 planned in 1.8-2.7 s against 4.7-5.7 s without it, with plans as long (docs/performance.md, "A
     /// segment's estimate of the motions left"). 0: no estimate, uniform-cost segments (with the tie-break).
     pub segment_grasp_advance: f64,
+    /// Cap on the effort ([`MspStats::effort`](crate::MspStats::effort), in seconds of the effort model, so that
+    /// it ends the repair at the same point on every machine) of a replanning's detour to the old plan's rest
+    /// (`replan/mod.rs`), its searches and its following together: past it the whole rest of the climb is
+    /// planned again. A detour whose target lies near the goal, or behind a stretch its short searches cannot
+    /// cross, wanders through its whole expansion budget: on the replanning suite's walls (seeds 1-20, 200
+    /// replannings) the cap of 0.3 s cut the slowest replanning from 2.9 s to 0.57 s on the 3 m walls and from
+    /// 15.2 s to 0.97 s on the 12 m walls, and their summed time by 53% and 59%, the medians about as they were
+    /// (docs/performance.md, "A cap on a replanning's detour").
+    pub repair_max_effort_s: f64,
 }
 
 impl Default for RouteSettings {
@@ -356,6 +365,7 @@ impl Default for RouteSettings {
             staged_sampling: true,
             starting_witnesses: true,
             segment_grasp_advance: 0.35,
+            repair_max_effort_s: 0.3,
         }
     }
 }
@@ -369,6 +379,9 @@ impl RouteSettings {
         }
         if !(self.direct_max_effort_s > 0.0 && self.direct_max_effort_s <= MAX_WALL_CLOCK_S) {
             return bad("route.direct_max_effort_s", "in (0, 10000000] s", self.direct_max_effort_s);
+        }
+        if !(self.repair_max_effort_s > 0.0 && self.repair_max_effort_s <= MAX_WALL_CLOCK_S) {
+            return bad("route.repair_max_effort_s", "in (0, 10000000] s", self.repair_max_effort_s);
         }
         within("route.goal_heuristic_weight", self.goal_heuristic_weight, MAX_HEURISTIC_WEIGHT)?;
         if !(1.0..=MAX_HEURISTIC_WEIGHT).contains(&self.goal_dive_weight) {

@@ -142,3 +142,20 @@ fn the_time_limit_bounds_the_whole_replanning() {
         }
     }
 }
+
+#[test]
+fn a_detour_past_its_effort_cap_gives_way_to_planning_the_rest_again() {
+    let file = plan();
+    let removing = |at: usize| WallChange { removed: vec![next_hold(file, at)], moved: vec![] };
+    let at = [4, 9, 16, 23]
+        .into_iter()
+        .find(|&at| matches!(replan(at, removing(at)).unwrap().how, Repair::Rejoined { .. }))
+        .expect("a replanning that rejoins the old plan");
+    // A microsecond of effort: the detour's first search stops at its first expansion.
+    let mut capped = file.clone();
+    capped.planner.settings.msp.route.repair_max_effort_s = 1e-6;
+    let r = replan_file(&capped, &ReplanOptions { at, change: removing(at), ..Default::default() }).unwrap();
+    assert_eq!(r.how, Repair::Replanned, "at {at}");
+    assert_eq!(r.reused, 0);
+    clamber::verify::verify_plan(&r.planned.file).unwrap_or_else(|v| panic!("at {at}: {v}"));
+}

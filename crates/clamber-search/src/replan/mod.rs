@@ -16,7 +16,10 @@
 //!    unchanged. The search's goal is any of the first [`REJOIN_CANDIDATES`] 4-hold stances of the valid
 //!    rest (whichever it reaches first), with
 //!    [`RouteSettings::shorten_expansions`](crate::RouteSettings::shorten_expansions) expansions; where the
-//!    joining motion fails, the search runs again for the others.
+//!    joining motion fails, the search runs again for the others. The detour's searches and following stop
+//!    together at an effort of
+//!    [`RouteSettings::repair_max_effort_s`](crate::RouteSettings::repair_max_effort_s): a detour that costs
+//!    more than planning the rest again is not worth waiting for.
 //! 3. **Fallback.** If no repair is found, the planner plans the whole rest of the climb from where the robot
 //!    stands, with the run's full budgets.
 //!
@@ -353,8 +356,12 @@ fn rejoin(
         .take(REJOIN_CANDIDATES)
         .collect();
     let stance_at = |p: usize| if p < rest.len() { rest[p].stance } else { goal_stance };
+    // The detour's effort, its searches and its following together, stops at the cap: past it the fallback
+    // plans the rest.
+    let (cap, spent) = ((rs.repair_max_effort_s * 1e9) as u64, stats.effort);
     for attempt in 0..REJOIN_CANDIDATES {
-        if points.is_empty() || stop.reason().is_some() {
+        let left = cap.saturating_sub(stats.effort - spent);
+        if points.is_empty() || left == 0 || stop.reason().is_some() {
             return None;
         }
         let targets = points.iter().map(|&p| (stance_at(p), (p == rest.len()).then_some(here.goal_hold))).collect();
@@ -364,7 +371,8 @@ fn rejoin(
             .cheap_redraws()
             .close_witnesses()
             .split_queries()
-            .starting_witnesses(rs.starting_witnesses);
+            .starting_witnesses(rs.starting_witnesses)
+            .capped(Some(left));
         let seed = splitmix64(seed ^ (attempt as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
         let Ok(mut r) = search(here, &goal, policy, &oracles, &sub, seed, stop) else { return None };
         stats.accumulate(&r.stats);
