@@ -277,6 +277,7 @@ class Plan:
         seed: Optional[int] = None,
         time_limit: Optional[float] = None,
         classifier: Union[None, str, PathLike, Classifier] = None,
+        repair_max_effort_s: Optional[float] = None,
     ) -> Plan:
         """A new plan from motion ``at`` on the wall with holds gone (``without``) or elsewhere (``moved``)."""
     def svg(self) -> str: ...

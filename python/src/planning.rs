@@ -367,8 +367,10 @@ impl Plan {
     /// planner, classifier and settings, reusing its motions that are still valid. The new plan's problem is
     /// the changed wall starting where the robot stands; its `notes` say how it was made. `classifier` (a
     /// `Classifier`, a shipped name or a model file) replaces the one the plan records, which is needed for a
-    /// plan made with a classifier that is neither shipped nor registered. Ctrl-C raises `Cancelled`.
-    #[pyo3(signature = (at, without = Vec::new(), moved = None, seed = None, time_limit = None, classifier = None))]
+    /// plan made with a classifier that is neither shipped nor registered. `repair_max_effort_s` replaces the
+    /// plan's cap on a detour's effort (seconds of the work model), past which the rest is planned again.
+    /// Ctrl-C raises `Cancelled`.
+    #[pyo3(signature = (at, without = Vec::new(), moved = None, seed = None, time_limit = None, classifier = None, repair_max_effort_s = None))]
     fn replan(
         &self,
         py: Python<'_>,
@@ -378,10 +380,12 @@ impl Plan {
         seed: Option<u64>,
         time_limit: Option<f64>,
         classifier: Option<ClassifierArg>,
+        repair_max_effort_s: Option<f64>,
     ) -> PyResult<Plan> {
         use clamber::replan::{ReplanFileError, ReplanOptions};
         use clamber::search::{ReplanError, WallChange};
         let time_limit = crate::convert::seconds("time_limit", time_limit)?;
+        let repair_max_effort_s = crate::convert::seconds("repair_max_effort_s", repair_max_effort_s)?;
         let moved: Vec<_> = moved
             .unwrap_or_default()
             .into_iter()
@@ -403,7 +407,8 @@ impl Plan {
         };
         let mut known = self.known.clone();
         known.extend(model.as_ref().map(|(_, name)| name.clone()));
-        let options = ReplanOptions { at, change, seed, time_limit, classifier: by_name, model, stop };
+        let options =
+            ReplanOptions { at, change, seed, time_limit, repair_max_effort_s, classifier: by_name, model, stop };
         let file = self.file.clone();
         let work = move || clamber::replan::replan_file(&file, &options);
         let (replanned, interruption) = crate::interrupt::run(py, &cancel, work, &mut |_| Ok(true))?;

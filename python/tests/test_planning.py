@@ -322,6 +322,10 @@ def test_replan_after_a_hold_is_gone(wall3m_plan):
     assert new.notes[0].startswith("replanned from motion 10")
     moved = plan.replan(at, moved={hold: tuple(plan.problem.terrain.holds[list(plan.problem.terrain.ids).index(hold), :2] + 0.03)})
     assert moved.found and moved.verify()
+    # A microsecond of effort for a detour: the rest is planned again, and verifies.
+    capped = plan.replan(at, without=[hold], repair_max_effort_s=1e-6)
+    assert capped.found and capped.verify()
+    assert "a detour rejoining" not in capped.notes[0]
 
 
 def test_replan_bad_input(wall3m_plan):
@@ -341,5 +345,7 @@ def test_replan_bad_input(wall3m_plan):
     assert e.value.field == "moved"
     with pytest.raises(errors.InputError, match="time_limit"):
         plan.replan(3, time_limit=-1.0)
+    with pytest.raises(errors.InputError, match="repair_max_effort_s"):
+        plan.replan(3, repair_max_effort_s=0.0)
     with pytest.raises(errors.InputError, match="plan"):
         clamber.plan("symmetric").replan(0)

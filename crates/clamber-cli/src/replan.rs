@@ -33,6 +33,10 @@ pub struct Args {
     /// Wall-clock cap in seconds.
     #[arg(long)]
     time_limit: Option<f64>,
+    /// Cap on a detour's effort, in seconds of the work model (default: the plan's own setting); past it the
+    /// rest of the climb is planned again.
+    #[arg(long, value_name = "S")]
+    repair_max_effort_s: Option<f64>,
     /// Write the new plan here (JSON, `clamber-plan/1`; its problem is the changed wall, starting where the
     /// robot stands; `-` for standard output).
     #[arg(long)]
@@ -63,6 +67,9 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         crate::output::prepare("--out", out, &[a.plan.as_path()], &["json"])?;
     }
     crate::time_limit(a.time_limit)?;
+    if let Some(cap) = a.repair_max_effort_s.filter(|c| !(*c > 0.0 && *c <= 1e7)) {
+        return Err(CliError::Usage(format!("--repair-max-effort-s must be in (0, 10000000] s, got {cap}")));
+    }
     let file = PlanFile::load_strict(&a.plan).map_err(|e| CliError::Usage(format!("not a plan file: {e}")))?;
     let change = WallChange { removed: a.without.iter().map(|&h| HoldId(h)).collect(), moved: a.moved.clone() };
     let stop = clamber::prm::Termination::never().or_cancel(crate::interrupt::arm());
@@ -71,6 +78,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         change,
         seed: a.seed,
         time_limit: a.time_limit,
+        repair_max_effort_s: a.repair_max_effort_s,
         classifier: a.classifier.clone(),
         model: None,
         stop,

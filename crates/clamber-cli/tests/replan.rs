@@ -37,6 +37,24 @@ fn replan_after_a_hold_is_gone_verifies() {
     ]);
     assert_eq!(code, 0, "{out}{err}");
     assert!(out.contains("replanned from motion 10"), "{out}");
+    // A microsecond of effort for the detour: the rest is planned again, and the new plan verifies too.
+    let capped = dir.join("capped.json");
+    let (code, out, err) = clamber(&[
+        "replan",
+        plan.to_str().unwrap(),
+        "--at",
+        &at.to_string(),
+        "--without",
+        &hold.to_string(),
+        "--repair-max-effort-s",
+        "1e-6",
+        "--out",
+        capped.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(!out.contains("a detour rejoining"), "{out}");
+    let (code, out, err) = clamber(&["verify", capped.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
     let (code, out, err) = clamber(&["verify", new.to_str().unwrap()]);
     assert_eq!(code, 0, "{out}{err}");
     let (code, out, _) = clamber(&["replan", plan.to_str().unwrap(), "--at", "0", "--json"]);
@@ -57,6 +75,8 @@ fn replan_after_a_hold_is_gone_verifies() {
         (vec!["--at", "1", "--without", &goal.to_string()], "removes the goal hold"),
         (vec!["--at", "-1"], "--at"),
         (vec!["--at", "1", "--time-limit", "-3"], "--time-limit"),
+        (vec!["--at", "1", "--repair-max-effort-s", "0"], "--repair-max-effort-s"),
+        (vec!["--at", "1", "--repair-max-effort-s", "nan"], "--repair-max-effort-s"),
     ] {
         let mut all = vec!["replan", plan.to_str().unwrap()];
         all.extend(args.iter().copied());

@@ -35,6 +35,10 @@ pub struct ReplanOptions {
     pub seed: Option<u64>,
     /// A wall-clock cap (s) for the replanning; `None`: the plan's own setting.
     pub time_limit: Option<f64>,
+    /// The cap on a detour's effort (s of the effort model,
+    /// [`RouteSettings::repair_max_effort_s`](crate::search::RouteSettings::repair_max_effort_s)), past which
+    /// the rest is planned again; `None`: the plan's own setting.
+    pub repair_max_effort_s: Option<f64>,
     /// The classifier to plan with, a shipped name or a model file; `None`: the one the plan records (by its
     /// name: shipped, or the one the default choice gives, e.g. a registered model).
     pub classifier: Option<String>,
@@ -88,6 +92,9 @@ pub fn replan_file(file: &PlanFile, options: &ReplanOptions) -> Result<Replanned
     let mut settings: MspSettings = recorded.settings.msp;
     if options.time_limit.is_some() {
         settings.wall_clock_s = options.time_limit;
+    }
+    if let Some(cap) = options.repair_max_effort_s {
+        settings.route.repair_max_effort_s = cap;
     }
     let seed = options.seed.unwrap_or(recorded.seed);
     let posterior = recorded.settings.posterior.unwrap_or(crate::search::Posterior::Binary);
