@@ -25,32 +25,19 @@ fn replan_after_a_hold_is_gone_verifies() {
         .flat_map(|m| m["stance"].as_array().unwrap().iter().filter_map(|h| h.as_u64()))
         .find(|h| !held.contains(h) && *h != goal)
         .expect("a hold ahead");
-    let (code, out, err) = clamber(&[
-        "replan",
-        plan.to_str().unwrap(),
-        "--at",
-        &at.to_string(),
-        "--without",
-        &hold.to_string(),
-        "--out",
-        new.to_str().unwrap(),
-    ]);
+    let (at_s, hold_s) = (at.to_string(), hold.to_string());
+    let replan = |extra: &[&str], out: &std::path::Path| {
+        let mut args = vec!["replan", plan.to_str().unwrap(), "--at", &at_s, "--without", &hold_s];
+        args.extend_from_slice(extra);
+        args.extend(["--out", out.to_str().unwrap()]);
+        clamber(&args)
+    };
+    let (code, out, err) = replan(&[], &new);
     assert_eq!(code, 0, "{out}{err}");
     assert!(out.contains("replanned from motion 10"), "{out}");
     // A microsecond of effort for the detour: the rest is planned again, and the new plan verifies too.
     let capped = dir.join("capped.json");
-    let (code, out, err) = clamber(&[
-        "replan",
-        plan.to_str().unwrap(),
-        "--at",
-        &at.to_string(),
-        "--without",
-        &hold.to_string(),
-        "--repair-max-effort-s",
-        "1e-6",
-        "--out",
-        capped.to_str().unwrap(),
-    ]);
+    let (code, out, err) = replan(&["--repair-max-effort-s", "1e-6"], &capped);
     assert_eq!(code, 0, "{out}{err}");
     assert!(!out.contains("a detour rejoining"), "{out}");
     let (code, out, err) = clamber(&["verify", capped.to_str().unwrap()]);
