@@ -25,6 +25,9 @@ fn ignored_flags_follow_the_planners_settings_types() {
     assert!(ignored(&["--explore-budget", "5", "--no-connectability"], PlannerKind::Fuzzy).is_empty());
     assert!(ignored(&["--no-connectability"], PlannerKind::Basic).is_empty());
     assert_eq!(ignored(&["--heuristic-weight", "1"], PlannerKind::Pruned), ["--heuristic-weight"]);
+    // Replanning's detour needs a classifier: Basic-MSP's replanning plans the rest again at once.
+    assert!(ignored(&["--repair-max-effort-s", "1"], PlannerKind::Fuzzy).is_empty());
+    assert_eq!(ignored(&["--repair-max-effort-s", "1"], PlannerKind::Basic), ["--repair-max-effort-s"]);
 }
 
 #[test]
