@@ -4,7 +4,7 @@
 use crate::CliError;
 use clamber::model::{HoldId, Vector2};
 use clamber::replan::{ReplanFileError, ReplanOptions};
-use clamber::search::{PlanFile, PlanStatus, Repair, WallChange};
+use clamber::search::{PlanError, PlanFile, PlanStatus, Repair, ReplanError, WallChange};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -67,9 +67,6 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         crate::output::prepare("--out", out, &[a.plan.as_path()], &["json"])?;
     }
     crate::time_limit(a.time_limit)?;
-    if let Some(cap) = a.repair_max_effort_s.filter(|c| !(*c > 0.0 && *c <= 1e7)) {
-        return Err(CliError::Usage(format!("--repair-max-effort-s must be in (0, 10000000] s, got {cap}")));
-    }
     let file = PlanFile::load_strict(&a.plan).map_err(|e| CliError::Usage(format!("not a plan file: {e}")))?;
     let change = WallChange { removed: a.without.iter().map(|&h| HoldId(h)).collect(), moved: a.moved.clone() };
     let stop = clamber::prm::Termination::never().or_cancel(crate::interrupt::arm());
@@ -88,6 +85,13 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     crate::interrupt::disarm();
     let replanned = replanned.map_err(|e| match e {
         ReplanFileError::Run(clamber::RunError::Classifier(c)) => crate::classifier_error(&c),
+        // The cap given here out of range, named by its flag (a setting the plan file records, by its field).
+        ReplanFileError::Run(clamber::RunError::Plan(PlanError::Settings(s)))
+        | ReplanFileError::Replan(ReplanError::Plan(PlanError::Settings(s)))
+            if a.repair_max_effort_s.is_some() && s.field == "route.repair_max_effort_s" =>
+        {
+            CliError::Usage(crate::flags::settings_message(&s))
+        }
         e => CliError::Usage(format!("{}: {e}", a.plan.display())),
     })?;
     let secs = t0.elapsed().as_secs_f64();
