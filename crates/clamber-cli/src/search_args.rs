@@ -188,10 +188,7 @@ impl SearchArgs {
             ("route.starting_witnesses", s.route.starting_witnesses != d.route.starting_witnesses),
             ("predict_connectability", s.predict_connectability != d.predict_connectability),
         ];
-        // `clamber replan` reads the detour's cap from the plan of every planner with a classifier.
-        let replan_reads = |f: &str| f == "route.repair_max_effort_s" && planner != PlannerKind::Basic;
-        let unread = |f: &str| !planner.reads(f) && !replan_reads(f);
-        set.iter().filter(|(f, changed)| *changed && unread(f)).map(|(f, _)| flag_of(f)).collect()
+        set.iter().filter(|(f, changed)| *changed && !planner.reads(f)).map(|(f, _)| flag_of(f)).collect()
     }
 }
 

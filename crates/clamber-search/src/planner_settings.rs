@@ -264,6 +264,10 @@ fn fields_of<S: PlannerSettings + Default>() -> Vec<String> {
     out
 }
 
+/// The record's fields that replanning (`replan/mod.rs`) reads from the plan of any planner with a classifier,
+/// beyond its planner's own: its detour's cap. (Basic-MSP's replanning plans the rest again at once.)
+const REPLANNING_FIELDS: [&str; 1] = ["route.repair_max_effort_s"];
+
 impl PlannerKind {
     /// The record's fields this planner reads (`prior`, `route.segment_length`): those of its settings type.
     pub fn settings_fields(self) -> Vec<String> {
@@ -275,9 +279,12 @@ impl PlannerKind {
         }
     }
 
-    /// Whether this planner reads the record's field `field` (a path: `route.segment_length`).
+    /// Whether this planner reads the record's field `field` (a path: `route.segment_length`): a field of its
+    /// settings type, or, for a planner with a classifier, one that replanning its plans reads
+    /// (`route.repair_max_effort_s`, the cap on a replanning's detour).
     pub fn reads(self, field: &str) -> bool {
         self.settings_fields().iter().any(|f| f == field)
+            || (self != PlannerKind::Basic && REPLANNING_FIELDS.contains(&field))
     }
 }
 
@@ -300,5 +307,7 @@ mod tests {
         assert_eq!(BasicSettings::from_record(&odd).record().prior, MspSettings::default().prior);
         assert!(PlannerKind::Basic.reads("explore_budget") && !PlannerKind::Basic.reads("path_budget"));
         assert!(!PlannerKind::Pruned.reads("explore_budget") && PlannerKind::Fuzzy.reads("explore_budget"));
+        assert!(PlannerKind::Fuzzy.reads("route.repair_max_effort_s"));
+        assert!(!PlannerKind::Basic.reads("route.repair_max_effort_s"));
     }
 }
