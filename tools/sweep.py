@@ -90,10 +90,12 @@ def one(clamber, out, seed):
     os.makedirs(d, exist_ok=True)
     kind, make = recipe(rng, seed)
     problem, plan_file, new_file = (os.path.join(d, f) for f in ("problem.json", "plan.json", "replan.json"))
-    rc, _, err, _ = run(clamber, make + ["--out", problem, "--force"], 300)
-    rec = {"seed": seed, "kind": kind, "terrain": " ".join(make), "terrain_rc": rc}
+    # Step counts cap their own exhaustive search (exit 1 when it runs out), within the process timeout.
+    cap = ["--time-limit", "240"] if kind in ("steps", "ladder") else []
+    rc, so, err, _ = run(clamber, make + cap + ["--out", problem, "--force"], 300)
+    rec = {"seed": seed, "kind": kind, "terrain": " ".join(make + cap), "terrain_rc": rc}
     if rc != 0:
-        rec["terrain_err"] = err[-300:]
+        rec["terrain_err"] = (err + so)[-300:]
         return rec
     classifier, plan_seed = rng.choice(["nn", "nn-large", "nn-wall"]), rng.randint(1, 1000)
     rc, so, err, t = run(clamber, ["plan", problem, "--classifier", classifier, "--seed", str(plan_seed),

@@ -169,6 +169,7 @@ def random_problem(
     steps: Optional[int] = None,
     tries: int = 20,
     budget: int = 2000,
+    time_limit: Optional[float] = None,
     *,
     holds: int = ...,
     width: float = ...,
@@ -179,7 +180,9 @@ def random_problem(
     friction: float = ...,
     ladder_rung: Optional[float] = ...,
 ) -> Problem:
-    """A random problem (``clamber terrain``); with ``steps``, one whose goal is first reached after exactly that many motions."""
+    """A random problem (``clamber terrain``); with ``steps``, one whose goal is first reached after exactly that many motions.
+
+    ``time_limit`` caps the search for such a goal in seconds; ``Stopped`` is raised when it runs out."""
 
 def wall_problem(
     seed: int = 1,

@@ -5,7 +5,7 @@ use crate::convert::{array, merged, rows_f64, to_py};
 use crate::errors;
 use clamber::model::problem::{Inline, ProblemSpec, StartSpec};
 use clamber::model::{CONFIG_DIM, HoldId, HoldSpec, NUM_LIMBS, RobotSpec, Stance, TerrainSpec};
-use clamber::search::generate::{TerrainParams, WallParams};
+use clamber::search::generate::{self, StepsOutcome, TerrainParams, WallParams};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyType};
 use std::path::PathBuf;
@@ -458,9 +458,10 @@ pub fn shipped_problems() -> Vec<&'static str> {
 /// A random problem (`clamber terrain`): `holds` holds over a `width` x `height` region above the start, at
 /// least `min_spacing` apart (keywords of the generator's parameters: holds, width, height, min_spacing,
 /// normal_spread_deg, incline_deg, friction, ladder_rung). With `steps`, the first seed from `seed` on (of
-/// `tries`) whose terrain has a hold first graspable after exactly that many motions, that hold the goal.
+/// `tries`) whose terrain has a hold first graspable after exactly that many motions, that hold the goal;
+/// `time_limit` caps that search in seconds (`Stopped` when it runs out).
 #[pyfunction]
-#[pyo3(signature = (seed = 1, robot = None, name = None, steps = None, tries = 20, budget = 2000, **params))]
+#[pyo3(signature = (seed = 1, robot = None, name = None, steps = None, tries = 20, budget = 2000, time_limit = None, **params))]
 pub fn random_problem(
     py: Python<'_>,
     seed: u64,
@@ -469,6 +470,7 @@ pub fn random_problem(
     steps: Option<u32>,
     tries: u64,
     budget: u64,
+    time_limit: Option<f64>,
     params: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Problem> {
     let p: TerrainParams = match params {
@@ -481,7 +483,7 @@ pub fn random_problem(
     let robot = robot.map_or_else(clamber::shipped::robot, |r| r.robot);
     let name = name.unwrap_or_else(|| format!("random-{seed}"));
     let problem = match steps {
-        None => py.detach(|| clamber::search::generate::random_problem(&robot, &p, seed, &name)),
+        None => py.detach(|| generate::random_problem(&robot, &p, seed, &name)),
         Some(s) => {
             if !((2..=1000).contains(&s) && s % 2 == 0) {
                 return Err(errors::argument("steps", format!("must be an even number in 2..=1000, got {s}")));
@@ -489,11 +491,26 @@ pub fn random_problem(
             if !(1..=1_000_000_000).contains(&budget) {
                 return Err(errors::argument("budget", format!("must be in 1..=1000000000 samples, got {budget}")));
             }
+            let limit = crate::convert::seconds("time_limit", time_limit)?;
             let seeds = seed..seed.saturating_add(tries);
-            py.detach(|| {
-                clamber::search::generate::problem_with_steps(&robot, &p, s, budget, seeds, &name, &mut |_, _| ())
-            })
-            .map(|(_, problem)| problem)
+            let outcome = py.detach(|| {
+                let deadline = limit.map(|t| std::time::Instant::now() + std::time::Duration::from_secs_f64(t));
+                generate::problem_with_steps_until(&robot, &p, s, budget, seeds, &name, deadline, &mut |_, _| ())
+            });
+            match outcome {
+                StepsOutcome::Found { problem, .. } => Some(*problem),
+                StepsOutcome::NoSeed => None,
+                StepsOutcome::TimedOut { seed: at } => {
+                    return Err(errors::raise(
+                        "Stopped",
+                        format!(
+                            "the time limit ({} s, time_limit) ran out while searching the step counts of seed {at}",
+                            time_limit.unwrap_or_default()
+                        ),
+                        &[],
+                    ));
+                }
+            }
         }
     };
     problem.map(|problem| Problem { problem }).ok_or_else(|| {

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -229,6 +230,22 @@ def test_random_problem_with_steps():
     p = clamber.random_problem(seed=1, steps=2, holds=20)
     plan = clamber.plan(p)
     assert plan.found and len(plan) >= 2
+
+
+def test_random_problem_with_steps_stops_at_its_time_limit():
+    # A recipe of tools/sweep.py whose exhaustive search takes minutes.
+    slow = dict(holds=21, width=0.85, height=0.96, min_spacing=0.16, normal_spread_deg=23.0)
+    t = time.monotonic()
+    with pytest.raises(errors.Stopped, match="seed 3127"):
+        clamber.random_problem(seed=3127, steps=8, tries=10, budget=50_000, time_limit=0.3, **slow)
+    assert time.monotonic() - t < 10
+    with pytest.raises(errors.InputError) as e:
+        clamber.random_problem(steps=4, time_limit=0)
+    assert e.value.field == "time_limit"
+    # A limit that does not run out changes nothing.
+    assert clamber.random_problem(seed=1, steps=2, holds=20, time_limit=3600) == clamber.random_problem(
+        seed=1, steps=2, holds=20
+    )
 
 
 def test_random_problem_bad_parameters():

@@ -3,7 +3,7 @@
 
 use crate::CliError;
 use clamber::model::{Inline, Robot};
-use clamber::search::generate::{TerrainParams, WallParams, problem_with_steps};
+use clamber::search::generate::{StepsOutcome, TerrainParams, WallParams, problem_with_steps_until};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -56,6 +56,10 @@ pub struct TerrainArgs {
     /// Sampler budget of the exhaustive search per transition.
     #[arg(long, default_value_t = 50_000)]
     pub(crate) budget: u64,
+    /// Wall-clock cap in seconds on the search for a seed: the exhaustive search of a terrain of many holds
+    /// and a long step count can take minutes. When it runs out, no problem is written (exit 1).
+    #[arg(long, conflicts_with = "wall")]
+    pub(crate) time_limit: Option<f64>,
     /// Problem name.
     #[arg(long, default_value = "random")]
     pub(crate) name: String,
@@ -90,6 +94,7 @@ pub fn terrain(a: TerrainArgs) -> Result<ExitCode, CliError> {
     if !(1..=1_000_000_000).contains(&a.budget) {
         return Err(CliError::Usage(format!("--budget must be in 1..=1000000000 samples, got {}", a.budget)));
     }
+    let deadline = crate::time_limit(a.time_limit)?.map(|d| std::time::Instant::now() + d);
     crate::output::prepare("--out", &a.out, &[], &["ron", "json"])?;
     let robot = Robot::lemur2b();
     let spin = crate::progress::spinner("generating terrains and searching their step counts");
@@ -103,11 +108,27 @@ pub fn terrain(a: TerrainArgs) -> Result<ExitCode, CliError> {
             )
         });
     };
-    let found = problem_with_steps(&robot, &params, steps, a.budget, seeds, &a.name, &mut missed);
+    let found = problem_with_steps_until(&robot, &params, steps, a.budget, seeds, &a.name, deadline, &mut missed);
     spin.finish_and_clear();
-    let Some((seed, problem)) = found else {
-        crate::say!("no seed in {}..{} gives a {}-step problem", a.seed, a.seed + a.tries, steps);
-        return Ok(ExitCode::from(1));
+    let (seed, problem) = match found {
+        StepsOutcome::Found { seed, problem } => (seed, *problem),
+        StepsOutcome::NoSeed => {
+            crate::say!("no seed in {}..{} gives a {}-step problem", a.seed, a.seed + a.tries, steps);
+            return Ok(ExitCode::from(1));
+        }
+        StepsOutcome::TimedOut { seed } => {
+            let limit = clamber::model::error::show(a.time_limit.unwrap_or_default());
+            let before = match seed - a.seed {
+                0 => String::new(),
+                1 => format!(" (seed {} gives no {steps}-step problem)", a.seed),
+                _ => format!(" (seeds {} to {} give no {steps}-step problem)", a.seed, seed - 1),
+            };
+            crate::say!(
+                "the time limit ({limit} s, --time-limit) ran out while searching the step counts of seed \
+                 {seed}{before}: no problem written"
+            );
+            return Ok(ExitCode::from(1));
+        }
     };
     let goal = problem.goal_hold;
     let mut spec = problem.spec();

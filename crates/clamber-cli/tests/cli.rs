@@ -392,6 +392,32 @@ fn terrain_makes_tall_walls_at_a_density_with_the_goal_at_the_top() {
     std::fs::remove_dir_all(&d).ok();
 }
 
+/// `clamber terrain --steps --time-limit` caps the exhaustive search for a seed; wall mode takes no time limit.
+#[test]
+fn terrain_stops_its_step_count_search_at_the_time_limit() {
+    let d = std::env::temp_dir().join(format!("clamber-cli-steps-limit-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let x = d.join("x.ron");
+    let (code, _, err) = clamber(&["terrain", "--wall", "--time-limit", "5", "--out", x.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("cannot be used with"), "{err}");
+    // A step count's search that would take minutes (a recipe of tools/sweep.py) stops at --time-limit, says
+    // so, and writes nothing.
+    let slow = ["--holds", "21", "--steps", "8", "--width", "0.85", "--height", "0.96", "--min-spacing", "0.16"];
+    let args = [&["terrain"], &slow[..], &["--normal-spread", "23", "--seed", "3127", "--time-limit", "0.3"]].concat();
+    let t = std::time::Instant::now();
+    let (code, out, err) = clamber(&[&args[..], &["--out", x.to_str().unwrap()]].concat());
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(out.contains("the time limit (0.3 s, --time-limit) ran out while searching"), "{out}");
+    assert!(out.contains("seed 3127: no problem written"), "{out}");
+    assert!(t.elapsed() < std::time::Duration::from_secs(10), "took {:?}", t.elapsed());
+    assert!(!x.exists());
+    let (code, _, err) = clamber(&["terrain", "--steps", "4", "--time-limit", "-1", "--out", x.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--time-limit must be in (0, 10000000] seconds, got -1"), "{err}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
 /// `--log-queries` writes one JSON line per one-step query; a wrong extension, the plan's own file, and
 /// `--no-connectability` with a planner that has no prediction are usage errors (exit 2).
 #[test]

@@ -352,6 +352,9 @@ pub type StepCounts = std::collections::BTreeMap<u32, usize>;
 /// The first seed of `seeds` whose random terrain (`p`) has a hold first graspable after exactly `steps`
 /// motions (exhaustive search, `budget` samples per transition), with its problem (that hold the goal);
 /// `missed` hears of every seed that has none. `None` when no seed of the range has one.
+///
+/// The search has no wall-clock cap and can take minutes on terrains of many holds and a long step count:
+/// [`problem_with_steps_until`] stops at a deadline.
 pub fn problem_with_steps(
     robot: &Robot,
     p: &TerrainParams,
@@ -361,13 +364,63 @@ pub fn problem_with_steps(
     name: &str,
     missed: &mut dyn FnMut(u64, &StepCounts),
 ) -> Option<(u64, Problem)> {
+    match problem_with_steps_until(robot, p, steps, budget, seeds, name, None, missed) {
+        StepsOutcome::Found { seed, problem } => Some((seed, *problem)),
+        StepsOutcome::NoSeed | StepsOutcome::TimedOut { .. } => None,
+    }
+}
+
+/// How [`problem_with_steps_until`] ended.
+#[derive(Debug, Clone)]
+pub enum StepsOutcome {
+    /// `seed`'s terrain has a hold first graspable after exactly the steps asked for; `problem` has it as
+    /// its goal.
+    Found {
+        /// The seed whose terrain it is.
+        seed: u64,
+        /// The problem, its goal that hold.
+        problem: Box<Problem>,
+    },
+    /// No seed of the range has such a hold (each was searched to the end, or to the search's cap of
+    /// transitions).
+    NoSeed,
+    /// The deadline came while `seed`'s terrain was searched; the seeds before it have no such hold, and
+    /// nothing is known of `seed` and the seeds after it.
+    TimedOut {
+        /// The seed being searched when the deadline came.
+        seed: u64,
+    },
+}
+
+/// [`problem_with_steps`] that stops at `deadline`, between transitions and inside a transition's
+/// sampling ([`min_steps_until`]). A seed whose search the deadline cut short gives
+/// [`StepsOutcome::TimedOut`] even where the holds found so far include one at `steps`: the answer is then
+/// only ever a completed search's.
+#[allow(clippy::too_many_arguments)]
+pub fn problem_with_steps_until(
+    robot: &Robot,
+    p: &TerrainParams,
+    steps: u32,
+    budget: u64,
+    seeds: std::ops::Range<u64>,
+    name: &str,
+    deadline: Option<std::time::Instant>,
+    missed: &mut dyn FnMut(u64, &StepCounts),
+) -> StepsOutcome {
+    let late = || deadline.is_some_and(|d| std::time::Instant::now() >= d);
     for seed in seeds {
+        if late() {
+            return StepsOutcome::TimedOut { seed };
+        }
         let Some(mut problem) = random_problem(robot, p, seed, name) else { continue };
-        let depths = min_steps(&problem, budget, steps, 200_000, seed);
+        let (depths, finished) = min_steps_until(&problem, budget, steps, 200_000, seed, deadline);
+        if !finished && late() {
+            return StepsOutcome::TimedOut { seed };
+        }
         match choose_goal(&problem, &depths, steps) {
             Some(goal) => {
                 problem.goal_hold = goal;
-                return Some((seed, problem));
+                return StepsOutcome::Found { seed, problem: Box::new(problem) };
             }
             None => {
                 let mut counts = StepCounts::new();
@@ -378,7 +431,7 @@ pub fn problem_with_steps(
             }
         }
     }
-    None
+    StepsOutcome::NoSeed
 }
 
 impl TerrainParams {

@@ -97,3 +97,38 @@ fn the_step_count_stops_at_its_deadline_on_a_300_000_hold_wall() {
     assert!(!finished, "a search of this wall cannot finish in 0.3 s");
     assert!(t.elapsed() < Duration::from_secs(5), "took {:?}", t.elapsed());
 }
+
+/// The step-count generator of `clamber terrain --steps` stops at its deadline: these parameters (a random
+/// recipe of `tools/sweep.py`, seed 3127) kept its exhaustive search busy for over 300 s before it had one.
+/// A deadline far off changes nothing: the same seed and goal as without one.
+#[test]
+fn the_step_count_generator_stops_at_its_deadline() {
+    use clamber_search::generate::{StepsOutcome, TerrainParams, problem_with_steps, problem_with_steps_until};
+    let robot = clamber_model::Robot::lemur2b();
+    let slow = TerrainParams {
+        holds: 21,
+        width: 0.85,
+        height: 0.96,
+        min_spacing: 0.16,
+        normal_spread_deg: 23.0,
+        ..TerrainParams::default()
+    };
+    let t = Instant::now();
+    let deadline = Some(t + Duration::from_millis(300));
+    let outcome = problem_with_steps_until(&robot, &slow, 8, 50_000, 3127..3137, "slow", deadline, &mut |_, _| ());
+    assert!(matches!(outcome, StepsOutcome::TimedOut { seed: 3127 }), "{outcome:?}");
+    assert!(t.elapsed() < Duration::from_secs(5), "took {:?}", t.elapsed());
+    let quick = TerrainParams { holds: 12, ..TerrainParams::default() };
+    let mut missed = Vec::new();
+    let found = problem_with_steps(&robot, &quick, 4, 2000, 1..20, "quick", &mut |s, _| missed.push(s));
+    let (seed, problem) = found.expect("a 4-step problem among 19 seeds");
+    let far = Some(Instant::now() + Duration::from_secs(3600));
+    let mut missed_until = Vec::new();
+    match problem_with_steps_until(&robot, &quick, 4, 2000, 1..20, "quick", far, &mut |s, _| missed_until.push(s)) {
+        StepsOutcome::Found { seed: s, problem: p } => {
+            assert_eq!((s, p.goal_hold), (seed, problem.goal_hold));
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(missed, missed_until);
+}
