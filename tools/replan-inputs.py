@@ -10,7 +10,8 @@ the motions at a quarter, a half and three quarters of the plan (even indices: w
 grasped) without the first hold the next five motions grasp that the robot does not hold and that is not the
 goal, once with each build (`clamber replan --time-limit 60`; OLD gets the plan file with the settings fields
 it does not know removed), and checks every new plan with NEW's `clamber verify --reference`. One JSON line
-per replanning on standard output; OUT_DIR/rows.json holds them all.
+per replanning on standard output (with each build's time, effort and new plan's motions); OUT_DIR/rows.json
+holds them all.
 """
 
 import json
@@ -66,6 +67,10 @@ def main(new, old, in_dir, out_dir):
                 args = [build, "replan", plan_file, "--at", str(at), "--without", str(hold)]
                 rc, so, se, t = run(args + ["--time-limit", "60", "--out", out, "--force"])
                 r = {"rc": rc, "t": round(t, 3), "how": (so.splitlines() or [""])[0].split(": ", 1)[-1][:60]}
+                if rc in (0, 1) and os.path.exists(out):
+                    # The effort model's seconds: deterministic, so builds compare without timing noise.
+                    stats = json.load(open(out))["stats"]
+                    r.update(effort_s=round(stats["effort"] * 1e-9, 4), new_motions=stats["path_length"])
                 if rc == 0:
                     v, _, ve, _ = run([new, "verify", out, "--reference"])
                     r["verify"] = v

@@ -42,7 +42,7 @@ pub struct ReplanRun {
     pub at: usize,
     /// The hold taken away.
     pub removed: u32,
-    /// How the new plan was made (`unchanged`, `substituted`, `rejoined`, `replanned`, `not_found`).
+    /// How the new plan was made (`unchanged`, `substituted`, `rejoined`, `bridged`, `replanned`, `not_found`).
     pub how: String,
     /// Whether a new plan was found.
     pub found: bool,
@@ -54,6 +54,10 @@ pub struct ReplanRun {
     pub reused: usize,
     /// The replanning's time (s), verification excluded.
     pub time_s: f64,
+    /// Its effort (`stats.effort`, in seconds of the deterministic effort model): the same at any thread
+    /// count and machine load, so builds compare run for run without the noise of timing.
+    #[serde(default)]
+    pub effort_s: f64,
 }
 
 /// What the replanning suite measured.
@@ -111,6 +115,7 @@ impl Replanning {
                             motions: r.planned.file.motions.len(),
                             reused: r.reused,
                             time_s,
+                            effort_s: r.planned.result.stats.effort as f64 * 1e-9,
                         },
                         Err(e) => return Err(BenchError::Plan(e.to_string())),
                     };
@@ -129,6 +134,7 @@ fn how(r: clamber::search::Repair) -> &'static str {
         Unchanged => "unchanged",
         Substituted { .. } => "substituted",
         Rejoined { .. } => "rejoined",
+        Bridged { .. } => "bridged",
         Replanned => "replanned",
         NotFound => "not_found",
     }
@@ -143,7 +149,7 @@ impl ReplanReport {
     /// One row per height: replannings, found and verified, the median and largest time, how they were made.
     pub fn tables(&self) -> String {
         let mut out = String::from(
-            "| wall (m) | replannings | found | verified | median time (s) | 90th percentile (s) | largest (s) | unchanged / substituted / rejoined / replanned / not found |\n|---|---|---|---|---|---|---|---|\n",
+            "| wall (m) | replannings | found | verified | median time (s) | 90th percentile (s) | largest (s) | unchanged / substituted / rejoined / bridged / replanned / not found |\n|---|---|---|---|---|---|---|---|\n",
         );
         for &h in &self.heights {
             let runs: Vec<&ReplanRun> = self.runs.iter().filter(|r| r.height == h).collect();
@@ -157,7 +163,7 @@ impl ReplanReport {
             let count = |w: &str| runs.iter().filter(|r| r.how == w).count();
             let _ = writeln!(
                 out,
-                "| {h} | {} | {} | {} | {med:.3} | {p90:.3} | {:.3} | {} / {} / {} / {} / {} |",
+                "| {h} | {} | {} | {} | {med:.3} | {p90:.3} | {:.3} | {} / {} / {} / {} / {} / {} |",
                 runs.len(),
                 runs.iter().filter(|r| r.found).count(),
                 runs.iter().filter(|r| r.verified).count(),
@@ -165,6 +171,7 @@ impl ReplanReport {
                 count("unchanged"),
                 count("substituted"),
                 count("rejoined"),
+                count("bridged"),
                 count("replanned"),
                 count("not_found"),
             );

@@ -102,6 +102,9 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
             format!("the plan's stances with hold {} in place, rejoining it at its motion {rejoined}", hold.0)
         }
         Repair::Rejoined { at_motion } => format!("a detour rejoining the plan at its motion {at_motion}"),
+        Repair::Bridged { at_motion } => {
+            format!("a plan past the change and a detour from there, rejoining the plan at its motion {at_motion}")
+        }
         Repair::Replanned => "the rest of the climb planned again".to_string(),
         Repair::NotFound => "nothing found within budget".to_string(),
     };

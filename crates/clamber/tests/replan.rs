@@ -159,3 +159,33 @@ fn a_detour_past_its_effort_cap_gives_way_to_planning_the_rest_again() {
     assert_eq!(r.reused, 0);
     clamber::verify::verify_plan(&r.planned.file).unwrap_or_else(|v| panic!("at {at}: {v}"));
 }
+
+/// On the 12 m wall, where a detour finds nothing near the change and most of the old plan lies ahead, the
+/// planner plans past the change to a hold the old plan grasps further on, and a detour from there rejoins
+/// the old plan's rest: the new plan verifies and ends with the old plan's motions, as many as it says.
+#[test]
+fn a_bridge_past_the_change_rejoins_the_rest_of_a_tall_climb() {
+    let problem = clamber::shipped::problem("wall-12m").unwrap();
+    let planned = clamber::plan_default(&problem).unwrap();
+    assert!(planned.found());
+    let file = &planned.file;
+    let old = &file.motions;
+    let mut bridged = 0;
+    for at in [34, 58, 82] {
+        let hold = next_hold(file, at);
+        let options =
+            ReplanOptions { at, change: WallChange { removed: vec![hold], moved: vec![] }, ..Default::default() };
+        let r = replan_file(file, &options).unwrap();
+        assert!(r.planned.found(), "at {at}: {:?}", r.planned.result.status);
+        clamber::verify::verify_plan(&r.planned.file).unwrap_or_else(|v| panic!("at {at}: {v}"));
+        let new = &r.planned.file.motions;
+        assert!(new.iter().all(|m| !m.stance.uses(hold)), "at {at}");
+        assert_eq!(new[new.len() - r.reused..], old[old.len() - r.reused..], "at {at}");
+        if let Repair::Bridged { at_motion } = r.how {
+            bridged += 1;
+            assert!(at_motion > at, "at {at}: rejoined at {at_motion}");
+            assert_eq!(r.reused, old.len() - at_motion - 1, "at {at}");
+        }
+    }
+    assert!(bridged > 0, "no replanning of the three bridged");
+}

@@ -20,7 +20,11 @@
 //!    together at an effort of
 //!    [`RouteSettings::repair_max_effort_s`](crate::RouteSettings::repair_max_effort_s): a detour that costs
 //!    more than planning the rest again is not worth waiting for.
-//! 3. **Fallback.** If no repair is found, the planner plans the whole rest of the climb from where the robot
+//! 3. **Bridge.** (`bridge.rs`) If the detour found nothing and much of the valid rest lies ahead, the
+//!    planner plans, with the run's full budgets, only past the change: to grasping a hold the old plan grasps
+//!    further on (past the stances the detour tried, beyond Route-MSP's direct distance from the robot), and
+//!    a detour as in step 2 rejoins the old plan's rest from there.
+//! 4. **Fallback.** If no repair is found, the planner plans the whole rest of the climb from where the robot
 //!    stands, with the run's full budgets.
 //!
 //! What the first run learned and is still valid is thus reused as the old plan's motions, which are
@@ -46,7 +50,10 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::time::Instant;
 
+mod bridge;
 mod substitute;
+pub use bridge::BRIDGE_MIN_LEFT;
+use bridge::Bridged;
 use substitute::substitute;
 
 /// Stances of the valid rest of the plan that a repair tries to rejoin, nearest first.
@@ -195,6 +202,12 @@ pub enum Repair {
         /// The index in the old plan of the motion through the stance rejoined.
         at_motion: usize,
     },
+    /// A plan past the change to a hold the old plan grasps further on, then a detour from there to a
+    /// stance of the old plan's rest, which follows (`bridge.rs`).
+    Bridged {
+        /// The index in the old plan of the motion through the stance rejoined.
+        at_motion: usize,
+    },
     /// The whole rest planned again.
     Replanned,
     /// Nothing found within the budgets (see the result's status).
@@ -259,10 +272,10 @@ pub fn replan(
     };
     let mut stats = MspStats::default();
     let mut log = Vec::new();
-    let done = |motions: Vec<Motion>, mut stats: MspStats, log, reused, how| {
+    let done = |motions: Vec<Motion>, goal: Stance, mut stats: MspStats, log, reused, how| {
         stats.path_length = motions.len() as u64;
         stats.time_s.close(t0);
-        let result = PlanResult::found(motions, Some(goal_stance), stats, log);
+        let result = PlanResult::found(motions, Some(goal), stats, log);
         Replanned { problem: here.clone(), result, reused, how }
     };
     if clean == Some(0) {
@@ -272,7 +285,7 @@ pub fn replan(
         if kept[0].stance != stance {
             kept.insert(0, Motion { stance, waypoints: vec![config] });
         }
-        return Ok(done(kept, stats, log, rest.len(), Repair::Unchanged));
+        return Ok(done(kept, goal_stance, stats, log, rest.len(), Repair::Unchanged));
     }
     if let Some(clean) = clean
         && let Some((motions, joined, hold)) = substitute(
@@ -290,7 +303,7 @@ pub fn replan(
         )
     {
         let reused = rest.len() - joined - 1;
-        return Ok(done(motions, stats, log, reused, Repair::Substituted { hold, rejoined: at + joined }));
+        return Ok(done(motions, goal_stance, stats, log, reused, Repair::Substituted { hold, rejoined: at + joined }));
     }
     let predictor = match *planner {
         Planner::Basic => None,
@@ -302,7 +315,20 @@ pub fn replan(
             rejoin(&here, rest, goal_stance, clean, predictor, posterior, settings, seed, stop, &mut stats, &mut log);
         if let Some((motions, index)) = repaired {
             let reused = rest.len() - index - 1;
-            return Ok(done(motions, stats, log, reused, Repair::Rejoined { at_motion: at + index }));
+            return Ok(done(motions, goal_stance, stats, log, reused, Repair::Rejoined { at_motion: at + index }));
+        }
+        let pred = (predictor, posterior);
+        let bridged =
+            bridge::bridge(planner, &here, rest, goal_stance, clean, pred, settings, seed, stop, &mut stats, &mut log);
+        match bridged {
+            Some(Bridged { motions, goal_stance: goal, rejoined: Some(index) }) => {
+                let (reused, how) = (rest.len() - index - 1, Repair::Bridged { at_motion: at + index });
+                return Ok(done(motions, goal, stats, log, reused, how));
+            }
+            Some(Bridged { motions, goal_stance: goal, rejoined: None }) => {
+                return Ok(done(motions, goal, stats, log, 0, Repair::Replanned));
+            }
+            None => {}
         }
     }
     if let Some(reason) = stop.reason() {

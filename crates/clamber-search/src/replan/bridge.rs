@@ -1,0 +1,122 @@
+//! The bridge, which a replanning tries when the detour of the [module documentation](super)'s step 2 found
+//! nothing and the old plan's rest is long: instead of planning the whole rest of the climb again, the
+//! planner plans only past the change, to grasping a hold the old plan grasps further on, and a detour from
+//! there rejoins the old plan's rest, which follows.
+//!
+//! On a tall wall a change near the robot leaves most of the old plan valid, and planning the whole rest
+//! again costs as much as planning that much wall. On the replanning suite's 12 m walls (seeds 1-20) 13
+//! replannings bridged instead, 12 of them with less effort (0.48-1.24 s of the effort model against
+//! 0.85-1.84 s), their plans from 2 motions shorter to 26 longer (docs/performance.md, "A bridge past the
+//! change").
+
+use super::{REJOIN_CANDIDATES, rejoin};
+use crate::connect::MotionQuery;
+use crate::msp::MultiStepPlanner;
+use crate::result::{Motion, MspStats, PlanStatus};
+use crate::route::seeds::splitmix64;
+use crate::settings::MspSettings;
+use crate::{Planner, Posterior, TransitionPredictor};
+use clamber_model::{HoldId, NUM_LIMBS, Problem, Stance};
+use clamber_prm::Termination;
+
+/// Grasp points of the old plan's rest a bridge leaves after the one it plans to: fewer, and the rest is
+/// short enough to plan whole.
+pub const BRIDGE_MIN_LEFT: usize = 6;
+
+/// What a bridge made.
+pub(super) struct Bridged {
+    /// The new motions, from where the robot stands to the goal.
+    pub(super) motions: Vec<Motion>,
+    /// Their goal stance.
+    pub(super) goal_stance: Stance,
+    /// The index in the old plan's rest of the motion rejoined, whose rest follows; `None` when the bridge's
+    /// detour found nothing and the rest of the climb was planned from where the bridge ends.
+    pub(super) rejoined: Option<usize>,
+}
+
+/// The hold limb grasps at grasp point `p` of `rest` (the 3-hold motion `p - 1` ends grasping it).
+fn grasped(rest: &[Motion], p: usize, goal_stance: Stance) -> Option<HoldId> {
+    let free = rest[p - 1].stance.free_limb()?;
+    let after = if p < rest.len() { rest[p].stance } else { goal_stance };
+    after.hold(free)
+}
+
+/// Plans from `here`'s start to grasping the hold the old plan grasps at a grasp point of `rest` (a 3-hold
+/// motion followed by a 4-hold one) past the ones the detour tried: the first after the
+/// [`REJOIN_CANDIDATES`] at or after `clean` whose hold lies further than
+/// [`RouteSettings::direct_distance`](crate::RouteSettings::direct_distance) from every hold the robot holds,
+/// so that Route-MSP plans it as a relay (its direct attempt, a single goal-directed search, costs more per
+/// motion on dense walls). `planner` plans it with the run's budgets; then a detour ([`rejoin`], with its
+/// effort cap) from where that plan ends to the old plan's rest after the grasp point, or, where that finds
+/// nothing and the goal is further than the direct distance from there, `planner` again for the rest of the
+/// climb. `None`, and the caller plans the whole rest, when fewer than [`BRIDGE_MIN_LEFT`] grasp points would
+/// be left after the bridge's, or nothing is found.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn bridge(
+    planner: &Planner<'_>,
+    here: &Problem,
+    rest: &[Motion],
+    goal_stance: Stance,
+    clean: usize,
+    (predictor, posterior): (&dyn TransitionPredictor, Posterior),
+    settings: &MspSettings,
+    seed: u64,
+    stop: &Termination,
+    stats: &mut MspStats,
+    log: &mut Vec<MotionQuery>,
+) -> Option<Bridged> {
+    let points: Vec<usize> = (clean.max(1)..rest.len())
+        .filter(|&p| rest[p - 1].stance.num_holds() < NUM_LIMBS && rest[p].stance.num_holds() == NUM_LIMBS)
+        .collect();
+    let terrain = &here.terrain;
+    let from_start = |h: HoldId| {
+        let at = terrain.hold(h).map(|x| x.pos);
+        (0..NUM_LIMBS)
+            .filter_map(|l| here.start_stance.hold(l).and_then(|s| terrain.hold(s)))
+            .filter_map(|s| at.map(|a| (s.pos - a).norm()))
+            .fold(f64::INFINITY, f64::min)
+    };
+    let far = settings.route.direct_distance;
+    let (k, p, hold) = points.iter().enumerate().skip(REJOIN_CANDIDATES).find_map(|(k, &p)| {
+        let h = grasped(rest, p, goal_stance)?;
+        (from_start(h) > far && !here.start_stance.uses(h)).then_some((k, p, h))
+    })?;
+    if points.len() < k + 1 + BRIDGE_MIN_LEFT || hold == here.goal_hold {
+        return None;
+    }
+    let to_hold = Problem { goal_hold: hold, ..here.clone() };
+    let mut r = planner.plan(&to_hold, settings, splitmix64(seed ^ 0x4252_4944), stop).ok()?;
+    stats.accumulate(&r.stats);
+    log.append(&mut r.queries);
+    if r.status != PlanStatus::Found {
+        return None;
+    }
+    let (end, q) = (r.goal_stance?, *r.motions.last()?.waypoints.last()?);
+    let mut motions = r.motions;
+    let there = Problem { start_stance: end, start_config: Some(q), ..here.clone() };
+    let after = &rest[p..];
+    let seed = splitmix64(seed ^ 0x4252_4944_4745);
+    if let Some((mut tail, index)) =
+        rejoin(&there, after, goal_stance, 0, predictor, posterior, settings, seed, stop, stats, log)
+    {
+        motions.append(&mut tail);
+        return Some(Bridged { motions, goal_stance, rejoined: Some(p + index) });
+    }
+    // No detour from there: the rest of the climb from where the bridge ends, if Route-MSP plans it as a relay
+    // too; nearer the goal its direct attempt would plan it, and the whole rest from the robot is the cheaper
+    // relay (on a 6 m wall of 25 holds per m^2, 1.4 s of effort against 0.7 s).
+    let hold_of = |h: HoldId| terrain.hold(h).map(|x| x.pos);
+    let goal = hold_of(here.goal_hold)?;
+    let near = (0..NUM_LIMBS).filter_map(|l| end.hold(l).and_then(hold_of)).map(|x| (x - goal).norm());
+    if near.fold(f64::INFINITY, f64::min) <= far || stop.reason().is_some() {
+        return None;
+    }
+    let mut r = planner.plan(&there, settings, splitmix64(seed ^ 0x5245_5354), stop).ok()?;
+    stats.accumulate(&r.stats);
+    log.append(&mut r.queries);
+    if r.status != PlanStatus::Found {
+        return None;
+    }
+    motions.append(&mut r.motions);
+    Some(Bridged { motions, goal_stance: r.goal_stance?, rejoined: None })
+}
