@@ -5,7 +5,7 @@
 //!
 //! On a tall wall a change near the robot leaves most of the old plan valid, and planning the whole rest
 //! again costs as much as planning that much wall. On the replanning suite's 12 m walls (seeds 1-20) 13
-//! replannings bridged instead, 12 of them with less effort (0.48-1.24 s of the effort model against
+//! replannings bridged instead, 12 of them with less effort (0.49-1.14 s of the effort model against
 //! 0.85-1.84 s), their plans from 2 motions shorter to 26 longer (docs/performance.md, "A bridge past the
 //! change").
 
