@@ -188,4 +188,14 @@ fn a_bridge_past_the_change_rejoins_the_rest_of_a_tall_climb() {
         }
     }
     assert!(bridged > 0, "no replanning of the three bridged");
+    // Near the top, with the detour cut at once, the rest (26 motions, the goal within Route-MSP's direct
+    // distance) is planned again by the relay alone (`FALLBACK_DIRECT_MOTIONS`), and verifies.
+    let at = old.len() - 26;
+    assert!(old.len() - at > clamber::search::replan::FALLBACK_DIRECT_MOTIONS);
+    let mut capped = file.clone();
+    capped.planner.settings.msp.route.repair_max_effort_s = 1e-6;
+    let change = WallChange { removed: vec![next_hold(file, at)], moved: vec![] };
+    let r = replan_file(&capped, &ReplanOptions { at, change, ..Default::default() }).unwrap();
+    assert_eq!(r.how, Repair::Replanned, "at {at}");
+    clamber::verify::verify_plan(&r.planned.file).unwrap_or_else(|v| panic!("at {at}: {v}"));
 }

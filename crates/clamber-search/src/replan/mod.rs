@@ -25,7 +25,8 @@
 //!    further on (past the stances the detour tried, beyond Route-MSP's direct distance from the robot), and
 //!    a detour as in step 2 rejoins the old plan's rest from there.
 //! 4. **Fallback.** If no repair is found, the planner plans the whole rest of the climb from where the robot
-//!    stands, with the run's full budgets.
+//!    stands, with the run's full budgets (Route-MSP by its relay alone when the old plan's rest is longer
+//!    than [`FALLBACK_DIRECT_MOTIONS`]).
 //!
 //! What the first run learned and is still valid is thus reused as the old plan's motions, which are
 //! witnesses and one-step motions the first run sampled and planned. The result starts where the robot
@@ -41,7 +42,7 @@ use crate::result::{Motion, MspStats, PlanResult, PlanStatus};
 use crate::route::seeds::splitmix64;
 use crate::route::shorten::join;
 use crate::search::search;
-use crate::settings::MspSettings;
+use crate::settings::{MspSettings, RouteSettings};
 use crate::{Planner, Posterior, TransitionPredictor};
 use clamber_model::{Config, HoldId, HoldSpec, NUM_LIMBS, Problem, Stance, Terrain, Vector2};
 use clamber_prm::Termination;
@@ -64,6 +65,13 @@ pub const SUBSTITUTES: usize = 4;
 
 /// How far from a hold that is gone the holds tried in its place may be (m).
 pub const SUBSTITUTE_RADIUS: f64 = 0.3;
+
+/// The most motions the old plan's rest may have for the fallback to let Route-MSP try its direct attempt
+/// ([`RouteSettings::direct_distance`]); a longer rest is planned by the relay alone. On the replanning
+/// suite's walls (seeds 1-20) the relay planned the 13 fallbacks with longer rests for 7.6 s of effort
+/// against 12.7 s, and would have planned the 17 with shorter rests for 4.7 s against 2.5 s
+/// (docs/performance.md, "The fallback's direct attempt").
+pub const FALLBACK_DIRECT_MOTIONS: usize = 16;
 
 /// Old motions a repair follows at most, from the stance it rejoins, before it gives up joining them.
 pub const FOLLOW_MOTIONS: usize = 12;
@@ -337,6 +345,10 @@ pub fn replan(
         result.stats.time_s.close(t0);
         return Ok(Replanned { problem: here, result, reused: 0, how: Repair::NotFound });
     }
+    // A long rest near the goal is planned by the relay alone: Route-MSP's direct attempt, one goal-directed
+    // search, is what the paper's problems need, but on a dense wall it costs more than the relay.
+    let relay_only = MspSettings { route: RouteSettings { direct_distance: 0.0, ..settings.route }, ..*settings };
+    let settings = if rest.len() > FALLBACK_DIRECT_MOTIONS { &relay_only } else { settings };
     let mut result = planner.plan(&here, settings, splitmix64(seed ^ 0x5245_504C), stop).map_err(ReplanError::Plan)?;
     result.stats.accumulate(&stats);
     result.stats.time_s.close(t0);
