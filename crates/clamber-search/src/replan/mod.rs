@@ -68,9 +68,9 @@ pub const SUBSTITUTE_RADIUS: f64 = 0.3;
 
 /// The most motions the old plan's rest may have for the fallback to let Route-MSP try its direct attempt
 /// ([`RouteSettings::direct_distance`]); a longer rest is planned by the relay alone. On the replanning
-/// suite's walls (seeds 1-20) the relay planned the 13 fallbacks with longer rests for 7.6 s of effort
-/// against 12.7 s, and would have planned the 17 with shorter rests for 4.7 s against 2.5 s
-/// (docs/performance.md, "The fallback's direct attempt").
+/// suite's walls (seeds 1-20) the relay alone planned the 14 fallbacks with longer rests whose goal lay within
+/// the direct distance for 8.6 s of effort against 13.0 s (8 of them cheaper), and would have planned the 16
+/// with shorter rests for 3.7 s against 2.1 s (docs/performance.md, "The fallback's direct attempt").
 pub const FALLBACK_DIRECT_MOTIONS: usize = 16;
 
 /// Old motions a repair follows at most, from the stance it rejoins, before it gives up joining them.
