@@ -368,8 +368,8 @@ impl Plan {
     /// the changed wall starting where the robot stands; its `notes` say how it was made. `classifier` (a
     /// `Classifier`, a shipped name or a model file) replaces the one the plan records, which is needed for a
     /// plan made with a classifier that is neither shipped nor registered. `repair_max_effort_s` replaces the
-    /// plan's cap on a detour's effort (seconds of the work model), past which the rest is planned again.
-    /// Ctrl-C raises `Cancelled`.
+    /// plan's cap on a detour's effort (seconds of the work model), past which the planner plans past the change
+    /// and rejoins the plan from there (a long climb) or plans the rest again. Ctrl-C raises `Cancelled`.
     #[pyo3(signature = (at, without = Vec::new(), moved = None, seed = None, time_limit = None, classifier = None, repair_max_effort_s = None))]
     fn replan(
         &self,
