@@ -109,7 +109,7 @@ impl Replanning {
                             plan_motions: motions.len(),
                             at,
                             removed: hold.0,
-                            how: how(r.how).into(),
+                            how: r.how.name().into(),
                             found: r.planned.found(),
                             verified: r.planned.found() && clamber::verify::verify_plan(&r.planned.file).is_ok(),
                             motions: r.planned.file.motions.len(),
@@ -125,18 +125,6 @@ impl Replanning {
             }
         }
         Ok(ReplanReport { heights: self.heights.clone(), runs })
-    }
-}
-
-fn how(r: clamber::search::Repair) -> &'static str {
-    use clamber::search::Repair::*;
-    match r {
-        Unchanged => "unchanged",
-        Substituted { .. } => "substituted",
-        Rejoined { .. } => "rejoined",
-        Bridged { .. } => "bridged",
-        Replanned => "replanned",
-        NotFound => "not_found",
     }
 }
 

@@ -156,6 +156,7 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         json: a.json,
         no_times: a.no_times,
         seed: a.seed,
+        replan: None,
     };
     crate::plan_report::write_and_report(&outputs, &problem, &planned)?;
     Ok(match planned.result.status {

@@ -19,6 +19,8 @@ pub struct Outputs<'a> {
     pub no_times: bool,
     /// `--seed`, for the JSON object.
     pub seed: u64,
+    /// `clamber replan`'s account of how the plan was made, for the JSON object's `replan`.
+    pub replan: Option<serde_json::Value>,
 }
 
 /// Writes the files `a` asks for, then the summary (to standard error when the plan or `--json` is on
@@ -107,6 +109,10 @@ pub fn write_and_report(a: &Outputs<'_>, problem: &Problem, planned: &Planned) -
             "seed": a.seed, "status": status, "reason": result.reason(), "path_length": s.path_length,
             "plan_file": a.out, "stats": s, "partial": partial, "no_route": result.no_route,
         });
+        let mut out = out;
+        if let Some(replan) = &a.replan {
+            out["replan"] = replan.clone();
+        }
         crate::say!("{out}");
     }
     Ok(())

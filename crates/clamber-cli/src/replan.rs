@@ -124,6 +124,10 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
         json: a.json,
         no_times: a.no_times,
         seed: planned.file.planner.seed,
+        replan: Some(serde_json::json!({
+            "from_motion": a.at, "how": replanned.how.name(), "rejoined_at": replanned.how.rejoined_at(),
+            "reused": replanned.reused,
+        })),
     };
     let problem = clamber::model::Problem::from_spec(&planned.file.problem, std::path::Path::new("."), "replan")?;
     crate::plan_report::write_and_report(&outputs, &problem, planned)?;

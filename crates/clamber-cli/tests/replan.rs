@@ -48,6 +48,17 @@ fn replan_after_a_hold_is_gone_verifies() {
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(out.lines().last().unwrap()).unwrap();
     assert_eq!(v["status"], "found");
+    // How it was made: at motion 0 nothing ahead is changed, and the whole plan is reused.
+    assert_eq!(v["replan"]["from_motion"], 0);
+    assert_eq!(v["replan"]["how"], "unchanged");
+    assert_eq!(v["replan"]["rejoined_at"], serde_json::Value::Null);
+    assert_eq!(v["replan"]["reused"], v["path_length"]);
+    let (code, out, err) = replan(&["--json"], &dir.join("new2.json"));
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.lines().last().unwrap()).unwrap();
+    let how = v["replan"]["how"].as_str().unwrap();
+    assert!(["substituted", "rejoined", "bridged", "replanned"].contains(&how), "{v}");
+    assert_eq!(v["replan"]["rejoined_at"].is_null(), how == "replanned", "{v}");
     let (code, out, err) =
         clamber(&["replan", plan.to_str().unwrap(), "--at", "0", "--classifier", "nn-large", "--json"]);
     assert_eq!(code, 0, "{err}");

@@ -222,6 +222,31 @@ pub enum Repair {
     NotFound,
 }
 
+impl Repair {
+    /// Its name in reports and JSON: `unchanged`, `substituted`, `rejoined`, `bridged`, `replanned` or
+    /// `not_found`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Repair::Unchanged => "unchanged",
+            Repair::Substituted { .. } => "substituted",
+            Repair::Rejoined { .. } => "rejoined",
+            Repair::Bridged { .. } => "bridged",
+            Repair::Replanned => "replanned",
+            Repair::NotFound => "not_found",
+        }
+    }
+
+    /// The index in the old plan of the motion where the new plan joins the old plan's rest, which follows
+    /// unchanged, if it does.
+    pub fn rejoined_at(&self) -> Option<usize> {
+        match *self {
+            Repair::Substituted { rejoined, .. } => Some(rejoined),
+            Repair::Rejoined { at_motion } | Repair::Bridged { at_motion } => Some(at_motion),
+            Repair::Unchanged | Repair::Replanned | Repair::NotFound => None,
+        }
+    }
+}
+
 /// The stance the robot stands in and its configuration after motions `0..at` of `motions`: the 4-hold stance
 /// of the junction (the robot has not released yet, or has just grasped).
 fn state_after(problem: &Problem, motions: &[Motion], at: usize) -> Option<(Stance, Config)> {
