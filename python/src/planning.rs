@@ -428,7 +428,9 @@ impl Plan {
             }
         })?;
         let reason = reason_of(&r.planned.result);
-        let note = format!("replanned from motion {at}: {:?}, {} motions reused", r.how, r.reused);
+        let rejoining =
+            r.how.rejoined_at().map(|m| format!(" (joining the plan at its motion {m})")).unwrap_or_default();
+        let note = format!("replanned from motion {at}: {}{rejoining}, {} motions reused", r.how.name(), r.reused);
         let plan = Plan { file: r.planned.file, reason, notes: vec![note], known };
         if crate::interrupt::ctrl_c(py, interruption)? {
             let plan = Py::new(py, plan)?.into_any();

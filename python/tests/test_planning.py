@@ -319,13 +319,16 @@ def test_replan_after_a_hold_is_gone(wall3m_plan):
     assert new.found and new.verify()["motions"] == len(new)
     assert hold not in new.problem.terrain.ids
     np.testing.assert_array_equal(new.problem.start_config, plan.ends[at - 1])
-    assert new.notes[0].startswith("replanned from motion 10")
+    assert new.notes[0].startswith("replanned from motion 10: ")
+    how = new.notes[0].split(": ")[1].split(",")[0].split(" (")[0]
+    assert how in ("substituted", "rejoined", "bridged", "replanned"), new.notes[0]
+    assert ("(joining the plan at its motion" in new.notes[0]) == (how != "replanned"), new.notes[0]
     moved = plan.replan(at, moved={hold: tuple(plan.problem.terrain.holds[list(plan.problem.terrain.ids).index(hold), :2] + 0.03)})
     assert moved.found and moved.verify()
     # A microsecond of effort for a detour: the rest is planned again, and verifies.
     capped = plan.replan(at, without=[hold], repair_max_effort_s=1e-6)
     assert capped.found and capped.verify()
-    assert "a detour rejoining" not in capped.notes[0]
+    assert not capped.notes[0].startswith("replanned from motion 10: rejoined"), capped.notes[0]
 
 
 def test_replan_bad_input(wall3m_plan):
