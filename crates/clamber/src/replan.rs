@@ -56,7 +56,8 @@ pub struct Replanned {
     pub planned: Planned,
     /// How many of its motions are the old plan's.
     pub reused: usize,
-    /// How it was made: the old plan's rest, a detour rejoining it, the rest planned again.
+    /// How it was made: the old plan's rest, its stances with a hold in place, a detour rejoining it, a bridge
+    /// past the change and a detour from there, or the rest planned again ([`Repair`]).
     pub how: Repair,
 }
 
