@@ -9,14 +9,15 @@
 //! 0.85-1.84 s), their plans from 2 motions shorter to 26 longer (docs/performance.md, "A bridge past the
 //! change").
 
-use super::{REJOIN_CANDIDATES, rejoin};
+use super::{REJOIN_CANDIDATES, grasp_points, rejoin};
 use crate::connect::MotionQuery;
 use crate::msp::MultiStepPlanner;
 use crate::result::{Motion, MspStats, PlanStatus};
+use crate::route::distance_from;
 use crate::route::seeds::splitmix64;
 use crate::settings::MspSettings;
 use crate::{Planner, Posterior, TransitionPredictor};
-use clamber_model::{HoldId, NUM_LIMBS, Problem, Stance};
+use clamber_model::{HoldId, Problem, Stance};
 use clamber_prm::Termination;
 
 /// Grasp points of the old plan's rest a bridge leaves after the one it plans to: fewer, and the rest is
@@ -65,32 +66,27 @@ pub(super) fn bridge(
     stats: &mut MspStats,
     log: &mut Vec<MotionQuery>,
 ) -> Option<Bridged> {
-    let points: Vec<usize> = (clean.max(1)..rest.len())
-        .filter(|&p| rest[p - 1].stance.num_holds() < NUM_LIMBS && rest[p].stance.num_holds() == NUM_LIMBS)
-        .collect();
+    let points: Vec<usize> = grasp_points(rest, clean).filter(|&p| p < rest.len()).collect();
     let terrain = &here.terrain;
-    let from_start = |h: HoldId| {
-        let at = terrain.hold(h).map(|x| x.pos);
-        (0..NUM_LIMBS)
-            .filter_map(|l| here.start_stance.hold(l).and_then(|s| terrain.hold(s)))
-            .filter_map(|s| at.map(|a| (s.pos - a).norm()))
-            .fold(f64::INFINITY, f64::min)
-    };
+    // Beyond the direct distance as Route-MSP measures it, from a stance's nearest hold.
     let far = settings.route.direct_distance;
+    let beyond = |from: &Stance, h: HoldId| terrain.hold(h).is_none_or(|x| distance_from(terrain, from, x.pos) > far);
     let (k, p, hold) = points.iter().enumerate().skip(REJOIN_CANDIDATES).find_map(|(k, &p)| {
         let h = grasped(rest, p, goal_stance)?;
-        (from_start(h) > far && !here.start_stance.uses(h)).then_some((k, p, h))
+        (beyond(&here.start_stance, h) && !here.start_stance.uses(h)).then_some((k, p, h))
     })?;
     if points.len() < k + 1 + BRIDGE_MIN_LEFT || hold == here.goal_hold {
         return None;
     }
+    // A plan by `planner`, its work counted in; `None` unless found.
+    let plan = |problem: &Problem, seed: u64, stats: &mut MspStats, log: &mut Vec<MotionQuery>| {
+        let mut r = planner.plan(problem, settings, seed, stop).ok()?;
+        stats.accumulate(&r.stats);
+        log.append(&mut r.queries);
+        (r.status == PlanStatus::Found).then_some(r)
+    };
     let to_hold = Problem { goal_hold: hold, ..here.clone() };
-    let mut r = planner.plan(&to_hold, settings, splitmix64(seed ^ 0x4252_4944), stop).ok()?;
-    stats.accumulate(&r.stats);
-    log.append(&mut r.queries);
-    if r.status != PlanStatus::Found {
-        return None;
-    }
+    let r = plan(&to_hold, splitmix64(seed ^ 0x4252_4944), stats, log)?;
     let (end, q) = (r.goal_stance?, *r.motions.last()?.waypoints.last()?);
     let mut motions = r.motions;
     let there = Problem { start_stance: end, start_config: Some(q), ..here.clone() };
@@ -105,18 +101,11 @@ pub(super) fn bridge(
     // No detour from there: the rest of the climb from where the bridge ends, if Route-MSP plans it as a relay
     // too; nearer the goal its direct attempt would plan it, and the whole rest from the robot is the cheaper
     // relay (on a 6 m wall of 25 holds per m^2, 1.4 s of effort against 0.7 s).
-    let hold_of = |h: HoldId| terrain.hold(h).map(|x| x.pos);
-    let goal = hold_of(here.goal_hold)?;
-    let near = (0..NUM_LIMBS).filter_map(|l| end.hold(l).and_then(hold_of)).map(|x| (x - goal).norm());
-    if near.fold(f64::INFINITY, f64::min) <= far || stop.reason().is_some() {
+    terrain.hold(here.goal_hold)?;
+    if !beyond(&end, here.goal_hold) || stop.reason().is_some() {
         return None;
     }
-    let mut r = planner.plan(&there, settings, splitmix64(seed ^ 0x5245_5354), stop).ok()?;
-    stats.accumulate(&r.stats);
-    log.append(&mut r.queries);
-    if r.status != PlanStatus::Found {
-        return None;
-    }
+    let mut r = plan(&there, splitmix64(seed ^ 0x5245_5354), stats, log)?;
     motions.append(&mut r.motions);
     Some(Bridged { motions, goal_stance: r.goal_stance?, rejoined: None })
 }

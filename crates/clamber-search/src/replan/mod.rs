@@ -247,6 +247,15 @@ impl Repair {
     }
 }
 
+/// The grasp points of `rest` at or after `from`, in order: each index `p` whose motion `p - 1` goes through a
+/// 3-hold stance and grasps into the 4-hold stance of motion `p`, or into the goal stance at the plan's end
+/// (`p == rest.len()`).
+fn grasp_points(rest: &[Motion], from: usize) -> impl Iterator<Item = usize> + '_ {
+    (from.max(1)..=rest.len()).filter(|&p| {
+        rest[p - 1].stance.num_holds() < NUM_LIMBS && (p == rest.len() || rest[p].stance.num_holds() == NUM_LIMBS)
+    })
+}
+
 /// The stance the robot stands in and its configuration after motions `0..at` of `motions`: the 4-hold stance
 /// of the junction (the robot has not released yet, or has just grasped).
 fn state_after(problem: &Problem, motions: &[Motion], at: usize) -> Option<(Stance, Config)> {
@@ -411,13 +420,7 @@ fn rejoin(
     let fuzzy = FuzzyMsp { predictor, posterior };
     let oracles = PrmOracles;
     let statics = Statics::new(here.robot.clone(), here.terrain.clone());
-    // Grasp points of the rest at or after `clean`: a 4-hold motion after a 3-hold one, or the plan's end.
-    let mut points: Vec<usize> = (clean.max(1)..=rest.len())
-        .filter(|&p| {
-            rest[p - 1].stance.num_holds() < NUM_LIMBS && (p == rest.len() || rest[p].stance.num_holds() == NUM_LIMBS)
-        })
-        .take(REJOIN_CANDIDATES)
-        .collect();
+    let mut points: Vec<usize> = grasp_points(rest, clean).take(REJOIN_CANDIDATES).collect();
     let stance_at = |p: usize| if p < rest.len() { rest[p].stance } else { goal_stance };
     // The detour's effort, its searches and its following together, stops at the cap: past it the fallback
     // plans the rest.

@@ -78,7 +78,7 @@ use crate::oracles::OneStepOracles;
 use crate::predictor::{Posterior, TransitionPredictor};
 use crate::result::{Motion, MspStats, PartialClimb, PlanResult, PlanStatus};
 use crate::settings::{MspSettings, RouteSettings};
-use clamber_model::{HoldId, NUM_LIMBS, Problem, Stance, Vector2};
+use clamber_model::{HoldId, NUM_LIMBS, Problem, Stance, Terrain, Vector2};
 use clamber_prm::{Exhausted, Termination};
 use holds::{RouteSteps, route_distances};
 use relay::{Relay, relay};
@@ -160,12 +160,7 @@ fn plan_route(
     };
     let terrain = &problem.terrain;
     let goal = terrain.hold(problem.goal_hold).map(|h| h.pos);
-    let near = |s: &Stance| {
-        (0..NUM_LIMBS)
-            .filter_map(|i| s.hold(i).and_then(|h| terrain.hold(h)))
-            .map(|h| goal.map_or(f64::INFINITY, |g| (h.pos - g).norm()))
-            .fold(f64::INFINITY, f64::min)
-    };
+    let near = |s: &Stance| goal.map_or(f64::INFINITY, |g| distance_from(terrain, s, g));
     // Why no plan, if none: a budget that ran out in any search says so; the search space only if every
     // search emptied its frontier.
     let mut reason = Exhausted::SearchSpace;
@@ -395,6 +390,16 @@ fn grown(rs: &RouteSettings, base: &MspSettings, round: u32) -> RouteSettings {
         segment_prm_failures: rs.segment_prm_failures.saturating_mul(grow).min(1 << 20),
         ..*rs
     }
+}
+
+/// The distance from the nearest hold of `stance` to `point` (infinite for a stance without holds on
+/// `terrain`): Route-MSP plans a goal within [`RouteSettings::direct_distance`] of its start stance by the
+/// direct attempt.
+pub(crate) fn distance_from(terrain: &Terrain, stance: &Stance, point: Vector2<f64>) -> f64 {
+    (0..NUM_LIMBS)
+        .filter_map(|i| stance.hold(i).and_then(|h| terrain.hold(h)))
+        .map(|h| (h.pos - point).norm())
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// No plan, for `why`, with the best partial climb.
