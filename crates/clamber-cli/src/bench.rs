@@ -54,7 +54,7 @@ pub struct Args {
     #[arg(long, value_delimiter = ',', requires = "sparse")]
     densities: Option<Vec<f64>>,
     /// Wall heights of the scaling and replanning suites (m).
-    #[arg(long, value_delimiter = ',', default_value = "1.5,3,6,12,24")]
+    #[arg(long, value_delimiter = ',', default_value = "1.5,3,6,12,24", value_parser = crate::flags::wall_height)]
     heights: Vec<f64>,
     /// Wall-clock cap of each run (s); a run that reaches it counts as not found ("wall clock" in runs.json).
     /// Without it every run is a pure function of problem, planner, settings and seed.
@@ -165,9 +165,6 @@ pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
 
 /// `clamber bench --scaling`.
 fn scaling(mut a: Args, settings: MspSettings) -> Result<ExitCode, CliError> {
-    if let Some(h) = a.heights.iter().find(|h| !(**h > 0.0 && **h <= 1000.0)) {
-        return Err(CliError::Usage(format!("--heights must each be in (0, 1000] m, got {h}")));
-    }
     if a.planners == ["basic", "pruned:nn", "fuzzy", "fuzzy-calibrated:nn"] {
         a.planners = vec!["route".into(), "fuzzy".into()];
     }

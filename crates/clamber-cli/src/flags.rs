@@ -41,6 +41,16 @@ pub fn load_classifier(name: &str) -> Result<clamber::learn::ModelFile, CliError
     clamber::classifier::load_model(name).map_err(|e| classifier_error(&e))
 }
 
+/// A wall height of `clamber bench --heights`: in (0, 1000] m, for every suite (a suite skips a wall it cannot
+/// make, so a height out of range would be reported as nothing at all).
+pub fn wall_height(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(h) if h > 0.0 && h <= 1000.0 => Ok(h),
+        Ok(h) => Err(format!("must be in (0, 1000] m, got {h}")),
+        Err(_) => Err(format!("`{s}` is not a height in metres")),
+    }
+}
+
 /// Parses `A,B` as two finite numbers (a `--gap FROM,TO`, say).
 pub fn pair(s: &str) -> Result<(f64, f64), String> {
     let number = |t: &str| t.trim().parse::<f64>().ok().filter(|v| v.is_finite());

@@ -145,6 +145,11 @@ fn values_that_start_with_a_hyphen_reach_their_parsers() {
         (&["plan", "fixtures/problems/paper-1.ron", "--prior", "-1"], "--prior must be in (0, 1), got -1"),
         // Found by fault injection: a thread per job, 2^32 of them.
         (&["bench", "--seeds", "1", "--jobs", "4294967296"], "--jobs must be in 1..=1024, got 4294967296"),
+        // The replanning suite skipped walls it could not make and wrote an empty table, with exit code 0.
+        (&["bench", "--replan", "--seeds", "1", "--heights", "-3"], "must be in (0, 1000] m, got -3"),
+        (&["bench", "--replan", "--seeds", "1", "--heights", "3,0"], "must be in (0, 1000] m, got 0"),
+        (&["bench", "--scaling", "--seeds", "1", "--heights", "1e6"], "must be in (0, 1000] m, got 1000000"),
+        (&["bench", "--replan", "--seeds", "1", "--heights", "nan"], "must be in (0, 1000] m, got NaN"),
     ];
     for (args, want) in cases {
         let (code, _, err) = clamber(args);
