@@ -23,7 +23,8 @@
 //! 3. **Bridge.** (`bridge.rs`) If the detour found nothing and much of the valid rest lies ahead, the
 //!    planner plans, with the run's full budgets, only past the change: to grasping a hold the old plan grasps
 //!    further on (past the stances the detour tried, beyond Route-MSP's direct distance from the robot), and
-//!    a detour as in step 2 rejoins the old plan's rest from there.
+//!    a detour as in step 2 rejoins the old plan's rest from there; where the two meet, the new motions are
+//!    shortened as Route-MSP shortens its plans, up to the old plan's motions, which stay as they were.
 //! 4. **Fallback.** If no repair is found, the planner plans the whole rest of the climb from where the robot
 //!    stands, with the run's full budgets (Route-MSP by its relay alone when the old plan's rest is longer
 //!    than [`FALLBACK_DIRECT_MOTIONS`]).

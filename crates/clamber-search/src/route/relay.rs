@@ -229,7 +229,8 @@ pub(crate) fn relay(
                         at.accumulate(s);
                         !out(at, logged + log_len, &mut checkpoints)
                     };
-                    let mut short = shorten(fuzzy, problem, motions, goal_stance, &base, seed, stop, &mut go_on);
+                    let span = (0, motions.len());
+                    let mut short = shorten(fuzzy, problem, motions, goal_stance, span, &base, seed, stop, &mut go_on);
                     stats.accumulate(&short.stats);
                     log.append(&mut short.log);
                     if let Some(race) = race {

@@ -70,12 +70,18 @@ pub(crate) struct Shortened {
 /// [module documentation](self). Returns the plan unchanged when the window setting is 0. Before each window
 /// `go_on` is told the work so far (statistics and query-log length) and may end the pass there (the relays'
 /// race, `race.rs`): the plan is returned as far as it was shortened.
+///
+/// Windows begin at grasp points from `span.0` on and end at grasp points at most `span.1`: `(0,
+/// motions.len())` shortens the whole plan. The motions after `span.1` are kept as they are (a window ending
+/// there joins the motion after it, as every window before the plan's end does); a replanning shortens only
+/// what it planned (`replan/bridge.rs`).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn shorten(
     fuzzy: &FuzzySearch<'_>,
     problem: &Problem,
     mut motions: Vec<Motion>,
     goal_stance: Stance,
+    span: (usize, usize),
     settings: &MspSettings,
     seed: u64,
     stop: &Termination,
@@ -96,12 +102,15 @@ pub(crate) fn shorten(
         wall_clock_s: None,
         ..*settings
     };
-    let mut from = 0;
+    let mut from = span.0;
+    // The motions kept as they are after the span's end (a replacement before it moves that end).
+    let kept = motions.len().saturating_sub(span.1);
     let mut attempt = 0;
     while stop.reason().is_none() && go_on(&out.stats, out.log.len()) {
         let points = grasp_points(&motions);
+        let until = motions.len() - kept;
         let Some(&a) = points.iter().find(|&&p| p >= from) else { break };
-        let Some(&b) = points.iter().rev().find(|&&p| p > a && p - a <= window) else { break };
+        let Some(&b) = points.iter().rev().find(|&&p| p > a && p - a <= window && p <= until) else { break };
         attempt += 1;
         // The window's next start: half a window on, or right after a replacement.
         from = a + (window / 2).max(2);
