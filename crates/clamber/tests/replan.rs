@@ -160,6 +160,33 @@ fn a_detour_past_its_effort_cap_gives_way_to_planning_the_rest_again() {
     clamber::verify::verify_plan(&r.planned.file).unwrap_or_else(|v| panic!("at {at}: {v}"));
 }
 
+/// A detour longer than the old motions it replaces by `SHORTEN_EXCESS` or more is shortened: on the 3 m wall,
+/// at motion 2, the same detour with shortening off (`route.shorten_window` 0) is longer. Both verify, rejoin
+/// the old plan at the same motion and end with its motions.
+#[test]
+fn a_long_detour_is_shortened_before_the_old_plan_resumes() {
+    let file = plan();
+    let at = 2;
+    let change = WallChange { removed: vec![next_hold(file, at)], moved: vec![] };
+    let options = ReplanOptions { at, change, ..Default::default() };
+    let short = replan_file(file, &options).unwrap();
+    let mut off = file.clone();
+    off.planner.settings.msp.route.shorten_window = 0;
+    let long = replan_file(&off, &options).unwrap();
+    let old = &file.motions;
+    for r in [&short, &long] {
+        assert!(matches!(r.how, Repair::Rejoined { .. }), "{:?}", r.how);
+        clamber::verify::verify_plan(&r.planned.file).unwrap_or_else(|v| panic!("{v}"));
+        let new = &r.planned.file.motions;
+        assert_eq!(new[new.len() - r.reused..], old[old.len() - r.reused..]);
+    }
+    assert_eq!(short.how, long.how, "the same detour, rejoining at the same motion");
+    let (n, m) = (short.planned.file.motions.len(), long.planned.file.motions.len());
+    let replaced = old.len() - at - long.reused;
+    assert!(m - long.reused >= replaced + clamber::search::replan::SHORTEN_EXCESS, "{m} motions, {replaced} replaced");
+    assert!(n < m, "shortened {n} against {m}");
+}
+
 /// On the 12 m wall, where a detour finds nothing near the change and most of the old plan lies ahead, the
 /// planner plans past the change to a hold the old plan grasps further on, and a detour from there rejoins
 /// the old plan's rest: the new plan verifies and ends with the old plan's motions, as many as it says.

@@ -4,9 +4,9 @@
 //! there rejoins the old plan's rest, which follows. The bridge's plan ends grasping that hold, often with
 //! another hand than the old plan's and the other hands elsewhere, and the detour then moves them to the old
 //! plan's holds; so the new motions from a window before the bridge's end to the old plan's rest are
-//! shortened window by window (`route/shorten.rs`). On the replanning suite's 12 m walls that took the 13
-//! bridged plans from 1,266 to 1,238 motions for 3% more effort (docs/performance.md, "Where the bridge meets
-//! its detour").
+//! shortened window by window (`tidy.rs`). On the replanning suite's 12 m walls that took the 13 bridged plans
+//! from 1,266 to 1,238 motions for 3% more effort (docs/performance.md, "Shortening a replanning's new
+//! motions").
 //!
 //! On a tall wall a change near the robot leaves most of the old plan valid, and planning the whole rest
 //! again costs as much as planning that much wall. On the replanning suite's 12 m walls (seeds 1-20) 13
@@ -14,14 +14,13 @@
 //! 0.85-1.84 s), their plans, before the shortening above, from 2 motions shorter to 26 longer than a fresh
 //! plan of the rest (docs/performance.md, "A bridge past the change").
 
+use super::tidy::shorten_new;
 use super::{REJOIN_CANDIDATES, grasp_points, rejoin};
 use crate::connect::MotionQuery;
-use crate::msp::{FuzzyMsp, FuzzySearch, MultiStepPlanner};
-use crate::oracles::PrmOracles;
+use crate::msp::MultiStepPlanner;
 use crate::result::{Motion, MspStats, PlanStatus};
 use crate::route::distance_from;
 use crate::route::seeds::splitmix64;
-use crate::route::shorten::shorten;
 use crate::settings::MspSettings;
 use crate::{Planner, Posterior, TransitionPredictor};
 use clamber_model::{HoldId, Problem, Stance};
@@ -107,14 +106,10 @@ pub(super) fn bridge(
         // The bridge's plan was shortened for its own goal and the detour not at all, and where they meet the
         // detour moves the other hands to the old plan's holds: shorten from a window before the bridge's end
         // to where the old plan's motions resume, which stay as they are.
-        let reused = rest.len() - (p + index) - 1;
-        let span = (planned.saturating_sub(settings.route.shorten_window), motions.len() - reused);
-        let fuzzy = FuzzySearch { fuzzy: FuzzyMsp { predictor, posterior }, oracles: &PrmOracles };
-        let seed = splitmix64(seed ^ 0x5348_4F52);
-        let short = shorten(&fuzzy, here, motions, goal_stance, span, settings, seed, stop, &mut |_, _| true);
-        stats.accumulate(&short.stats);
-        log.extend(short.log);
-        return Some(Bridged { motions: short.motions, goal_stance, rejoined: Some(p + index) });
+        let (from, reused) = (planned.saturating_sub(settings.route.shorten_window), rest.len() - (p + index) - 1);
+        let pred = (predictor, posterior);
+        let motions = shorten_new(here, motions, from, reused, goal_stance, pred, settings, seed, stop, stats, log);
+        return Some(Bridged { motions, goal_stance, rejoined: Some(p + index) });
     }
     // No detour from there: the rest of the climb from where the bridge ends, if Route-MSP plans it as a relay
     // too; nearer the goal its direct attempt would plan it, and the whole rest from the robot is the cheaper

@@ -19,7 +19,8 @@
 //!    joining motion fails, the search runs again for the others. The detour's searches and following stop
 //!    together at an effort of
 //!    [`RouteSettings::repair_max_effort_s`](crate::RouteSettings::repair_max_effort_s): a detour that costs
-//!    more than planning the rest again is not worth waiting for.
+//!    more than planning the rest again is not worth waiting for. A detour at least [`SHORTEN_EXCESS`]
+//!    motions longer than the old motions it replaces is shortened as Route-MSP shortens a plan (`tidy.rs`).
 //! 3. **Bridge.** (`bridge.rs`) If the detour found nothing and much of the valid rest lies ahead, the
 //!    planner plans, with the run's full budgets, only past the change: to grasping a hold the old plan grasps
 //!    further on (past the stances the detour tried, beyond Route-MSP's direct distance from the robot), and
@@ -54,9 +55,12 @@ use std::time::Instant;
 
 mod bridge;
 mod substitute;
+mod tidy;
 pub use bridge::BRIDGE_MIN_LEFT;
 use bridge::Bridged;
 use substitute::substitute;
+pub use tidy::SHORTEN_EXCESS;
+use tidy::shorten_detour;
 
 /// Stances of the valid rest of the plan that a repair tries to rejoin, nearest first.
 pub const REJOIN_CANDIDATES: usize = 6;
@@ -358,6 +362,8 @@ pub fn replan(
             rejoin(&here, rest, goal_stance, clean, predictor, posterior, settings, seed, stop, &mut stats, &mut log);
         if let Some((motions, index)) = repaired {
             let reused = rest.len() - index - 1;
+            let (pred, s, l) = ((predictor, posterior), &mut stats, &mut log);
+            let motions = shorten_detour(&here, motions, index, reused, goal_stance, pred, settings, seed, stop, s, l);
             return Ok(done(motions, goal_stance, stats, log, reused, Repair::Rejoined { at_motion: at + index }));
         }
         let pred = (predictor, posterior);
