@@ -145,15 +145,31 @@ fn a_relay_rechecks_cheaply_what_its_emptied_segments_found_empty() {
     // A ladder with a gap no relay gets past (the fixture's header): backtracking, the relays start segment
     // after segment below it, and each such segment empties its search space after about 5,400 sampler runs
     // (stages of 1,500 samples), 95% of them in vain. Once three of a relay's emptied searches have taken a
-    // transition as empty, its later segments give it one stage instead of the whole budget: the run makes
-    // about 70,000 sampler runs, where it made 340,000 when each segment sampled afresh.
+    // transition as empty, its later segments give it one stage instead of the whole budget: the run's two
+    // emptied rounds (`EXHAUSTED_ROUNDS`) make about 140,000 sampler runs, where its first round alone made
+    // 340,000 when each segment sampled afresh.
     let p = Problem::load(fixture("problems/stuck-ladder.ron")).unwrap();
     let c = classifier(&p);
     let r = plan(&p, Planner::Route(&c, Posterior::Binary), &MspSettings::default(), 1).unwrap();
     assert_eq!(r.status, PlanStatus::NotFound(Exhausted::SearchSpace));
     assert!(r.no_route.is_none(), "found by search, not by the diagnosis");
     let sampled = r.stats.transitions_sampled;
-    assert!(sampled < 150_000, "{sampled} sampler runs");
+    assert!(sampled < 200_000, "{sampled} sampler runs");
+}
+
+#[test]
+fn a_round_that_empties_every_search_is_not_yet_the_end() {
+    // A narrow ladder (the fixture's header) that Route-MSP with seed 1 used to give up on: every search of its
+    // first round emptied its frontier, and so did the whole-problem fallback. The next round, with new seeds
+    // and doubled budgets, plans it (`EXHAUSTED_ROUNDS` is 2; `clamber verify --reference` passes its plan).
+    assert_eq!(clamber_search::route::EXHAUSTED_ROUNDS, 2);
+    let p = Problem::load(fixture("problems/narrow-ladder.ron")).unwrap();
+    let c = classifier(&p);
+    let r = plan(&p, Planner::Route(&c, Posterior::Binary), &MspSettings::default(), 1).unwrap();
+    assert_eq!(r.status, PlanStatus::Found, "{:?}", r.status);
+    assert_is_a_plan(&p, &r, "narrow-ladder");
+    let motions = r.motions.len();
+    assert!((16..=40).contains(&motions), "{motions} motions");
 }
 
 #[test]

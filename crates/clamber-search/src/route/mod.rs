@@ -46,9 +46,9 @@
 //! 6. **Rounds.** Then steps 2-4 again, each round with the holds of stances where the relay gave up costing
 //!    [`DEAD_END_PENALTY`] more on the route, twice the segment budgets, and new seeds. Without a
 //!    deadline the rounds end once a segment had [`MspSettings::max_expansions`]; with one they go on until it.
-//!    Either way they end, not found, after a round whose every relay emptied its search space once a search
-//!    of the whole problem at the run's full budgets (the fallback) has emptied its own: bigger budgets would
-//!    not change such a round, and more rounds would only sample again, with other seeds, what failed.
+//!    Either way they end, not found, after the [`EXHAUSTED_ROUNDS`]th round whose every relay emptied its
+//!    search space once a search of the whole problem at the run's full budgets (the fallback) has emptied its
+//!    own: bigger budgets would not change such a round, but new seeds sometimes do, once.
 //!
 //! Before all of it, a wall whose goal cannot be grasped from any hold a climb from the start reaches ends the
 //! run with [`PlanResult::no_route`] ([`crate::reachability`]). A run without a plan returns its highest climb
@@ -228,6 +228,7 @@ fn plan_route(
     // The route, made again only after a round met new dead ends (on a dense wall it is the largest single
     // piece of a round's work).
     let mut kept = None;
+    let mut exhausted_rounds = 0;
     for round in 0u32.. {
         if let Some(p) = stop.progress() {
             p.set_round(u64::from(round));
@@ -336,11 +337,14 @@ fn plan_route(
             }
         }
         // 6. The end of an exhausted run: every search of the round emptied its frontier, and so did a search of
-        // the whole problem at the run's full budgets. The rounds after it would change the seeds alone, sampling
-        // again what failed at those budgets: the run ends, under a deadline too (docs/architecture.md, "What
-        // bounds a run").
+        // the whole problem at the run's full budgets. One more such round, with new seeds and doubled budgets,
+        // is tried (a narrow ladder's runs end there half the time, and the next round plans them); after it
+        // the run ends, under a deadline too (docs/architecture.md, "What bounds a run").
         if whole_exhausted && relays_exhausted {
-            return finish(not_found(Exhausted::SearchSpace, best), stats, log);
+            exhausted_rounds += 1;
+            if exhausted_rounds >= EXHAUSTED_ROUNDS {
+                return finish(not_found(Exhausted::SearchSpace, best), stats, log);
+            }
         }
         // 7. Revisit: without a deadline the rounds end once a segment had the run's whole expansion budget
         // ([`MspSettings::max_expansions`]); under one, they go on (at that budget, with new seeds and the route
@@ -371,6 +375,13 @@ fn settle(relays: &mut [Relay; 2], racers: [&race::Racer<'_>; 2]) {
         r.outcome = Err(Exhausted::Count);
     }
 }
+
+/// Rounds whose every relay emptied its search space (once the whole-problem fallback has emptied its own)
+/// after which a run ends, not found. The first such round is not the end: on the narrow ladder of
+/// `fixtures/problems/narrow-ladder.ron` five of ten seeds ended there, and with a second round all five found
+/// a plan; on walls that cannot be climbed the second round doubles the time to say so (docs/performance.md,
+/// "A narrow ladder declared exhausted").
+pub const EXHAUSTED_ROUNDS: u32 = 2;
 
 /// Where a relay gave a stance up (every leg from it failed), the route graph's edges into each of its holds
 /// cost this much more (m) in the rounds after: about one segment, so the next route prefers other holds
