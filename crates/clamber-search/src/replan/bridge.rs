@@ -14,7 +14,7 @@
 //! 0.85-1.84 s), their plans, before the shortening above, from 2 motions shorter to 26 longer than a fresh
 //! plan of the rest (docs/performance.md, "A bridge past the change").
 
-use super::tidy::shorten_new;
+use super::tidy::Shortening;
 use super::{REJOIN_CANDIDATES, grasp_points, rejoin};
 use crate::connect::MotionQuery;
 use crate::msp::MultiStepPlanner;
@@ -107,8 +107,8 @@ pub(super) fn bridge(
         // detour moves the other hands to the old plan's holds: shorten from a window before the bridge's end
         // to where the old plan's motions resume, which stay as they are.
         let (from, reused) = (planned.saturating_sub(settings.route.shorten_window), rest.len() - (p + index) - 1);
-        let pred = (predictor, posterior);
-        let motions = shorten_new(here, motions, from, reused, goal_stance, pred, settings, seed, stop, stats, log);
+        let tidy = Shortening { here, goal_stance, predictor: (predictor, posterior), settings, seed, stop };
+        let motions = tidy.new_motions(motions, from, reused, stats, log);
         return Some(Bridged { motions, goal_stance, rejoined: Some(p + index) });
     }
     // No detour from there: the rest of the climb from where the bridge ends, if Route-MSP plans it as a relay

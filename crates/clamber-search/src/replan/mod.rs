@@ -60,7 +60,7 @@ pub use bridge::BRIDGE_MIN_LEFT;
 use bridge::Bridged;
 use substitute::substitute;
 pub use tidy::SHORTEN_EXCESS;
-use tidy::shorten_detour;
+use tidy::Shortening;
 
 /// Stances of the valid rest of the plan that a repair tries to rejoin, nearest first.
 pub const REJOIN_CANDIDATES: usize = 6;
@@ -362,8 +362,8 @@ pub fn replan(
             rejoin(&here, rest, goal_stance, clean, predictor, posterior, settings, seed, stop, &mut stats, &mut log);
         if let Some((motions, index)) = repaired {
             let reused = rest.len() - index - 1;
-            let (pred, s, l) = ((predictor, posterior), &mut stats, &mut log);
-            let motions = shorten_detour(&here, motions, index, reused, goal_stance, pred, settings, seed, stop, s, l);
+            let tidy = Shortening { here: &here, goal_stance, predictor: (predictor, posterior), settings, seed, stop };
+            let motions = tidy.detour(motions, index, reused, &mut stats, &mut log);
             return Ok(done(motions, goal_stance, stats, log, reused, Repair::Rejoined { at_motion: at + index }));
         }
         let pred = (predictor, posterior);

@@ -24,50 +24,53 @@ use clamber_prm::Termination;
 /// are as short as the old plan's stretch or nearly.
 pub const SHORTEN_EXCESS: usize = 4;
 
-/// `motions` (a plan of `here` ending at `goal_stance`, its last `reused` motions the old plan's) with the new
-/// motions from grasp point `from` on shortened; its work counted into `stats` and `log`.
-#[allow(clippy::too_many_arguments)]
-pub(super) fn shorten_new(
-    here: &Problem,
-    motions: Vec<Motion>,
-    from: usize,
-    reused: usize,
-    goal_stance: Stance,
-    (predictor, posterior): (&dyn TransitionPredictor, Posterior),
-    settings: &MspSettings,
-    seed: u64,
-    stop: &Termination,
-    stats: &mut MspStats,
-    log: &mut Vec<MotionQuery>,
-) -> Vec<Motion> {
-    let span = (from, motions.len() - reused);
-    let fuzzy = FuzzySearch { fuzzy: FuzzyMsp { predictor, posterior }, oracles: &PrmOracles };
-    let seed = splitmix64(seed ^ 0x5348_4F52);
-    let short = shorten(&fuzzy, here, motions, goal_stance, span, settings, seed, stop, &mut |_, _| true);
-    stats.accumulate(&short.stats);
-    log.extend(short.log);
-    short.motions
+/// What shortening a replanning's new motions needs besides them: the problem from where the robot stands, its
+/// goal stance, the predictor, the run's settings and termination, and a seed.
+pub(super) struct Shortening<'a> {
+    pub(super) here: &'a Problem,
+    pub(super) goal_stance: Stance,
+    pub(super) predictor: (&'a dyn TransitionPredictor, Posterior),
+    pub(super) settings: &'a MspSettings,
+    pub(super) seed: u64,
+    pub(super) stop: &'a Termination,
 }
 
-/// A detour's plan `motions` (its last `reused` motions the old plan's, the one before them the joint
-/// through the old plan's motion `index`), shortened by [`shorten_new`] from the start when its new motions
-/// are at least [`SHORTEN_EXCESS`] more than the `index + 1` old ones they replace.
-#[allow(clippy::too_many_arguments)]
-pub(super) fn shorten_detour(
-    here: &Problem,
-    motions: Vec<Motion>,
-    index: usize,
-    reused: usize,
-    goal_stance: Stance,
-    predictor: (&dyn TransitionPredictor, Posterior),
-    settings: &MspSettings,
-    seed: u64,
-    stop: &Termination,
-    stats: &mut MspStats,
-    log: &mut Vec<MotionQuery>,
-) -> Vec<Motion> {
-    if motions.len() - reused < index + 1 + SHORTEN_EXCESS {
-        return motions;
+impl Shortening<'_> {
+    /// `motions` (a plan of `here` ending at `goal_stance`, its last `reused` motions the old plan's) with the
+    /// new motions from grasp point `from` on shortened; its work counted into `stats` and `log`.
+    pub(super) fn new_motions(
+        &self,
+        motions: Vec<Motion>,
+        from: usize,
+        reused: usize,
+        stats: &mut MspStats,
+        log: &mut Vec<MotionQuery>,
+    ) -> Vec<Motion> {
+        let span = (from, motions.len() - reused);
+        let (predictor, posterior) = self.predictor;
+        let fuzzy = FuzzySearch { fuzzy: FuzzyMsp { predictor, posterior }, oracles: &PrmOracles };
+        let seed = splitmix64(self.seed ^ 0x5348_4F52);
+        let (here, settings, stop) = (self.here, self.settings, self.stop);
+        let short = shorten(&fuzzy, here, motions, self.goal_stance, span, settings, seed, stop, &mut |_, _| true);
+        stats.accumulate(&short.stats);
+        log.extend(short.log);
+        short.motions
     }
-    shorten_new(here, motions, 0, reused, goal_stance, predictor, settings, seed, stop, stats, log)
+
+    /// A detour's plan `motions` (its last `reused` motions the old plan's, the one before them the joint
+    /// through the old plan's motion `index`), its new motions shortened from the start when they are at
+    /// least [`SHORTEN_EXCESS`] more than the `index + 1` old ones they replace.
+    pub(super) fn detour(
+        &self,
+        motions: Vec<Motion>,
+        index: usize,
+        reused: usize,
+        stats: &mut MspStats,
+        log: &mut Vec<MotionQuery>,
+    ) -> Vec<Motion> {
+        if motions.len() - reused < index + 1 + SHORTEN_EXCESS {
+            return motions;
+        }
+        self.new_motions(motions, 0, reused, stats, log)
+    }
 }
