@@ -478,6 +478,8 @@ pub fn random_problem(
         None => TerrainParams::default(),
     };
     if let Err((field, rule, value)) = p.check() {
+        // The keyword of the spread is `normal_spread_deg`, as in the parameter structs.
+        let field = if field == "normal_spread" { "normal_spread_deg" } else { field };
         return Err(errors::argument(field, format!("must be {rule}, got {value}")));
     }
     let robot = robot.map_or_else(clamber::shipped::robot, |r| r.robot);
@@ -534,13 +536,10 @@ pub fn wall_problem(
         Some(d) => merged(&WallParams::default(), d.as_any(), "", "params")?,
         None => WallParams::default(),
     };
-    if !p.is_valid() {
-        return Err(errors::argument(
-            "params",
-            "out of range: width in [0.5, 100] m, height in [0.1, 200] m, density in [0, 400] per m^2, \
-             min_spacing in [0, 10] m, normal_spread_deg in [0, 360], route_rung in [0.05, 0.5] m, gap (from, to) \
-             with from < to",
-        ));
+    if let Err((field, rule, value)) = p.check() {
+        // The keyword of the spread is `normal_spread_deg`, as in the parameter structs.
+        let field = if field == "normal_spread" { "normal_spread_deg" } else { field };
+        return Err(errors::argument(field, format!("must be {rule}, got {value}")));
     }
     let robot = robot.map_or_else(clamber::shipped::robot, |r| r.robot);
     let name = name.unwrap_or_else(|| format!("wall-{}m-{seed}", p.height));

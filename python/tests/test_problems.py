@@ -265,6 +265,10 @@ def test_wall_problem():
     assert top > 2.0
     with pytest.raises(errors.InputError):
         clamber.wall_problem(width=0.1)
+    # No random holds and no route: only the start's holds, so no goal above them.
+    with pytest.raises(errors.InputError, match="above 0"):
+        clamber.wall_problem(density=0.0)
+    assert clamber.wall_problem(seed=2, height=1.0, density=0.0, route_rung=0.2).terrain.holds.shape[0] > 4
     with pytest.raises(errors.InputError, match="dencity"):
         clamber.wall_problem(dencity=3)
 

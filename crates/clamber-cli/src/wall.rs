@@ -19,13 +19,9 @@ pub(crate) fn wall(a: &TerrainArgs) -> Result<ExitCode, CliError> {
         gap: a.gap,
         ..WallParams::default()
     };
-    if !params.is_valid() {
-        return Err(CliError::Usage(
-            "--wall needs --width in [0.5, 100] m, --height in [0.1, 200] m, --density in [0, 400] holds per m^2, \
-             --min-spacing in [0, 10] m, --normal-spread in [0, 360] degrees, --route-rung in [0.05, 0.5] m and \
-             --gap FROM,TO with FROM < TO"
-                .into(),
-        ));
+    if let Err((field, rule, value)) = params.check() {
+        let flag = format!("--{}", field.replace('_', "-"));
+        return Err(CliError::Usage(format!("--wall needs {flag} {rule}, got {value}")));
     }
     crate::output::prepare("--out", &a.out, &[], &["ron", "json"])?;
     let robot = Robot::lemur2b();

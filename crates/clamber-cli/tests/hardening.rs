@@ -150,6 +150,9 @@ fn values_that_start_with_a_hyphen_reach_their_parsers() {
         (&["bench", "--replan", "--seeds", "1", "--heights", "3,0"], "must be in (0, 1000] m, got 0"),
         (&["bench", "--scaling", "--seeds", "1", "--heights", "1e6"], "must be in (0, 1000] m, got 1000000"),
         (&["bench", "--replan", "--seeds", "1", "--heights", "nan"], "must be in (0, 1000] m, got NaN"),
+        // A wall of the start's holds alone has no goal: it exited 1, "no wall with a feasible start".
+        (&["terrain", "--wall", "--density", "0", "--out", "/tmp/x.ron"], "--density above 0 without a route"),
+        (&["terrain", "--wall", "--gap", "3,2", "--out", "/tmp/x.ron"], "--gap FROM,TO with finite FROM < TO, got 3,2"),
     ];
     for (args, want) in cases {
         let (code, _, err) = clamber(args);

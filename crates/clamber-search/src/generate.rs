@@ -458,26 +458,65 @@ impl TerrainParams {
                 self.ladder_rung.map(show).unwrap_or_default(),
             ),
         ];
-        match checks.into_iter().find(|c| !c.0) {
-            Some((_, field, rule, value)) => Err((field, rule, value)),
-            None => Ok(()),
-        }
+        first_failed(checks)
     }
 }
 
 impl WallParams {
-    /// Whether every parameter is in its range: width in [0.5, 100] m, height in [0.1, 200] m, density in
-    /// [0, 400] holds per m^2, spacing in [0, 10] m, normal spread in [0, 360] degrees, route rung in
-    /// [0.05, 0.5] m, a gap of finite bounds, from below to.
+    /// Whether every parameter is in its range ([`check`](Self::check) says which is not).
     pub fn is_valid(&self) -> bool {
+        self.check().is_ok()
+    }
+
+    /// The first parameter out of its range, as (field, rule, value), or `Ok`: width in [0.5, 100] m, height
+    /// in [0.1, 200] m, density in [0, 400] holds per m^2 and above 0 without a route (a wall of only the
+    /// start's holds has no goal above them), spacing in [0, 10] m, normal spread in [0, 360] degrees, route
+    /// rung in [0.05, 0.5] m, a gap of finite bounds, from below to.
+    pub fn check(&self) -> Result<(), (&'static str, &'static str, String)> {
+        let show = clamber_model::error::show;
         let finite_in = |v: f64, lo: f64, hi: f64| v.is_finite() && v >= lo && v <= hi;
-        finite_in(self.width, 0.5, 100.0)
-            && finite_in(self.height, 0.1, 200.0)
-            && finite_in(self.density, 0.0, 400.0)
-            && finite_in(self.min_spacing, 0.0, 10.0)
-            && finite_in(self.normal_spread_deg, 0.0, 360.0)
-            && self.route_rung.is_none_or(|r| finite_in(r, 0.05, 0.5))
-            && self.gap.is_none_or(|(a, b)| finite_in(a, -1e3, 1e3) && finite_in(b, -1e3, 1e3) && a < b)
+        let gap = |(a, b): (f64, f64)| format!("{},{}", show(a), show(b));
+        let checks: [(bool, &str, &str, String); 8] = [
+            (finite_in(self.width, 0.5, 100.0), "width", "in [0.5, 100] m", show(self.width)),
+            (finite_in(self.height, 0.1, 200.0), "height", "in [0.1, 200] m", show(self.height)),
+            (finite_in(self.density, 0.0, 400.0), "density", "in [0, 400] holds per m^2", show(self.density)),
+            (
+                self.density > 0.0 || self.route_rung.is_some(),
+                "density",
+                "above 0 without a route (a wall of the start's holds alone has no goal)",
+                show(self.density),
+            ),
+            (finite_in(self.min_spacing, 0.0, 10.0), "min_spacing", "in [0, 10] m", show(self.min_spacing)),
+            (
+                finite_in(self.normal_spread_deg, 0.0, 360.0),
+                "normal_spread",
+                "in [0, 360] degrees",
+                show(self.normal_spread_deg),
+            ),
+            (
+                self.route_rung.is_none_or(|r| finite_in(r, 0.05, 0.5)),
+                "route_rung",
+                "in [0.05, 0.5] m",
+                self.route_rung.map(show).unwrap_or_default(),
+            ),
+            (
+                self.gap.is_none_or(|(a, b)| finite_in(a, -1e3, 1e3) && finite_in(b, -1e3, 1e3) && a < b),
+                "gap",
+                "FROM,TO with finite FROM < TO",
+                self.gap.map(gap).unwrap_or_default(),
+            ),
+        ];
+        first_failed(checks)
+    }
+}
+
+/// The first of `checks` that failed, as (field, rule, value).
+fn first_failed<const N: usize>(
+    checks: [(bool, &'static str, &'static str, String); N],
+) -> Result<(), (&'static str, &'static str, String)> {
+    match checks.into_iter().find(|c| !c.0) {
+        Some((_, field, rule, value)) => Err((field, rule, value)),
+        None => Ok(()),
     }
 }
 
