@@ -32,6 +32,14 @@ def run(clamber, args, timeout):
         return "timeout", "", "", time.time() - t0
 
 
+def ladder(rng):
+    """`clamber terrain` flags of a narrow ladder of 6-24 steps (also `tools/ladders.py`)."""
+    m = 2 * rng.randint(3, 12)
+    return ["--holds", str(m // 2 + rng.randint(2, 6)), "--steps", str(m), "--width", "0.5",
+            "--height", "%.2f" % rng.uniform(0.8, 1.6), "--normal-spread", "20",
+            "--ladder-rung", "%.2f" % rng.uniform(0.18, 0.24), "--tries", "10"]
+
+
 def recipe(rng, seed):
     kind = rng.choice(["steps", "wall", "wallroute", "ladder"])
     if kind == "steps":
@@ -41,10 +49,7 @@ def recipe(rng, seed):
                 "--min-spacing", "%.2f" % rng.uniform(0.1, 0.18), "--normal-spread", str(rng.randint(10, 70)),
                 "--tries", "10"]
     elif kind == "ladder":
-        m = 2 * rng.randint(3, 12)
-        args = ["--holds", str(m // 2 + rng.randint(2, 6)), "--steps", str(m), "--width", "0.5",
-                "--height", "%.2f" % rng.uniform(0.8, 1.6), "--normal-spread", "20",
-                "--ladder-rung", "%.2f" % rng.uniform(0.18, 0.24), "--tries", "10"]
+        args = ladder(rng)
     else:
         args = ["--wall", "--width", "%.2f" % rng.uniform(1.0, 1.6), "--height", "%.2f" % rng.uniform(1.2, 4.0),
                 "--density", str(rng.randint(8, 35)), "--min-spacing", "%.2f" % rng.uniform(0.1, 0.18),
