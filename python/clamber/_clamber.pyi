@@ -228,8 +228,8 @@ class Plan:
     def found(self) -> bool: ...
     @property
     def reason(self) -> Optional[str]:
-        """Why no plan was found, for a run of this session: a budget, or ``no route: ...`` when the goal cannot be grasped from any
-        hold a climb from the start could reach."""
+        """Why no plan was found: a budget, or ``no route: ...`` when the goal cannot be grasped from any hold a climb from the
+        start could reach; ``cancelled`` for a cancelled run. Plans read from a file say it too (files record it)."""
     @property
     def partial(self) -> Optional[dict[str, Any]]:
         """Of a plan not found: the highest climb made (``motions``, ``stance``, ``highest``, ``height``)."""

@@ -199,7 +199,11 @@ impl Plan {
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Plan> {
         let file = PlanFile::load_strict(&path).map_err(errors::plan_file)?;
-        Ok(Plan { file, reason: None, notes: Vec::new(), known: Vec::new() })
+        let reason = match file.status {
+            PlanFileStatus::Cancelled => Some("cancelled".into()),
+            _ => file.reason_message(),
+        };
+        Ok(Plan { file, reason, notes: Vec::new(), known: Vec::new() })
     }
 
     /// Writes the plan file (JSON), atomically; `times=False` leaves the measured times out, so that the same
@@ -230,8 +234,8 @@ impl Plan {
     fn found(&self) -> bool {
         self.file.status == PlanFileStatus::Found
     }
-    /// Why no plan was found (a budget that ran out, never a proof that none exists), for a run of this
-    /// session; None for a found plan or one read from a file.
+    /// Why no plan was found (a budget that ran out, never a proof that none exists), `cancelled` for a
+    /// cancelled run; None for a found plan, or a file written before plan files recorded their reason.
     #[getter]
     fn reason(&self) -> Option<String> {
         self.reason.clone()

@@ -149,6 +149,18 @@ def test_a_search_space_emptied_ends_the_run_before_its_time_limit():
     assert plan.reason.startswith("the search space was exhausted")
 
 
+def test_a_plan_read_from_its_file_says_why_it_was_not_found(tmp_path):
+    for problem, settings in [("broken-ladder.ron", {}), ("gap-6m.ron", {}), ("paper-1.ron", {"max_expansions": 1})]:
+        plan = clamber.plan(str(FIXTURES / "problems" / problem), settings=settings)
+        assert plan.status == "not_found"
+        plan.save(tmp_path / "p.json")
+        again = clamber.Plan.load(tmp_path / "p.json")
+        assert again.reason == plan.reason, problem
+    found = clamber.plan("paper-1")
+    found.save(tmp_path / "f.json")
+    assert clamber.Plan.load(tmp_path / "f.json").reason is None
+
+
 def test_a_failed_run_keeps_its_partial_climb_and_reports_its_height(tmp_path):
     wall = clamber.wall_problem(height=3.0, density=7.0, min_spacing=0.12, seed=5)
     events = []

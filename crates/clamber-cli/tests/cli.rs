@@ -99,6 +99,31 @@ fn an_unreachable_goal_exits_1_with_not_found() {
     assert_eq!(plan["status"], "not_found");
     assert_eq!(plan["motions"].as_array().unwrap().len(), 0);
     assert_eq!(plan["no_route"]["goal"], 99);
+    assert_eq!(plan["reason"], "search_space");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A plan file of a run that found nothing says which budget ran out, so that files of batch runs tell a
+/// time limit or a count from a search that emptied; a found plan records none.
+#[test]
+fn a_plan_file_records_why_nothing_was_found() {
+    let dir = std::env::temp_dir().join(format!("clamber-reason-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("plan.json");
+    let read = || -> serde_json::Value { serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap() };
+    let o = out.to_str().unwrap();
+    let (code, stdout, stderr) = clamber(&["plan", "fixtures/problems/broken-ladder.ron", "--out", o, "--force"]);
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    let plan = read();
+    assert_eq!((plan["status"].as_str(), plan["reason"].as_str()), (Some("not_found"), Some("search_space")));
+    assert!(plan.get("no_route").is_none(), "the ladder's goal passes the reachability diagnosis");
+    let args = ["plan", "fixtures/problems/paper-3.ron", "--max-expansions", "5", "--out", o, "--force"];
+    let (code, stdout, stderr) = clamber(&args);
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    assert_eq!(read()["reason"], "count", "{stdout}");
+    let (code, stdout, stderr) = clamber(&["plan", "fixtures/problems/paper-1.ron", "--out", o, "--force"]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert!(read().get("reason").is_none());
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -170,7 +170,7 @@ fn verify_refuses_records_no_run_could_write() {
     let dir = scratch("verify");
     let (_, plan) = paper_1_plan(&dir);
     type Edit = fn(&mut serde_json::Value);
-    let cases: [(&str, Edit, &str); 6] = [
+    let cases: [(&str, Edit, &str); 7] = [
         ("prior", |p| p["planner"]["settings"]["prior"] = 7.into(), "planner.settings: prior must be in (0, 1), got 7"),
         ("graph", |p| p["planner"]["settings"]["max_graph"] = 0.into(), "max_graph must be positive, got 0"),
         ("milestones", |p| p["planner"]["settings"]["prm_milestones"] = 0.into(), "prm_milestones must be positive"),
@@ -191,6 +191,8 @@ fn verify_refuses_records_no_run_could_write() {
             |p| p["planner"]["settings"]["heuristic_weight"] = 1e308.into(),
             "heuristic_weight must be in [0, 1000]",
         ),
+        // Only a run that found nothing records why.
+        ("reason", |p| p["reason"] = "wall_clock".into(), "a plan whose status is `found` records no reason"),
     ];
     for (name, edit, want) in cases {
         let mut p = plan.clone();

@@ -83,7 +83,7 @@ pub use connect::{MotionEvidence, MotionQuery};
 pub use error::PlanError;
 pub use graph::{NodeId, StanceGraph};
 pub use msp::{BasicMsp, FuzzyMsp, MultiStepPlanner, PlannerKind, PrunedMsp};
-pub use planfile::{PLAN_FORMAT, PlanFile, PlanFileError, PlanFileStatus, PlannerInfo, PosteriorName};
+pub use planfile::{NotFoundReason, PLAN_FORMAT, PlanFile, PlanFileError, PlanFileStatus, PlannerInfo, PosteriorName};
 pub use planner::{Planner, plan, plan_until};
 pub use planner_settings::{
     BasicSettings, Checked, FuzzySettings, Limits, OneStepBudgets, PlannerSettings, PrunedSettings, RouteMspSettings,

@@ -59,6 +59,45 @@ impl std::fmt::Display for PlanFileStatus {
     }
 }
 
+/// Why a run found no plan, as a plan file records it (`reason`, of a plan `not_found`): the budget that ran
+/// out ([`Exhausted`] less `Cancelled`, which is a status of its own). Never a proof that no plan exists.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NotFoundReason {
+    /// A sample, milestone or expansion count ran out.
+    Count,
+    /// The time limit ran out (the run depended on the machine's speed).
+    WallClock,
+    /// The node cap (the memory budget) ran out.
+    Memory,
+    /// Every transition the search could reach was tried within its budgets; with `no_route` beside it, the
+    /// wall has no route from the start to the goal.
+    SearchSpace,
+}
+
+impl NotFoundReason {
+    /// The reason recorded for a run that ended `status`: `None` for a plan found or a run cancelled.
+    pub fn of(status: PlanStatus) -> Option<NotFoundReason> {
+        match status {
+            PlanStatus::Found | PlanStatus::NotFound(Exhausted::Cancelled) => None,
+            PlanStatus::NotFound(Exhausted::Count) => Some(NotFoundReason::Count),
+            PlanStatus::NotFound(Exhausted::WallClock) => Some(NotFoundReason::WallClock),
+            PlanStatus::NotFound(Exhausted::Memory) => Some(NotFoundReason::Memory),
+            PlanStatus::NotFound(Exhausted::SearchSpace) => Some(NotFoundReason::SearchSpace),
+        }
+    }
+
+    /// The budget it names, as the library reports it.
+    pub fn exhausted(self) -> Exhausted {
+        match self {
+            NotFoundReason::Count => Exhausted::Count,
+            NotFoundReason::WallClock => Exhausted::WallClock,
+            NotFoundReason::Memory => Exhausted::Memory,
+            NotFoundReason::SearchSpace => Exhausted::SearchSpace,
+        }
+    }
+}
+
 /// Fuzzy-MSP's posterior, as a plan file records it: the [`Posterior`] itself (`binary`, `calibrated`).
 pub type PosteriorName = Posterior;
 
@@ -112,6 +151,10 @@ pub struct PlanFile {
     /// otherwise.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub no_route: Option<NoRoute>,
+    /// Of a plan not found: which budget ran out (absent otherwise, and in files written before it was
+    /// recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reason: Option<NotFoundReason>,
 }
 
 impl PlanFile {
@@ -128,6 +171,21 @@ impl PlanFile {
             stats: result.stats,
             partial: result.partial.clone(),
             no_route: result.no_route.clone(),
+            reason: NotFoundReason::of(result.status),
+        }
+    }
+
+    /// Why the run found no plan, in the words of [`PlanResult::reason`]: the no-route diagnosis when the file
+    /// has one, else the budget its `reason` records; `None` for a plan found, a run cancelled, or a file that
+    /// records no reason.
+    pub fn reason_message(&self) -> Option<String> {
+        if self.status != PlanFileStatus::NotFound {
+            return None;
+        }
+        match (&self.no_route, self.reason) {
+            (Some(n), _) => Some(n.to_string()),
+            (None, Some(r)) => Some(r.exhausted().to_string()),
+            (None, None) => None,
         }
     }
 }
@@ -249,6 +307,7 @@ fn schema_reference() -> serde_json::Value {
             goal_height: 0.0,
             gap: Some((0.0, 0.0)),
         }),
+        reason: Some(NotFoundReason::Count),
     };
     let mut v = serde_json::to_value(&file).unwrap_or(serde_json::Value::Null);
     // Optional fields that serialise only when set.

@@ -74,6 +74,9 @@ pub enum Violation {
     /// height or highest hold that is not its end stance's).
     #[error("partial: {0}")]
     Partial(String),
+    /// A `reason` recorded with a status other than `not_found` (only a run that found nothing has one).
+    #[error("reason: a plan whose status is `{0}` records no reason (only a `not_found` one does)")]
+    Reason(PlanFileStatus),
     /// An empty plan, though the start stance does not hold the goal.
     #[error("no motions, and the start stance does not hold the goal")]
     EmptyPlan,
@@ -228,7 +231,8 @@ pub enum StepViolation {
 
 impl Violation {
     /// The rule in a word, stable across versions: `problem`, `format`, `planner_name`, `classifier`,
-    /// `motions_without_plan`, `no_goal_stance`, `path_length`, `no_plan`, `partial`, `empty_plan`, `start_stance`,
+    /// `settings`, `time`, `unknown_classifier`, `motions_without_plan`, `no_goal_stance`, `path_length`,
+    /// `no_plan`, `partial`, `reason`, `empty_plan`, `start_stance`,
     /// `start_config`, `regrasp`, `alternation`, `stance`, `no_waypoints`, `not_adjacent`, `gap`, `statics`,
     /// `infeasible`, `step`, `junction`, `last_motion`, `goal_not_grasped`.
     pub fn kind(&self) -> &'static str {
@@ -245,6 +249,7 @@ impl Violation {
             Violation::PathLength { .. } => "path_length",
             Violation::NoPlan(_) => "no_plan",
             Violation::Partial(_) => "partial",
+            Violation::Reason(_) => "reason",
             Violation::EmptyPlan => "empty_plan",
             Violation::NotAtStartStance { .. } => "start_stance",
             Violation::NotAtStartConfig => "start_config",
@@ -374,6 +379,9 @@ pub fn check_record(file: &PlanFile) -> Result<(), Violation> {
     }
     if found && (file.partial.is_some() || file.no_route.is_some()) {
         return Err(Violation::Partial("a found plan has no partial climb nor no-route diagnosis".into()));
+    }
+    if file.reason.is_some() && file.status != PlanFileStatus::NotFound {
+        return Err(Violation::Reason(file.status));
     }
     if file.stats.path_length != file.motions.len() as u64 {
         return Err(Violation::PathLength { recorded: file.stats.path_length, motions: file.motions.len() });
@@ -522,6 +530,7 @@ fn verify_partial(
         stats: clamber_search::MspStats { path_length: partial.motions.len() as u64, ..file.stats },
         partial: None,
         no_route: None,
+        reason: None,
         ..file.clone()
     };
     let to = Problem { goal_hold: took, ..problem.clone() };

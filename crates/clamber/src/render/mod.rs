@@ -69,11 +69,27 @@ pub struct Scene {
     pub no_route: Option<crate::search::NoRoute>,
 }
 
+/// A plan file's `reason` in the few words of a caption.
+fn short_reason(r: crate::search::NotFoundReason) -> &'static str {
+    use crate::search::NotFoundReason as R;
+    match r {
+        R::Count => "a count ran out",
+        R::WallClock => "the time limit ran out",
+        R::Memory => "the node cap ran out",
+        R::SearchSpace => "search space exhausted",
+    }
+}
+
 impl Scene {
     /// The scene of a plan file; `origin` names it in errors.
     pub fn of_plan(file: &PlanFile, origin: &str) -> Result<Scene, crate::model::ModelError> {
         let problem = Problem::from_spec(&file.problem, Path::new("."), origin)?;
-        let (name, status) = (&file.planner.name, file.status);
+        let name = &file.planner.name;
+        // A plan not found says which budget ran out, in a few words (the file's `reason`).
+        let status = match file.reason.filter(|_| file.status == crate::search::PlanFileStatus::NotFound) {
+            Some(r) => format!("{}: {}", file.status, short_reason(r)),
+            None => file.status.to_string(),
+        };
         // A plan not found shows its partial climb, when it has one.
         let (motions, title) = match (&file.partial, &file.no_route) {
             (_, Some(n)) => {
