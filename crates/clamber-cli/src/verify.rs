@@ -121,7 +121,12 @@ pub fn run(a: Args) -> Result<ExitCode, CliError> {
     Ok(match result {
         Ok(r) => report(&a, true, None, (r.motions, r.waypoints, r.partial), &warnings),
         Err(v) => {
-            let broken = Broken { text: v.to_string(), kind: v.kind(), motion: v.motion() };
+            let mut text = v.to_string();
+            // A run that found nothing: say why, as its file records it.
+            if let (clamber::verify::Violation::NoPlan(_), Some(why)) = (&v, file.reason_message()) {
+                text = format!("{text}; the run recorded: {why}");
+            }
+            let broken = Broken { text, kind: v.kind(), motion: v.motion() };
             report(&a, false, Some(broken), (file.motions.len(), 0, false), &warnings)
         }
     })

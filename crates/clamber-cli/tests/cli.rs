@@ -117,6 +117,12 @@ fn a_plan_file_records_why_nothing_was_found() {
     let plan = read();
     assert_eq!((plan["status"].as_str(), plan["reason"].as_str()), (Some("not_found"), Some("search_space")));
     assert!(plan.get("no_route").is_none(), "the ladder's goal passes the reachability diagnosis");
+    let (code, stdout, _) = clamber(&["verify", o]);
+    assert_eq!(code, 1);
+    assert!(
+        stdout.contains("there is no plan to verify; the run recorded: the search space was exhausted"),
+        "{stdout}"
+    );
     let args = ["plan", "fixtures/problems/paper-3.ron", "--max-expansions", "5", "--out", o, "--force"];
     let (code, stdout, stderr) = clamber(&args);
     assert_eq!(code, 1, "{stdout}{stderr}");
