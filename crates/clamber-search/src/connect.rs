@@ -26,19 +26,23 @@
 //! instead of 20.3 (docs/results.md), so they stay.
 //!
 //! The run's estimate turns this into a probability: a Beta estimate per class whose prior is those rates
-//! and which is updated by every query the run makes, so that a robot or wall where switches are easy (or
-//! where even short motions fail) is learned while planning. Failures also cluster by stance: a stance whose
-//! feasible space is split (by torque limits, collisions or joint limits) fails query after query whatever
-//! the evidence, so the class's estimate is discounted by the run's record at the motion's stance
-//! (times `(s + 1) / (s + f + 1)` for its `s` successes and `f` failures). Fuzzy-MSP adds `-ln P` of a motion predicted
-//! below 1/2 to its edge's cost, in the same units as its transitions' `-ln P(T)`: the search then prefers
-//! paths whose motions keep their branches, and comes back to a hard motion only when nothing cheaper is
-//! left (Route-MSP's segments skip this part). Such a query then gets the PRM's short re-query budget
-//! instead of its full one: of the queries of classes 2 and 3 that succeeded in the log, 45 of 47 did so
-//! within 50 milestone attempts (and all 39 in the same log under today's build, docs/results.md). Through a
-//! stance whose `f >= 2` queries all failed it gets `1 / f` of that budget (`queries.rs`; docs/performance.md,
-//! "Queries through stances that keep failing"). The prediction orders the search and sizes the budget; it
-//! never removes an edge.
+//! and which is updated by every query the search makes, so that a robot or wall where switches are easy (or
+//! where even short motions fail) is learned while planning. Route-MSP's relay carries the per-class record
+//! from each segment's search to the next (`search::search_sharing`): started afresh, every segment's first
+//! branch-switching motion had the prior again, and on the 3 m walls of seeds 1-5 the 26 such queries of class 2
+//! that got the full budget (the prior, 0.5, is not below 1/2) failed 25 times, 0.142 s of the runs' 0.829 s of
+//! one-step queries (docs/performance.md, "A relay's segments learn together"). Failures also cluster by
+//! stance: a stance whose feasible space is split (by torque limits, collisions or joint limits) fails query
+//! after query whatever the evidence, so the class's estimate is discounted by the search's record at the
+//! motion's stance (times `(s + 1) / (s + f + 1)` for its `s` successes and `f` failures; this record is the
+//! search's own). Fuzzy-MSP adds `-ln P` of a motion predicted below 1/2 to its edge's cost, in the same
+//! units as its transitions' `-ln P(T)`: the search then prefers paths whose motions keep their branches, and
+//! comes back to a hard motion only when nothing cheaper is left (Route-MSP's segments skip this part). Such a
+//! query then gets the PRM's short re-query budget instead of its full one: of the queries of classes 2 and 3
+//! that succeeded in the log, 45 of 47 did so within 50 milestone attempts (and all 39 in the same log under
+//! today's build, docs/results.md). Through a stance whose `f >= 2` queries all failed it gets `1 / f` of that
+//! budget (`queries.rs`; docs/performance.md, "Queries through stances that keep failing"). The prediction orders
+//! the search and sizes the budget; it never removes an edge.
 //!
 //! The evidence also records the chassis rotation between the two ends, for the query log. It tells failures
 //! apart: on the 12 m walls of seeds 1-4, class 0 motions through 3-hold stances succeeded in 93% of the
@@ -123,11 +127,15 @@ const CLASSES: usize = 4;
 /// 44 and 12 of 105 queries succeeded), each worth ten queries of evidence.
 const PRIOR: [(f64, f64); CLASSES] = [(9.8, 10.0), (3.8, 10.0), (5.0, 10.0), (1.1, 10.0)];
 
+/// Successes and queries seen per evidence class: what a search's estimate has learned, which a relay's next
+/// segment search starts from ([`Connectability::carry_on`]).
+pub(crate) type ClassRecord = [(f64, f64); CLASSES];
+
 /// The run's estimate of one-step connectability; see the [module documentation](self).
 #[derive(Debug, Clone)]
 pub(crate) struct Connectability {
     /// Successes and queries seen in this run, per class.
-    seen: [(f64, f64); CLASSES],
+    seen: ClassRecord,
     /// Successes and failures seen in this run, per stance the motions went through.
     stances: HashMap<Stance, (u32, u32)>,
 }
@@ -135,6 +143,17 @@ pub(crate) struct Connectability {
 impl Connectability {
     pub(crate) fn new() -> Connectability {
         Connectability { seen: [(0.0, 0.0); CLASSES], stances: HashMap::default() }
+    }
+
+    /// The per-class record so far.
+    pub(crate) fn classes(&self) -> ClassRecord {
+        self.seen
+    }
+
+    /// Starts from an earlier search's per-class record (a relay's previous segments): the robot and the wall,
+    /// not the segment, make branch switches and long moves easy or hard. The per-stance record starts empty.
+    pub(crate) fn carry_on(&mut self, seen: ClassRecord) {
+        self.seen = seen;
     }
 
     /// The probability that a one-step query through `stance` with evidence `e` succeeds: its class's

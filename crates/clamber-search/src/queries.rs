@@ -10,7 +10,7 @@
 //! A question cut short by the termination (deadline, cancel flag) records nothing and sets
 //! [`Queries::stopped`], so that an interrupted "not found" is never taken for infeasibility.
 
-use crate::connect::{Connectability, HARD_MOTION, MotionEvidence, MotionQuery};
+use crate::connect::{ClassRecord, Connectability, HARD_MOTION, MotionEvidence, MotionQuery};
 use crate::maps::HashMap;
 use crate::oracles::{OneStepOracles, Witness};
 use crate::predictor::{TransitionClassifier, TransitionPredictor};
@@ -34,11 +34,13 @@ pub(crate) const SPLIT_MIN_MILESTONES: u64 = 5;
 /// searches had taken as empty had a witness found by the third, and the plan went through it.
 pub(crate) const RECHECK_AFTER: u32 = 3;
 
-/// What a relay's searches that emptied their frontiers took as empty, for its later searches
-/// (`search::search_sharing`, `route/relay.rs`): per transition, how many of those searches did.
+/// What a relay's searches learned, for its later searches (`search::search_sharing`, `route/relay.rs`): per
+/// transition, how many of the searches that emptied their frontiers took it as empty; and the per-class record
+/// of the connectability estimate (`connect.rs`) as the last search left it, which the next one starts from.
 #[derive(Debug, Default)]
 pub(crate) struct SharedVerdicts {
     empty: HashMap<TransitionKey, u32>,
+    classes: Option<ClassRecord>,
 }
 
 impl SharedVerdicts {
@@ -181,6 +183,18 @@ impl<'a> Queries<'a> {
                 self.spent.insert(t, spent);
             }
         }
+    }
+
+    /// Starts the connectability estimate from the per-class record the relay's last search left in `shared`.
+    pub(crate) fn carry_on(&mut self, shared: &SharedVerdicts) {
+        if let Some(seen) = shared.classes {
+            self.connect.carry_on(seen);
+        }
+    }
+
+    /// Leaves the connectability estimate's per-class record in `shared`, for the relay's next search.
+    pub(crate) fn hand_on(&self, shared: &mut SharedVerdicts) {
+        shared.classes = Some(self.connect.classes());
     }
 
     /// Records in `shared` every transition this run has taken as empty.

@@ -36,8 +36,9 @@ pub(crate) fn search<P: Policy>(
 /// enough of them took as empty ([`RECHECK_AFTER`](crate::queries::RECHECK_AFTER)) gets one stage of sampling
 /// (the policy's first stage, or the explore budget) instead of the whole path budget; and if this search
 /// empties its frontier ([`Exhausted::SearchSpace`]), every transition it took as empty is counted in. A search
-/// that ends otherwise adds nothing, so a run whose searches never empty their frontiers samples exactly as
-/// without sharing.
+/// that ends otherwise adds no verdicts, so a run whose searches never empty their frontiers samples exactly as
+/// without sharing. The connectability estimate's per-class record is shared too: the search starts from the
+/// one the last search left, and leaves its own, however it ends (`connect.rs`).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn search_sharing<P: Policy>(
     problem: &Problem,
@@ -47,7 +48,7 @@ pub(crate) fn search_sharing<P: Policy>(
     settings: &MspSettings,
     seed: u64,
     stop: &Termination,
-    shared: Option<&mut SharedVerdicts>,
+    mut shared: Option<&mut SharedVerdicts>,
 ) -> Result<PlanResult, PlanError> {
     let t_total = Instant::now();
     if problem.start_stance.num_holds() != NUM_LIMBS {
@@ -86,10 +87,16 @@ pub(crate) fn search_sharing<P: Policy>(
     if let Some(known) = shared.as_deref() {
         let recheck = policy.first_stage(settings).unwrap_or(settings.explore_budget);
         queries.recheck_only(known, settings.path_budget, recheck);
+        queries.carry_on(known);
     }
     let task = Task { problem, settings, goal };
     let mut e = Engine::new(task, policy, queries, start_config);
-    let mut result = match e.search() {
+    let outcome = e.search();
+    // However the search ended, what its queries taught the estimate goes on to the relay's next search.
+    if let Some(known) = shared.as_deref_mut() {
+        e.queries.hand_on(known);
+    }
+    let mut result = match outcome {
         Ok(path) => {
             let motions = e.assemble(&path);
             let goal_stance = e.goal_stance(&path);

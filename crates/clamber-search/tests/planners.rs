@@ -173,6 +173,37 @@ fn a_round_that_empties_every_search_is_not_yet_the_end() {
 }
 
 #[test]
+fn a_relays_segments_carry_the_connectability_estimate_on() {
+    // One relay over the whole 3 m wall (no direct attempt, no second relay, no shortening), its queries logged.
+    // Each query's prediction is its class's estimate times a stance factor of at most 1; the estimate counts
+    // every earlier query of the relay, in all its segments. Started afresh at each segment, as it was, a
+    // segment's first query of a class went back to the prior, above what the relay had learned.
+    let p = Problem::load(fixture("problems/wall-3m.ron")).unwrap();
+    let c = classifier(&p);
+    let route = RouteSettings {
+        direct_distance: 0.0,
+        second_segment_length: 0.0,
+        shorten_window: 0,
+        ..RouteSettings::default()
+    };
+    let settings = MspSettings { log_queries: true, route, ..MspSettings::default() };
+    let r = plan(&p, Planner::Route(&c, Posterior::Binary), &settings, 1).unwrap();
+    assert_eq!(r.status, PlanStatus::Found, "{:?}", r.status);
+    // The priors of `connect.rs`: successes and queries per class, worth ten queries.
+    let mut seen = [(9.8, 10.0), (3.8, 10.0), (5.0, 10.0), (1.1, 10.0)];
+    let mut below_prior = 0;
+    for (k, q) in r.queries.iter().enumerate() {
+        let c = q.evidence.class();
+        let estimate = seen[c].0 / seen[c].1;
+        assert!(q.predicted <= estimate + 1e-12, "query {k} (class {c}): predicted {} > {estimate}", q.predicted);
+        below_prior += usize::from(estimate < [0.98, 0.38, 0.5, 0.11][c] - 1e-9);
+        seen[c].1 += 1.0;
+        seen[c].0 += f64::from(u8::from(q.found));
+    }
+    assert!(r.queries.len() > 50 && below_prior > 10, "{} queries, {below_prior} below the prior", r.queries.len());
+}
+
+#[test]
 fn a_run_cancelled_from_another_thread_stops_promptly() {
     use std::sync::{
         Arc,

@@ -198,7 +198,7 @@ fn a_bridge_past_the_change_rejoins_the_rest_of_a_tall_climb() {
     let file = &planned.file;
     let old = &file.motions;
     let mut bridged = 0;
-    for at in [34, 58, 82] {
+    for at in [46, 70, 100] {
         let hold = next_hold(file, at);
         let options =
             ReplanOptions { at, change: WallChange { removed: vec![hold], moved: vec![] }, ..Default::default() };
