@@ -478,8 +478,6 @@ pub fn random_problem(
         None => TerrainParams::default(),
     };
     if let Err((field, rule, value)) = p.check() {
-        // The keyword of the spread is `normal_spread_deg`, as in the parameter structs.
-        let field = if field == "normal_spread" { "normal_spread_deg" } else { field };
         return Err(errors::argument(field, format!("must be {rule}, got {value}")));
     }
     let robot = robot.map_or_else(clamber::shipped::robot, |r| r.robot);
@@ -537,8 +535,6 @@ pub fn wall_problem(
         None => WallParams::default(),
     };
     if let Err((field, rule, value)) = p.check() {
-        // The keyword of the spread is `normal_spread_deg`, as in the parameter structs.
-        let field = if field == "normal_spread" { "normal_spread_deg" } else { field };
         return Err(errors::argument(field, format!("must be {rule}, got {value}")));
     }
     let robot = robot.map_or_else(clamber::shipped::robot, |r| r.robot);

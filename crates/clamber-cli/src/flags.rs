@@ -63,7 +63,8 @@ pub fn pair(s: &str) -> Result<(f64, f64), String> {
     }
 }
 
-/// A flag's name from the settings field it sets: `route.segment_length` is `--segment-length`.
+/// A flag's name from the settings or generator field it sets: `route.segment_length` is `--segment-length`,
+/// `normal_spread_deg` is `--normal-spread`.
 pub fn flag_of(field: &str) -> String {
     let name = field.rsplit('.').next().unwrap_or(field);
     match name {
@@ -73,6 +74,7 @@ pub fn flag_of(field: &str) -> String {
         "staged_sampling" => "--no-staged-sampling".into(),
         "starting_witnesses" => "--no-starting-witnesses".into(),
         "predict_connectability" => "--no-connectability".into(),
+        "normal_spread_deg" => "--normal-spread".into(),
         name => format!("--{}", name.replace('_', "-")),
     }
 }

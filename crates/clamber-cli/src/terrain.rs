@@ -83,9 +83,8 @@ pub fn terrain(a: TerrainArgs) -> Result<ExitCode, CliError> {
         normal_spread_deg: a.normal_spread,
         ..TerrainParams::default()
     };
-    let flag = |field: &str| format!("--{}", field.replace('_', "-"));
     if let Err((field, rule, value)) = params.check() {
-        return Err(CliError::Usage(format!("{} must be {rule}, got {value}", flag(field))));
+        return Err(CliError::Usage(format!("{} must be {rule}, got {value}", crate::flags::flag_of(field))));
     }
     if !((2..=1000).contains(&steps) && steps.is_multiple_of(2)) {
         let value = a.steps.map(|s| s.to_string()).unwrap_or_else(|| "none".into());

@@ -20,8 +20,7 @@ pub(crate) fn wall(a: &TerrainArgs) -> Result<ExitCode, CliError> {
         ..WallParams::default()
     };
     if let Err((field, rule, value)) = params.check() {
-        let flag = format!("--{}", field.replace('_', "-"));
-        return Err(CliError::Usage(format!("--wall needs {flag} {rule}, got {value}")));
+        return Err(CliError::Usage(format!("--wall needs {} {rule}, got {value}", crate::flags::flag_of(field))));
     }
     crate::output::prepare("--out", &a.out, &[], &["ron", "json"])?;
     let robot = Robot::lemur2b();

@@ -107,8 +107,7 @@ fn an_unreachable_goal_exits_1_with_not_found() {
 /// time limit or a count from a search that emptied; a found plan records none.
 #[test]
 fn a_plan_file_records_why_nothing_was_found() {
-    let dir = std::env::temp_dir().join(format!("clamber-reason-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("reason");
     let out = dir.join("plan.json");
     let read = || -> serde_json::Value { serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap() };
     let o = out.to_str().unwrap();

@@ -447,7 +447,7 @@ impl TerrainParams {
             (finite_in(self.min_spacing, 0.0, 100.0), "min_spacing", "in [0, 100] m", show(self.min_spacing)),
             (
                 finite_in(self.normal_spread_deg, 0.0, 360.0),
-                "normal_spread",
+                "normal_spread_deg",
                 "in [0, 360] degrees",
                 show(self.normal_spread_deg),
             ),
@@ -489,7 +489,7 @@ impl WallParams {
             (finite_in(self.min_spacing, 0.0, 10.0), "min_spacing", "in [0, 10] m", show(self.min_spacing)),
             (
                 finite_in(self.normal_spread_deg, 0.0, 360.0),
-                "normal_spread",
+                "normal_spread_deg",
                 "in [0, 360] degrees",
                 show(self.normal_spread_deg),
             ),

@@ -40,7 +40,7 @@ pub(crate) const RECHECK_AFTER: u32 = 3;
 #[derive(Debug, Default)]
 pub(crate) struct SharedVerdicts {
     empty: HashMap<TransitionKey, u32>,
-    classes: Option<ClassRecord>,
+    classes: ClassRecord,
 }
 
 impl SharedVerdicts {
@@ -185,16 +185,15 @@ impl<'a> Queries<'a> {
         }
     }
 
-    /// Starts the connectability estimate from the per-class record the relay's last search left in `shared`.
+    /// Starts the connectability estimate from the per-class record the relay's last search left in `shared`
+    /// (none yet: the empty record, as a search's own starts).
     pub(crate) fn carry_on(&mut self, shared: &SharedVerdicts) {
-        if let Some(seen) = shared.classes {
-            self.connect.carry_on(seen);
-        }
+        self.connect.carry_on(shared.classes);
     }
 
     /// Leaves the connectability estimate's per-class record in `shared`, for the relay's next search.
     pub(crate) fn hand_on(&self, shared: &mut SharedVerdicts) {
-        shared.classes = Some(self.connect.classes());
+        shared.classes = self.connect.classes();
     }
 
     /// Records in `shared` every transition this run has taken as empty.
