@@ -68,6 +68,13 @@ def test_open_takes_a_name_or_a_path():
         clamber.Problem.open("no-such-problem")
 
 
+def test_a_plan_file_loads_as_the_problem_it_records(tmp_path):
+    problem = clamber.Problem.shipped("paper-4")
+    clamber.plan(problem).save(tmp_path / "plan.json")
+    assert clamber.Problem.load(tmp_path / "plan.json") == problem
+    assert clamber.Problem.open(tmp_path / "plan.json") == problem
+
+
 @pytest.mark.parametrize("ext", ["ron", "json"])
 def test_save_and_load_round_trip(tmp_path, ext):
     p = clamber.Problem.shipped("demo")

@@ -14,7 +14,7 @@ const CLASSIFIERS: &str = "nn,nn-large,svm,nn-wall";
 #[derive(clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct Args {
-    /// Problem files (default: fixtures/problems/paper-1..4.ron).
+    /// Problem files or shipped problem names (default: fixtures/problems/paper-1..4.ron).
     #[arg(long, value_delimiter = ',')]
     problems: Option<Vec<PathBuf>>,
     /// Seeds per planner and problem (1..=N).
@@ -126,7 +126,7 @@ pub fn run(mut a: Args) -> Result<ExitCode, CliError> {
         return Ok(ExitCode::SUCCESS);
     }
     let paths = a.problems.clone().unwrap_or_else(paper_problem_paths);
-    let problems: Vec<Problem> = paths.iter().map(clamber::load_problem).collect::<Result<_, _>>()?;
+    let problems: Vec<Problem> = paths.iter().map(clamber::open_problem).collect::<Result<_, _>>()?;
     let (robot, terrain) = (&problems[0].robot, &problems[0].terrain);
     let classifiers: Vec<TransitionClassifier> = a
         .classifiers

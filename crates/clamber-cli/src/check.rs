@@ -12,7 +12,8 @@ use std::time::Instant;
 #[derive(clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct Args {
-    /// Problem file (.ron or .json).
+    /// Problem file (.ron or .json; a plan file stands for the problem it records), or the name of a shipped
+    /// problem.
     problem: PathBuf,
     /// Configuration to check, 11 comma-separated numbers (default: the problem's start configuration).
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
@@ -52,7 +53,10 @@ fn parse_stance(s: &str, problem: &Problem) -> Result<Stance, CliError> {
 /// Runs `clamber check`.
 pub fn run(args: Args) -> Result<ExitCode, CliError> {
     // Load without the start-feasibility check: reporting on an infeasible start is this command's job.
-    let problem = Problem::load(&args.problem)?;
+    let problem = match clamber::shipped::named(&args.problem) {
+        Some(name) => clamber::shipped::problem(name)?,
+        None => Problem::load(&args.problem)?,
+    };
     let stance = match &args.stance {
         Some(s) => parse_stance(s, &problem)?,
         None => problem.start_stance,

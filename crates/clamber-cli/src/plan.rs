@@ -28,7 +28,8 @@ fn posterior_names() -> impl clap::builder::TypedValueParser<Value = Posterior> 
 #[derive(clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct Args {
-    /// Problem file (.ron or .json), or the name of a shipped problem (paper-1 .. paper-4, demo, wall-3m, ...).
+    /// Problem file (.ron or .json; a plan file stands for the problem it records), or the name of a shipped
+    /// problem (paper-1 .. paper-4, demo, wall-3m, ...).
     problem: PathBuf,
     /// Planner: route-msp (long climbs as a relay of short Fuzzy-MSP searches along a route over the holds),
     /// fuzzy-msp, pruned-msp or basic-msp (no classifier).

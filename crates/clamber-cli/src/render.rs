@@ -10,7 +10,7 @@ use std::process::ExitCode;
 #[derive(clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct Args {
-    /// Plan file (JSON); a problem file also works (terrain and start only).
+    /// Plan file (JSON); a problem file or a shipped problem's name also works (terrain and start only).
     plan: PathBuf,
     /// Output picture (SVG; `-` for standard output).
     #[arg(long)]
@@ -43,7 +43,7 @@ fn scene(path: &Path) -> Result<Scene, CliError> {
             if head.contains("clamber-plan/") {
                 return Err(plan_error);
             }
-            Ok(Scene::of_problem(&clamber::load_problem(path)?))
+            Ok(Scene::of_problem(&clamber::open_problem(path)?))
         }
     }
 }

@@ -10,7 +10,8 @@ use std::process::ExitCode;
 #[derive(clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct StepsArgs {
-    /// Problem file.
+    /// Problem file (.ron or .json; a plan file stands for the problem it records), or the name of a shipped
+    /// problem.
     problem: PathBuf,
     /// Sampler budget per transition.
     #[arg(long, default_value_t = 50_000)]
@@ -35,7 +36,7 @@ pub fn steps(a: StepsArgs) -> Result<ExitCode, CliError> {
         return Err(CliError::Usage(format!("--max-steps must be in 1..=1000, got {}", a.max_steps)));
     }
     let limit = crate::time_limit(a.time_limit)?;
-    let problem: Problem = clamber::load_problem(&a.problem)?;
+    let problem: Problem = clamber::open_problem(&a.problem)?;
     let deadline = limit.map(|d| std::time::Instant::now() + d);
     let stop = deadline.map_or_else(clamber::prm::Termination::never, clamber::prm::Termination::at);
     let start = clamber::search::generate::start_feasible(&problem, a.budget, a.seed, &stop);

@@ -12,8 +12,8 @@ use std::process::ExitCode;
 pub struct Args {
     /// Plan file (JSON).
     plan: PathBuf,
-    /// The original problem file: check the plan against it rather than against the problem the plan file
-    /// embeds (which anyone can edit), and warn when the two differ.
+    /// The original problem file (or a shipped problem's name): check the plan against it rather than against
+    /// the problem the plan file embeds (which anyone can edit), and warn when the two differ.
     #[arg(long)]
     problem: Option<PathBuf>,
     /// The classifier the plan records, when it is neither shipped nor registered on this machine: its model
@@ -74,7 +74,7 @@ pub fn read_plan(path: &Path) -> Result<PlanFile, CliError> {
 
 /// Runs `clamber verify`.
 pub fn run(a: Args) -> Result<ExitCode, CliError> {
-    let original = a.problem.as_ref().map(clamber::load_problem).transpose()?;
+    let original = a.problem.as_ref().map(clamber::open_problem).transpose()?;
     // A path that exists is a model file, which must load; anything else is a name.
     let known = a
         .classifier

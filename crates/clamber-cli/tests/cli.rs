@@ -10,6 +10,16 @@ fn check_reports_a_feasible_start() {
     assert_eq!(code, 0, "{out}");
     assert!(out.contains("FEASIBLE"));
     assert!(out.contains("reference (clarabel): equilibrium LP feasible"));
+    // Every command that reads a problem takes a shipped problem's name too, as `clamber plan` does.
+    let (code, by_name, err) = clamber(&["check", "demo", "--json"]);
+    let (_, by_file, _) = clamber(&["check", "fixtures/problems/demo.ron", "--json"]);
+    assert_eq!((code, by_name.as_str()), (0, by_file.as_str()), "{err}");
+    let (code, out, err) = clamber(&["steps", "demo", "--budget", "2000"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("first graspable after 8 motions"), "{out}");
+    let (code, _, err) = clamber(&["check", "paper-9"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("not a shipped problem"), "{err}");
 }
 
 #[test]

@@ -44,6 +44,18 @@ fn replan_after_a_hold_is_gone_verifies() {
     assert_eq!(code, 0, "{out}{err}");
     let (code, out, err) = clamber(&["verify", new.to_str().unwrap()]);
     assert_eq!(code, 0, "{out}{err}");
+    // The new plan file stands for the changed wall from where the robot stood: `clamber check` reads it.
+    let (code, out, err) = clamber(&["check", new.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{out}{err}");
+    let v: serde_json::Value = serde_json::from_str(out.lines().last().unwrap()).unwrap();
+    let changed: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&new).unwrap()).unwrap();
+    let start: Vec<u64> =
+        changed["problem"]["start"]["stance"].as_array().unwrap().iter().map(|h| h.as_u64().unwrap()).collect();
+    assert_eq!((v["stance"].as_str(), v["feasible"].as_bool()), (Some(format!("{start:?}").as_str()), Some(true)));
+    assert_eq!(
+        start,
+        motions[at]["stance"].as_array().unwrap().iter().map(|h| h.as_u64().unwrap()).collect::<Vec<_>>()
+    );
     let (code, out, _) = clamber(&["replan", plan.to_str().unwrap(), "--at", "0", "--json"]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(out.lines().last().unwrap()).unwrap();

@@ -121,11 +121,22 @@ impl Problem {
     }
 
     /// Loads a problem file (`.ron` or `.json`), resolving robot and terrain paths relative to it.
+    ///
+    /// A plan file (`clamber-plan/1`, docs/formats.md) is read as the problem it records: the one it was
+    /// planned on, which for a replanning's file is the changed wall from where the robot stood. Its errors
+    /// then name the fields under `problem`.
     pub fn load(path: impl AsRef<Path>) -> Result<Problem, ModelError> {
         let path = path.as_ref();
-        let spec: ProblemSpec = io::read_file(path)?;
+        let format = io::Format::of_path(path)?;
+        let text = io::read_text(path)?;
         let base = path.parent().unwrap_or(Path::new("."));
-        Problem::from_spec(&spec, base, &path.display().to_string())
+        match io::parse_str::<ProblemSpec>(&text, format, path) {
+            Ok(spec) => Problem::from_spec(&spec, base, &path.display().to_string()),
+            Err(not_a_problem) => match recorded_problem(&text, format, path) {
+                Some(spec) => Problem::from_spec(&spec?, base, &format!("{} (the plan's problem)", path.display())),
+                None => Err(not_a_problem),
+            },
+        }
     }
 
     /// The file representation with robot and terrain inline (as plan files embed it).
@@ -138,6 +149,27 @@ impl Problem {
             goal_hold: self.goal_hold,
         }
     }
+}
+
+/// The problem a plan file records, if `text` is a plan file (a JSON object whose `format` is
+/// `clamber-plan/...`): `None` for anything else, so that the caller reports its own parse error.
+fn recorded_problem(text: &str, format: io::Format, path: &Path) -> Option<Result<ProblemSpec, ModelError>> {
+    #[derive(Deserialize)]
+    struct Header {
+        format: String,
+    }
+    #[derive(Deserialize)]
+    struct Recorded {
+        problem: ProblemSpec,
+    }
+    if format != io::Format::Json {
+        return None;
+    }
+    let header: Header = serde_json::from_str(text).ok()?;
+    if !header.format.starts_with("clamber-plan/") {
+        return None;
+    }
+    Some(io::parse_str::<Recorded>(text, format, path).map(|r| r.problem))
 }
 
 fn resolve(base: &Path, p: &str) -> PathBuf {

@@ -74,15 +74,14 @@ pub fn load_problem(path: impl AsRef<Path>) -> Result<model::Problem, model::Mod
     Ok(problem)
 }
 
-/// A problem file ([`load_problem`]), or, where no file of that name exists, a shipped problem by name
-/// ([`shipped::problem`]: `paper-1`, `wall-12m`). A name without an extension that is neither is refused
-/// with the list of the shipped problems.
+/// A problem file ([`load_problem`]; a plan file stands for the problem it records), or, where no file of
+/// that name exists, a shipped problem by name ([`shipped::problem`]: `paper-1`, `wall-12m`). A name without
+/// an extension that is neither is refused with the list of the shipped problems.
 pub fn open_problem(name_or_path: impl AsRef<Path>) -> Result<model::Problem, model::ModelError> {
     let path = name_or_path.as_ref();
-    let named = !path.exists() && path.extension().is_none();
-    match path.to_str() {
-        Some(name) if named || (!path.exists() && shipped::PROBLEMS.contains(&name)) => shipped::problem(name),
-        _ => load_problem(path),
+    match shipped::named(path) {
+        Some(name) => shipped::problem(name),
+        None => load_problem(path),
     }
 }
 

@@ -56,6 +56,18 @@ pub fn robot() -> Robot {
     Robot::from_spec(spec).expect("the shipped robot is valid")
 }
 
+/// The shipped problem's name that a command-line argument `path` stands for: `path` names no existing file,
+/// and it has no extension or is a shipped problem's name. `None` means "read it as a file" (where a missing
+/// file gets its own error). An extension-less name that is not shipped is returned too, so that
+/// [`problem`] refuses it with the list of the shipped problems.
+pub fn named(path: &Path) -> Option<&str> {
+    if path.exists() {
+        return None;
+    }
+    let name = path.to_str()?;
+    (path.extension().is_none() || PROBLEMS.contains(&name)).then_some(name)
+}
+
 /// The shipped problem `name` (one of [`PROBLEMS`]), as `clamber::load_problem` would load its file from
 /// `fixtures/problems/`; an error names the shipped problems for another name.
 pub fn problem(name: &str) -> Result<Problem, ModelError> {

@@ -43,3 +43,29 @@ fn open_problem_takes_a_file_or_a_shipped_name() {
     let e = clamber::open_problem("/nonexistent/p.ron").unwrap_err().to_string();
     assert!(e.contains("cannot read file"), "{e}");
 }
+
+/// A plan file stands for the problem it records (a replanning's file: the changed wall from where the robot
+/// stood); a plan file whose problem is malformed is refused naming the field under `problem`, and any other
+/// JSON keeps the problem parser's own error.
+#[test]
+fn a_plan_file_stands_for_the_problem_it_records() {
+    let problem = clamber::open_problem("paper-4").unwrap();
+    let planned = clamber::plan_default(&problem).unwrap();
+    assert!(planned.found());
+    let dir = std::env::temp_dir().join(format!("clamber-plan-as-problem-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("plan.json");
+    planned.save(&path).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    let read = clamber::open_problem(&path).unwrap();
+    assert_eq!(read.spec(), problem.spec());
+    let broken = dir.join("broken.json");
+    std::fs::write(&broken, text.replacen("\"goal_hold\":", "\"goal_hole\":", 1)).unwrap();
+    let e = clamber::open_problem(&broken).unwrap_err().to_string();
+    assert!(e.contains("field `problem.goal_hole`"), "{e}");
+    let other = dir.join("other.json");
+    std::fs::write(&other, r#"{"format": "something-else/1", "problem": {}}"#).unwrap();
+    let e = clamber::open_problem(&other).unwrap_err().to_string();
+    assert!(e.contains("field `format`: unknown field"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
