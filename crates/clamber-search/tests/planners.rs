@@ -138,6 +138,22 @@ fn a_search_space_emptied_at_full_budgets_ends_route_msp_with_or_without_a_deadl
     assert_eq!(capped.status, PlanStatus::NotFound(Exhausted::SearchSpace));
     assert_eq!(capped.stats.effort, free.stats.effort);
     assert!(capped.motions.is_empty() && capped.goal_stance.is_none());
+    // The direct attempt empties its frontier without a failed one-step query, so the fallback (the same search
+    // without its caps, the same seed) would repeat it draw for draw, and is not run: the run does the same work
+    // as one whose direct attempt had the run's full budgets (which never had a fallback).
+    let whole = RouteSettings {
+        direct_prm_milestones: d.prm_milestones,
+        direct_expansions: d.max_expansions,
+        direct_max_graph: d.max_graph,
+        direct_max_effort_s: 1e6,
+        ..d.route
+    };
+    let full = plan(&p, route, &MspSettings { route: whole, ..d }, 1).unwrap();
+    assert_eq!(full.status, PlanStatus::NotFound(Exhausted::SearchSpace));
+    assert_eq!(
+        (full.stats.effort, full.stats.transitions_sampled),
+        (free.stats.effort, free.stats.transitions_sampled)
+    );
 }
 
 #[test]
@@ -146,15 +162,17 @@ fn a_relay_rechecks_cheaply_what_its_emptied_segments_found_empty() {
     // after segment below it, and each such segment empties its search space after about 5,400 sampler runs
     // (stages of 1,500 samples), 95% of them in vain. Once three of a relay's emptied searches have taken a
     // transition as empty, its later segments give it one stage instead of the whole budget: the run's two
-    // emptied rounds (`EXHAUSTED_ROUNDS`) make about 140,000 sampler runs, where its first round alone made
-    // 340,000 when each segment sampled afresh.
+    // emptied rounds (`EXHAUSTED_ROUNDS`) made about 140,000 sampler runs, where its first round alone made
+    // 340,000 when each segment sampled afresh. Its direct attempt empties its frontier without a failed query,
+    // so one emptied round ends it now (`EXHAUSTED_ROUNDS_AFTER_EMPTY_DIRECT`): about 55,000.
     let p = Problem::load(fixture("problems/stuck-ladder.ron")).unwrap();
     let c = classifier(&p);
     let r = plan(&p, Planner::Route(&c, Posterior::Binary), &MspSettings::default(), 1).unwrap();
     assert_eq!(r.status, PlanStatus::NotFound(Exhausted::SearchSpace));
     assert!(r.no_route.is_none(), "found by search, not by the diagnosis");
     let sampled = r.stats.transitions_sampled;
-    assert!(sampled < 200_000, "{sampled} sampler runs");
+    assert_eq!(clamber_search::route::EXHAUSTED_ROUNDS_AFTER_EMPTY_DIRECT, 1);
+    assert!(sampled < 80_000, "{sampled} sampler runs");
 }
 
 #[test]

@@ -42,13 +42,17 @@
 //!    the plans that count the shorter is kept (the first's, of two as long).
 //! 5. **Fallback.** If the relay runs out of legs, Fuzzy-MSP plans the whole problem with the run's full
 //!    budgets, so that the relay never turns a problem Fuzzy-MSP solves into a failure (once; under a deadline
-//!    with a quarter of the time left).
+//!    with a quarter of the time left). Not after a direct attempt that emptied its frontier without a failed
+//!    one-step query: the fallback would repeat it draw for draw (docs/performance.md, "A fallback that would
+//!    repeat the direct attempt").
 //! 6. **Rounds.** Then steps 2-4 again, each round with the holds of stances where the relay gave up costing
 //!    [`DEAD_END_PENALTY`] more on the route, twice the segment budgets, and new seeds. Without a
 //!    deadline the rounds end once a segment had [`MspSettings::max_expansions`]; with one they go on until it.
 //!    Either way they end, not found, after the [`EXHAUSTED_ROUNDS`]th round whose every relay emptied its
 //!    search space once a search of the whole problem at the run's full budgets (the fallback) has emptied its
-//!    own: bigger budgets would not change such a round, but new seeds sometimes do, once.
+//!    own: bigger budgets would not change such a round, but new seeds sometimes do, once. After the first
+//!    such round where the direct attempt emptied its frontier without a failed one-step query
+//!    ([`EXHAUSTED_ROUNDS_AFTER_EMPTY_DIRECT`]): that round's relays were the new seeds.
 //!
 //! Before all of it, a wall whose goal cannot be grasped from any hold a climb from the start reaches ends the
 //! run with [`PlanResult::no_route`] ([`crate::reachability`]). A run without a plan returns its highest climb
@@ -176,6 +180,9 @@ fn plan_route(
     // Whether a search of the whole problem at the run's full budgets (the fallback, or a direct attempt that had
     // them) has emptied its frontier.
     let mut whole_exhausted = false;
+    // Whether the direct attempt emptied its frontier without a failed one-step query: the transitions it could
+    // sample from the start never reach the goal, and no motion was in the way.
+    let mut direct_emptied = false;
     // 1. Direct.
     let mut tried_direct_fully = false;
     if near(&problem.start_stance) <= rs.direct_distance {
@@ -193,10 +200,17 @@ fn plan_route(
         let mut r =
             fuzzy.search_goal(problem, &direct, rs.goal_heuristic_weight, Some((&rs, Some(cap))), seed, stop)?;
         // The fallback is the same search without the caps: it would repeat one that stopped short of all of them.
-        tried_direct_fully = budget == base.max_expansions
-            && graph == base.max_graph
-            && milestones == base.prm_milestones
-            && r.stats.effort < cap;
+        // It would also repeat, draw for draw, one that emptied its frontier without a failed one-step query: then
+        // no cap bound (expansions, graph and effort end a search only while its frontier holds nodes, and its last
+        // expansions may carry the effort past the cap; the milestone budget changes only a query that fails),
+        // and the fallback has the same seed.
+        let emptied = matches!(r.status, PlanStatus::NotFound(Exhausted::SearchSpace)) && r.stats.prm_failures == 0;
+        direct_emptied = emptied;
+        tried_direct_fully = emptied
+            || (budget == base.max_expansions
+                && graph == base.max_graph
+                && milestones == base.prm_milestones
+                && r.stats.effort < cap);
         stats.accumulate(&r.stats);
         log.append(&mut r.queries);
         match r.status {
@@ -342,7 +356,10 @@ fn plan_route(
         // the run ends, under a deadline too (docs/architecture.md, "What bounds a run").
         if whole_exhausted && relays_exhausted {
             exhausted_rounds += 1;
-            if exhausted_rounds >= EXHAUSTED_ROUNDS {
+            // After a direct attempt that emptied its frontier without a failed query, this round's relays were
+            // the new seeds' try: the next round's bigger budgets are for motions, and none failed there.
+            let rounds = if direct_emptied { EXHAUSTED_ROUNDS_AFTER_EMPTY_DIRECT } else { EXHAUSTED_ROUNDS };
+            if exhausted_rounds >= rounds {
                 return finish(not_found(Exhausted::SearchSpace, best), stats, log);
             }
         }
@@ -382,6 +399,16 @@ fn settle(relays: &mut [Relay; 2], racers: [&race::Racer<'_>; 2]) {
 /// a plan; on walls that cannot be climbed the second round doubles the time to say so (docs/performance.md,
 /// "A narrow ladder declared exhausted").
 pub const EXHAUSTED_ROUNDS: u32 = 2;
+
+/// [`EXHAUSTED_ROUNDS`] for a run whose direct attempt emptied its frontier without a failed one-step query.
+/// Such a search found no chain of transitions from the start to the goal, with every motion on its way
+/// planned: what stands between is transitions its sampler found empty at the full path budget. A second
+/// round gives the relays bigger expansion and failure budgets and the same path budget, so only new seeds
+/// could change it, and the first round's relays were new seeds already. On the 48 ladders of `tools/ladders.py`
+/// (seeds 1-5) no direct attempt ended so; on the stuck ladder of `fixtures/problems/stuck-ladder.ron` the
+/// second round was 10.4 s of the run's 17.7 s of effort (docs/performance.md, "Exhausted sooner when the
+/// direct attempt proved it").
+pub const EXHAUSTED_ROUNDS_AFTER_EMPTY_DIRECT: u32 = 1;
 
 /// Where a relay gave a stance up (every leg from it failed), the route graph's edges into each of its holds
 /// cost this much more (m) in the rounds after: about one segment, so the next route prefers other holds
