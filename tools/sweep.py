@@ -2,7 +2,7 @@
 """Random problems through the whole command line: make, plan, verify, replan, verify (docs/results.md,
 "Replanning checked on random walls").
 
-Usage: python3 tools/sweep.py CLAMBER OUT_DIR FIRST LAST
+Usage: python3 tools/sweep.py CLAMBER OUT_DIR FIRST LAST [ROBOT.ron ...]
 For each seed in FIRST..LAST-1 a generator seeded by it picks a recipe and its parameters: a problem of a given
 step count (`clamber terrain --holds --steps`), a narrow ladder (`--ladder-rung`), or a wall (`--wall`, with or
 without `--route-rung 0.2`). It plans the problem (`clamber plan --time-limit 60`, a random shipped classifier
@@ -12,6 +12,11 @@ the goal hold, nor one the robot holds at that motion, though it may hold it at 
 `clamber replan --time-limit 30` refuses) and checks the new plan the same way. Each seed appends one JSON
 line to OUT_DIR/log.jsonl: the commands' exit codes, outcomes and times, `PANIC` when a command panicked (exit 101),
 and the verifier's message when a plan is invalid. Two processes over disjoint seed ranges use both cores.
+
+With robot files after LAST, each seed's problem is made for one of them or LEMUR IIb (`clamber terrain
+--robot`), chosen by a generator of its own, so that a seed's recipe and change are the same with or without
+robots. A problem for another robot is planned with the default classifier choice (`nn-robot` within its range,
+docs/learning.md): `clamber plan` refuses LEMUR IIb's classifiers for it.
 """
 
 import json
@@ -81,19 +86,24 @@ def change(rng, plan, at):
     return [flag for h in picked for flag in ("--without", str(h))]
 
 
-def main(clamber, out, first, last):
+def main(clamber, out, first, last, robots):
     os.makedirs(out, exist_ok=True)
     with open(os.path.join(out, "log.jsonl"), "a") as log:
         for seed in range(first, last):
-            log.write(json.dumps(one(clamber, out, seed)) + "\n")
+            log.write(json.dumps(one(clamber, out, seed, robots)) + "\n")
             log.flush()
 
 
-def one(clamber, out, seed):
+def one(clamber, out, seed, robots=()):
     rng = random.Random(seed)
     d = os.path.join(out, str(seed))
     os.makedirs(d, exist_ok=True)
     kind, make = recipe(rng, seed)
+    # The robot comes from a generator of its own, which leaves the recipe's draws as they were.
+    pick = random.Random(seed * 7919 + 17)
+    robot = pick.choice([None] + list(robots)) if robots else None
+    if robot is not None:
+        make += ["--robot", robot]
     problem, plan_file, new_file = (os.path.join(d, f) for f in ("problem.json", "plan.json", "replan.json"))
     # Step counts cap their own exhaustive search (exit 1 when it runs out), within the process timeout.
     cap = ["--time-limit", "240"] if kind in ("steps", "ladder") else []
@@ -103,9 +113,13 @@ def one(clamber, out, seed):
         rec["terrain_err"] = (err + so)[-300:]
         return rec
     classifier, plan_seed = rng.choice(["nn", "nn-large", "nn-wall"]), rng.randint(1, 1000)
-    rc, so, err, t = run(clamber, ["plan", problem, "--classifier", classifier, "--seed", str(plan_seed),
+    if robot is not None:
+        classifier = None
+    chosen = ["--classifier", classifier] if classifier else []
+    rc, so, err, t = run(clamber, ["plan", problem] + chosen + ["--seed", str(plan_seed),
                                    "--time-limit", "60", "--json", "--out", plan_file, "--force"], 120)
-    rec.update(classifier=classifier, plan_seed=plan_seed, plan_rc=rc, plan_s=round(t, 2))
+    rec.update(robot=robot, classifier=classifier or "default", plan_seed=plan_seed, plan_rc=rc,
+               plan_s=round(t, 2))
     if rc == 101 or "panicked" in err:
         rec["PANIC"] = err[-500:]
     if rc != 0:
@@ -142,6 +156,6 @@ def one(clamber, out, seed):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 5:
+    if len(sys.argv) < 5:
         sys.exit(__doc__)
-    main(sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]))
+    main(sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), sys.argv[5:])
