@@ -118,13 +118,13 @@ class Problem:
     ) -> None: ...
     @staticmethod
     def load(path: PathLike) -> Problem:
-        """Reads a problem file and checks it completely, as ``clamber plan`` does."""
+        """Reads a problem file and checks it completely, as ``clamber plan`` does; a plan file gives its problem."""
     @staticmethod
     def shipped(name: str) -> Problem:
         """A shipped problem by name (``shipped_problems()``)."""
     @staticmethod
     def open(name_or_path: PathLike) -> Problem:
-        """A problem file's path, or a shipped problem's name."""
+        """A problem file's path (or a plan file's, for its problem), or a shipped problem's name."""
     @classmethod
     def from_dict(cls, value: dict[str, Any]) -> Problem:
         """A problem from its file's fields (``to_dict``'s form)."""

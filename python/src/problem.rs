@@ -324,7 +324,7 @@ impl Problem {
     }
 
     /// Reads a problem file (`.ron` or `.json`; robot and terrain files it names are read relative to it) and
-    /// checks it completely, as `clamber plan` does.
+    /// checks it completely, as `clamber plan` does. A plan file (`clamber-plan/1`) gives the problem it records.
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Problem> {
         Ok(Problem { problem: clamber::load_problem(&path).map_err(errors::model)? })
@@ -336,7 +336,8 @@ impl Problem {
         Ok(Problem { problem: clamber::shipped::problem(name).map_err(errors::model)? })
     }
 
-    /// A problem file's path, or a shipped problem's name (as `clamber plan PROBLEM` reads its argument).
+    /// A problem file's path (or a plan file's, for its problem), or a shipped problem's name (as `clamber plan
+    /// PROBLEM` reads its argument).
     #[staticmethod]
     fn open(name_or_path: PathBuf) -> PyResult<Problem> {
         Ok(Problem { problem: clamber::open_problem(&name_or_path).map_err(errors::model)? })
