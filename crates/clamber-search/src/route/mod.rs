@@ -43,8 +43,8 @@
 //! 5. **Fallback.** If the relay runs out of legs, Fuzzy-MSP plans the whole problem with the run's full
 //!    budgets, so that the relay never turns a problem Fuzzy-MSP solves into a failure (once; under a deadline
 //!    with a quarter of the time left). Not after a direct attempt that emptied its frontier without a failed
-//!    one-step query: the fallback would repeat it draw for draw (docs/performance.md, "A fallback that would
-//!    repeat the direct attempt").
+//!    one-step query: the fallback would repeat it draw for draw (docs/performance.md, "Exhausted sooner when
+//!    the direct attempt proved it").
 //! 6. **Rounds.** Then steps 2-4 again, each round with the holds of stances where the relay gave up costing
 //!    [`DEAD_END_PENALTY`] more on the route, twice the segment budgets, and new seeds. Without a
 //!    deadline the rounds end once a segment had [`MspSettings::max_expansions`]; with one they go on until it.
