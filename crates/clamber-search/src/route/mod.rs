@@ -204,9 +204,8 @@ fn plan_route(
         // no cap bound (expansions, graph and effort end a search only while its frontier holds nodes, and its last
         // expansions may carry the effort past the cap; the milestone budget changes only a query that fails),
         // and the fallback has the same seed.
-        let emptied = matches!(r.status, PlanStatus::NotFound(Exhausted::SearchSpace)) && r.stats.prm_failures == 0;
-        direct_emptied = emptied;
-        tried_direct_fully = emptied
+        direct_emptied = matches!(r.status, PlanStatus::NotFound(Exhausted::SearchSpace)) && r.stats.prm_failures == 0;
+        tried_direct_fully = direct_emptied
             || (budget == base.max_expansions
                 && graph == base.max_graph
                 && milestones == base.prm_milestones
